@@ -1,0 +1,133 @@
+cmake_minimum_required(VERSION 3.10)
+project(physics_mapper)
+
+set(CMAKE_CXX_STANDARD 14)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp
+  std_msgs
+  geometry_msgs
+  shape_msgs
+  visualization_msgs
+  tf2
+  tf2_ros
+  tf2_eigen
+  diagnostic_updater
+  dynamic_reconfigure
+  message_generation
+)
+find_package(Eigen3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED ode)
+
+add_message_files(FILES
+  PoseHypothesis.msg
+  ObjectHypotheses.msg
+  StaticObject.msg
+  SceneHypotheses.msg
+  SearchNode.msg
+  ConfigurationResult.msg
+)
+add_service_files(FILES ValidateConfiguration.srv)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs shape_msgs)
+generate_dynamic_reconfigure_options(cfg/PhysicsMapper.cfg)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES physics_mapper_core physics_mapper_ros
+  CATKIN_DEPENDS roscpp std_msgs geometry_msgs shape_msgs visualization_msgs tf2 tf2_ros tf2_eigen
+                 diagnostic_updater dynamic_reconfigure message_runtime
+  DEPENDS EIGEN3 ODE
+)
+
+# ---------------------------------------------------------------------------------------------
+# Core library: STL, Eigen and ODE only.
+#
+# On Debian the ROS headers live in /usr/include, which the compiler searches anyway, so leaving
+# catkin's include directories off the target is not enough. The core is therefore compiled with
+# a private "guard" directory, searched first, that shadows every ROS header with an #error.
+# ---------------------------------------------------------------------------------------------
+set(CORE_ROS_GUARD_DIR ${CMAKE_CURRENT_BINARY_DIR}/core_ros_guard)
+set(CORE_FORBIDDEN_HEADER_DIRS
+  ros roscpp rosconsole rosbag ros_type_introspection xmlrpcpp message_filters actionlib
+  std_msgs std_srvs geometry_msgs shape_msgs sensor_msgs visualization_msgs diagnostic_msgs
+  tf tf2 tf2_ros tf2_eigen tf2_msgs tf2_geometry_msgs diagnostic_updater dynamic_reconfigure
+  rosgraph_msgs roslib pluginlib class_loader)
+file(REMOVE_RECURSE ${CORE_ROS_GUARD_DIR})
+foreach(header_dir ${CORE_FORBIDDEN_HEADER_DIRS})
+  file(GLOB_RECURSE forbidden RELATIVE /usr/include /usr/include/${header_dir}/*.h /usr/include/${header_dir}/*.hpp)
+  foreach(header ${forbidden})
+    file(WRITE ${CORE_ROS_GUARD_DIR}/${header}
+      "#error \"physics_mapper_core must not depend on ROS: <${header}> included\"\n")
+  endforeach()
+endforeach()
+file(WRITE ${CORE_ROS_GUARD_DIR}/physics_mapper/ConfigurationResult.h
+  "#error \"physics_mapper_core must not depend on ROS messages\"\n")
+# Prove at configure time that the guard works.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/core_ros_guard_check.cpp "#include <ros/ros.h>\nint main() { return 0; }\n")
+try_compile(CORE_GUARD_LEAKS ${CMAKE_CURRENT_BINARY_DIR}/core_ros_guard_check
+  ${CMAKE_CURRENT_BINARY_DIR}/core_ros_guard_check.cpp
+  CMAKE_FLAGS "-DINCLUDE_DIRECTORIES=${CORE_ROS_GUARD_DIR}")
+if(CORE_GUARD_LEAKS)
+  message(FATAL_ERROR "The ROS-header guard of physics_mapper_core does not work: <ros/ros.h> compiled")
+endif()
+
+add_library(physics_mapper_core SHARED
+  src/core/pose.cpp
+  src/core/primitive.cpp
+  src/core/object_model.cpp
+  src/core/static_world.cpp
+  src/core/scene.cpp
+  src/core/input_error.cpp
+  src/core/input_check.cpp
+  src/core/physics_parameters.cpp
+  src/core/ode_world.cpp
+  src/core/physics_validator.cpp
+  src/core/search_parameters.cpp
+  src/core/hypothesis_order.cpp
+  src/core/collision_cache.cpp
+  src/core/configuration_search.cpp
+)
+target_include_directories(physics_mapper_core BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+target_include_directories(physics_mapper_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(physics_mapper_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS})
+target_compile_options(physics_mapper_core PUBLIC ${ODE_CFLAGS_OTHER})
+target_link_libraries(physics_mapper_core PUBLIC ${ODE_LIBRARIES})
+
+# Example: the report's 3-cube scenes from the command line, with a Fig. 4-style tree.
+add_executable(physics_mapper_tree src/tools/physics_mapper_tree.cpp)
+target_include_directories(physics_mapper_tree BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+target_link_libraries(physics_mapper_tree physics_mapper_core)
+
+# ---------------------------------------------------------------------------------------------
+# ROS layer: conversions, parameters, markers and the node. Owns the core, decides nothing.
+# ---------------------------------------------------------------------------------------------
+# @ROS_LAYER@ (see issue 3)
+
+install(TARGETS physics_mapper_core physics_mapper_tree
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---------------------------------------------------------------------------------------------
+# Tests
+# ---------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  file(GLOB CORE_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test/core/*_test.cpp)
+  catkin_add_gtest(physics_mapper_core_test ${CORE_TEST_SOURCES})
+  if(TARGET physics_mapper_core_test)
+    target_include_directories(physics_mapper_core_test BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+    target_compile_definitions(physics_mapper_core_test PRIVATE
+      PHYSICS_MAPPER_CORE_LIBRARY="$<TARGET_FILE:physics_mapper_core>")
+    target_link_libraries(physics_mapper_core_test physics_mapper_core)
+  endif()
+  # @ROS_TESTS@ (see issue 3)
+endif()

@@ -1,0 +1,109 @@
+# physics_mapper_node parameters (private, loaded inside the <node> tag).
+# Every key: meaning, unit, default. Ranges are checked at start-up (docs/design.md).
+
+# Frame in which physics runs; gravity is along its -z (REP 103). Default: map.
+world_frame: map
+
+# --- Search (Algorithm 1 of the report) ---
+# T: configurations with p(C) < T are tested but not expanded. Unitless, >= 0. Default: 0.0.
+probability_threshold: 0.0
+# Anytime budget of one search (s), > 0. Default: 1.0.
+time_budget_sec: 1.0
+# Most configurations tested per search; 0 means no limit. Default: 10000.
+max_configurations: 10000
+# Which valid configuration is returned: min_jitter (the report's) | max_probability.
+# Default: min_jitter.
+selection: min_jitter
+# How tests run: fast (cached pair verdicts) | paper (Algorithm 1 literally). Default: fast.
+strategy: fast
+# Divide each object's probabilities by their sum before searching. Default: false.
+normalise_probabilities: false
+
+# --- Physics (Sec. III-B) ---
+# Volume separation: deepest allowed overlap of two volumes (m), > 0. Default: 0.005.
+penetration_threshold_m: 0.005
+# Stability: largest allowed jitter J_i of an object (m, translation + angle * bounding
+# radius), > 0. Default: 0.02.
+jitter_threshold: 0.02
+# Simulated time the configuration is advanced under gravity (s), > 0. Default: 0.5.
+settle_time_sec: 0.5
+# Fixed integration step (s), in (0, settle_time_sec]. Default: 0.002.
+time_step_sec: 0.002
+
+# --- Static world ---
+# Add a ground plane z = ground_height_m in world_frame. Default: true.
+ground_plane: true
+# Height of the ground plane (m). Default: 0.0.
+ground_height_m: 0.0
+
+# --- Input ---
+# Per-object hypothesis topics (physics_mapper/ObjectHypotheses), resolved in the node's
+# namespace. Default: [] (only ~scene_hypotheses).
+object_topics: []
+# Hypotheses older than this (s, against the newest input) are dropped from the assembled
+# scene; 0 keeps them forever. Default: 5.0.
+max_hypothesis_age_sec: 5.0
+# At most this many searches per second on topic input (Hz), > 0; the latest input wins and
+# skipped inputs are counted in diagnostics. Default: 2.0.
+max_rate_hz: 2.0
+
+# --- Object models ---
+# name -> {mass (kg, > 0), friction (>= 0), color [r, g, b, a] in [0, 1], primitives: list of
+# {type: box|sphere|cylinder|capsule, dimensions: box [x, y, z] full sides; sphere [r];
+#  cylinder/capsule [r, length]; position [x, y, z] (m), orientation [x, y, z, w] or rpy [r, p, y]
+#  (rad), both optional, in the object frame}}, or instead of primitives a generator:
+#  {generator: square_hole_block, outer_size, hole_size, height} or
+#  {generator: v_groove, slope_rad, face_length, width, thickness} (static compounds).
+object_models:
+  cube_20cm:
+    mass: 1.0
+    friction: 0.8
+    color: [0.2, 0.45, 0.9, 1.0]
+    primitives:
+      - {type: box, dimensions: [0.2, 0.2, 0.2]}
+  cube_10cm:
+    mass: 0.5
+    friction: 0.8
+    color: [0.9, 0.5, 0.2, 1.0]
+    primitives:
+      - {type: box, dimensions: [0.1, 0.1, 0.1]}
+  sphere_5cm:
+    mass: 0.5
+    friction: 0.8
+    color: [0.9, 0.2, 0.2, 1.0]
+    primitives:
+      - {type: sphere, dimensions: [0.05]}
+  peg:
+    mass: 0.2
+    friction: 0.5
+    color: [0.2, 0.3, 0.95, 1.0]
+    primitives:
+      - {type: box, dimensions: [0.04, 0.04, 0.15]}
+  can:
+    mass: 0.35
+    friction: 0.8
+    color: [0.8, 0.8, 0.2, 1.0]
+    primitives:
+      - {type: cylinder, dimensions: [0.035, 0.12]}
+  square_hole_block:
+    mass: 1.0
+    friction: 0.8
+    color: [0.95, 0.95, 0.95, 1.0]
+    generator: square_hole_block
+    outer_size: 0.2
+    hole_size: 0.05
+    height: 0.1
+  v_groove:
+    mass: 1.0
+    friction: 0.8
+    color: [0.7, 0.7, 0.7, 1.0]
+    generator: v_groove
+    slope_rad: 0.3
+    face_length: 0.4
+    width: 0.3
+    thickness: 0.05
+
+# --- Static world ---
+# List of {id, model (a key of object_models) or primitives (as above), pose: {position
+# [x, y, z], orientation [x, y, z, w] or rpy [r, p, y]}} in world_frame. Default: [].
+static_world: []

@@ -1,0 +1,39 @@
+/**
+ * @file configuration_search.h
+ * @brief Best-first branch and bound over the M^N configurations (Algorithm 1, Sec. III-C).
+ */
+#pragma once
+
+#include <vector>
+
+#include "physics_mapper/core/physics_parameters.h"
+#include "physics_mapper/core/scene.h"
+#include "physics_mapper/core/search_parameters.h"
+#include "physics_mapper/core/search_result.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+/**
+ * @brief Algorithm 1 of the report: configurations are taken from a max-priority queue on
+ * p(C); each is tested (volume separation, then stability); those with p(C) >= T are expanded
+ * (one child per object, that object's hypothesis replaced by its next); none is queued twice.
+ */
+class ConfigurationSearch
+{
+public:
+  /** @throws InputError on a bad scene or bad parameters (nothing reaches ODE unchecked) */
+  ConfigurationSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search);
+
+  /** @brief Runs the search; anytime under the time budget and node limit. */
+  SearchResult run();
+
+private:
+  Scene scene_;
+  PhysicsParameters physics_;
+  SearchParameters search_;
+};
+
+}  // namespace core
+}  // namespace physics_mapper

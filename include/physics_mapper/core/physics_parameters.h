@@ -1,0 +1,34 @@
+/**
+ * @file physics_parameters.h
+ * @brief Thresholds and simulation settings of the two tests of Sec. III-B.
+ */
+#pragma once
+
+#include <string>
+
+namespace physics_mapper
+{
+namespace core
+{
+/** @brief Settings of PhysicsValidator. Defaults are discussed in docs/design.md. */
+struct PhysicsParameters
+{
+  /** Volume separation (Sec. III-B.1): a pair overlapping deeper than this collides (m). */
+  double penetration_threshold_m = 0.005;
+  /** Stability (Sec. III-B.2): an object whose jitter J_i exceeds this is unstable (m). */
+  double jitter_threshold = 0.02;
+  /** Simulated time the configuration is advanced under gravity (s). */
+  double settle_time_sec = 0.5;
+  /** Fixed integration step (s). */
+  double time_step_sec = 0.002;
+  /** Gravity magnitude along -z of the world frame (m/s^2). */
+  double gravity = 9.81;
+  /** Seed of ODE's random generator, set before every settle (determinism). */
+  unsigned long seed = 0;
+
+  /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
+  std::string validate() const;
+};
+
+}  // namespace core
+}  // namespace physics_mapper

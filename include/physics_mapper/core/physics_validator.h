@@ -1,0 +1,80 @@
+/**
+ * @file physics_validator.h
+ * @brief The embedded ODE world that tests configurations (Sec. III-B and III-C).
+ */
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "physics_mapper/core/collision_report.h"
+#include "physics_mapper/core/physics_parameters.h"
+#include "physics_mapper/core/scene.h"
+#include "physics_mapper/core/stability_report.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+class OdeWorld;
+
+/**
+ * @brief Builds the scene in one ODE world once and tests configurations in it.
+ *
+ * A configuration is a vector with one hypothesis index (as given in the scene) per object.
+ * The bodies and geoms are created in the constructor; each test only resets poses and
+ * velocities. Every settle starts from a cleaned space and a reseeded generator, so results are
+ * bit-identical whatever was evaluated before.
+ *
+ * The scene is sanitised (InputCheck::sanitise) in the constructor, which throws InputError on
+ * bad values: nothing unchecked ever reaches ODE.
+ */
+class PhysicsValidator
+{
+public:
+  PhysicsValidator(const Scene& scene, const PhysicsParameters& parameters);
+  ~PhysicsValidator();
+  PhysicsValidator(const PhysicsValidator&) = delete;
+  PhysicsValidator& operator=(const PhysicsValidator&) = delete;
+
+  /** @brief The sanitised scene (normalised quaternions). */
+  const Scene& scene() const { return scene_; }
+  const PhysicsParameters& parameters() const { return parameters_; }
+
+  /**
+   * @brief Volume separation (Sec. III-B.1): every object pair and every object against the
+   * static world; the pairs deeper than penetration_threshold_m collide.
+   * @param stop_at_first stop at the first colliding pair in canonical order
+   */
+  CollisionReport checkVolumeSeparation(const std::vector<int>& configuration, bool stop_at_first = false);
+
+  /** @brief Deepest overlap (m) of object i at hypothesis a with object j at hypothesis b. */
+  double pairDepth(int i, int a, int j, int b);
+
+  /** @brief Deepest overlap (m) of object i at hypothesis a with the static world; `static_id`
+   *  receives the name of the deepest static part ("ground" or a static object's id). */
+  double staticDepth(int i, int a, std::string* static_id = nullptr);
+
+  /**
+   * @brief Stability (Sec. III-B.2): advances time under gravity for settle_time_sec and
+   * measures each object's jitter J_i between hypothesised and settled pose.
+   * @param objects the objects to simulate (all when empty); the others are left out of the
+   *   world for this run. Jitter and settled poses are reported for every object; those left
+   *   out keep their hypothesised pose and zero jitter.
+   */
+  StabilityReport checkStability(const std::vector<int>& configuration, const std::vector<int>& objects = {});
+
+  /** @brief Jitter of one object between two poses (the length defined in docs/design.md). */
+  double jitter(int object, const Pose& from, const Pose& to) const;
+
+private:
+  void checkConfiguration(const std::vector<int>& configuration) const;
+
+  Scene scene_;
+  PhysicsParameters parameters_;
+  std::unique_ptr<OdeWorld> world_;
+  std::vector<double> bounding_radius_;
+};
+
+}  // namespace core
+}  // namespace physics_mapper

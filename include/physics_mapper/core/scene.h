@@ -1,0 +1,37 @@
+/**
+ * @file scene.h
+ * @brief A scene: static world plus N dynamic objects with M_i >= 1 hypotheses each (Sec. III-A).
+ */
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "physics_mapper/core/hypothesis.h"
+#include "physics_mapper/core/object_model.h"
+#include "physics_mapper/core/static_world.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+/** @brief A dynamic object O_i with its hypothesis set H_i, in the world frame. */
+struct SceneObject
+{
+  std::string id;  ///< unique instance name
+  ObjectModel model;
+  std::vector<Hypothesis> hypotheses;  ///< in the order given (not necessarily sorted)
+};
+
+/** @brief Everything the search needs. Poses are in the world frame, gravity along -z. */
+struct Scene
+{
+  StaticWorld static_world;
+  std::vector<SceneObject> objects;
+
+  /** @brief Number of configurations M_1 * ... * M_N (saturates at the largest double). */
+  double configurationCount() const;
+};
+
+}  // namespace core
+}  // namespace physics_mapper

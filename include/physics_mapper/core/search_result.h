@@ -1,0 +1,67 @@
+/**
+ * @file search_result.h
+ * @brief What the search returns: the chosen configuration and the trace of Fig. 4.
+ */
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "physics_mapper/core/pose.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+/** @brief Verdict on one configuration (values match the ROS message constants). */
+enum class Outcome
+{
+  kValid = 1,
+  kCollision = 2,
+  kUnstable = 3
+};
+
+/** @brief One configuration taken from the queue, in the order taken (a node of Fig. 4). */
+struct TraceEntry
+{
+  std::vector<int> ranks;  ///< 0-based rank of each object's hypothesis (Fig. 4 code minus one)
+  double probability = 0.0;
+  double log_probability = 0.0;
+  Outcome outcome = Outcome::kValid;
+  double jitter = 0.0;    ///< total jitter when the stability test ran, else 0
+  bool expanded = false;  ///< p >= T: its children were queued
+  bool simulated = false;  ///< the stability simulation actually ran for it (not cached)
+  std::string detail;     ///< e.g. "collision cube_1/cube_2 depth 0.031 m"
+};
+
+struct SearchResult
+{
+  /** A valid configuration was found. When false, `selected` holds the fallback: the most
+   *  probable collision-free configuration tested, else the root (see docs/design.md). */
+  bool valid = false;
+  bool fallback = false;  ///< `selected` is the fallback, not a valid configuration
+  std::vector<int> selected;        ///< hypothesis index (as given) per object; empty if none
+  std::vector<int> selected_ranks;  ///< rank per object
+  double probability = 0.0;         ///< p(C) of the selection
+  double jitter = 0.0;              ///< total jitter of the selection
+  std::vector<double> object_jitter;
+  std::vector<Pose> poses;          ///< hypothesised poses of the selection
+  std::vector<Pose> settled_poses;  ///< poses after settling (= poses when not simulated)
+
+  std::vector<TraceEntry> trace;
+  std::size_t configurations_tested = 0;  ///< taken from the queue and tested
+  std::size_t configurations_simulated = 0;  ///< stability simulations run
+  std::size_t rejected_collision = 0;
+  std::size_t rejected_unstable = 0;
+  std::size_t collision_tests = 0;  ///< pair tests handed to ODE's collision detection
+  std::size_t cache_hits = 0;       ///< pair verdicts answered by the cache
+  double elapsed_sec = 0.0;
+  bool timed_out = false;
+  bool node_limit_reached = false;
+  /** Sum of p(C) over configurations still in the queue when the search stopped. */
+  double unexplored_probability = 0.0;
+};
+
+}  // namespace core
+}  // namespace physics_mapper

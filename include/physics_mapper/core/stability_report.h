@@ -1,0 +1,30 @@
+/**
+ * @file stability_report.h
+ * @brief Outcome of the stability test (Sec. III-B.2).
+ */
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "physics_mapper/core/pose.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+/** @brief Result of advancing one configuration under gravity. */
+struct StabilityReport
+{
+  bool stable = true;
+  /** J_i per object: translation (m) + rotation angle (rad) * bounding radius (m). */
+  std::vector<double> jitter;
+  double total_jitter = 0.0;  ///< sum of J_i (the report's Jitter(v))
+  std::vector<Pose> settled_poses;
+  int worst_object = -1;  ///< object with the largest J_i
+  bool diverged = false;  ///< the simulation produced non-finite values
+  int steps = 0;          ///< integration steps run
+};
+
+}  // namespace core
+}  // namespace physics_mapper

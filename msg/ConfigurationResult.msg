@@ -1,0 +1,39 @@
+# The outcome of one configuration search.
+uint8 SUCCESS=1                 # a valid configuration was found and is selected
+uint8 NO_VALID_CONFIGURATION=2  # none was valid; `selected` holds the fallback (see docs)
+uint8 INVALID_INPUT=3           # the input was rejected; `message` names object, hypothesis, field
+uint8 TRANSFORM_FAILED=4        # a tf2 lookup failed; `message` names the frames
+uint8 INTERNAL_ERROR=5          # an unexpected failure; the node keeps running
+
+# frame_id: the world frame of all poses below; stamp: the input's perception stamp.
+Header header
+uint8 status
+string message
+# The selected configuration is valid (status == SUCCESS).
+bool valid
+# Object ids, in the order of every per-object array below.
+string[] object_ids
+# Index of the selected hypothesis of each object, as sent.
+int32[] selected
+# Rank of the selected hypothesis of each object (0 = most probable).
+int32[] selected_ranks
+# p(C) of the selection.
+float64 probability
+# Total jitter (m) of the selection, and per object.
+float64 jitter
+float64[] object_jitter
+# Selected (hypothesised) poses and the poses after settling under gravity.
+geometry_msgs/Pose[] poses
+geometry_msgs/Pose[] settled_poses
+# Every configuration taken from the queue, in order.
+SearchNode[] trace
+uint32 configurations_tested
+uint32 configurations_simulated
+uint32 rejected_collision
+uint32 rejected_unstable
+# Wall time of the search (s).
+float64 elapsed_sec
+# The time budget ran out before the queue was empty.
+bool timed_out
+# Sum of p(C) over the configurations left in the queue.
+float64 unexplored_probability

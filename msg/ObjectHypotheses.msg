@@ -1,0 +1,17 @@
+# The pose hypotheses of one dynamic object, as one per-object estimator (for example a
+# particle filter's best particles) would publish them.
+# header.frame_id: frame of the hypothesis poses; header.stamp: perception time.
+Header header
+# Unique instance name; also the tf frame published for its selected pose.
+string object_id
+# Key into the node's object_models parameter. Empty when `shapes` is given.
+string model
+# Inline geometry in the object frame (used when `model` is empty): BOX, SPHERE, CYLINDER
+# (dimensions as in shape_msgs/SolidPrimitive) and CONE is not supported.
+shape_msgs/SolidPrimitive[] shapes
+# One pose per shape, in the object frame (same length as `shapes`).
+geometry_msgs/Pose[] shape_poses
+# Mass (kg). 0: the model's mass (1 kg for inline geometry).
+float64 mass
+# At least one hypothesis.
+PoseHypothesis[] hypotheses

@@ -1,0 +1,19 @@
+# One configuration taken from the search queue (a node of the report's Fig. 4), in order.
+uint8 VALID=1
+uint8 COLLISION=2
+uint8 UNSTABLE=3
+# 0-based rank of each object's hypothesis by decreasing probability (the report's code ijk
+# minus one per digit), in the order of ConfigurationResult.object_ids.
+int32[] ranks
+# p(C): product of the hypotheses' probabilities.
+float64 probability
+uint8 outcome
+# Total jitter (m) when the stability test ran, else 0.
+float64 jitter
+# p(C) >= T: its children were queued.
+bool expanded
+# The stability simulation actually ran for it (false when answered by a cache or rejected
+# by the collision test).
+bool simulated
+# Human-readable reason, for example the colliding pair and its depth.
+string detail
