@@ -1,0 +1,87 @@
+/**
+ * @file ode_world.h
+ * @brief RAII owner of one ODE world, space and contact group with the scene's bodies and geoms.
+ *
+ * Internal to the core: only PhysicsValidator uses it, and nothing outside src/core/ calls ODE.
+ */
+#pragma once
+
+#include <ode/ode.h>
+
+#include <string>
+#include <vector>
+
+#include "physics_mapper/core/physics_parameters.h"
+#include "physics_mapper/core/scene.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+/**
+ * @brief The embedded ODE world of Sec. IV: one body per dynamic object (its primitives as
+ * geoms offset from the centre of mass), body-less geoms for the static world.
+ *
+ * The scene must have been sanitised (InputCheck::sanitise): this class trusts its values.
+ */
+class OdeWorld
+{
+public:
+  OdeWorld(const Scene& scene, const PhysicsParameters& parameters);
+  ~OdeWorld();
+  OdeWorld(const OdeWorld&) = delete;
+  OdeWorld& operator=(const OdeWorld&) = delete;
+
+  int objectCount() const { return static_cast<int>(bodies_.size()); }
+
+  /** @brief Puts object i's body at `pose` (of the object frame) with zero velocity. */
+  void placeObject(int i, const Pose& pose);
+  /** @brief Current pose of object i's frame. */
+  Pose objectPose(int i) const;
+
+  /** @brief Deepest contact depth between objects i and j at their current poses (0 if apart). */
+  double objectDepth(int i, int j);
+  /** @brief Deepest contact depth of object i with the static world; `owner` gets its name. */
+  double staticDepth(int i, std::string* owner);
+
+  /**
+   * @brief Simulates the objects flagged in `active` from the given start poses for `steps`
+   * fixed steps; the others do not take part. Starts from a cleaned space and reseeded
+   * generator (determinism, see ODE_NOTES). Stops early if a body leaves the finite range.
+   * @param settled receives the final pose of every object (the start pose for inactive ones,
+   *   and for all when the run diverged; the bodies are then put back at their start poses)
+   * @return steps actually run; `diverged` is set if non-finite values appeared.
+   */
+  int settle(const std::vector<Pose>& start, const std::vector<bool>& active, int steps,
+             std::vector<Pose>* settled, bool* diverged);
+
+private:
+  struct GeomInfo
+  {
+    int object = -1;  ///< owning dynamic object, -1 for static
+    int static_owner = -1;  ///< index into static_names_, -1 for dynamic
+    double friction = 0.8;
+  };
+  struct Body
+  {
+    dBodyID body = nullptr;
+    std::vector<dGeomID> geoms;
+    Eigen::Vector3d com = Eigen::Vector3d::Zero();  ///< centre of mass in the object frame
+  };
+
+  static void nearCallback(void* data, dGeomID o1, dGeomID o2);
+  double deepest(dGeomID a, dGeomID b);
+  dGeomID createGeom(const Primitive& primitive);
+
+  PhysicsParameters parameters_;
+  dWorldID world_ = nullptr;
+  dSpaceID space_ = nullptr;
+  dJointGroupID contacts_ = nullptr;
+  std::vector<Body> bodies_;
+  std::vector<dGeomID> static_geoms_;
+  std::vector<std::string> static_names_;
+  std::vector<GeomInfo> geom_info_;  ///< reserved once: geoms keep pointers into it
+};
+
+}  // namespace core
+}  // namespace physics_mapper

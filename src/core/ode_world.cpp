@@ -1,0 +1,330 @@
+#include "physics_mapper/core/ode_world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+
+namespace physics_mapper
+{
+namespace core
+{
+namespace
+{
+constexpr int kMaxContacts = 8;
+// Contact model that behaved well on this ODE build (ODE_NOTES): soft, no bounce, and a 1 mm
+// surface layer so resting contacts do not chatter.
+constexpr double kSoftErp = 0.2;
+constexpr double kSoftCfm = 1e-5;
+constexpr double kSurfaceLayer = 0.001;
+constexpr double kMaxCorrectingVelocity = 0.1;
+constexpr double kFiniteRange = 1e6;  // m: a body beyond this has left the scene
+
+void initialiseOde()
+{
+  static std::once_flag once;
+  std::call_once(once, [] { dInitODE2(0); });
+  thread_local bool allocated = false;
+  if (!allocated)
+  {
+    dAllocateODEDataForThread(dAllocateMaskAll);
+    allocated = true;
+  }
+}
+
+void toOde(const Eigen::Quaterniond& q, dQuaternion out)
+{
+  out[0] = q.w();
+  out[1] = q.x();
+  out[2] = q.y();
+  out[3] = q.z();
+}
+
+void toOdeRotation(const Eigen::Quaterniond& q, dMatrix3 out)
+{
+  dQuaternion dq;
+  toOde(q, dq);
+  dRfromQ(out, dq);
+}
+
+bool finite(const dReal* v, int n)
+{
+  for (int k = 0; k < n; ++k)
+    if (!std::isfinite(v[k]) || std::abs(v[k]) > kFiniteRange)
+      return false;
+  return true;
+}
+
+void addPrimitiveMass(const Primitive& p, double share, dMass* total)
+{
+  dMass m;
+  const double r = p.dimensions.x();
+  switch (p.type)
+  {
+    case Primitive::Type::kBox:
+      dMassSetBoxTotal(&m, share, p.dimensions.x(), p.dimensions.y(), p.dimensions.z());
+      break;
+    case Primitive::Type::kSphere:
+      dMassSetSphereTotal(&m, share, r);
+      break;
+    case Primitive::Type::kCylinder:
+      dMassSetCylinderTotal(&m, share, 3, r, p.dimensions.y());
+      break;
+    case Primitive::Type::kCapsule:
+      dMassSetCapsuleTotal(&m, share, 3, r, p.dimensions.y());
+      break;
+  }
+  dMatrix3 R;
+  toOdeRotation(p.pose.orientation, R);
+  dMassRotate(&m, R);
+  dMassTranslate(&m, p.pose.position.x(), p.pose.position.y(), p.pose.position.z());
+  dMassAdd(total, &m);
+}
+}  // namespace
+
+OdeWorld::OdeWorld(const Scene& scene, const PhysicsParameters& parameters) : parameters_(parameters)
+{
+  initialiseOde();
+  world_ = dWorldCreate();
+  space_ = dSimpleSpaceCreate(nullptr);
+  contacts_ = dJointGroupCreate(0);
+  dWorldSetGravity(world_, 0, 0, -parameters_.gravity);
+  dWorldSetContactSurfaceLayer(world_, kSurfaceLayer);
+  dWorldSetContactMaxCorrectingVel(world_, kMaxCorrectingVelocity);
+  // Auto-disable means "stopped", not "stable" (ODE_NOTES): never let ODE freeze a body.
+  dWorldSetAutoDisableFlag(world_, 0);
+
+  std::size_t geom_count = scene.static_world.ground_plane ? 1 : 0;
+  for (const StaticObject& s : scene.static_world.objects)
+    geom_count += s.primitives.size();
+  for (const SceneObject& o : scene.objects)
+    geom_count += o.model.primitives.size();
+  geom_info_.reserve(geom_count);
+
+  if (scene.static_world.ground_plane)
+  {
+    dGeomID plane = dCreatePlane(space_, 0, 0, 1, scene.static_world.ground_height);
+    static_names_.push_back("ground");
+    geom_info_.push_back(GeomInfo{-1, 0, scene.static_world.ground_friction});
+    dGeomSetData(plane, &geom_info_.back());
+    static_geoms_.push_back(plane);
+  }
+  for (const StaticObject& s : scene.static_world.objects)
+  {
+    const int owner = static_cast<int>(static_names_.size());
+    static_names_.push_back(s.id);
+    for (const Primitive& p : s.primitives)
+    {
+      dGeomID g = createGeom(p);
+      const Pose world_pose = s.pose * p.pose;
+      dGeomSetPosition(g, world_pose.position.x(), world_pose.position.y(), world_pose.position.z());
+      dQuaternion q;
+      toOde(world_pose.orientation.normalized(), q);
+      dGeomSetQuaternion(g, q);
+      geom_info_.push_back(GeomInfo{-1, owner, s.friction});
+      dGeomSetData(g, &geom_info_.back());
+      static_geoms_.push_back(g);
+    }
+  }
+
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+  {
+    const ObjectModel& model = scene.objects[i].model;
+    Body body;
+    body.body = dBodyCreate(world_);
+    dMass mass;
+    dMassSetZero(&mass);
+    const double volume = model.volume();
+    for (const Primitive& p : model.primitives)
+      addPrimitiveMass(p, model.mass * p.volume() / volume, &mass);
+    // ODE wants the centre of mass at the body origin: the body frame is the object frame
+    // shifted to the centre of mass, with the same orientation.
+    body.com = Eigen::Vector3d(mass.c[0], mass.c[1], mass.c[2]);
+    dMassTranslate(&mass, -body.com.x(), -body.com.y(), -body.com.z());
+    dBodySetMass(body.body, &mass);
+    for (const Primitive& p : model.primitives)
+    {
+      dGeomID g = createGeom(p);
+      dGeomSetBody(g, body.body);
+      const Eigen::Vector3d offset = p.pose.position - body.com;
+      dGeomSetOffsetPosition(g, offset.x(), offset.y(), offset.z());
+      dQuaternion q;
+      toOde(p.pose.orientation.normalized(), q);
+      dGeomSetOffsetQuaternion(g, q);
+      geom_info_.push_back(GeomInfo{static_cast<int>(i), -1, model.friction});
+      dGeomSetData(g, &geom_info_.back());
+      body.geoms.push_back(g);
+    }
+    bodies_.push_back(body);
+  }
+}
+
+OdeWorld::~OdeWorld()
+{
+  dJointGroupDestroy(contacts_);
+  dSpaceDestroy(space_);  // destroys the geoms it contains (cleanup mode is on by default)
+  dWorldDestroy(world_);  // destroys the bodies
+}
+
+dGeomID OdeWorld::createGeom(const Primitive& p)
+{
+  const double r = p.dimensions.x();
+  switch (p.type)
+  {
+    case Primitive::Type::kBox:
+      return dCreateBox(space_, p.dimensions.x(), p.dimensions.y(), p.dimensions.z());
+    case Primitive::Type::kSphere:
+      return dCreateSphere(space_, r);
+    case Primitive::Type::kCylinder:
+      return dCreateCylinder(space_, r, p.dimensions.y());
+    case Primitive::Type::kCapsule:
+      return dCreateCapsule(space_, r, p.dimensions.y());
+  }
+  return dCreateSphere(space_, r);
+}
+
+void OdeWorld::placeObject(int i, const Pose& pose)
+{
+  const Body& b = bodies_[i];
+  const Eigen::Vector3d c = pose.transformPoint(b.com);
+  dBodySetPosition(b.body, c.x(), c.y(), c.z());
+  dQuaternion q;
+  toOde(pose.orientation, q);
+  dBodySetQuaternion(b.body, q);
+  dBodySetLinearVel(b.body, 0, 0, 0);
+  dBodySetAngularVel(b.body, 0, 0, 0);
+  dBodySetForce(b.body, 0, 0, 0);
+  dBodySetTorque(b.body, 0, 0, 0);
+}
+
+Pose OdeWorld::objectPose(int i) const
+{
+  const Body& b = bodies_[i];
+  const dReal* p = dBodyGetPosition(b.body);
+  const dReal* q = dBodyGetQuaternion(b.body);
+  const Eigen::Quaterniond orientation(q[0], q[1], q[2], q[3]);
+  const Eigen::Vector3d position = Eigen::Vector3d(p[0], p[1], p[2]) - orientation * b.com;
+  return Pose(position, orientation);
+}
+
+double OdeWorld::deepest(dGeomID a, dGeomID b)
+{
+  // Bounding-box pretest: a strictly separated pair cannot overlap.
+  dReal aa[6], bb[6];
+  dGeomGetAABB(a, aa);
+  dGeomGetAABB(b, bb);
+  for (int k = 0; k < 3; ++k)
+    if (aa[2 * k + 1] < bb[2 * k] || bb[2 * k + 1] < aa[2 * k])
+      return 0.0;
+  dContactGeom contacts[kMaxContacts];
+  const int n = dCollide(a, b, kMaxContacts, contacts, sizeof(dContactGeom));
+  double depth = 0.0;
+  for (int k = 0; k < n; ++k)
+    depth = std::max(depth, static_cast<double>(contacts[k].depth));
+  return depth;
+}
+
+double OdeWorld::objectDepth(int i, int j)
+{
+  double depth = 0.0;
+  for (dGeomID a : bodies_[i].geoms)
+    for (dGeomID b : bodies_[j].geoms)
+      depth = std::max(depth, deepest(a, b));
+  return depth;
+}
+
+double OdeWorld::staticDepth(int i, std::string* owner)
+{
+  double depth = 0.0;
+  int deepest_owner = -1;
+  for (dGeomID a : bodies_[i].geoms)
+    for (dGeomID s : static_geoms_)
+    {
+      const double d = deepest(a, s);
+      if (d > depth)
+      {
+        depth = d;
+        deepest_owner = static_cast<const GeomInfo*>(dGeomGetData(s))->static_owner;
+      }
+    }
+  if (owner)
+    *owner = deepest_owner >= 0 ? static_names_[deepest_owner] : std::string();
+  return depth;
+}
+
+void OdeWorld::nearCallback(void* data, dGeomID o1, dGeomID o2)
+{
+  OdeWorld* self = static_cast<OdeWorld*>(data);
+  dBodyID b1 = dGeomGetBody(o1);
+  dBodyID b2 = dGeomGetBody(o2);
+  if (b1 == b2)  // two static geoms, or two geoms of one object
+    return;
+  dContactGeom geoms[kMaxContacts];
+  const int n = dCollide(o1, o2, kMaxContacts, geoms, sizeof(dContactGeom));
+  if (n <= 0)
+    return;
+  const double mu1 = static_cast<const GeomInfo*>(dGeomGetData(o1))->friction;
+  const double mu2 = static_cast<const GeomInfo*>(dGeomGetData(o2))->friction;
+  for (int k = 0; k < n; ++k)
+  {
+    dContact contact;
+    contact.geom = geoms[k];
+    contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+    contact.surface.mu = std::sqrt(mu1 * mu2);
+    contact.surface.soft_erp = kSoftErp;
+    contact.surface.soft_cfm = kSoftCfm;
+    dJointID joint = dJointCreateContact(self->world_, self->contacts_, &contact);
+    dJointAttach(joint, b1, b2);
+  }
+}
+
+int OdeWorld::settle(const std::vector<Pose>& start, const std::vector<bool>& active, int steps,
+                     std::vector<Pose>* settled, bool* diverged)
+{
+  *diverged = false;
+  // Determinism recipe (ODE_NOTES): clean the space first so that the geom order no longer
+  // depends on which poses were set before, then set every pose in a fixed order and reseed.
+  dSpaceClean(space_);
+  dJointGroupEmpty(contacts_);
+  for (int i = 0; i < objectCount(); ++i)
+  {
+    placeObject(i, start[i]);
+    for (dGeomID g : bodies_[i].geoms)
+      active[i] ? dGeomEnable(g) : dGeomDisable(g);
+    active[i] ? dBodyEnable(bodies_[i].body) : dBodyDisable(bodies_[i].body);
+  }
+  dRandSetSeed(parameters_.seed);
+
+  int run = 0;
+  for (; run < steps; ++run)
+  {
+    dSpaceCollide(space_, this, &OdeWorld::nearCallback);
+    dWorldQuickStep(world_, parameters_.time_step_sec);
+    dJointGroupEmpty(contacts_);
+    bool ok = true;
+    for (int i = 0; i < objectCount() && ok; ++i)
+      ok = !active[i] || (finite(dBodyGetPosition(bodies_[i].body), 3) &&
+                          finite(dBodyGetQuaternion(bodies_[i].body), 4));
+    if (!ok)
+    {
+      *diverged = true;
+      ++run;
+      break;
+    }
+  }
+  settled->resize(objectCount());
+  for (int i = 0; i < objectCount(); ++i)
+    (*settled)[i] = (active[i] && !*diverged) ? objectPose(i) : start[i];
+  // Leave every body at a finite pose, enabled, for the pairwise collision tests.
+  for (int i = 0; i < objectCount(); ++i)
+  {
+    if (*diverged)
+      placeObject(i, start[i]);
+    for (dGeomID g : bodies_[i].geoms)
+      dGeomEnable(g);
+    dBodyEnable(bodies_[i].body);
+  }
+  return run;
+}
+
+}  // namespace core
+}  // namespace physics_mapper

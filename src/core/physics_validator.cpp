@@ -1,0 +1,145 @@
+#include "physics_mapper/core/physics_validator.h"
+
+#include <cmath>
+#include <limits>
+
+#include "physics_mapper/core/input_check.h"
+#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/core/ode_world.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+PhysicsValidator::PhysicsValidator(const Scene& scene, const PhysicsParameters& parameters)
+  : scene_(InputCheck::sanitise(scene)), parameters_(parameters)
+{
+  const std::string problem = parameters_.validate();
+  if (!problem.empty())
+    throw InputError("", -1, "physics parameters", problem);
+  for (const SceneObject& o : scene_.objects)
+    bounding_radius_.push_back(o.model.boundingRadius());
+  world_.reset(new OdeWorld(scene_, parameters_));
+}
+
+PhysicsValidator::~PhysicsValidator() = default;
+
+void PhysicsValidator::checkConfiguration(const std::vector<int>& configuration) const
+{
+  if (configuration.size() != scene_.objects.size())
+    throw InputError("", -1, "configuration",
+                     "has " + std::to_string(configuration.size()) + " entries for " +
+                         std::to_string(scene_.objects.size()) + " objects");
+  for (std::size_t i = 0; i < configuration.size(); ++i)
+    if (configuration[i] < 0 || configuration[i] >= static_cast<int>(scene_.objects[i].hypotheses.size()))
+      throw InputError(scene_.objects[i].id, configuration[i], "configuration",
+                       "is not a hypothesis index of this object");
+}
+
+double PhysicsValidator::pairDepth(int i, int a, int j, int b)
+{
+  world_->placeObject(i, scene_.objects[i].hypotheses[a].pose);
+  world_->placeObject(j, scene_.objects[j].hypotheses[b].pose);
+  return world_->objectDepth(i, j);
+}
+
+double PhysicsValidator::staticDepth(int i, int a, std::string* static_id)
+{
+  world_->placeObject(i, scene_.objects[i].hypotheses[a].pose);
+  return world_->staticDepth(i, static_id);
+}
+
+CollisionReport PhysicsValidator::checkVolumeSeparation(const std::vector<int>& configuration, bool stop_at_first)
+{
+  // Sec. III-B.1: the depth of each overlap against the threshold, which discounts the model's
+  // own jitter. Pairs are visited in a canonical order so that every strategy names the same
+  // first colliding pair.
+  checkConfiguration(configuration);
+  CollisionReport report;
+  const int n = static_cast<int>(configuration.size());
+  for (int i = 0; i < n; ++i)
+    world_->placeObject(i, scene_.objects[i].hypotheses[configuration[i]].pose);
+  for (int i = 0; i < n; ++i)
+  {
+    PairDepth s;
+    s.first = i;
+    s.depth = world_->staticDepth(i, &s.static_id);
+    ++report.pair_tests;
+    report.max_depth = std::max(report.max_depth, s.depth);
+    if (s.depth > parameters_.penetration_threshold_m)
+    {
+      report.separated = false;
+      report.colliding.push_back(s);
+      if (stop_at_first)
+        return report;
+    }
+    for (int j = i + 1; j < n; ++j)
+    {
+      PairDepth p;
+      p.first = i;
+      p.second = j;
+      p.depth = world_->objectDepth(i, j);
+      ++report.pair_tests;
+      report.max_depth = std::max(report.max_depth, p.depth);
+      if (p.depth > parameters_.penetration_threshold_m)
+      {
+        report.separated = false;
+        report.colliding.push_back(p);
+        if (stop_at_first)
+          return report;
+      }
+    }
+  }
+  return report;
+}
+
+double PhysicsValidator::jitter(int object, const Pose& from, const Pose& to) const
+{
+  // The report's J_i = ||h_i - h'_i|| mixes metres and radians. Here the rotation counts by the
+  // arc its farthest point travels: J_i = |dp| + angle * bounding radius, a length in metres
+  // (docs/design.md).
+  return (to.position - from.position).norm() +
+         angularDistance(from.orientation, to.orientation) * bounding_radius_[object];
+}
+
+StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configuration, const std::vector<int>& objects)
+{
+  // Sec. III-B.2: advance time under gravity; an object that moves more than the jitter
+  // threshold could not have been at rest where it was hypothesised.
+  checkConfiguration(configuration);
+  const int n = static_cast<int>(configuration.size());
+  std::vector<bool> active(n, objects.empty());
+  for (int i : objects)
+  {
+    if (i < 0 || i >= n)
+      throw InputError("", -1, "objects", "index " + std::to_string(i) + " is not an object of the scene");
+    active[i] = true;
+  }
+  std::vector<Pose> start(n);
+  for (int i = 0; i < n; ++i)
+    start[i] = scene_.objects[i].hypotheses[configuration[i]].pose;
+
+  StabilityReport report;
+  const int steps = static_cast<int>(std::ceil(parameters_.settle_time_sec / parameters_.time_step_sec - 1e-9));
+  report.steps = world_->settle(start, active, steps, &report.settled_poses, &report.diverged);
+  report.jitter.assign(n, 0.0);
+  double worst = -1.0;
+  for (int i = 0; i < n; ++i)
+  {
+    if (!active[i])
+      continue;
+    report.jitter[i] = report.diverged ? std::numeric_limits<double>::infinity()
+                                       : jitter(i, start[i], report.settled_poses[i]);
+    report.total_jitter += report.jitter[i];
+    if (report.jitter[i] > worst)
+    {
+      worst = report.jitter[i];
+      report.worst_object = i;
+    }
+  }
+  report.stable = !report.diverged && worst <= parameters_.jitter_threshold;
+  return report;
+}
+
+}  // namespace core
+}  // namespace physics_mapper
