@@ -271,6 +271,12 @@ SearchResult ConfigurationSearch::run()
   result.valid = !best_ranks.empty();
   result.fallback = !result.valid;
   const std::vector<int>& ranks = result.valid ? best_ranks : fallback_ranks;
+  if (have_fallback && !result.valid)
+  {
+    // The stability test stopped after settle_time_sec, possibly mid-motion: report where the
+    // objects really come to rest (Sec. IV-C, the sphere ends at the groove's minimum).
+    fallback_stability = validator.settleToRest(order.indices(fallback_ranks));
+  }
   const StabilityReport* stability = result.valid ? &best_stability : (have_fallback ? &fallback_stability : nullptr);
   result.selected_ranks = ranks;
   result.selected = order.indices(ranks);

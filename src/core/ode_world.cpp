@@ -277,10 +277,8 @@ void OdeWorld::nearCallback(void* data, dGeomID o1, dGeomID o2)
   }
 }
 
-int OdeWorld::settle(const std::vector<Pose>& start, const std::vector<bool>& active, int steps,
-                     std::vector<Pose>* settled, bool* diverged)
+void OdeWorld::prepare(const std::vector<Pose>& start, const std::vector<bool>& active)
 {
-  *diverged = false;
   // Determinism recipe (ODE_NOTES): clean the space first so that the geom order no longer
   // depends on which poses were set before, then set every pose in a fixed order and reseed.
   dSpaceClean(space_);
@@ -293,36 +291,96 @@ int OdeWorld::settle(const std::vector<Pose>& start, const std::vector<bool>& ac
     active[i] ? dBodyEnable(bodies_[i].body) : dBodyDisable(bodies_[i].body);
   }
   dRandSetSeed(parameters_.seed);
+}
 
-  int run = 0;
-  for (; run < steps; ++run)
-  {
-    dSpaceCollide(space_, this, &OdeWorld::nearCallback);
-    dWorldQuickStep(world_, parameters_.time_step_sec);
-    dJointGroupEmpty(contacts_);
-    bool ok = true;
-    for (int i = 0; i < objectCount() && ok; ++i)
-      ok = !active[i] || (finite(dBodyGetPosition(bodies_[i].body), 3) &&
-                          finite(dBodyGetQuaternion(bodies_[i].body), 4));
-    if (!ok)
-    {
-      *diverged = true;
-      ++run;
-      break;
-    }
-  }
+bool OdeWorld::step(const std::vector<bool>& active)
+{
+  dSpaceCollide(space_, this, &OdeWorld::nearCallback);
+  dWorldQuickStep(world_, parameters_.time_step_sec);
+  dJointGroupEmpty(contacts_);
+  for (int i = 0; i < objectCount(); ++i)
+    if (active[i] && !(finite(dBodyGetPosition(bodies_[i].body), 3) && finite(dBodyGetQuaternion(bodies_[i].body), 4)))
+      return false;
+  return true;
+}
+
+void OdeWorld::finish(const std::vector<Pose>& start, const std::vector<bool>& active, bool diverged,
+                      std::vector<Pose>* settled)
+{
   settled->resize(objectCount());
   for (int i = 0; i < objectCount(); ++i)
-    (*settled)[i] = (active[i] && !*diverged) ? objectPose(i) : start[i];
+    (*settled)[i] = (active[i] && !diverged) ? objectPose(i) : start[i];
   // Leave every body at a finite pose, enabled, for the pairwise collision tests.
   for (int i = 0; i < objectCount(); ++i)
   {
-    if (*diverged)
+    if (diverged)
       placeObject(i, start[i]);
     for (dGeomID g : bodies_[i].geoms)
       dGeomEnable(g);
     dBodyEnable(bodies_[i].body);
   }
+}
+
+int OdeWorld::settle(const std::vector<Pose>& start, const std::vector<bool>& active, int steps,
+                     std::vector<Pose>* settled, bool* diverged)
+{
+  *diverged = false;
+  prepare(start, active);
+  int run = 0;
+  while (run < steps)
+  {
+    ++run;
+    if (!step(active))
+    {
+      *diverged = true;
+      break;
+    }
+  }
+  finish(start, active, *diverged, settled);
+  return run;
+}
+
+int OdeWorld::settleToRest(const std::vector<Pose>& start, int max_steps, int window_steps, double tolerance,
+                           const std::vector<double>& radius, std::vector<Pose>* settled, bool* diverged)
+{
+  // Without rolling resistance a sphere in a groove would oscillate for ever: damp velocities
+  // (about 1% per 2 ms step) while looking for the rest pose, then restore the undamped world.
+  constexpr double kDamping = 0.01;
+  const std::vector<bool> active(objectCount(), true);
+  *diverged = false;
+  prepare(start, active);
+  dWorldSetLinearDamping(world_, kDamping);
+  dWorldSetAngularDamping(world_, kDamping);
+  std::vector<Pose> window_start(objectCount());
+  for (int i = 0; i < objectCount(); ++i)
+    window_start[i] = objectPose(i);
+  int run = 0;
+  while (run < max_steps)
+  {
+    ++run;
+    if (!step(active))
+    {
+      *diverged = true;
+      break;
+    }
+    if (run % window_steps == 0)
+    {
+      bool at_rest = true;
+      for (int i = 0; i < objectCount(); ++i)
+      {
+        const Pose now = objectPose(i);
+        const double moved = (now.position - window_start[i].position).norm() +
+                             angularDistance(now.orientation, window_start[i].orientation) * radius[i];
+        at_rest = at_rest && moved <= tolerance;
+        window_start[i] = now;
+      }
+      if (at_rest)
+        break;
+    }
+  }
+  dWorldSetLinearDamping(world_, 0.0);
+  dWorldSetAngularDamping(world_, 0.0);
+  finish(start, active, *diverged, settled);
   return run;
 }
 

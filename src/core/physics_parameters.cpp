@@ -34,6 +34,8 @@ std::string PhysicsParameters::validate() const
     return outside("time_step_sec", time_step_sec, "in [1e-05, 0.05] s and <= settle_time_sec");
   if (settle_time_sec / time_step_sec > 1e6)
     return outside("settle_time_sec / time_step_sec", settle_time_sec / time_step_sec, "at most 1e6 steps");
+  if (!inRange(rest_time_sec, 0.0, 60.0))
+    return outside("rest_time_sec", rest_time_sec, "in [0, 60] s");
   if (!inRange(gravity, 0.0, 1000.0))
     return outside("gravity", gravity, "in [0, 1000] m/s^2");
   return std::string();

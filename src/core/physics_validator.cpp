@@ -1,5 +1,6 @@
 #include "physics_mapper/core/physics_validator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -102,6 +103,29 @@ double PhysicsValidator::jitter(int object, const Pose& from, const Pose& to) co
          angularDistance(from.orientation, to.orientation) * bounding_radius_[object];
 }
 
+void PhysicsValidator::measure(const std::vector<Pose>& start, const std::vector<bool>& active,
+                               StabilityReport* report) const
+{
+  const int n = static_cast<int>(start.size());
+  report->jitter.assign(n, 0.0);
+  double worst = -1.0;
+  for (int i = 0; i < n; ++i)
+  {
+    if (!active[i])
+      continue;
+    report->jitter[i] = report->diverged ? std::numeric_limits<double>::infinity()
+                                         : jitter(i, start[i], report->settled_poses[i]);
+    report->total_jitter += report->jitter[i];
+    if (report->jitter[i] > worst)
+    {
+      worst = report->jitter[i];
+      report->worst_object = i;
+    }
+  }
+  // Unstable if any J_i exceeds the threshold (Sec. III-B.2, "if J > T_J").
+  report->stable = !report->diverged && worst <= parameters_.jitter_threshold;
+}
+
 StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configuration, const std::vector<int>& objects)
 {
   // Sec. III-B.2: advance time under gravity; an object that moves more than the jitter
@@ -122,22 +146,25 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
   StabilityReport report;
   const int steps = static_cast<int>(std::ceil(parameters_.settle_time_sec / parameters_.time_step_sec - 1e-9));
   report.steps = world_->settle(start, active, steps, &report.settled_poses, &report.diverged);
-  report.jitter.assign(n, 0.0);
-  double worst = -1.0;
+  measure(start, active, &report);
+  return report;
+}
+
+StabilityReport PhysicsValidator::settleToRest(const std::vector<int>& configuration)
+{
+  checkConfiguration(configuration);
+  const int n = static_cast<int>(configuration.size());
+  std::vector<Pose> start(n);
   for (int i = 0; i < n; ++i)
-  {
-    if (!active[i])
-      continue;
-    report.jitter[i] = report.diverged ? std::numeric_limits<double>::infinity()
-                                       : jitter(i, start[i], report.settled_poses[i]);
-    report.total_jitter += report.jitter[i];
-    if (report.jitter[i] > worst)
-    {
-      worst = report.jitter[i];
-      report.worst_object = i;
-    }
-  }
-  report.stable = !report.diverged && worst <= parameters_.jitter_threshold;
+    start[i] = scene_.objects[i].hypotheses[configuration[i]].pose;
+  constexpr double kWindowSec = 0.1;
+  constexpr double kRestTolerance = 0.001;  // m moved per window
+  const int window = std::max(1, static_cast<int>(std::lround(kWindowSec / parameters_.time_step_sec)));
+  const int max_steps = static_cast<int>(std::ceil(parameters_.rest_time_sec / parameters_.time_step_sec - 1e-9));
+  StabilityReport report;
+  report.steps = world_->settleToRest(start, std::max(max_steps, 1), window, kRestTolerance, bounding_radius_,
+                                      &report.settled_poses, &report.diverged);
+  measure(start, std::vector<bool>(n, true), &report);
   return report;
 }
 

@@ -17,10 +17,10 @@ StaticObject StaticObject::squareHoleBlock(const std::string& id, double outer_s
   const double wall = 0.5 * (outer_size - hole_size);
   const double offset = 0.5 * (hole_size + wall);
   const double z = 0.5 * height;
-  block.primitives.push_back(Primitive::box(outer_size, wall, height, Pose(Eigen::Vector3d(0, offset, z), {})));
-  block.primitives.push_back(Primitive::box(outer_size, wall, height, Pose(Eigen::Vector3d(0, -offset, z), {})));
-  block.primitives.push_back(Primitive::box(wall, hole_size, height, Pose(Eigen::Vector3d(offset, 0, z), {})));
-  block.primitives.push_back(Primitive::box(wall, hole_size, height, Pose(Eigen::Vector3d(-offset, 0, z), {})));
+  block.primitives.push_back(Primitive::box(outer_size, wall, height, Pose(Eigen::Vector3d(0, offset, z), Eigen::Quaterniond::Identity())));
+  block.primitives.push_back(Primitive::box(outer_size, wall, height, Pose(Eigen::Vector3d(0, -offset, z), Eigen::Quaterniond::Identity())));
+  block.primitives.push_back(Primitive::box(wall, hole_size, height, Pose(Eigen::Vector3d(offset, 0, z), Eigen::Quaterniond::Identity())));
+  block.primitives.push_back(Primitive::box(wall, hole_size, height, Pose(Eigen::Vector3d(-offset, 0, z), Eigen::Quaterniond::Identity())));
   return block;
 }
 

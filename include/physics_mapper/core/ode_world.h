@@ -55,7 +55,22 @@ public:
   int settle(const std::vector<Pose>& start, const std::vector<bool>& active, int steps,
              std::vector<Pose>* settled, bool* diverged);
 
+  /**
+   * @brief Simulates all objects with velocity damping until none moved more than `tolerance`
+   * (m, per object, by the jitter length) over the last `window_steps` steps, or `max_steps`
+   * ran. Used to find where objects come to rest, not to judge stability.
+   * @return steps run
+   */
+  int settleToRest(const std::vector<Pose>& start, int max_steps, int window_steps, double tolerance,
+                   const std::vector<double>& radius, std::vector<Pose>* settled, bool* diverged);
+
 private:
+  void prepare(const std::vector<Pose>& start, const std::vector<bool>& active);
+  /** @brief One step; false if an active body left the finite range. */
+  bool step(const std::vector<bool>& active);
+  void finish(const std::vector<Pose>& start, const std::vector<bool>& active, bool diverged,
+              std::vector<Pose>* settled);
+
   struct GeomInfo
   {
     int object = -1;  ///< owning dynamic object, -1 for static

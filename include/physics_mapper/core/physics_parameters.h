@@ -21,6 +21,9 @@ struct PhysicsParameters
   double settle_time_sec = 0.5;
   /** Fixed integration step (s). */
   double time_step_sec = 0.002;
+  /** Longest simulated time spent finding where the objects of a rejected configuration come
+   *  to rest, reported as its settled poses (s); see PhysicsValidator::settleToRest. */
+  double rest_time_sec = 3.0;
   /** Gravity magnitude along -z of the world frame (m/s^2). */
   double gravity = 9.81;
   /** Seed of ODE's random generator, set before every settle (determinism). */

@@ -64,11 +64,20 @@ public:
    */
   StabilityReport checkStability(const std::vector<int>& configuration, const std::vector<int>& objects = {});
 
+  /**
+   * @brief Where the objects of a configuration come to rest: simulates (with damping) until
+   * no object moves more than 1 mm in 0.1 s, at most rest_time_sec. The report's sphere
+   * example (Sec. IV-C) uses this: the simulator shows where the object really is.
+   */
+  StabilityReport settleToRest(const std::vector<int>& configuration);
+
   /** @brief Jitter of one object between two poses (the length defined in docs/design.md). */
   double jitter(int object, const Pose& from, const Pose& to) const;
 
 private:
   void checkConfiguration(const std::vector<int>& configuration) const;
+  /** @brief Fills jitter, total, worst object and verdict from start and settled poses. */
+  void measure(const std::vector<Pose>& start, const std::vector<bool>& active, StabilityReport* report) const;
 
   Scene scene_;
   PhysicsParameters parameters_;
