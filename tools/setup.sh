@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Installs what physics_mapper needs from Debian bookworm (as root), then builds it in a catkin
+# workspace. Sourced by tools/demo.sh and tools/test.sh; prints the workspace path on its last
+# line when run directly.
+#
+# Environment:
+#   PHYSICS_MAPPER_WS  workspace to use (default: ~/.cache/physics_mapper_ws; a fresh temporary
+#                      one when CI=true)
+set -euo pipefail
+
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+packages=(
+  build-essential cmake pkg-config
+  ros-core-dev catkin catkin-lint python3-catkin-pkg
+  libode-dev libeigen3-dev googletest libgtest-dev
+  libtf2-ros-dev libtf2-eigen-dev libtf2-geometry-msgs-dev python3-tf2-ros
+  libvisualization-msgs-dev libshape-msgs-dev libgeometry-msgs-dev libstd-msgs-dev
+  libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
+  libdiagnostic-updater-dev libdiagnostic-msgs-dev
+  python3-rostest python3-rosunit librosbag-dev python3-rosbag
+  python3-rospy python3-roslaunch python3-numpy python3-yaml python3-scipy python3-matplotlib
+  xvfb imagemagick rviz
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "[setup] installing: ${missing[*]}" >&2
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "[setup] missing packages and not root: run as root or install them: ${missing[*]}" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq >&2
+  # Install one by one what the archive does not know is an error worth seeing, so ask for all.
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+if [ -z "${PHYSICS_MAPPER_WS:-}" ]; then
+  if [ "${CI:-}" = "true" ]; then
+    PHYSICS_MAPPER_WS="$(mktemp -d /tmp/physics_mapper_ws.XXXXXX)"
+  else
+    PHYSICS_MAPPER_WS="${HOME}/.cache/physics_mapper_ws"
+  fi
+fi
+export PHYSICS_MAPPER_WS
+mkdir -p "${PHYSICS_MAPPER_WS}/src"
+ln -sfn "${repo}" "${PHYSICS_MAPPER_WS}/src/physics_mapper"
+
+echo "[setup] building in ${PHYSICS_MAPPER_WS}" >&2
+(
+  cd "${PHYSICS_MAPPER_WS}"
+  catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release -j2 >&2
+)
+echo "${PHYSICS_MAPPER_WS}"
