@@ -1,0 +1,150 @@
+/**
+ * @file collision_cache_test.cpp
+ * @brief CollisionCache: pair and static verdicts are stored once and found again, with no key
+ * collisions anywhere in the allowed ranges (InputCheck::kMaxObjects, kMaxHypothesesPerObject).
+ */
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+#include <set>
+#include <tuple>
+
+#include "physics_mapper/core/collision_cache.h"
+#include "physics_mapper/core/input_check.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+namespace
+{
+TEST(CollisionCacheTest, EmptyCacheFindsNothing)
+{
+  const CollisionCache cache;
+  EXPECT_EQ(cache.size(), 0u);
+  EXPECT_EQ(cache.findPair(0, 0, 1, 0), nullptr);
+  EXPECT_EQ(cache.findStatic(0, 0), nullptr);
+}
+
+TEST(CollisionCacheTest, StoresAndFindsPairAndStaticEntries)
+{
+  CollisionCache cache;
+  cache.storePair(0, 2, 1, 3, 0.031);
+  cache.storeStatic(2, 4, 0.012, "hole_block");
+  ASSERT_NE(cache.findPair(0, 2, 1, 3), nullptr);
+  EXPECT_DOUBLE_EQ(cache.findPair(0, 2, 1, 3)->depth, 0.031);
+  ASSERT_NE(cache.findStatic(2, 4), nullptr);
+  EXPECT_DOUBLE_EQ(cache.findStatic(2, 4)->depth, 0.012);
+  EXPECT_EQ(cache.findStatic(2, 4)->static_id, "hole_block");
+  EXPECT_EQ(cache.size(), 2u);
+  // Neighbouring keys are distinct entries.
+  EXPECT_EQ(cache.findPair(0, 3, 1, 2), nullptr);
+  EXPECT_EQ(cache.findPair(0, 2, 1, 2), nullptr);
+  EXPECT_EQ(cache.findPair(0, 2, 2, 3), nullptr);
+  EXPECT_EQ(cache.findStatic(0, 2), nullptr);
+  EXPECT_EQ(cache.findStatic(2, 3), nullptr);
+}
+
+TEST(CollisionCacheTest, StaticAndPairEntriesAreSeparate)
+{
+  CollisionCache cache;
+  cache.storeStatic(0, 0, 0.5, "ground");
+  EXPECT_EQ(cache.findPair(0, 0, 0, 0), nullptr);
+  EXPECT_EQ(cache.findPair(0, 0, 1, 0), nullptr);
+  cache.storePair(0, 0, 1, 0, 0.0);
+  ASSERT_NE(cache.findStatic(0, 0), nullptr);
+  EXPECT_DOUBLE_EQ(cache.findStatic(0, 0)->depth, 0.5);
+  ASSERT_NE(cache.findPair(0, 0, 1, 0), nullptr);
+  EXPECT_DOUBLE_EQ(cache.findPair(0, 0, 1, 0)->depth, 0.0) << "a zero depth (apart) is a verdict too";
+}
+
+TEST(CollisionCacheTest, ClearForgetsEverything)
+{
+  CollisionCache cache;
+  cache.storePair(1, 1, 2, 2, 0.1);
+  cache.storeStatic(1, 1, 0.2, "ground");
+  cache.clear();
+  EXPECT_EQ(cache.size(), 0u);
+  EXPECT_EQ(cache.findPair(1, 1, 2, 2), nullptr);
+  EXPECT_EQ(cache.findStatic(1, 1), nullptr);
+}
+
+TEST(CollisionCacheTest, NoKeyCollisionsAcrossTheAllowedRanges)
+{
+  // Keys pack (i, a, j, b) into 64 bits; every tuple within the input limits must stay distinct,
+  // including the extremes.
+  const int max_object = InputCheck::kMaxObjects - 1;
+  const int max_hypothesis = InputCheck::kMaxHypothesesPerObject - 1;
+  std::mt19937 rng(2024);
+  std::uniform_int_distribution<int> object(0, max_object);
+  std::uniform_int_distribution<int> hypothesis(0, max_hypothesis);
+  std::set<std::tuple<int, int, int, int>> pairs;
+  std::set<std::pair<int, int>> statics;
+  std::vector<std::tuple<int, int, int, int>> extremes{ { 0, 0, 1, 0 },
+                                                        { 0, 0, max_object, max_hypothesis },
+                                                        { max_object - 1, max_hypothesis, max_object, max_hypothesis },
+                                                        { 0, max_hypothesis, 1, max_hypothesis },
+                                                        { 1, 0, 2, 0 },
+                                                        { 0, 1, 2, 0 } };
+  for (const auto& t : extremes)
+  {
+    pairs.insert(t);
+  }
+  while (pairs.size() < 20000)
+  {
+    int i = object(rng);
+    int j = object(rng);
+    if (i == j)
+    {
+      continue;
+    }
+    if (i > j)
+    {
+      std::swap(i, j);
+    }
+    pairs.insert(std::make_tuple(i, hypothesis(rng), j, hypothesis(rng)));
+  }
+  statics.insert({ max_object, max_hypothesis });
+  statics.insert({ 0, max_hypothesis });
+  while (statics.size() < 5000)
+  {
+    statics.insert({ object(rng), hypothesis(rng) });
+  }
+  CollisionCache cache;
+  double value = 0.0;
+  std::map<std::tuple<int, int, int, int>, double> pair_depth;
+  for (const auto& t : pairs)
+  {
+    value += 1.0;
+    pair_depth[t] = value;
+    cache.storePair(std::get<0>(t), std::get<1>(t), std::get<2>(t), std::get<3>(t), value);
+  }
+  std::map<std::pair<int, int>, double> static_depth;
+  for (const auto& s : statics)
+  {
+    value += 1.0;
+    static_depth[s] = value;
+    cache.storeStatic(s.first, s.second, value, "s" + std::to_string(s.first));
+  }
+  EXPECT_EQ(cache.size(), pairs.size() + statics.size());
+  for (const auto& entry : pair_depth)
+  {
+    const auto& t = entry.first;
+    const CollisionCache::Entry* found = cache.findPair(std::get<0>(t), std::get<1>(t), std::get<2>(t), std::get<3>(t));
+    ASSERT_NE(found, nullptr);
+    EXPECT_EQ(found->depth, entry.second) << std::get<0>(t) << "," << std::get<1>(t) << "," << std::get<2>(t) << ","
+                                          << std::get<3>(t);
+  }
+  for (const auto& entry : static_depth)
+  {
+    const CollisionCache::Entry* found = cache.findStatic(entry.first.first, entry.first.second);
+    ASSERT_NE(found, nullptr);
+    EXPECT_EQ(found->depth, entry.second);
+    EXPECT_EQ(found->static_id, "s" + std::to_string(entry.first.first));
+  }
+}
+
+}  // namespace
+}  // namespace core
+}  // namespace physics_mapper

@@ -1,0 +1,417 @@
+/**
+ * @file test_scenes.h
+ * @brief Scene builders and brute-force references shared by the core gtests (header only).
+ *
+ * The scenes follow the report's examples (Sec. IV): 20 cm cubes stacked in a column or a
+ * pyramid, a peg and a block with a square hole, a sphere on a V-groove. "Valid" poses rest
+ * exactly (no gap, no overlap); "invalid" ones are clearly so (5 cm hover, 3 cm overlap), so the
+ * verdicts do not depend on the simulator's tolerances.
+ */
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "physics_mapper/core/collision_report.h"
+#include "physics_mapper/core/hypothesis_order.h"
+#include "physics_mapper/core/physics_parameters.h"
+#include "physics_mapper/core/physics_validator.h"
+#include "physics_mapper/core/scene.h"
+#include "physics_mapper/core/search_result.h"
+#include "physics_mapper/core/stability_report.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+namespace test
+{
+constexpr double kCube = 0.2;      ///< side of the report's cubes (m)
+constexpr double kHalf = 0.1;      ///< half side
+constexpr double kHover = 0.05;    ///< a clearly hovering gap (m)
+constexpr double kOverlap = 0.03;  ///< a clearly colliding overlap (m)
+
+inline Pose at(double x, double y, double z)
+{
+  return Pose(Eigen::Vector3d(x, y, z), Eigen::Quaterniond::Identity());
+}
+
+inline Pose atYaw(double x, double y, double z, double yaw)
+{
+  return Pose(Eigen::Vector3d(x, y, z), Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())));
+}
+
+/** @brief An object with one model and the given hypotheses (poses, probabilities). */
+inline SceneObject makeObject(const std::string& id, const ObjectModel& model, const std::vector<Hypothesis>& hypotheses)
+{
+  SceneObject object;
+  object.id = id;
+  object.model = model;
+  object.hypotheses = hypotheses;
+  return object;
+}
+
+inline SceneObject cubeObject(const std::string& id, const std::vector<Hypothesis>& hypotheses, double size = kCube)
+{
+  return makeObject(id, ObjectModel::cube(id, size, 1.0), hypotheses);
+}
+
+/** @brief A scene on the ground plane with one hypothesis (p = 1) per object. */
+inline Scene singleHypothesisScene(const std::vector<std::pair<ObjectModel, Pose>>& objects)
+{
+  Scene scene;
+  int k = 0;
+  for (const auto& object : objects)
+  {
+    scene.objects.push_back(makeObject("obj_" + std::to_string(k++), object.first, { Hypothesis(object.second, 1.0) }));
+  }
+  return scene;
+}
+
+/** @brief 20 cm cubes named cube_0, cube_1, ... each with one hypothesis at the given pose. */
+inline Scene cubesScene(const std::vector<Pose>& poses)
+{
+  Scene scene;
+  for (std::size_t k = 0; k < poses.size(); ++k)
+  {
+    scene.objects.push_back(cubeObject("cube_" + std::to_string(k), { Hypothesis(poses[k], 1.0) }));
+  }
+  return scene;
+}
+
+/** @brief The report's well-stacked column: three 20 cm cubes at z = 0.1, 0.3, 0.5. */
+inline Scene columnScene()
+{
+  return cubesScene({ at(0, 0, 0.1), at(0, 0, 0.3), at(0, 0, 0.5) });
+}
+
+/** @brief The report's pyramid (Fig. 5b): two bottom cubes 2 mm apart, the top one across them. */
+inline Scene pyramidScene()
+{
+  return cubesScene({ at(-0.101, 0, 0.1), at(0.101, 0, 0.1), at(0, 0, 0.3) });
+}
+
+/** @brief A configuration that selects hypothesis 0 of every object. */
+inline std::vector<int> firstHypotheses(const Scene& scene)
+{
+  return std::vector<int>(scene.objects.size(), 0);
+}
+
+/** @brief Peg of the report (Sec. IV-A): a 4 x 4 x 15 cm box. */
+inline ObjectModel pegModel()
+{
+  return ObjectModel::box("peg", 0.04, 0.04, 0.15, 0.2);
+}
+
+constexpr double kHoleOuter = 0.2;
+constexpr double kHoleSide = 0.05;
+constexpr double kHoleHeight = 0.1;
+
+/** @brief The block with a 5 cm square hole, resting on the ground at the origin. */
+inline StaticObject holeBlock()
+{
+  return StaticObject::squareHoleBlock("hole_block", kHoleOuter, kHoleSide, kHoleHeight);
+}
+
+/** @brief A scene with the hole block and a peg at `peg_pose`. */
+inline Scene pegScene(const Pose& peg_pose)
+{
+  Scene scene;
+  scene.static_world.objects.push_back(holeBlock());
+  scene.objects.push_back(makeObject("peg", pegModel(), { Hypothesis(peg_pose, 1.0) }));
+  return scene;
+}
+
+constexpr double kGrooveSlope = 0.3;
+constexpr double kGrooveFace = 0.4;
+constexpr double kGrooveWidth = 0.3;
+constexpr double kGrooveThickness = 0.05;
+constexpr double kSphereRadius = 0.05;
+
+/** @brief Centre of a sphere of radius r resting on the +y face of a groove whose minimum line
+ *  runs along x through `origin`, touching the face at horizontal distance `y_on_face`. */
+inline Eigen::Vector3d sphereOnGrooveFace(const Eigen::Vector3d& origin, double y_on_face, double r)
+{
+  const double s = kGrooveSlope;
+  const Eigen::Vector3d surface(0.0, y_on_face, y_on_face * std::tan(s));
+  const Eigen::Vector3d normal(0.0, -std::sin(s), std::cos(s));
+  return origin + surface + r * normal;
+}
+
+/** @brief A V-groove whose minimum line is at `origin` and a 5 cm sphere at `sphere_centre`. */
+inline Scene grooveScene(const Eigen::Vector3d& origin, const Eigen::Vector3d& sphere_centre)
+{
+  Scene scene;
+  scene.static_world.objects.push_back(StaticObject::vGroove("groove", kGrooveSlope, kGrooveFace, kGrooveWidth,
+                                                             kGrooveThickness,
+                                                             Pose(origin, Eigen::Quaterniond::Identity())));
+  scene.objects.push_back(makeObject("ball", ObjectModel::sphere("ball", kSphereRadius, 0.5),
+                                     { Hypothesis(Pose(sphere_centre, Eigen::Quaterniond::Identity()), 1.0) }));
+  return scene;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Configurations in rank space and brute-force references for the search.
+// ---------------------------------------------------------------------------------------------
+
+using Ranks = std::vector<int>;
+
+/** @brief Every configuration in rank space, lexicographically ascending. */
+inline std::vector<Ranks> allConfigurations(const std::vector<int>& counts)
+{
+  std::vector<Ranks> out;
+  Ranks current(counts.size(), 0);
+  if (counts.empty())
+  {
+    return out;
+  }
+  while (true)
+  {
+    out.push_back(current);
+    int k = static_cast<int>(counts.size()) - 1;
+    while (k >= 0 && ++current[k] == counts[k])
+    {
+      current[k] = 0;
+      --k;
+    }
+    if (k < 0)
+    {
+      return out;
+    }
+  }
+}
+
+/** @brief Per-object probabilities in rank order, computed independently of HypothesisOrder:
+ *  a stable sort of the given probabilities, descending. `index[i][r]` is the given index. */
+struct ReferenceOrder
+{
+  std::vector<std::vector<int>> index;
+  std::vector<std::vector<double>> probability;
+
+  explicit ReferenceOrder(const Scene& scene, bool normalise = false)
+  {
+    for (const auto& object : scene.objects)
+    {
+      std::vector<int> idx(object.hypotheses.size());
+      for (std::size_t k = 0; k < idx.size(); ++k)
+      {
+        idx[k] = static_cast<int>(k);
+      }
+      std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) {
+        return object.hypotheses[a].probability > object.hypotheses[b].probability;
+      });
+      double sum = 0.0;
+      for (const auto& h : object.hypotheses)
+      {
+        sum += h.probability;
+      }
+      std::vector<double> p;
+      for (int k : idx)
+      {
+        p.push_back(normalise ? object.hypotheses[k].probability / sum : object.hypotheses[k].probability);
+      }
+      index.push_back(idx);
+      probability.push_back(p);
+    }
+  }
+
+  std::vector<int> counts() const
+  {
+    std::vector<int> c;
+    for (const auto& i : index)
+    {
+      c.push_back(static_cast<int>(i.size()));
+    }
+    return c;
+  }
+
+  double p(const Ranks& ranks) const
+  {
+    double value = 1.0;
+    for (std::size_t i = 0; i < ranks.size(); ++i)
+    {
+      value *= probability[i][ranks[i]];
+    }
+    return value;
+  }
+
+  std::vector<int> indices(const Ranks& ranks) const
+  {
+    std::vector<int> out;
+    for (std::size_t i = 0; i < ranks.size(); ++i)
+    {
+      out.push_back(index[i][ranks[i]]);
+    }
+    return out;
+  }
+
+  std::vector<Ranks> children(const Ranks& ranks) const
+  {
+    std::vector<Ranks> out;
+    for (std::size_t i = 0; i < ranks.size(); ++i)
+    {
+      if (ranks[i] + 1 < static_cast<int>(index[i].size()))
+      {
+        Ranks child = ranks;
+        ++child[i];
+        out.push_back(child);
+      }
+    }
+    return out;
+  }
+
+  /** @brief Root plus every child of a reachable configuration with p >= T. */
+  std::set<Ranks> reachable(double threshold) const
+  {
+    std::set<Ranks> seen;
+    std::vector<Ranks> stack{ Ranks(index.size(), 0) };
+    while (!stack.empty())
+    {
+      Ranks c = stack.back();
+      stack.pop_back();
+      if (!seen.insert(c).second)
+      {
+        continue;
+      }
+      if (p(c) >= threshold)
+      {
+        for (const auto& child : children(c))
+        {
+          stack.push_back(child);
+        }
+      }
+    }
+    return seen;
+  }
+
+  /** @brief The order Algorithm 1 takes `configurations` from its queue: p(C) descending, ties
+   *  by ranks lexicographically ascending. */
+  std::vector<Ranks> sorted(const std::set<Ranks>& configurations) const
+  {
+    std::vector<Ranks> out(configurations.begin(), configurations.end());
+    std::stable_sort(out.begin(), out.end(), [&](const Ranks& a, const Ranks& b) { return p(a) > p(b); });
+    return out;
+  }
+};
+
+/** @brief Verdict of one configuration computed directly with PhysicsValidator. */
+struct Verdict
+{
+  bool collision = false;
+  bool stable = false;
+  double jitter = 0.0;
+  std::vector<PairDepth> colliding;
+  bool valid() const
+  {
+    return !collision && stable;
+  }
+};
+
+/** @brief Tests one configuration (hypothesis indices as given) the way Sec. III-C describes:
+ *  volume separation first, then stability. */
+inline Verdict referenceVerdict(PhysicsValidator& validator, const std::vector<int>& configuration)
+{
+  Verdict verdict;
+  const CollisionReport collision = validator.checkVolumeSeparation(configuration);
+  verdict.colliding = collision.colliding;
+  if (!collision.separated)
+  {
+    verdict.collision = true;
+    return verdict;
+  }
+  const StabilityReport stability = validator.checkStability(configuration);
+  verdict.stable = stability.stable;
+  verdict.jitter = stability.total_jitter;
+  return verdict;
+}
+
+/** @brief Brute force: every configuration (in rank space) with its verdict. */
+inline std::map<Ranks, Verdict> bruteForce(const Scene& scene, const PhysicsParameters& physics,
+                                           const ReferenceOrder& order)
+{
+  PhysicsValidator validator(scene, physics);
+  std::map<Ranks, Verdict> out;
+  for (const auto& ranks : allConfigurations(order.counts()))
+  {
+    out[ranks] = referenceVerdict(validator, order.indices(ranks));
+  }
+  return out;
+}
+
+/**
+ * @brief A random 3-level column of 20 cm cubes. Each hypothesis of a cube is its place in the
+ * column perturbed by one of: exact rest, a small drop (4-12 mm, settles, valid with jitter),
+ * a 5 cm hover (unstable), a 3 cm overlap downwards (collision), a sideways shift of 1-6 cm
+ * (valid or not depending on what is below) or a small yaw. Probabilities are random in
+ * (0.05, 1), distinct with probability one.
+ */
+inline Scene randomColumnScene(unsigned seed, int objects, int hypotheses_per_object)
+{
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> kind(0, 5);
+  Scene scene;
+  for (int i = 0; i < objects; ++i)
+  {
+    std::vector<Hypothesis> hypotheses;
+    const double base = kHalf + i * kCube;
+    for (int k = 0; k < hypotheses_per_object; ++k)
+    {
+      double x = 0.0;
+      double z = base;
+      double yaw = 0.0;
+      switch (kind(rng))
+      {
+        case 0:
+          break;
+        case 1:
+          z += 0.004 + 0.008 * unit(rng);
+          break;
+        case 2:
+          z += kHover;
+          break;
+        case 3:
+          z -= kOverlap;
+          break;
+        case 4:
+          x += (unit(rng) < 0.5 ? -1.0 : 1.0) * (0.01 + 0.05 * unit(rng));
+          break;
+        default:
+          yaw = 0.3 * (unit(rng) - 0.5);
+          break;
+      }
+      hypotheses.emplace_back(atYaw(x, 0.0, z, yaw), 0.05 + 0.95 * unit(rng));
+    }
+    scene.objects.push_back(cubeObject("cube_" + std::to_string(i), hypotheses));
+  }
+  return scene;
+}
+
+/** @brief Objects far apart on the ground (everything resting, so every configuration is
+ *  valid and cheap), with the given probabilities per object. Hypothesis k of object i rests at
+ *  x = 2 i, y = 0.5 k. */
+inline Scene farApartScene(const std::vector<std::vector<double>>& probabilities, double size = 0.1)
+{
+  Scene scene;
+  for (std::size_t i = 0; i < probabilities.size(); ++i)
+  {
+    std::vector<Hypothesis> hypotheses;
+    for (std::size_t k = 0; k < probabilities[i].size(); ++k)
+    {
+      hypotheses.emplace_back(at(2.0 * i, 0.5 * k, size / 2), probabilities[i][k]);
+    }
+    scene.objects.push_back(cubeObject("box_" + std::to_string(i), hypotheses, size));
+  }
+  return scene;
+}
+
+}  // namespace test
+}  // namespace core
+}  // namespace physics_mapper
