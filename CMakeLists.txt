@@ -105,6 +105,14 @@ add_executable(physics_mapper_tree src/tools/physics_mapper_tree.cpp)
 target_include_directories(physics_mapper_tree BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_link_libraries(physics_mapper_tree physics_mapper_core)
 
+# Evaluation tools (issue 5): the batch solver of scripts/evaluate.py, one JSON problem per line
+# on stdin, one JSON result per line on stdout. Core + header-only nlohmann JSON, no ROS.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(physics_mapper_solve src/tools/physics_mapper_solve.cpp src/tools/scene_json.cpp)
+target_include_directories(physics_mapper_solve BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+target_link_libraries(physics_mapper_solve physics_mapper_core nlohmann_json::nlohmann_json)
+install(TARGETS physics_mapper_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # ---------------------------------------------------------------------------------------------
 # ROS layer: conversions, parameters, markers and the node. Owns the core, decides nothing.
 # ---------------------------------------------------------------------------------------------

@@ -1,0 +1,50 @@
+/**
+ * @file scene_json.h
+ * @brief JSON <-> core conversions of the batch solver (issue 5): one scene problem in, one
+ * search result out. The formats are documented in docs/evaluation_protocol.md.
+ *
+ * Private to src/tools/: links only physics_mapper_core and the header-only nlohmann JSON.
+ */
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "physics_mapper/core/physics_parameters.h"
+#include "physics_mapper/core/scene.h"
+#include "physics_mapper/core/search_parameters.h"
+#include "physics_mapper/core/search_result.h"
+
+namespace physics_mapper
+{
+namespace tools
+{
+/** @brief Bad JSON input: the message names the field (e.g. "objects[1].hypotheses[3].position"). */
+class JsonInputError : public std::runtime_error
+{
+public:
+  explicit JsonInputError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/** @brief Everything one line of input asks for. */
+struct Problem
+{
+  std::string id;
+  core::Scene scene;
+  core::PhysicsParameters physics;
+  core::SearchParameters search;
+  bool trace = true;  ///< include the trace (Fig. 4) in the result
+};
+
+/** @brief Parses one problem. @throws JsonInputError naming the field */
+Problem problemFromJson(const nlohmann::json& json);
+
+/** @brief A pose as {"position": [x, y, z], "orientation": [x, y, z, w]} (geometry_msgs order). */
+nlohmann::json poseToJson(const core::Pose& pose);
+
+/** @brief The result of one search, with the trace when `trace` is set. */
+nlohmann::json resultToJson(const std::string& id, const core::SearchResult& result, bool trace);
+
+}  // namespace tools
+}  // namespace physics_mapper
