@@ -116,7 +116,28 @@ install(TARGETS physics_mapper_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DE
 # ---------------------------------------------------------------------------------------------
 # ROS layer: conversions, parameters, markers and the node. Owns the core, decides nothing.
 # ---------------------------------------------------------------------------------------------
-# @ROS_LAYER@ (see issue 3)
+add_library(${PROJECT_NAME}_ros SHARED
+  src/ros/conversions.cpp
+  src/ros/mapper_node.cpp
+  src/ros/marker_builder.cpp
+  src/ros/parameters.cpp
+  src/ros/scene_assembler.cpp
+  src/ros/scene_converter.cpp
+)
+target_include_directories(${PROJECT_NAME}_ros PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+
+add_executable(${PROJECT_NAME}_node src/physics_mapper_node.cpp)
+target_include_directories(${PROJECT_NAME}_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_ros)
+
+install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS physics_mapper_core physics_mapper_tree
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

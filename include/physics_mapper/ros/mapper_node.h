@@ -1,0 +1,149 @@
+/**
+ * @file mapper_node.h
+ * @brief physics_mapper_node: hypotheses in, the physically consistent map out (Fig. 2 of the
+ * report: pose estimation -> physics simulation -> map).
+ */
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <boost/thread/recursive_mutex.hpp>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/update_functions.h>
+#include <dynamic_reconfigure/server.h>
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "physics_mapper/ConfigurationResult.h"
+#include "physics_mapper/ObjectHypotheses.h"
+#include "physics_mapper/PhysicsMapperConfig.h"
+#include "physics_mapper/SceneHypotheses.h"
+#include "physics_mapper/ValidateConfiguration.h"
+#include "physics_mapper/core/scene.h"
+#include "physics_mapper/core/search_result.h"
+#include "physics_mapper/ros/marker_builder.h"
+#include "physics_mapper/ros/parameters.h"
+#include "physics_mapper/ros/scene_assembler.h"
+
+namespace physics_mapper
+{
+/** @brief Topic and service names, relative to the node's private namespace. */
+namespace names
+{
+constexpr char kSceneHypotheses[] = "scene_hypotheses";
+constexpr char kResult[] = "result";
+constexpr char kMapMarkers[] = "map_markers";
+constexpr char kHypothesisMarkers[] = "hypothesis_markers";
+constexpr char kValidateConfiguration[] = "validate_configuration";
+}  // namespace names
+
+/**
+ * @brief Applies the per-call overrides of a ValidateConfiguration request (a number <= 0 or an
+ * empty string means "the node's parameter") to `parameters`.
+ * @return empty on success, else a message naming the request field and the allowed values
+ */
+std::string applyOverrides(const ValidateConfiguration::Request& request, NodeParameters* parameters);
+
+/**
+ * @brief The ROS node. It owns a core::ConfigurationSearch per search (Algorithm 1) and only
+ * converts, checks and publishes; every decision is the core's.
+ *
+ * Topic input is assembled per object (SceneAssembler) and searched at most max_rate_hz times
+ * per second: the latest input wins, and an input superseded before its search ran is counted
+ * as skipped in the diagnostics. Every failure, on topics or the service, becomes a
+ * ConfigurationResult with a status and a message naming the object, hypothesis and field; no
+ * exception leaves a callback.
+ */
+class MapperNode
+{
+public:
+  /**
+   * @param nh resolves object_topics
+   * @param private_nh parameters, topics and the service
+   * @throws ParameterError on a bad parameter (naming its full key)
+   */
+  MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
+
+private:
+  /** @brief Statistics shown in the diagnostics. */
+  struct Counters
+  {
+    std::uint64_t inputs = 0;
+    std::uint64_t skipped_inputs = 0;
+    std::uint64_t dropped_stale = 0;
+    std::uint64_t searches = 0;
+    std::uint64_t service_calls = 0;
+    std::map<std::uint8_t, std::uint64_t> by_status;
+  };
+
+  void onSceneHypotheses(const SceneHypotheses::ConstPtr& msg);
+  void onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg);
+  /** @brief Latest-wins rate limiting: search now, or once the period since the last search
+   *  has passed. */
+  void scheduleSearch();
+  void onDeferredSearch(const ros::TimerEvent& event);
+  void searchAssembled();
+
+  bool onValidateConfiguration(ValidateConfiguration::Request& request, ValidateConfiguration::Response& response);
+
+  /**
+   * @brief Converts, searches and publishes. Never throws: every failure is in the returned
+   * result's status and message (which is also published on ~result).
+   */
+  ConfigurationResult process(const SceneHypotheses& msg, const NodeParameters& parameters);
+  void publishMap(const core::Scene& scene, const core::SearchResult& result, const ConfigurationResult& msg);
+  core::Pose lookupTransform(const std::string& target, const std::string& source, const ros::Time& stamp,
+                             double timeout_sec);
+
+  void onReconfigure(PhysicsMapperConfig& config, uint32_t level);
+  void diagnoseSearch(diagnostic_updater::DiagnosticStatusWrapper& status);
+  void diagnoseInput(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  NodeParameters parameters() const;
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle private_nh_;
+
+  mutable std::mutex parameters_mutex_;
+  NodeParameters parameters_;
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  /** Last stamp sent per child frame: tf2 drops (and complains about) repeated stamps. */
+  std::map<std::string, ros::Time> last_tf_stamp_;
+
+  SceneAssembler assembler_;
+  bool pending_ = false;
+  ros::Time last_search_start_;
+  ros::Timer deferred_timer_;
+
+  ros::Publisher result_pub_;
+  ros::Publisher map_markers_pub_;
+  ros::Publisher hypothesis_markers_pub_;
+  ros::Subscriber scene_sub_;
+  std::vector<ros::Subscriber> object_subs_;
+  ros::ServiceServer validate_service_;
+
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<PhysicsMapperConfig>> reconfigure_server_;
+
+  diagnostic_updater::Updater diagnostics_;
+  double min_input_hz_ = 0.0;
+  double max_input_hz_ = 1e9;
+  std::unique_ptr<diagnostic_updater::FrequencyStatus> input_frequency_;
+  ros::Timer diagnostics_timer_;
+
+  Counters counters_;
+  ConfigurationResult last_result_;
+  bool have_result_ = false;
+};
+
+}  // namespace physics_mapper

@@ -1,0 +1,86 @@
+/**
+ * @file marker_builder.h
+ * @brief rviz markers of the selected map and of every hypothesis, built in one batch per
+ * search (as rviz_visual_tools does) with a stable (ns, id) per thing shown.
+ */
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <ros/time.h>
+#include <std_msgs/ColorRGBA.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "physics_mapper/core/scene.h"
+#include "physics_mapper/core/search_result.h"
+
+namespace physics_mapper
+{
+/**
+ * @brief Builds the two MarkerArrays the node publishes. Each array starts with a DELETEALL
+ * marker (rviz clears the display, then adds), so objects that left the scene disappear.
+ *
+ * Keys: the map uses ns "<object_id>" (solid shapes, id = primitive part), "<object_id>/label"
+ * (id 0), "<object_id>/settled" (ghost at the settled pose) and "static/<id>" for static
+ * objects; the hypotheses use ns "<object_id>/hypotheses" with id = hypothesis index as sent
+ * times kIdsPerHypothesis plus the primitive part.
+ */
+class MarkerBuilder
+{
+public:
+  /** A capsule is drawn as a cylinder and two spheres: up to 3 markers per primitive. */
+  static constexpr int kPartsPerPrimitive = 3;
+  static constexpr int kIdsPerHypothesis = 256 * kPartsPerPrimitive;
+  /** The settled ghost is shown when the settled pose is farther than this (m, or rad). */
+  static constexpr double kGhostMinDistance = 0.002;
+  static constexpr float kHypothesisAlpha = 0.25F;
+  static constexpr float kGhostAlpha = 0.35F;
+
+  /** @brief Outcome of a hypothesis in the last search (see hypothesisOutcomes()). */
+  enum class HypothesisOutcome
+  {
+    kUntested,
+    kCollision,
+    kUnstable,
+    kValid,
+    kSelected
+  };
+
+  explicit MarkerBuilder(const std::string& world_frame) : world_frame_(world_frame) {}
+
+  /**
+   * @brief The selected configuration: each object's primitives in its model colour at the
+   * selected pose, a text label with its id (and "settled" offset when it moved), and a
+   * translucent ghost at the settled pose where it differs; plus the static objects in grey.
+   */
+  visualization_msgs::MarkerArray mapMarkers(const core::Scene& scene, const core::SearchResult& result,
+                                             const std::vector<std::string>& object_ids, const ros::Time& stamp) const;
+
+  /** @brief Every hypothesis, translucent, coloured by its outcome in the last search. */
+  visualization_msgs::MarkerArray hypothesisMarkers(const core::Scene& scene, const core::SearchResult& result,
+                                                    const ros::Time& stamp) const;
+
+  /**
+   * @brief Per object and hypothesis (index as sent): kSelected for the selection, else the best
+   * outcome among the tested configurations containing it (valid > unstable > collision), else
+   * kUntested.
+   */
+  static std::vector<std::vector<HypothesisOutcome>> hypothesisOutcomes(const core::Scene& scene,
+                                                                        const core::SearchResult& result);
+
+  /** @brief Colour of an outcome: selected green, valid cyan, unstable orange, collision red,
+   *  untested grey; alpha kHypothesisAlpha. */
+  static std_msgs::ColorRGBA outcomeColor(HypothesisOutcome outcome);
+
+private:
+  /** @brief Markers of the primitives of an object at `pose`, ids from `first_id`. */
+  void addShapes(const std::vector<core::Primitive>& primitives, const core::Pose& pose, const std::string& ns,
+                 int first_id, const std_msgs::ColorRGBA& color, const ros::Time& stamp,
+                 visualization_msgs::MarkerArray* array) const;
+  visualization_msgs::Marker base(const std::string& ns, int id, const ros::Time& stamp) const;
+
+  std::string world_frame_;
+};
+
+}  // namespace physics_mapper

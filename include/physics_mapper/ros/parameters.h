@@ -1,0 +1,122 @@
+/**
+ * @file parameters.h
+ * @brief The node's private parameters as plain structs, and their loading from the
+ * parameter server (XmlRpc parsing of object_models and static_world).
+ *
+ * Every loading error names the full parameter key, e.g.
+ * `/physics_mapper/object_models/cube/primitives[0]/dimensions`, so that a bad YAML file is
+ * fixed from the message alone.
+ */
+#pragma once
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <ros/node_handle.h>
+#include <xmlrpcpp/XmlRpcValue.h>
+
+#include "physics_mapper/core/object_model.h"
+#include "physics_mapper/core/physics_parameters.h"
+#include "physics_mapper/core/pose.h"
+#include "physics_mapper/core/search_parameters.h"
+#include "physics_mapper/core/static_world.h"
+
+namespace physics_mapper
+{
+/** @brief The object_models parameter: model name -> model. */
+using ModelLibrary = std::map<std::string, core::ObjectModel>;
+
+/** @brief A parameter that cannot be parsed or is out of range; what() names its full key. */
+class ParameterError : public std::runtime_error
+{
+public:
+  ParameterError(const std::string& key, const std::string& problem)
+    : std::runtime_error("parameter " + key + ": " + problem), key_(key)
+  {
+  }
+  /** @brief An error whose message already names the parameter (from validate()). */
+  explicit ParameterError(const std::string& message) : std::runtime_error(message) {}
+  const std::string& key() const { return key_; }
+
+private:
+  std::string key_;
+};
+
+/** @brief Everything physics_mapper_node reads from its private namespace (config/default.yaml
+ *  documents each key; the defaults here are the same). */
+struct NodeParameters
+{
+  /** Frame in which physics runs; gravity along its -z (REP 103). */
+  std::string world_frame = "map";
+  /** Algorithm 1 settings (probability_threshold, time_budget_sec, max_configurations,
+   *  selection, strategy, normalise_probabilities). */
+  core::SearchParameters search;
+  /** Sec. III-B settings (penetration_threshold_m, jitter_threshold, settle_time_sec,
+   *  time_step_sec). */
+  core::PhysicsParameters physics;
+  bool ground_plane = true;
+  double ground_height_m = 0.0;
+  /** Per-object hypothesis topics, resolved in the node's namespace. */
+  std::vector<std::string> object_topics;
+  /** Hypotheses older than this against the newest input are dropped (s); 0 keeps them. */
+  double max_hypothesis_age_sec = 5.0;
+  /** At most this many searches per second on topic input (Hz). */
+  double max_rate_hz = 2.0;
+  /** How long a tf2 lookup may wait for a transform at the input stamp (s), >= 0. */
+  double transform_timeout_sec = 0.1;
+  ModelLibrary object_models;
+  /** The configured static objects, in world_frame. */
+  std::vector<core::StaticObject> static_world;
+
+  /**
+   * @brief Empty when every value is in range, else a message naming the parameter (prefixed
+   * with `ns`, e.g. "/physics_mapper/") and the allowed range.
+   */
+  std::string validate(const std::string& ns = "~") const;
+
+  /** @brief The configured static world: ground plane and static_world objects. */
+  core::StaticWorld staticWorld() const;
+};
+
+/**
+ * @brief Reads every parameter of NodeParameters from the private node handle; absent keys
+ * keep their defaults. Validates the result.
+ * @throws ParameterError naming the full key of the first bad value
+ */
+NodeParameters loadParameters(const ros::NodeHandle& private_nh);
+
+/**
+ * @brief Parses one entry of object_models: {mass, friction, color, primitives: [...]} or a
+ * generator entry ({generator: square_hole_block, outer_size, hole_size, height} or
+ * {generator: v_groove, slope_rad, face_length, width, thickness}).
+ * @param key the full parameter key of the entry, used in error messages
+ * @throws ParameterError
+ */
+core::ObjectModel parseObjectModel(const std::string& name, const XmlRpc::XmlRpcValue& value,
+                                   const std::string& key);
+
+/** @brief Parses the whole object_models struct. @throws ParameterError */
+ModelLibrary parseObjectModels(const XmlRpc::XmlRpcValue& value, const std::string& key);
+
+/**
+ * @brief Parses one primitive: {type: box|sphere|cylinder|capsule, dimensions: [...],
+ * position: [x, y, z], orientation: [x, y, z, w] | rpy: [r, p, y]}.
+ * @throws ParameterError
+ */
+core::Primitive parsePrimitive(const XmlRpc::XmlRpcValue& value, const std::string& key);
+
+/** @brief Parses {position: [x, y, z], orientation: [x, y, z, w] | rpy: [r, p, y]} (all
+ *  optional). @throws ParameterError */
+core::Pose parsePose(const XmlRpc::XmlRpcValue& value, const std::string& key);
+
+/**
+ * @brief Parses static_world: a list of {id, model | primitives, pose}.
+ * @param models the parsed object_models, which `model` refers to
+ * @throws ParameterError
+ */
+std::vector<core::StaticObject> parseStaticWorld(const XmlRpc::XmlRpcValue& value, const std::string& key,
+                                                 const ModelLibrary& models);
+
+}  // namespace physics_mapper

@@ -1,0 +1,63 @@
+/**
+ * @file scene_assembler.h
+ * @brief Keeps the latest hypothesis array of every object from the topics (one per-object
+ * estimator each, Sec. III-A: "each object's pose is determined in isolation") and assembles
+ * them into one scene.
+ */
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <ros/time.h>
+
+#include "physics_mapper/ObjectHypotheses.h"
+#include "physics_mapper/SceneHypotheses.h"
+
+namespace physics_mapper
+{
+/**
+ * @brief Latest ObjectHypotheses per object_id, with age filtering.
+ *
+ * Each stored array keeps its own frame and stamp (a scene message's frame and stamp fill in
+ * empty ones; a zero stamp is replaced by the receipt time). Static objects come from the
+ * latest SceneHypotheses message. An array older than max_age_sec against the newest stored
+ * stamp is dropped when the scene is assembled. Frames are not resolved here: the
+ * SceneConverter transforms every array into the world frame with tf2.
+ */
+class SceneAssembler
+{
+public:
+  /** @param max_age_sec 0 keeps every array forever */
+  explicit SceneAssembler(double max_age_sec = 5.0) : max_age_sec_(max_age_sec) {}
+
+  void setMaxAge(double max_age_sec) { max_age_sec_ = max_age_sec; }
+
+  /** @brief Stores (replaces) the array of msg.object_id. */
+  void addObject(const ObjectHypotheses& msg, const ros::Time& receipt);
+
+  /** @brief Stores every object of the scene and takes its static objects. */
+  void addScene(const SceneHypotheses& msg, const ros::Time& receipt);
+
+  /**
+   * @brief Drops the arrays older than max_age_sec against the newest, then returns the scene:
+   * objects ordered by id, header.stamp the newest stamp, header.frame_id the frame of the
+   * latest scene message's static objects (empty when none came).
+   * @param dropped if given, receives the ids dropped by this call
+   */
+  SceneHypotheses assemble(std::vector<std::string>* dropped = nullptr);
+
+  /** @brief No object is stored. */
+  bool empty() const { return objects_.empty(); }
+
+  std::size_t size() const { return objects_.size(); }
+
+private:
+  double max_age_sec_;
+  std::map<std::string, ObjectHypotheses> objects_;
+  std::vector<StaticObject> static_objects_;
+  std::string static_frame_;
+};
+
+}  // namespace physics_mapper

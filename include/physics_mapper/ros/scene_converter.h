@@ -1,0 +1,74 @@
+/**
+ * @file scene_converter.h
+ * @brief Turns a SceneHypotheses message into a core::Scene in the world frame (Sec. III-A:
+ * the hypothesis sets H_i with their probabilities), checking every value on the way.
+ */
+#pragma once
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <ros/time.h>
+
+#include "physics_mapper/SceneHypotheses.h"
+#include "physics_mapper/core/scene.h"
+#include "physics_mapper/ros/parameters.h"
+
+namespace physics_mapper
+{
+/** @brief A tf2 lookup failed; what() names the frames. Becomes TRANSFORM_FAILED. */
+class TransformError : public std::runtime_error
+{
+public:
+  explicit TransformError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/**
+ * @brief Pose of `source_frame` in `target_frame` at `stamp` (zero: latest).
+ * @throws TransformError when unavailable
+ */
+using TransformLookup =
+    std::function<core::Pose(const std::string& target_frame, const std::string& source_frame, const ros::Time& stamp)>;
+
+/**
+ * @brief Converts scene messages with the node's object models and configured static world.
+ *
+ * Each object's hypotheses are in its header.frame_id (or, when empty, the scene's); static
+ * objects of the message are in the scene's frame. Every pose is transformed into world_frame
+ * (no lookup when the frame already is world_frame). Checks, each throwing core::InputError
+ * that names the object, the hypothesis and the field: object count (1 to
+ * core::InputCheck::kMaxObjects), non-empty unique ids that are valid frame ids, known model
+ * xor valid inline shapes, mass, a non-empty hypothesis list of at most
+ * core::InputCheck::kMaxHypothesesPerObject, finite non-negative probabilities not all zero,
+ * finite poses with tf2-valid quaternions, and non-empty frames without a leading '/'.
+ */
+class SceneConverter
+{
+public:
+  SceneConverter(const ModelLibrary& models, const core::StaticWorld& configured_world, const std::string& world_frame);
+
+  /**
+   * @brief The scene in world_frame; its objects keep the order of the message.
+   * @throws core::InputError on a bad value, TransformError on a failed lookup
+   */
+  core::Scene convert(const SceneHypotheses& msg, const TransformLookup& lookup) const;
+
+  /** @brief Ids of the message's objects in order (for the result's object_ids). */
+  static std::vector<std::string> objectIds(const SceneHypotheses& msg);
+
+private:
+  core::SceneObject convertObject(const ObjectHypotheses& msg, std::size_t index, const std::string& scene_frame,
+                                  const ros::Time& scene_stamp, const TransformLookup& lookup) const;
+  core::StaticObject convertStatic(const StaticObject& msg, std::size_t index, const core::Pose& world_from_scene) const;
+  /** @brief world_frame <- frame; identity when frame is world_frame. */
+  core::Pose lookupChecked(const std::string& frame, const std::string& object, const std::string& field,
+                           const ros::Time& stamp, const TransformLookup& lookup) const;
+
+  ModelLibrary models_;
+  core::StaticWorld configured_world_;
+  std::string world_frame_;
+};
+
+}  // namespace physics_mapper

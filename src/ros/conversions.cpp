@@ -1,0 +1,321 @@
+#include "physics_mapper/ros/conversions.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "physics_mapper/core/input_check.h"
+#include "physics_mapper/core/input_error.h"
+
+namespace physics_mapper
+{
+namespace
+{
+using core::InputCheck;
+using core::InputError;
+
+std::string describe(double value)
+{
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+void checkFinite(double value, const std::string& object, int hypothesis, const std::string& field)
+{
+  if (!std::isfinite(value))
+  {
+    throw InputError(object, hypothesis, field, "is " + describe(value) + ", must be finite");
+  }
+}
+
+void checkSize(double value, const std::string& object, const std::string& field)
+{
+  checkFinite(value, object, -1, field);
+  if (value < InputCheck::kMinSize || value > InputCheck::kMaxSize)
+  {
+    std::ostringstream out;
+    out << "is " << value << " m, must be in [" << InputCheck::kMinSize << ", " << InputCheck::kMaxSize << "]";
+    throw InputError(object, -1, field, out.str());
+  }
+}
+
+std::string trimmedNumber(std::size_t value)
+{
+  return std::to_string(value);
+}
+
+std::string describeRanks(const std::vector<int>& ranks)
+{
+  // The report's configuration code: one-based rank per object (C = ijk).
+  std::ostringstream out;
+  for (std::size_t i = 0; i < ranks.size(); ++i)
+  {
+    out << (i == 0 ? "" : "-") << ranks[i] + 1;
+  }
+  return out.str();
+}
+}  // namespace
+
+core::Pose fromMsg(const geometry_msgs::Pose& msg)
+{
+  return core::Pose(Eigen::Vector3d(msg.position.x, msg.position.y, msg.position.z),
+                    Eigen::Quaterniond(msg.orientation.w, msg.orientation.x, msg.orientation.y, msg.orientation.z));
+}
+
+geometry_msgs::Pose toMsg(const core::Pose& pose)
+{
+  geometry_msgs::Pose msg;
+  msg.position.x = pose.position.x();
+  msg.position.y = pose.position.y();
+  msg.position.z = pose.position.z();
+  msg.orientation.x = pose.orientation.x();
+  msg.orientation.y = pose.orientation.y();
+  msg.orientation.z = pose.orientation.z();
+  msg.orientation.w = pose.orientation.w();
+  return msg;
+}
+
+core::Pose poseFromMsgChecked(const geometry_msgs::Pose& msg, const std::string& object, int hypothesis,
+                              const std::string& field)
+{
+  const double position[3] = {msg.position.x, msg.position.y, msg.position.z};
+  const char* axis[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k)
+  {
+    const std::string name = field + ".position." + axis[k];
+    checkFinite(position[k], object, hypothesis, name);
+    if (std::abs(position[k]) > InputCheck::kMaxCoordinate)
+    {
+      throw InputError(object, hypothesis, name,
+                       "is " + describe(position[k]) + " m, |value| must be <= " + describe(InputCheck::kMaxCoordinate));
+    }
+  }
+  const double q[4] = {msg.orientation.x, msg.orientation.y, msg.orientation.z, msg.orientation.w};
+  const char* component[4] = {"x", "y", "z", "w"};
+  for (int k = 0; k < 4; ++k)
+  {
+    checkFinite(q[k], object, hypothesis, field + ".orientation." + component[k]);
+  }
+  const double squared_norm = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+  if (std::abs(squared_norm - 1.0) > kQuaternionSquaredNormTolerance)
+  {
+    throw InputError(object, hypothesis, field + ".orientation",
+                     "quaternion squared norm is " + describe(squared_norm) + ", must be within " +
+                         describe(kQuaternionSquaredNormTolerance) + " of 1 (tf2's rule)");
+  }
+  core::Pose pose = fromMsg(msg);
+  pose.orientation.normalize();
+  return pose;
+}
+
+core::Primitive primitiveFromMsg(const shape_msgs::SolidPrimitive& shape, const geometry_msgs::Pose& pose,
+                                 const std::string& object, const std::string& field)
+{
+  const core::Pose placement = poseFromMsgChecked(pose, object, -1, field + "_pose");
+  const std::vector<double>& d = shape.dimensions;
+  auto expect = [&](std::size_t count, const char* layout) {
+    if (d.size() != count)
+    {
+      throw InputError(object, -1, field + ".dimensions",
+                       "has " + trimmedNumber(d.size()) + " values, expected " + trimmedNumber(count) + " " + layout);
+    }
+  };
+  switch (shape.type)
+  {
+    case shape_msgs::SolidPrimitive::BOX:
+      expect(3, "[x, y, z]");
+      checkSize(d[shape_msgs::SolidPrimitive::BOX_X], object, field + ".dimensions[BOX_X]");
+      checkSize(d[shape_msgs::SolidPrimitive::BOX_Y], object, field + ".dimensions[BOX_Y]");
+      checkSize(d[shape_msgs::SolidPrimitive::BOX_Z], object, field + ".dimensions[BOX_Z]");
+      return core::Primitive::box(d[0], d[1], d[2], placement);
+    case shape_msgs::SolidPrimitive::SPHERE:
+      expect(1, "[radius]");
+      checkSize(d[shape_msgs::SolidPrimitive::SPHERE_RADIUS], object, field + ".dimensions[SPHERE_RADIUS]");
+      return core::Primitive::sphere(d[0], placement);
+    case shape_msgs::SolidPrimitive::CYLINDER:
+      expect(2, "[height, radius]");
+      checkSize(d[shape_msgs::SolidPrimitive::CYLINDER_HEIGHT], object, field + ".dimensions[CYLINDER_HEIGHT]");
+      checkSize(d[shape_msgs::SolidPrimitive::CYLINDER_RADIUS], object, field + ".dimensions[CYLINDER_RADIUS]");
+      return core::Primitive::cylinder(d[shape_msgs::SolidPrimitive::CYLINDER_RADIUS],
+                                       d[shape_msgs::SolidPrimitive::CYLINDER_HEIGHT], placement);
+    case shape_msgs::SolidPrimitive::CONE:
+      throw InputError(object, -1, field + ".type", "CONE is not supported (use BOX, SPHERE or CYLINDER)");
+    default:
+      throw InputError(object, -1, field + ".type",
+                       "unknown SolidPrimitive type " + std::to_string(static_cast<int>(shape.type)) +
+                           " (use BOX=1, SPHERE=2 or CYLINDER=3)");
+  }
+}
+
+std::vector<core::Primitive> primitivesFromMsg(const std::vector<shape_msgs::SolidPrimitive>& shapes,
+                                               const std::vector<geometry_msgs::Pose>& shape_poses,
+                                               const std::string& object)
+{
+  if (shapes.empty())
+  {
+    throw InputError(object, -1, "shapes", "is empty: give a model or at least one shape");
+  }
+  if (shapes.size() != shape_poses.size())
+  {
+    throw InputError(object, -1, "shape_poses",
+                     "has " + trimmedNumber(shape_poses.size()) + " poses for " + trimmedNumber(shapes.size()) +
+                         " shapes: one pose per shape is needed");
+  }
+  if (shapes.size() > static_cast<std::size_t>(InputCheck::kMaxPrimitivesPerObject))
+  {
+    throw InputError(object, -1, "shapes",
+                     "has " + trimmedNumber(shapes.size()) + " shapes, at most " +
+                         std::to_string(InputCheck::kMaxPrimitivesPerObject) + " allowed");
+  }
+  std::vector<core::Primitive> primitives;
+  primitives.reserve(shapes.size());
+  for (std::size_t k = 0; k < shapes.size(); ++k)
+  {
+    primitives.push_back(primitiveFromMsg(shapes[k], shape_poses[k], object, "shapes[" + trimmedNumber(k) + "]"));
+  }
+  return primitives;
+}
+
+shape_msgs::SolidPrimitive toMsg(const core::Primitive& primitive, geometry_msgs::Pose* pose)
+{
+  shape_msgs::SolidPrimitive shape;
+  const Eigen::Vector3d& d = primitive.dimensions;
+  switch (primitive.type)
+  {
+    case core::Primitive::Type::kBox:
+      shape.type = shape_msgs::SolidPrimitive::BOX;
+      shape.dimensions = {d.x(), d.y(), d.z()};
+      break;
+    case core::Primitive::Type::kSphere:
+      shape.type = shape_msgs::SolidPrimitive::SPHERE;
+      shape.dimensions = {d.x()};
+      break;
+    case core::Primitive::Type::kCylinder:
+      shape.type = shape_msgs::SolidPrimitive::CYLINDER;
+      shape.dimensions.resize(2);
+      shape.dimensions[shape_msgs::SolidPrimitive::CYLINDER_HEIGHT] = d.y();
+      shape.dimensions[shape_msgs::SolidPrimitive::CYLINDER_RADIUS] = d.x();
+      break;
+    case core::Primitive::Type::kCapsule:
+      throw std::invalid_argument("a capsule has no shape_msgs/SolidPrimitive equivalent");
+  }
+  if (pose != nullptr)
+  {
+    *pose = toMsg(primitive.pose);
+  }
+  return shape;
+}
+
+SearchNode toMsg(const core::TraceEntry& entry)
+{
+  SearchNode msg;
+  msg.ranks.assign(entry.ranks.begin(), entry.ranks.end());
+  msg.probability = entry.probability;
+  msg.outcome = static_cast<uint8_t>(entry.outcome);
+  msg.jitter = entry.jitter;
+  msg.expanded = entry.expanded;
+  msg.simulated = entry.simulated;
+  msg.detail = entry.detail;
+  return msg;
+}
+
+ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<std::string>& object_ids,
+                          const std_msgs::Header& header)
+{
+  ConfigurationResult msg;
+  msg.header = header;
+  msg.valid = result.valid;
+  msg.object_ids = object_ids;
+  msg.selected.assign(result.selected.begin(), result.selected.end());
+  msg.selected_ranks.assign(result.selected_ranks.begin(), result.selected_ranks.end());
+  msg.probability = result.probability;
+  msg.jitter = result.jitter;
+  msg.object_jitter = result.object_jitter;
+  msg.poses.reserve(result.poses.size());
+  for (const core::Pose& pose : result.poses)
+  {
+    msg.poses.push_back(toMsg(pose));
+  }
+  msg.settled_poses.reserve(result.settled_poses.size());
+  for (const core::Pose& pose : result.settled_poses)
+  {
+    msg.settled_poses.push_back(toMsg(pose));
+  }
+  msg.trace.reserve(result.trace.size());
+  for (const core::TraceEntry& entry : result.trace)
+  {
+    msg.trace.push_back(toMsg(entry));
+  }
+  msg.configurations_tested = static_cast<uint32_t>(result.configurations_tested);
+  msg.configurations_simulated = static_cast<uint32_t>(result.configurations_simulated);
+  msg.rejected_collision = static_cast<uint32_t>(result.rejected_collision);
+  msg.rejected_unstable = static_cast<uint32_t>(result.rejected_unstable);
+  msg.elapsed_sec = result.elapsed_sec;
+  msg.timed_out = result.timed_out;
+  msg.unexplored_probability = result.unexplored_probability;
+
+  std::ostringstream text;
+  if (result.valid)
+  {
+    msg.status = ConfigurationResult::SUCCESS;
+    text << "valid configuration " << describeRanks(result.selected_ranks) << " (p = " << result.probability
+         << ", jitter " << result.jitter << " m) after " << result.configurations_tested << " configurations";
+  }
+  else
+  {
+    msg.status = ConfigurationResult::NO_VALID_CONFIGURATION;
+    text << "no valid configuration among " << result.configurations_tested << " tested";
+    if (result.selected.empty())
+    {
+      text << "; no fallback available";
+    }
+    else
+    {
+      text << "; reporting the fallback " << describeRanks(result.selected_ranks) << " (p = " << result.probability
+           << "), the most probable collision-free configuration tested (else the most probable one), with its"
+              " settled poses";
+    }
+  }
+  if (result.timed_out)
+  {
+    text << "; the time budget ran out (unexplored p = " << result.unexplored_probability << ")";
+  }
+  else if (result.node_limit_reached)
+  {
+    text << "; max_configurations was reached (unexplored p = " << result.unexplored_probability << ")";
+  }
+  msg.message = text.str();
+  return msg;
+}
+
+ConfigurationResult failureResult(uint8_t status, const std::string& message, const std_msgs::Header& header)
+{
+  ConfigurationResult msg;
+  msg.header = header;
+  msg.status = status;
+  msg.message = message;
+  msg.valid = false;
+  return msg;
+}
+
+std::string statusName(uint8_t status)
+{
+  switch (status)
+  {
+    case ConfigurationResult::SUCCESS:
+      return "SUCCESS";
+    case ConfigurationResult::NO_VALID_CONFIGURATION:
+      return "NO_VALID_CONFIGURATION";
+    case ConfigurationResult::INVALID_INPUT:
+      return "INVALID_INPUT";
+    case ConfigurationResult::TRANSFORM_FAILED:
+      return "TRANSFORM_FAILED";
+    case ConfigurationResult::INTERNAL_ERROR:
+      return "INTERNAL_ERROR";
+    default:
+      return "UNKNOWN(" + std::to_string(static_cast<int>(status)) + ")";
+  }
+}
+
+}  // namespace physics_mapper

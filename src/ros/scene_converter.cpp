@@ -1,0 +1,276 @@
+#include "physics_mapper/ros/scene_converter.h"
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "physics_mapper/core/input_check.h"
+#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/ros/conversions.h"
+
+namespace physics_mapper
+{
+namespace
+{
+using core::InputCheck;
+using core::InputError;
+
+std::string number(double value)
+{
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+/** @brief tf2's frame id rules (REP 105): non-empty, no leading '/'. */
+void checkFrameId(const std::string& frame, const std::string& object, const std::string& field)
+{
+  if (frame.empty())
+  {
+    throw InputError(object, -1, field, "is empty: the frame of the poses is needed");
+  }
+  if (frame[0] == '/')
+  {
+    throw InputError(object, -1, field, "is '" + frame + "': tf2 frame ids must not start with '/'");
+  }
+}
+
+std::string knownModels(const ModelLibrary& models)
+{
+  std::string list;
+  for (const auto& entry : models)
+  {
+    list += (list.empty() ? "" : ", ") + entry.first;
+  }
+  return list.empty() ? "none configured" : "known: " + list;
+}
+}  // namespace
+
+SceneConverter::SceneConverter(const ModelLibrary& models, const core::StaticWorld& configured_world,
+                               const std::string& world_frame)
+  : models_(models), configured_world_(configured_world), world_frame_(world_frame)
+{
+}
+
+std::vector<std::string> SceneConverter::objectIds(const SceneHypotheses& msg)
+{
+  std::vector<std::string> ids;
+  ids.reserve(msg.objects.size());
+  for (const ObjectHypotheses& object : msg.objects)
+  {
+    ids.push_back(object.object_id);
+  }
+  return ids;
+}
+
+core::Pose SceneConverter::lookupChecked(const std::string& frame, const std::string& object, const std::string& field,
+                                         const ros::Time& stamp, const TransformLookup& lookup) const
+{
+  checkFrameId(frame, object, field);
+  if (frame == world_frame_)
+  {
+    return core::Pose();
+  }
+  return lookup(world_frame_, frame, stamp);
+}
+
+core::Scene SceneConverter::convert(const SceneHypotheses& msg, const TransformLookup& lookup) const
+{
+  if (msg.objects.empty())
+  {
+    throw InputError("", -1, "scene.objects", "is empty: the scene has no dynamic object");
+  }
+  if (msg.objects.size() > static_cast<std::size_t>(InputCheck::kMaxObjects))
+  {
+    // The search is anytime, but M^N configurations of more than kMaxObjects objects cannot be
+    // meaningfully explored, and the message alone would take the node's memory.
+    throw InputError("", -1, "scene.objects",
+                     "has " + std::to_string(msg.objects.size()) + " objects, at most " +
+                         std::to_string(InputCheck::kMaxObjects) + " allowed");
+  }
+  core::Scene scene;
+  scene.static_world = configured_world_;
+
+  std::map<std::string, std::size_t> first_index;
+  for (std::size_t i = 0; i < msg.objects.size(); ++i)
+  {
+    const std::string& id = msg.objects[i].object_id;
+    const auto inserted = first_index.emplace(id, i);
+    if (!id.empty() && !inserted.second)
+    {
+      throw InputError(id, -1, "object_id",
+                       "is duplicated: objects[" + std::to_string(inserted.first->second) + "] and objects[" +
+                           std::to_string(i) + "] have it");
+    }
+  }
+  for (std::size_t i = 0; i < msg.objects.size(); ++i)
+  {
+    scene.objects.push_back(convertObject(msg.objects[i], i, msg.header.frame_id, msg.header.stamp, lookup));
+  }
+
+  if (!msg.static_objects.empty())
+  {
+    const core::Pose world_from_scene =
+        lookupChecked(msg.header.frame_id, "", "scene.header.frame_id (frame of static_objects)", msg.header.stamp,
+                      lookup);
+    std::set<std::string> used;
+    for (const auto& entry : first_index)
+    {
+      used.insert(entry.first);
+    }
+    for (const core::StaticObject& configured : configured_world_.objects)
+    {
+      used.insert(configured.id);
+    }
+    for (std::size_t k = 0; k < msg.static_objects.size(); ++k)
+    {
+      core::StaticObject object = convertStatic(msg.static_objects[k], k, world_from_scene);
+      if (!used.insert(object.id).second)
+      {
+        throw InputError(object.id, -1, "static_objects[" + std::to_string(k) + "].object_id",
+                         "is already used by another object or a configured static object");
+      }
+      scene.static_world.objects.push_back(object);
+    }
+  }
+  return scene;
+}
+
+core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std::size_t index,
+                                                const std::string& scene_frame, const ros::Time& scene_stamp,
+                                                const TransformLookup& lookup) const
+{
+  core::SceneObject object;
+  object.id = msg.object_id;
+  const std::string name = msg.object_id.empty() ? "objects[" + std::to_string(index) + "]" : msg.object_id;
+  if (msg.object_id.empty())
+  {
+    throw InputError(name, -1, "object_id", "is empty: every object needs a unique id (also its tf frame)");
+  }
+  if (msg.object_id[0] == '/' || msg.object_id == world_frame_)
+  {
+    throw InputError(name, -1, "object_id",
+                     "is '" + msg.object_id + "': it names a tf frame, so it must not start with '/' nor equal "
+                                              "world_frame '" + world_frame_ + "'");
+  }
+
+  // Geometry: a model of the library, or inline shapes.
+  if (!msg.model.empty())
+  {
+    if (!msg.shapes.empty())
+    {
+      throw InputError(name, -1, "shapes", "is given together with model '" + msg.model + "': give one of them");
+    }
+    const auto found = models_.find(msg.model);
+    if (found == models_.end())
+    {
+      throw InputError(name, -1, "model", "'" + msg.model + "' is unknown (" + knownModels(models_) + ")");
+    }
+    object.model = found->second;
+  }
+  else
+  {
+    if (msg.shapes.empty())
+    {
+      throw InputError(name, -1, "model", "is empty and no shapes are given: the object has no geometry");
+    }
+    object.model.name = name;
+    object.model.primitives = primitivesFromMsg(msg.shapes, msg.shape_poses, name);
+    object.model.mass = 1.0;
+  }
+  if (msg.mass != 0.0)
+  {
+    if (!std::isfinite(msg.mass) || msg.mass < 0.0 || msg.mass > InputCheck::kMaxMass)
+    {
+      throw InputError(name, -1, "mass",
+                       "is " + number(msg.mass) + " kg, must be 0 (the model's) or in (0, " +
+                           number(InputCheck::kMaxMass) + "]");
+    }
+    object.model.mass = msg.mass;
+  }
+
+  // Hypotheses H_i = {(h_k, p_k)} (Sec. III-A).
+  if (msg.hypotheses.empty())
+  {
+    throw InputError(name, -1, "hypotheses", "is empty: an object needs at least one hypothesis (M >= 1)");
+  }
+  if (msg.hypotheses.size() > static_cast<std::size_t>(InputCheck::kMaxHypothesesPerObject))
+  {
+    throw InputError(name, -1, "hypotheses",
+                     "has " + std::to_string(msg.hypotheses.size()) + " entries, at most " +
+                         std::to_string(InputCheck::kMaxHypothesesPerObject) + " allowed");
+  }
+  const std::string frame = msg.header.frame_id.empty() ? scene_frame : msg.header.frame_id;
+  const ros::Time stamp = msg.header.stamp.isZero() ? scene_stamp : msg.header.stamp;
+  double total = 0.0;
+  std::vector<core::Pose> local;
+  local.reserve(msg.hypotheses.size());
+  for (std::size_t k = 0; k < msg.hypotheses.size(); ++k)
+  {
+    const int h = static_cast<int>(k);
+    const double p = msg.hypotheses[k].probability;
+    if (!std::isfinite(p) || p < 0.0)
+    {
+      throw InputError(name, h, "probability", "is " + number(p) + ", must be finite and >= 0");
+    }
+    total += p;
+    local.push_back(poseFromMsgChecked(msg.hypotheses[k].pose, name, h, "pose"));
+  }
+  if (!(total > 0.0))
+  {
+    throw InputError(name, -1, "hypotheses.probability", "are all 0: every configuration would have p(C) = 0");
+  }
+  // Only now is the frame looked up: bad values are reported before a missing transform.
+  const core::Pose world_from_frame =
+      lookupChecked(frame, name, msg.header.frame_id.empty() ? "header.frame_id (and the scene's)" : "header.frame_id",
+                    stamp, lookup);
+  object.hypotheses.reserve(local.size());
+  for (std::size_t k = 0; k < local.size(); ++k)
+  {
+    core::Pose world = world_from_frame * local[k];
+    world.orientation.normalize();
+    object.hypotheses.emplace_back(world, msg.hypotheses[k].probability);
+  }
+  return object;
+}
+
+core::StaticObject SceneConverter::convertStatic(const StaticObject& msg, std::size_t index,
+                                                 const core::Pose& world_from_scene) const
+{
+  const std::string field = "static_objects[" + std::to_string(index) + "]";
+  const std::string name = msg.object_id.empty() ? field : msg.object_id;
+  if (msg.object_id.empty())
+  {
+    throw InputError(name, -1, "object_id", "is empty: every static object needs a unique id");
+  }
+  core::StaticObject object;
+  object.id = msg.object_id;
+  if (!msg.model.empty())
+  {
+    if (!msg.shapes.empty())
+    {
+      throw InputError(name, -1, "shapes", "is given together with model '" + msg.model + "': give one of them");
+    }
+    const auto found = models_.find(msg.model);
+    if (found == models_.end())
+    {
+      throw InputError(name, -1, "model", "'" + msg.model + "' is unknown (" + knownModels(models_) + ")");
+    }
+    object.primitives = found->second.primitives;
+    object.friction = found->second.friction;
+  }
+  else
+  {
+    if (msg.shapes.empty())
+    {
+      throw InputError(name, -1, "model", "is empty and no shapes are given: the static object has no geometry");
+    }
+    object.primitives = primitivesFromMsg(msg.shapes, msg.shape_poses, name);
+  }
+  object.pose = world_from_scene * poseFromMsgChecked(msg.pose, name, -1, "pose");
+  object.pose.orientation.normalize();
+  return object;
+}
+
+}  // namespace physics_mapper
