@@ -91,6 +91,9 @@ add_library(physics_mapper_core SHARED
   src/core/search_parameters.cpp
   src/core/hypothesis_order.cpp
   src/core/collision_cache.cpp
+  src/core/bounding_box.cpp
+  src/core/interaction_graph.cpp
+  src/core/cluster_search.cpp
   src/core/configuration_search.cpp
 )
 target_include_directories(physics_mapper_core BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})

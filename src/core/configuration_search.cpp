@@ -1,18 +1,16 @@
 #include "physics_mapper/core/configuration_search.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <iomanip>
 #include <limits>
-#include <queue>
-#include <set>
-#include <sstream>
+#include <numeric>
 
-#include "physics_mapper/core/collision_cache.h"
+#include "physics_mapper/core/cluster_search.h"
 #include "physics_mapper/core/hypothesis_order.h"
 #include "physics_mapper/core/input_check.h"
 #include "physics_mapper/core/input_error.h"
-#include "physics_mapper/core/physics_validator.h"
+#include "physics_mapper/core/interaction_graph.h"
 
 namespace physics_mapper
 {
@@ -22,93 +20,13 @@ namespace
 {
 using Clock = std::chrono::steady_clock;
 
-/** A queued configuration. Priority: p(C) descending, ties by ranks ascending, so that a parent
- *  always comes before its children even when probabilities are equal. */
-struct Node
+Scene subScene(const Scene& scene, const std::vector<int>& objects)
 {
-  double log_probability;
-  std::vector<int> ranks;
-};
-
-struct LowerPriority
-{
-  bool operator()(const Node& a, const Node& b) const
-  {
-    if (a.log_probability != b.log_probability)
-      return a.log_probability < b.log_probability;
-    return a.ranks > b.ranks;
-  }
-};
-
-std::string metres(double v)
-{
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(4) << v << " m";
-  return out.str();
-}
-
-/** Outcome of the volume-separation test of one configuration, whichever strategy ran it. */
-struct SeparationVerdict
-{
-  bool separated = true;
-  PairDepth first;  ///< first colliding pair in canonical order
-};
-
-/** Tests volume separation pair by pair through the cache (`fast`): a child shares all but
- *  N - 1 of its pairs with its parent, so almost every verdict is a lookup. */
-SeparationVerdict separationCached(PhysicsValidator& validator, CollisionCache& cache, const std::vector<int>& c,
-                                   double threshold, SearchResult& result)
-{
-  SeparationVerdict v;
-  const int n = static_cast<int>(c.size());
-  for (int i = 0; i < n; ++i)
-  {
-    const CollisionCache::Entry* s = cache.findStatic(i, c[i]);
-    if (s)
-      ++result.cache_hits;
-    else
-    {
-      std::string owner;
-      const double depth = validator.staticDepth(i, c[i], &owner);
-      cache.storeStatic(i, c[i], depth, owner);
-      s = cache.findStatic(i, c[i]);
-      ++result.collision_tests;
-    }
-    if (s->depth > threshold)
-    {
-      v.separated = false;
-      v.first.first = i;
-      v.first.second = -1;
-      v.first.static_id = s->static_id;
-      v.first.depth = s->depth;
-      return v;
-    }
-    for (int j = i + 1; j < n; ++j)
-    {
-      const CollisionCache::Entry* p = cache.findPair(i, c[i], j, c[j]);
-      double depth;
-      if (p)
-      {
-        ++result.cache_hits;
-        depth = p->depth;
-      }
-      else
-      {
-        depth = validator.pairDepth(i, c[i], j, c[j]);
-        cache.storePair(i, c[i], j, c[j], depth);
-        ++result.collision_tests;
-      }
-      if (depth > threshold)
-      {
-        v.separated = false;
-        v.first.first = i;
-        v.first.second = j;
-        v.first.depth = depth;
-        return v;
-      }
-    }
-  }
-  return v;
+  Scene sub;
+  sub.static_world = scene.static_world;
+  for (int i : objects)
+    sub.objects.push_back(scene.objects[i]);
+  return sub;
 }
 }  // namespace
 
@@ -127,174 +45,110 @@ ConfigurationSearch::ConfigurationSearch(const Scene& scene, const PhysicsParame
 SearchResult ConfigurationSearch::run()
 {
   const Clock::time_point start = Clock::now();
-  const auto elapsed = [&start] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-
-  SearchResult result;
-  PhysicsValidator validator(scene_, physics_);
-  const HypothesisOrder order(validator.scene(), search_.normalise_probabilities);
-  const int n = order.objectCount();
-  const bool fast = search_.strategy == Strategy::kFast;
   const double log_threshold = search_.probability_threshold > 0.0 ? std::log(search_.probability_threshold)
                                                                    : -std::numeric_limits<double>::infinity();
-  CollisionCache cache;
-
-  // Algorithm 1: V, the max-priority queue, starts with the root C_1 = (h_11, ..., h_N1). Every
-  // configuration ever queued is remembered, so none is queued or tested twice (the role of E).
-  std::priority_queue<Node, std::vector<Node>, LowerPriority> queue;
-  std::set<std::vector<int>> seen;
-  const std::vector<int> root(n, 0);
-  queue.push(Node{order.logProbability(root), root});
-  seen.insert(root);
-
-  double best_jitter = std::numeric_limits<double>::infinity();
-  bool have_fallback = false;
-  std::vector<int> fallback_ranks = root;
-  StabilityReport fallback_stability;
-  StabilityReport best_stability;
-  std::vector<int> best_ranks;
-
-  while (!queue.empty())
+  std::vector<std::vector<int>> clusters;
+  if (search_.strategy == Strategy::kFast && search_.decompose)
+    clusters = InteractionGraph::clusters(scene_, physics_.interactionMargin());
+  if (clusters.size() <= 1)
   {
-    // Anytime: stop when the budget is spent, but always test at least the root.
-    if (result.configurations_tested > 0)
-    {
-      if (search_.max_configurations > 0 && result.configurations_tested >= search_.max_configurations)
-      {
-        result.node_limit_reached = true;
-        break;
-      }
-      if (elapsed() > search_.time_budget_sec)
-      {
-        result.timed_out = true;
-        break;
-      }
-    }
-    const Node node = queue.top();
-    queue.pop();
-
-    TraceEntry entry;
-    entry.ranks = node.ranks;
-    entry.log_probability = node.log_probability;
-    entry.probability = std::exp(node.log_probability);
-
-    // Branch (Algorithm 1, "if p(v) >= T then Add(V, Children(v))"): one child per object,
-    // that object's hypothesis replaced by its next. Below T the node is tested, not expanded.
-    if (node.log_probability >= log_threshold)
-    {
-      entry.expanded = true;
-      for (int i = 0; i < n; ++i)
-      {
-        if (node.ranks[i] + 1 >= order.hypothesisCount(i))
-          continue;
-        std::vector<int> child = node.ranks;
-        ++child[i];
-        if (seen.insert(child).second)
-          queue.push(Node{order.logProbability(child), child});
-      }
-    }
-
-    // Test: volume separation first, then stability (Sec. III-C, "a two step process").
-    const std::vector<int> configuration = order.indices(node.ranks);
-    SeparationVerdict separation;
-    if (fast)
-    {
-      separation = separationCached(validator, cache, configuration, physics_.penetration_threshold_m, result);
-    }
-    else
-    {
-      const CollisionReport report = validator.checkVolumeSeparation(configuration, false);
-      result.collision_tests += static_cast<std::size_t>(report.pair_tests);
-      separation.separated = report.separated;
-      if (!report.separated)
-        separation.first = report.colliding.front();
-    }
-    ++result.configurations_tested;
-
-    if (!separation.separated)
-    {
-      const PairDepth& p = separation.first;
-      entry.outcome = Outcome::kCollision;
-      entry.detail = "collision " + validator.scene().objects[p.first].id + "/" +
-                     (p.second >= 0 ? validator.scene().objects[p.second].id : p.static_id) + " depth " +
-                     metres(p.depth);
-      ++result.rejected_collision;
-      result.trace.push_back(entry);
-      continue;
-    }
-
-    const StabilityReport stability = validator.checkStability(configuration);
-    entry.simulated = true;
-    ++result.configurations_simulated;
-    entry.jitter = stability.total_jitter;
-    if (!stability.stable)
-    {
-      entry.outcome = Outcome::kUnstable;
-      const int w = stability.worst_object;
-      entry.detail = stability.diverged ? std::string("unstable: simulation diverged")
-                                        : "unstable: " + validator.scene().objects[w].id + " moved " +
-                                              metres(stability.jitter[w]);
-      ++result.rejected_unstable;
-      if (!have_fallback)
-      {
-        have_fallback = true;
-        fallback_ranks = node.ranks;
-        fallback_stability = stability;
-      }
-      result.trace.push_back(entry);
-      continue;
-    }
-
-    entry.outcome = Outcome::kValid;
-    entry.detail = "valid, jitter " + metres(stability.total_jitter);
-    result.trace.push_back(entry);
-    // Bound (Algorithm 1, "if Jitter(S) > Jitter(v) then S = v"): ties keep the earlier, more
-    // probable configuration.
-    if (stability.total_jitter < best_jitter)
-    {
-      best_jitter = stability.total_jitter;
-      best_ranks = node.ranks;
-      best_stability = stability;
-    }
-    if (search_.selection == Selection::kMaxProbability)
-      break;  // the first valid configuration taken from the queue is the most probable valid one
+    ClusterSearch::Limits limits;
+    limits.log_threshold = log_threshold;
+    limits.time_budget_sec = search_.time_budget_sec;
+    limits.max_configurations = search_.max_configurations;
+    return ClusterSearch(scene_, physics_, search_).run(limits);
   }
 
-  while (!queue.empty())
+  // Exact decomposition (docs/performance.md): objects of different clusters can never touch
+  // during a settle that ends "stable", so a configuration is valid iff each cluster's part is,
+  // p(C) is the product of the parts' and the jitter their sum. Each cluster is searched alone.
+  // T is shared so that a cluster's configuration is expanded iff the global configuration made
+  // of it and every other cluster's most probable hypotheses would be: log T_k = log T - sum of
+  // the other clusters' root log-probabilities.
+  const HypothesisOrder order(scene_, search_.normalise_probabilities);
+  const int n = order.objectCount();
+  std::vector<double> root_log(clusters.size(), 0.0);
+  double root_total = 0.0;
+  for (std::size_t k = 0; k < clusters.size(); ++k)
   {
-    result.unexplored_probability += std::exp(queue.top().log_probability);
-    queue.pop();
+    for (int i : clusters[k])
+      root_log[k] += std::log(order.probability(i, 0));
+    root_total += root_log[k];
   }
 
-  // The selection, or when nothing was valid the fallback: the most probable collision-free
-  // configuration tested (its settled poses say where the objects would really be, as for the
-  // report's sphere), else the root.
-  result.valid = !best_ranks.empty();
+  // Small clusters first: whatever budget they leave flows to the larger ones.
+  std::vector<std::size_t> sequence(clusters.size());
+  std::iota(sequence.begin(), sequence.end(), 0);
+  std::vector<double> size(clusters.size(), 0.0);
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    for (int i : clusters[k])
+      size[k] += std::log(static_cast<double>(order.hypothesisCount(i)));
+  std::stable_sort(sequence.begin(), sequence.end(), [&size](std::size_t a, std::size_t b) { return size[a] < size[b]; });
+
+  SearchResult result;
+  result.clusters = clusters.size();
+  result.valid = true;
+  result.selected.assign(n, 0);
+  result.selected_ranks.assign(n, 0);
+  result.poses.resize(n);
+  result.settled_poses.resize(n);
+  result.object_jitter.assign(n, 0.0);
+  double log_probability = 0.0;
+  std::size_t tests_left = search_.max_configurations;
+  for (std::size_t s = 0; s < sequence.size(); ++s)
+  {
+    const std::size_t k = sequence[s];
+    const std::vector<int>& objects = clusters[k];
+    const std::size_t remaining = sequence.size() - s;
+    const double spent = std::chrono::duration<double>(Clock::now() - start).count();
+    ClusterSearch::Limits limits;
+    limits.log_threshold = log_threshold - (root_total - root_log[k]);
+    limits.time_budget_sec = std::max(0.0, search_.time_budget_sec - spent) / static_cast<double>(remaining);
+    limits.max_configurations =
+        search_.max_configurations > 0 ? std::max<std::size_t>(1, tests_left / remaining) : 0;
+
+    const Scene sub = subScene(scene_, objects);
+    SearchResult part = ClusterSearch(sub, physics_, search_).run(limits);
+
+    for (TraceEntry entry : part.trace)
+    {
+      std::vector<int> ranks(n, -1);
+      for (std::size_t m = 0; m < objects.size(); ++m)
+        ranks[objects[m]] = entry.ranks[m];
+      entry.ranks = ranks;
+      entry.cluster = static_cast<int>(k);
+      result.trace.push_back(entry);
+    }
+    for (std::size_t m = 0; m < objects.size(); ++m)
+    {
+      const int i = objects[m];
+      result.selected[i] = part.selected[m];
+      result.selected_ranks[i] = part.selected_ranks[m];
+      result.poses[i] = part.poses[m];
+      result.settled_poses[i] = part.settled_poses[m];
+      result.object_jitter[i] = part.object_jitter[m];
+    }
+    result.valid = result.valid && part.valid;
+    log_probability += std::log(part.probability);
+    result.jitter += part.jitter;
+    result.configurations_tested += part.configurations_tested;
+    result.configurations_simulated += part.configurations_simulated;
+    result.rejected_collision += part.rejected_collision;
+    result.rejected_unstable += part.rejected_unstable;
+    result.collision_tests += part.collision_tests;
+    result.cache_hits += part.cache_hits;
+    result.component_simulations += part.component_simulations;
+    result.stability_cache_hits += part.stability_cache_hits;
+    result.timed_out = result.timed_out || part.timed_out;
+    result.node_limit_reached = result.node_limit_reached || part.node_limit_reached;
+    // Unexplored mass in the global sense: each cluster's leftover times the other clusters'
+    // most probable parts, the same sharing as for T.
+    result.unexplored_probability += part.unexplored_probability * std::exp(root_total - root_log[k]);
+    tests_left = tests_left > part.configurations_tested ? tests_left - part.configurations_tested : 0;
+  }
   result.fallback = !result.valid;
-  const std::vector<int>& ranks = result.valid ? best_ranks : fallback_ranks;
-  if (have_fallback && !result.valid)
-  {
-    // The stability test stopped after settle_time_sec, possibly mid-motion: report where the
-    // objects really come to rest (Sec. IV-C, the sphere ends at the groove's minimum).
-    fallback_stability = validator.settleToRest(order.indices(fallback_ranks));
-  }
-  const StabilityReport* stability = result.valid ? &best_stability : (have_fallback ? &fallback_stability : nullptr);
-  result.selected_ranks = ranks;
-  result.selected = order.indices(ranks);
-  result.probability = std::exp(order.logProbability(ranks));
-  for (int i = 0; i < n; ++i)
-    result.poses.push_back(validator.scene().objects[i].hypotheses[result.selected[i]].pose);
-  if (stability)
-  {
-    result.jitter = stability->total_jitter;
-    result.object_jitter = stability->jitter;
-    result.settled_poses = stability->settled_poses;
-  }
-  else
-  {
-    result.object_jitter.assign(n, 0.0);
-    result.settled_poses = result.poses;
-  }
-  result.elapsed_sec = elapsed();
+  result.probability = std::exp(log_probability);
+  result.elapsed_sec = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }
 

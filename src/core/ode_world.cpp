@@ -322,7 +322,7 @@ void OdeWorld::finish(const std::vector<Pose>& start, const std::vector<bool>& a
 }
 
 int OdeWorld::settle(const std::vector<Pose>& start, const std::vector<bool>& active, int steps,
-                     std::vector<Pose>* settled, bool* diverged)
+                     std::vector<Pose>* settled, bool* diverged, const StepObserver& observer)
 {
   *diverged = false;
   prepare(start, active);
@@ -335,6 +335,8 @@ int OdeWorld::settle(const std::vector<Pose>& start, const std::vector<bool>& ac
       *diverged = true;
       break;
     }
+    if (observer && !observer(run))
+      break;
   }
   finish(start, active, *diverged, settled);
   return run;

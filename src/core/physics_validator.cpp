@@ -12,6 +12,11 @@ namespace physics_mapper
 {
 namespace core
 {
+namespace
+{
+constexpr double kEarlyAcceptFraction = 0.5;
+}  // namespace
+
 PhysicsValidator::PhysicsValidator(const Scene& scene, const PhysicsParameters& parameters)
   : scene_(InputCheck::sanitise(scene)), parameters_(parameters)
 {
@@ -126,7 +131,8 @@ void PhysicsValidator::measure(const std::vector<Pose>& start, const std::vector
   report->stable = !report->diverged && worst <= parameters_.jitter_threshold;
 }
 
-StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configuration, const std::vector<int>& objects)
+StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configuration, const std::vector<int>& objects,
+                                                 bool early_verdicts)
 {
   // Sec. III-B.2: advance time under gravity; an object that moves more than the jitter
   // threshold could not have been at rest where it was hypothesised.
@@ -144,8 +150,51 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
     start[i] = scene_.objects[i].hypotheses[configuration[i]].pose;
 
   StabilityReport report;
-  const int steps = static_cast<int>(std::ceil(parameters_.settle_time_sec / parameters_.time_step_sec - 1e-9));
-  report.steps = world_->settle(start, active, steps, &report.settled_poses, &report.diverged);
+  const double dt = parameters_.time_step_sec;
+  const int steps = static_cast<int>(std::ceil(parameters_.settle_time_sec / dt - 1e-9));
+  OdeWorld::StepObserver observer;
+  std::vector<Pose> window_start;
+  if (early_verdicts)
+  {
+    // Early verdicts, measured against the full settle on a seeded corpus (docs/performance.md):
+    // reject once an object is clearly gone; accept once everything has been still for a
+    // window, after a minimum time. Rest is judged on displacement over the window, never on
+    // velocity or ODE's auto-disable, which freeze slowly creeping objects (ODE_NOTES).
+    const double reject = parameters_.early_reject_factor * parameters_.jitter_threshold;
+    const int min_steps = static_cast<int>(std::lround(parameters_.min_rest_time_sec / dt));
+    const int window = std::max(1, static_cast<int>(std::lround(parameters_.rest_window_sec / dt)));
+    window_start = start;
+    observer = [&, reject, min_steps, window](int step) {
+      const bool check_rest = step % window == 0;
+      bool at_rest = step >= min_steps;
+      for (int i = 0; i < n; ++i)
+      {
+        if (!active[i])
+          continue;
+        const Pose now = world_->objectPose(i);
+        if (jitter(i, start[i], now) > reject)
+        {
+          report.early_stop = true;
+          return false;
+        }
+        if (check_rest)
+        {
+          // Only clear cases are accepted early: an object already halfway to the threshold
+          // gets the full settle, so borderline verdicts are the report's own.
+          at_rest = at_rest && jitter(i, window_start[i], now) <= parameters_.rest_tolerance_m &&
+                    jitter(i, start[i], now) <= kEarlyAcceptFraction * parameters_.jitter_threshold;
+          window_start[i] = now;
+        }
+      }
+      if (check_rest && at_rest)
+      {
+        report.early_stop = true;
+        return false;
+      }
+      return true;
+    };
+  }
+  report.steps = world_->settle(start, active, steps, &report.settled_poses, &report.diverged, observer);
   measure(start, active, &report);
   return report;
 }

@@ -8,6 +8,7 @@
 
 #include <ode/ode.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,9 @@ namespace core
 class OdeWorld
 {
 public:
+  /** @brief Called after every step with the number of steps run; return false to stop. */
+  using StepObserver = std::function<bool(int steps)>;
+
   OdeWorld(const Scene& scene, const PhysicsParameters& parameters);
   ~OdeWorld();
   OdeWorld(const OdeWorld&) = delete;
@@ -53,7 +57,7 @@ public:
    * @return steps actually run; `diverged` is set if non-finite values appeared.
    */
   int settle(const std::vector<Pose>& start, const std::vector<bool>& active, int steps,
-             std::vector<Pose>* settled, bool* diverged);
+             std::vector<Pose>* settled, bool* diverged, const StepObserver& observer = StepObserver());
 
   /**
    * @brief Simulates all objects with velocity damping until none moved more than `tolerance`

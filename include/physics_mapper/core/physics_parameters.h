@@ -26,8 +26,21 @@ struct PhysicsParameters
   double rest_time_sec = 3.0;
   /** Gravity magnitude along -z of the world frame (m/s^2). */
   double gravity = 9.81;
+  /** Early verdicts (docs/performance.md), used by the `fast` strategy: reject as soon as an
+   *  object's jitter exceeds early_reject_factor * jitter_threshold ... */
+  double early_reject_factor = 1.5;
+  /** ... and accept once, after at least min_rest_time_sec, every object moved at most
+   *  rest_tolerance_m over the last rest_window_sec. */
+  double min_rest_time_sec = 0.06;
+  double rest_window_sec = 0.02;
+  double rest_tolerance_m = 1e-4;
   /** Seed of ODE's random generator, set before every settle (determinism). */
   unsigned long seed = 0;
+
+  /** @brief How far (m) an object can move before an early verdict rejects it, plus ODE's
+   *  contact surface layer: objects whose boxes stay farther apart than twice this cannot
+   *  touch during a settle that ends in "stable". */
+  double interactionMargin() const;
 
   /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
   std::string validate() const;

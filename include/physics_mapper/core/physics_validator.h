@@ -61,8 +61,12 @@ public:
    * @param objects the objects to simulate (all when empty); the others are left out of the
    *   world for this run. Jitter and settled poses are reported for every object; those left
    *   out keep their hypothesised pose and zero jitter.
+   * @param early_verdicts stop as soon as the verdict is clear (PhysicsParameters:
+   *   early_reject_factor, min_rest_time_sec, rest_window_sec, rest_tolerance_m); the report's
+   *   `early_stop` says whether it did. Off: the full settle_time_sec, as in the report.
    */
-  StabilityReport checkStability(const std::vector<int>& configuration, const std::vector<int>& objects = {});
+  StabilityReport checkStability(const std::vector<int>& configuration, const std::vector<int>& objects = {},
+                                 bool early_verdicts = false);
 
   /**
    * @brief Where the objects of a configuration come to rest: simulates (with damping) until

@@ -35,6 +35,14 @@ struct SearchParameters
   std::size_t max_configurations = 10000;
   Selection selection = Selection::kMinJitter;
   Strategy strategy = Strategy::kFast;
+  /** `fast` only: decide stability early (PhysicsParameters::early_reject_factor and the rest
+   *  window) instead of always simulating settle_time_sec. The selected configuration is
+   *  always re-simulated in full. */
+  bool early_verdicts = true;
+  /** `fast` only: split the scene into independent clusters (docs/performance.md). */
+  bool decompose = true;
+  /** `fast` only: remember the stability verdict of each contact component. */
+  bool memoise_stability = true;
   /** Divide each object's probabilities by their sum before the search (off: as given). */
   bool normalise_probabilities = false;
 

@@ -33,6 +33,10 @@ struct TraceEntry
   bool expanded = false;  ///< p >= T: its children were queued
   bool simulated = false;  ///< the stability simulation actually ran for it (not cached)
   std::string detail;     ///< e.g. "collision cube_1/cube_2 depth 0.031 m"
+  /** Index of the independent cluster this configuration belongs to (`fast` decomposes the
+   *  scene, docs/performance.md). Ranks of objects outside the cluster are -1 and the
+   *  probability is that of the cluster's sub-configuration. Always 0 for one cluster. */
+  int cluster = 0;
 };
 
 struct SearchResult
@@ -56,6 +60,9 @@ struct SearchResult
   std::size_t rejected_unstable = 0;
   std::size_t collision_tests = 0;  ///< pair tests handed to ODE's collision detection
   std::size_t cache_hits = 0;       ///< pair verdicts answered by the cache
+  std::size_t component_simulations = 0;  ///< contact components simulated (`fast`)
+  std::size_t stability_cache_hits = 0;   ///< contact components answered by the memo (`fast`)
+  std::size_t clusters = 1;               ///< independent clusters searched
   double elapsed_sec = 0.0;
   bool timed_out = false;
   bool node_limit_reached = false;

@@ -24,6 +24,7 @@ struct StabilityReport
   int worst_object = -1;  ///< object with the largest J_i
   bool diverged = false;  ///< the simulation produced non-finite values
   int steps = 0;          ///< integration steps run
+  bool early_stop = false;  ///< an early verdict ended the settle before settle_time_sec
 };
 
 }  // namespace core

@@ -1,0 +1,424 @@
+#include "physics_mapper/core/cluster_search.h"
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <queue>
+#include <set>
+#include <sstream>
+
+#include "physics_mapper/core/bounding_box.h"
+#include "physics_mapper/core/collision_cache.h"
+#include "physics_mapper/core/hypothesis_order.h"
+#include "physics_mapper/core/interaction_graph.h"
+#include "physics_mapper/core/physics_validator.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+/** Valid configurations within this much total jitter (m) of the best early verdict are
+ *  re-simulated in full before min_jitter chooses (docs/performance.md). */
+constexpr double kRefineMargin = 0.003;
+constexpr std::size_t kMaxRefined = 16;
+
+/** A queued configuration. Priority: p(C) descending, ties by ranks ascending, so that a parent
+ *  always comes before its children even when probabilities are equal. */
+struct Node
+{
+  double log_probability;
+  std::vector<int> ranks;
+};
+
+struct LowerPriority
+{
+  bool operator()(const Node& a, const Node& b) const
+  {
+    if (a.log_probability != b.log_probability)
+      return a.log_probability < b.log_probability;
+    return a.ranks > b.ranks;
+  }
+};
+
+std::string metres(double v)
+{
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(4) << v << " m";
+  return out.str();
+}
+
+/** Outcome of the volume-separation test of one configuration, whichever strategy ran it. */
+struct SeparationVerdict
+{
+  bool separated = true;
+  PairDepth first;  ///< first colliding pair in canonical order
+};
+
+/** Tests volume separation pair by pair through the cache (`fast`): a child shares all but
+ *  N of its pairs with its parent, so almost every verdict is a lookup, and a configuration
+ *  with a known colliding pair is rejected without calling ODE. */
+SeparationVerdict separationCached(PhysicsValidator& validator, CollisionCache& cache, const std::vector<int>& c,
+                                   double threshold, SearchResult& result)
+{
+  SeparationVerdict v;
+  const int n = static_cast<int>(c.size());
+  for (int i = 0; i < n; ++i)
+  {
+    const CollisionCache::Entry* s = cache.findStatic(i, c[i]);
+    if (s)
+      ++result.cache_hits;
+    else
+    {
+      std::string owner;
+      const double depth = validator.staticDepth(i, c[i], &owner);
+      cache.storeStatic(i, c[i], depth, owner);
+      s = cache.findStatic(i, c[i]);
+      ++result.collision_tests;
+    }
+    if (s->depth > threshold)
+    {
+      v.separated = false;
+      v.first.first = i;
+      v.first.second = -1;
+      v.first.static_id = s->static_id;
+      v.first.depth = s->depth;
+      return v;
+    }
+    for (int j = i + 1; j < n; ++j)
+    {
+      const CollisionCache::Entry* p = cache.findPair(i, c[i], j, c[j]);
+      double depth;
+      if (p)
+      {
+        ++result.cache_hits;
+        depth = p->depth;
+      }
+      else
+      {
+        depth = validator.pairDepth(i, c[i], j, c[j]);
+        cache.storePair(i, c[i], j, c[j], depth);
+        ++result.collision_tests;
+      }
+      if (depth > threshold)
+      {
+        v.separated = false;
+        v.first.first = i;
+        v.first.second = j;
+        v.first.depth = depth;
+        return v;
+      }
+    }
+  }
+  return v;
+}
+
+/**
+ * Memoised stability (`fast`): a collision-free configuration is split into contact
+ * components (objects whose boxes come within reach of each other) and each component's
+ * verdict is remembered by (objects, hypotheses), so an unchanged stack is simulated once.
+ */
+class StabilityMemo
+{
+public:
+  StabilityMemo(PhysicsValidator& validator, const PhysicsParameters& physics, bool early, bool memoise)
+    : validator_(validator), margin_(physics.interactionMargin()), early_(early), memoise_(memoise)
+  {
+    const Scene& scene = validator.scene();
+    boxes_.resize(scene.objects.size());
+    for (std::size_t i = 0; i < scene.objects.size(); ++i)
+      for (const Hypothesis& h : scene.objects[i].hypotheses)
+        boxes_[i].push_back(BoundingBox::of(scene.objects[i].model, h.pose));
+  }
+
+  /** @return the combined report; `simulated` says whether any component was simulated. */
+  StabilityReport check(const std::vector<int>& configuration, bool* simulated, SearchResult& result)
+  {
+    const int n = static_cast<int>(configuration.size());
+    *simulated = false;
+    if (!memoise_)
+    {
+      *simulated = true;
+      ++result.component_simulations;
+      return validator_.checkStability(configuration, {}, early_);
+    }
+    std::vector<BoundingBox> boxes(n);
+    for (int i = 0; i < n; ++i)
+      boxes[i] = boxes_[i][configuration[i]];
+    StabilityReport total;
+    total.jitter.assign(n, 0.0);
+    total.settled_poses.resize(n);
+    for (int i = 0; i < n; ++i)
+      total.settled_poses[i] = validator_.scene().objects[i].hypotheses[configuration[i]].pose;
+    double worst = -1.0;
+    for (const std::vector<int>& component : InteractionGraph::components(boxes, margin_))
+    {
+      std::vector<int> key;
+      for (int i : component)
+      {
+        key.push_back(i);
+        key.push_back(configuration[i]);
+      }
+      auto it = memo_.find(key);
+      if (it == memo_.end())
+      {
+        *simulated = true;
+        ++result.component_simulations;
+        it = memo_.emplace(key, validator_.checkStability(configuration, component, early_)).first;
+      }
+      else
+        ++result.stability_cache_hits;
+      const StabilityReport& part = it->second;
+      for (int i : component)
+      {
+        total.jitter[i] = part.jitter[i];
+        total.settled_poses[i] = part.settled_poses[i];
+        total.total_jitter += part.jitter[i];
+        if (part.jitter[i] > worst)
+        {
+          worst = part.jitter[i];
+          total.worst_object = i;
+        }
+      }
+      total.diverged = total.diverged || part.diverged;
+      total.early_stop = total.early_stop || part.early_stop;
+      if (!part.stable)
+      {
+        total.stable = false;
+        break;  // one unstable component makes the configuration unstable
+      }
+    }
+    return total;
+  }
+
+private:
+  PhysicsValidator& validator_;
+  double margin_;
+  bool early_;
+  bool memoise_;
+  std::vector<std::vector<BoundingBox>> boxes_;
+  std::map<std::vector<int>, StabilityReport> memo_;
+};
+}  // namespace
+
+ClusterSearch::ClusterSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search)
+  : scene_(scene), physics_(physics), search_(search)
+{
+}
+
+SearchResult ClusterSearch::run(const Limits& limits)
+{
+  const Clock::time_point start = Clock::now();
+  const auto elapsed = [&start] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+
+  SearchResult result;
+  PhysicsValidator validator(scene_, physics_);
+  const HypothesisOrder order(validator.scene(), search_.normalise_probabilities);
+  const int n = order.objectCount();
+  const bool fast = search_.strategy == Strategy::kFast;
+  const bool early = fast && search_.early_verdicts;
+  CollisionCache cache;
+  StabilityMemo memo(validator, physics_, early, fast && search_.memoise_stability);
+
+  // Algorithm 1: V, the max-priority queue, starts with the root C_1 = (h_11, ..., h_N1). Every
+  // configuration ever queued is remembered, so none is queued or tested twice (the role of E).
+  std::priority_queue<Node, std::vector<Node>, LowerPriority> queue;
+  std::set<std::vector<int>> seen;
+  const std::vector<int> root(n, 0);
+  queue.push(Node{order.logProbability(root), root});
+  seen.insert(root);
+
+  struct Candidate
+  {
+    std::vector<int> ranks;
+    StabilityReport stability;
+  };
+  std::vector<Candidate> valid;  // every valid configuration tested, in order
+  bool have_fallback = false;
+  std::vector<int> fallback_ranks = root;
+
+  while (!queue.empty())
+  {
+    // Anytime: stop when the budget is spent, but always test at least the root.
+    if (result.configurations_tested > 0)
+    {
+      if (limits.max_configurations > 0 && result.configurations_tested >= limits.max_configurations)
+      {
+        result.node_limit_reached = true;
+        break;
+      }
+      if (elapsed() > limits.time_budget_sec)
+      {
+        result.timed_out = true;
+        break;
+      }
+    }
+    const Node node = queue.top();
+    queue.pop();
+
+    TraceEntry entry;
+    entry.ranks = node.ranks;
+    entry.log_probability = node.log_probability;
+    entry.probability = std::exp(node.log_probability);
+
+    // Branch (Algorithm 1, "if p(v) >= T then Add(V, Children(v))"): one child per object,
+    // that object's hypothesis replaced by its next. Below T the node is tested, not expanded.
+    if (node.log_probability >= limits.log_threshold)
+    {
+      entry.expanded = true;
+      for (int i = 0; i < n; ++i)
+      {
+        if (node.ranks[i] + 1 >= order.hypothesisCount(i))
+          continue;
+        std::vector<int> child = node.ranks;
+        ++child[i];
+        if (seen.insert(child).second)
+          queue.push(Node{order.logProbability(child), child});
+      }
+    }
+
+    // Test: volume separation first, then stability (Sec. III-C, "a two step process").
+    const std::vector<int> configuration = order.indices(node.ranks);
+    SeparationVerdict separation;
+    if (fast)
+    {
+      separation = separationCached(validator, cache, configuration, physics_.penetration_threshold_m, result);
+    }
+    else
+    {
+      const CollisionReport report = validator.checkVolumeSeparation(configuration, false);
+      result.collision_tests += static_cast<std::size_t>(report.pair_tests);
+      separation.separated = report.separated;
+      if (!report.separated)
+        separation.first = report.colliding.front();
+    }
+    ++result.configurations_tested;
+
+    if (!separation.separated)
+    {
+      const PairDepth& p = separation.first;
+      entry.outcome = Outcome::kCollision;
+      entry.detail = "collision " + validator.scene().objects[p.first].id + "/" +
+                     (p.second >= 0 ? validator.scene().objects[p.second].id : p.static_id) + " depth " +
+                     metres(p.depth);
+      ++result.rejected_collision;
+      result.trace.push_back(entry);
+      continue;
+    }
+
+    StabilityReport stability;
+    if (fast)
+      stability = memo.check(configuration, &entry.simulated, result);
+    else
+    {
+      stability = validator.checkStability(configuration);
+      entry.simulated = true;
+      ++result.component_simulations;
+    }
+    if (entry.simulated)
+      ++result.configurations_simulated;
+    entry.jitter = stability.total_jitter;
+    if (!stability.stable)
+    {
+      entry.outcome = Outcome::kUnstable;
+      const int w = stability.worst_object;
+      entry.detail = stability.diverged ? std::string("unstable: simulation diverged")
+                                        : "unstable: " + validator.scene().objects[w].id + " moved " +
+                                              metres(stability.jitter[w]);
+      ++result.rejected_unstable;
+      if (!have_fallback)
+      {
+        have_fallback = true;
+        fallback_ranks = node.ranks;
+      }
+      result.trace.push_back(entry);
+      continue;
+    }
+
+    entry.outcome = Outcome::kValid;
+    entry.detail = "valid, jitter " + metres(stability.total_jitter);
+    result.trace.push_back(entry);
+    valid.push_back(Candidate{node.ranks, stability});
+    if (search_.selection == Selection::kMaxProbability)
+      break;  // the first valid configuration taken from the queue is the most probable valid one
+  }
+
+  while (!queue.empty())
+  {
+    result.unexplored_probability += std::exp(queue.top().log_probability);
+    queue.pop();
+  }
+
+  // Bound (Algorithm 1, "if Jitter(S) > Jitter(v) then S = v"): least total jitter; ties keep
+  // the earlier, more probable configuration. Early verdicts stop at rest, a little before
+  // settle_time_sec, so the closest candidates are re-simulated in full before choosing: the
+  // choice is then made on the same jitter as the report's full settle.
+  const Candidate* best = nullptr;
+  StabilityReport best_full;
+  for (const Candidate& c : valid)
+    if (!best || c.stability.total_jitter < best->stability.total_jitter)
+      best = &c;
+  if (best && early)
+  {
+    const double limit = best->stability.total_jitter + kRefineMargin;
+    const Candidate* refined = nullptr;
+    std::size_t count = 0;
+    for (const Candidate& c : valid)
+    {
+      if (c.stability.total_jitter > limit || count >= kMaxRefined)
+        continue;
+      ++count;
+      StabilityReport full = validator.checkStability(order.indices(c.ranks));
+      ++result.component_simulations;
+      if (full.stable && (!refined || full.total_jitter < best_full.total_jitter))
+      {
+        refined = &c;
+        best_full = full;
+      }
+    }
+    if (refined)
+      best = refined;
+    else
+      best_full = best->stability;
+  }
+  else if (best)
+    best_full = best->stability;
+
+  // The selection, or when nothing was valid the fallback: the most probable collision-free
+  // configuration tested, whose settled poses say where the objects really come to rest (as for
+  // the report's sphere, Sec. IV-C), else the root.
+  result.valid = best != nullptr;
+  result.fallback = !result.valid;
+  const std::vector<int> ranks = best ? best->ranks : fallback_ranks;
+  result.selected_ranks = ranks;
+  result.selected = order.indices(ranks);
+  result.probability = std::exp(order.logProbability(ranks));
+  for (int i = 0; i < n; ++i)
+    result.poses.push_back(validator.scene().objects[i].hypotheses[result.selected[i]].pose);
+  StabilityReport chosen;
+  if (best)
+    chosen = best_full;
+  else if (have_fallback)
+    chosen = validator.settleToRest(result.selected);
+  if (!chosen.settled_poses.empty())
+  {
+    result.jitter = chosen.total_jitter;
+    result.object_jitter = chosen.jitter;
+    result.settled_poses = chosen.settled_poses;
+  }
+  else
+  {
+    result.object_jitter.assign(n, 0.0);
+    result.settled_poses = result.poses;
+  }
+  result.elapsed_sec = elapsed();
+  return result;
+}
+
+}  // namespace core
+}  // namespace physics_mapper
