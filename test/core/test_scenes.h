@@ -232,12 +232,21 @@ struct ReferenceOrder
     return c;
   }
 
+  /** @brief p(C) as a product taken in a canonical order (factors sorted), so that
+   *  configurations whose probabilities are the same multiset tie exactly, as they do in exact
+   *  arithmetic. */
   double p(const Ranks& ranks) const
   {
-    double value = 1.0;
+    std::vector<double> factors;
     for (std::size_t i = 0; i < ranks.size(); ++i)
     {
-      value *= probability[i][ranks[i]];
+      factors.push_back(probability[i][ranks[i]]);
+    }
+    std::sort(factors.begin(), factors.end());
+    double value = 1.0;
+    for (double f : factors)
+    {
+      value *= f;
     }
     return value;
   }
