@@ -116,6 +116,11 @@ target_include_directories(physics_mapper_solve BEFORE PRIVATE ${CORE_ROS_GUARD_
 target_link_libraries(physics_mapper_solve physics_mapper_core nlohmann_json::nlohmann_json)
 install(TARGETS physics_mapper_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+# Benchmark (issue 6): paper vs fast strategies side by side; core only.
+add_executable(physics_mapper_benchmark src/benchmark/physics_mapper_benchmark.cpp src/benchmark/benchmark_scenes.cpp)
+target_include_directories(physics_mapper_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+target_link_libraries(physics_mapper_benchmark physics_mapper_core)
+
 # ---------------------------------------------------------------------------------------------
 # ROS layer: conversions, parameters, markers and the node. Owns the core, decides nothing.
 # ---------------------------------------------------------------------------------------------

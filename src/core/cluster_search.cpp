@@ -25,8 +25,8 @@ using Clock = std::chrono::steady_clock;
 
 /** Valid configurations within this much total jitter (m) of the best early verdict are
  *  re-simulated in full before min_jitter chooses (docs/performance.md). */
-constexpr double kRefineMargin = 0.003;
-constexpr std::size_t kMaxRefined = 16;
+constexpr double kRefineMargin = 0.001;
+constexpr std::size_t kMaxRefined = 4;
 
 /** A queued configuration. Priority: p(C) descending, ties by ranks ascending, so that a parent
  *  always comes before its children even when probabilities are equal. */
@@ -363,7 +363,11 @@ SearchResult ClusterSearch::run(const Limits& limits)
   for (const Candidate& c : valid)
     if (!best || c.stability.total_jitter < best->stability.total_jitter)
       best = &c;
-  if (best && early)
+  std::size_t near_best = 0;
+  if (best)
+    for (const Candidate& c : valid)
+      near_best += c.stability.total_jitter <= best->stability.total_jitter + kRefineMargin ? 1 : 0;
+  if (best && early && near_best > 1)
   {
     const double limit = best->stability.total_jitter + kRefineMargin;
     const Candidate* refined = nullptr;

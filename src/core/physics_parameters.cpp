@@ -36,8 +36,6 @@ std::string PhysicsParameters::validate() const
     return outside("settle_time_sec / time_step_sec", settle_time_sec / time_step_sec, "at most 1e6 steps");
   if (!inRange(rest_time_sec, 0.0, 60.0))
     return outside("rest_time_sec", rest_time_sec, "in [0, 60] s");
-  if (!inRange(early_reject_factor, 1.0, 100.0))
-    return outside("early_reject_factor", early_reject_factor, "in [1, 100]");
   if (!inRange(min_rest_time_sec, 0.0, settle_time_sec))
     return outside("min_rest_time_sec", min_rest_time_sec, "in [0, settle_time_sec]");
   if (!inRange(rest_window_sec, time_step_sec, settle_time_sec))
@@ -52,7 +50,7 @@ std::string PhysicsParameters::validate() const
 double PhysicsParameters::interactionMargin() const
 {
   constexpr double kSurfaceLayer = 0.001;  // ODE contact surface layer (ode_world.cpp)
-  return early_reject_factor * jitter_threshold + kSurfaceLayer;
+  return jitter_threshold + kSurfaceLayer;
 }
 
 }  // namespace core

@@ -14,7 +14,7 @@ namespace core
 {
 namespace
 {
-constexpr double kEarlyAcceptFraction = 0.5;
+constexpr double kEarlyAcceptFraction = 0.85;
 }  // namespace
 
 PhysicsValidator::PhysicsValidator(const Scene& scene, const PhysicsParameters& parameters)
@@ -127,8 +127,14 @@ void PhysicsValidator::measure(const std::vector<Pose>& start, const std::vector
       report->worst_object = i;
     }
   }
-  // Unstable if any J_i exceeds the threshold (Sec. III-B.2, "if J > T_J").
-  report->stable = !report->diverged && worst <= parameters_.jitter_threshold;
+  // Unstable if any J_i exceeds the threshold (Sec. III-B.2, "if J > T_J"), at any time.
+  if (report->peak_jitter.empty())
+    report->peak_jitter = report->jitter;
+  double peak = 0.0;
+  for (int i = 0; i < n; ++i)
+    peak = std::max(peak, report->peak_jitter[i]);
+  report->stable = !report->diverged && worst <= parameters_.jitter_threshold &&
+                   peak <= parameters_.jitter_threshold;
 }
 
 StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configuration, const std::vector<int>& objects,
@@ -152,49 +158,51 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
   StabilityReport report;
   const double dt = parameters_.time_step_sec;
   const int steps = static_cast<int>(std::ceil(parameters_.settle_time_sec / dt - 1e-9));
-  OdeWorld::StepObserver observer;
-  std::vector<Pose> window_start;
-  if (early_verdicts)
-  {
-    // Early verdicts, measured against the full settle on a seeded corpus (docs/performance.md):
-    // reject once an object is clearly gone; accept once everything has been still for a
-    // window, after a minimum time. Rest is judged on displacement over the window, never on
-    // velocity or ODE's auto-disable, which freeze slowly creeping objects (ODE_NOTES).
-    const double reject = parameters_.early_reject_factor * parameters_.jitter_threshold;
-    const int min_steps = static_cast<int>(std::lround(parameters_.min_rest_time_sec / dt));
-    const int window = std::max(1, static_cast<int>(std::lround(parameters_.rest_window_sec / dt)));
-    window_start = start;
-    observer = [&, reject, min_steps, window](int step) {
-      const bool check_rest = step % window == 0;
-      bool at_rest = step >= min_steps;
-      for (int i = 0; i < n; ++i)
-      {
-        if (!active[i])
-          continue;
-        const Pose now = world_->objectPose(i);
-        if (jitter(i, start[i], now) > reject)
-        {
-          report.early_stop = true;
-          return false;
-        }
-        if (check_rest)
-        {
-          // Only clear cases are accepted early: an object already halfway to the threshold
-          // gets the full settle, so borderline verdicts are the report's own.
-          at_rest = at_rest && jitter(i, window_start[i], now) <= parameters_.rest_tolerance_m &&
-                    jitter(i, start[i], now) <= kEarlyAcceptFraction * parameters_.jitter_threshold;
-          window_start[i] = now;
-        }
-      }
-      if (check_rest && at_rest)
+  // "Moves more than the jitter threshold" is judged on the largest jitter over the whole
+  // settle, not only at its end: a sphere rolling across a groove and back, or a cube rocking,
+  // could not have been at rest (docs/design.md). This also makes an early reject exact.
+  const double threshold = parameters_.jitter_threshold;
+  const int min_steps = static_cast<int>(std::lround(parameters_.min_rest_time_sec / dt));
+  const int window = std::max(1, static_cast<int>(std::lround(parameters_.rest_window_sec / dt)));
+  std::vector<double> peak(n, 0.0);
+  std::vector<Pose> window_start = start;
+  const OdeWorld::StepObserver observer = [&](int step) {
+    // Early verdicts (docs/performance.md), off for the report's full settle: reject as soon
+    // as an object has moved too far; accept once everything has been still for a window,
+    // after a minimum time. Rest is judged on displacement over the window, never on velocity
+    // or ODE's auto-disable, which freeze slowly creeping objects (ODE_NOTES).
+    const bool check_rest = early_verdicts && step % window == 0;
+    bool at_rest = step >= min_steps;
+    for (int i = 0; i < n; ++i)
+    {
+      if (!active[i])
+        continue;
+      const Pose now = world_->objectPose(i);
+      const double moved = jitter(i, start[i], now);
+      peak[i] = std::max(peak[i], moved);
+      if (early_verdicts && moved > threshold)
       {
         report.early_stop = true;
         return false;
       }
-      return true;
-    };
-  }
+      if (check_rest)
+      {
+        // Only clear cases are accepted early: an object within 15% of the threshold
+        // gets the full settle, so borderline verdicts are the full settle's own.
+        at_rest = at_rest && jitter(i, window_start[i], now) <= parameters_.rest_tolerance_m &&
+                  moved <= kEarlyAcceptFraction * threshold;
+        window_start[i] = now;
+      }
+    }
+    if (check_rest && at_rest)
+    {
+      report.early_stop = true;
+      return false;
+    }
+    return true;
+  };
   report.steps = world_->settle(start, active, steps, &report.settled_poses, &report.diverged, observer);
+  report.peak_jitter = peak;
   measure(start, active, &report);
   return report;
 }

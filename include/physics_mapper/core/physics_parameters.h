@@ -27,17 +27,16 @@ struct PhysicsParameters
   /** Gravity magnitude along -z of the world frame (m/s^2). */
   double gravity = 9.81;
   /** Early verdicts (docs/performance.md), used by the `fast` strategy: reject as soon as an
-   *  object's jitter exceeds early_reject_factor * jitter_threshold ... */
-  double early_reject_factor = 1.5;
-  /** ... and accept once, after at least min_rest_time_sec, every object moved at most
-   *  rest_tolerance_m over the last rest_window_sec. */
+   *  object's jitter exceeds jitter_threshold (exact: the verdict looks at the whole settle),
+   *  and accept once, after at least min_rest_time_sec, every object moved at most
+   *  rest_tolerance_m over the last rest_window_sec and at most 85% of the threshold in all. */
   double min_rest_time_sec = 0.06;
   double rest_window_sec = 0.02;
   double rest_tolerance_m = 1e-4;
   /** Seed of ODE's random generator, set before every settle (determinism). */
   unsigned long seed = 0;
 
-  /** @brief How far (m) an object can move before an early verdict rejects it, plus ODE's
+  /** @brief How far (m) an object can move before it is unstable, plus ODE's
    *  contact surface layer: objects whose boxes stay farther apart than twice this cannot
    *  touch during a settle that ends in "stable". */
   double interactionMargin() const;

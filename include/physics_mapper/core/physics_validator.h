@@ -62,7 +62,7 @@ public:
    *   world for this run. Jitter and settled poses are reported for every object; those left
    *   out keep their hypothesised pose and zero jitter.
    * @param early_verdicts stop as soon as the verdict is clear (PhysicsParameters:
-   *   early_reject_factor, min_rest_time_sec, rest_window_sec, rest_tolerance_m); the report's
+   *   min_rest_time_sec, rest_window_sec, rest_tolerance_m); the report's
    *   `early_stop` says whether it did. Off: the full settle_time_sec, as in the report.
    */
   StabilityReport checkStability(const std::vector<int>& configuration, const std::vector<int>& objects = {},

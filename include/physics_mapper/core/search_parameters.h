@@ -35,7 +35,7 @@ struct SearchParameters
   std::size_t max_configurations = 10000;
   Selection selection = Selection::kMinJitter;
   Strategy strategy = Strategy::kFast;
-  /** `fast` only: decide stability early (PhysicsParameters::early_reject_factor and the rest
+  /** `fast` only: decide stability early (PhysicsParameters::min_rest_time_sec and the rest
    *  window) instead of always simulating settle_time_sec. The selected configuration is
    *  always re-simulated in full. */
   bool early_verdicts = true;

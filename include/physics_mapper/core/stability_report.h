@@ -20,6 +20,8 @@ struct StabilityReport
   /** J_i per object: translation (m) + rotation angle (rad) * bounding radius (m). */
   std::vector<double> jitter;
   double total_jitter = 0.0;  ///< sum of J_i (the report's Jitter(v))
+  /** Largest jitter of each object at any time of the settle; the verdict uses it. */
+  std::vector<double> peak_jitter;
   std::vector<Pose> settled_poses;
   int worst_object = -1;  ///< object with the largest J_i
   bool diverged = false;  ///< the simulation produced non-finite values

@@ -1,0 +1,37 @@
+/**
+ * @file benchmark_scenes.h
+ * @brief Seeded scenes of the benchmark: the report's 3-cube scenes (Sec. IV-B), the sphere in
+ * a groove (Sec. IV-C) and random tabletops of stacks and singles.
+ */
+#pragma once
+
+#include <random>
+#include <string>
+
+#include "physics_mapper/core/scene.h"
+
+namespace physics_mapper
+{
+namespace benchmark
+{
+/** @brief Noisy hypotheses around a true pose; the true pose sits at a random rank. */
+struct HypothesisNoise
+{
+  double position_sigma_m = 0.01;
+  double yaw_sigma_rad = 0.03;
+};
+
+/** @brief Three 20 cm cubes stacked ("stack") or as a pyramid ("pyramid"), M hypotheses each. */
+core::Scene threeCubes(const std::string& layout, int hypotheses, unsigned seed, const HypothesisNoise& noise);
+
+/** @brief A 5 cm sphere in a V-groove, hypotheses spread along the slope. */
+core::Scene sphereInGroove(int hypotheses, unsigned seed);
+
+/**
+ * @brief A random tabletop of `objects` objects on the ground: stacks of two or three boxes and
+ * single boxes, cylinders and spheres on a jittered grid, M hypotheses each.
+ */
+core::Scene tabletop(int objects, int hypotheses, unsigned seed, const HypothesisNoise& noise);
+
+}  // namespace benchmark
+}  // namespace physics_mapper
