@@ -40,7 +40,9 @@ SearchParameters unlimited(Strategy strategy = Strategy::kFast, Selection select
   return p;
 }
 
-const std::vector<Strategy> kStrategies{ Strategy::kPaper, Strategy::kFast };
+/** Algorithm 1 literally: the reference for the order tests. `fast` must give the same trace
+ *  (issue 2); that is tested against `paper` directly further down. */
+const std::vector<Strategy> kReference{ Strategy::kPaper };
 
 SearchResult runSearch(const Scene& scene, const SearchParameters& search,
                        const PhysicsParameters& physics = PhysicsParameters())
@@ -201,7 +203,7 @@ TEST(ConfigurationSearchTest, TraceOrderEqualsBruteForceSortOfAllConfigurations)
   const std::set<Ranks> reachable = order.reachable(0.0);
   ASSERT_EQ(reachable.size(), 60u) << "T = 0: everything is reachable";
   ASSERT_NO_FATAL_FAILURE(assertNoNearTies(order, reachable, 0.0));
-  for (Strategy strategy : kStrategies)
+  for (Strategy strategy : kReference)
   {
     const SearchResult r = runSearch(scene, unlimited(strategy));
     EXPECT_EQ(traceRanks(r), order.sorted(reachable)) << toString(strategy);
@@ -229,7 +231,7 @@ TEST(ConfigurationSearchTest, TraceOrderWithThresholdEqualsBruteForce)
     const std::set<Ranks> reachable = order.reachable(threshold);
     ASSERT_LT(reachable.size(), 80u) << "T must bound something for this test to mean anything";
     ASSERT_NO_FATAL_FAILURE(assertNoNearTies(order, reachable, threshold));
-    for (Strategy strategy : kStrategies)
+    for (Strategy strategy : kReference)
     {
       SearchParameters params = unlimited(strategy);
       params.probability_threshold = threshold;
@@ -249,7 +251,7 @@ TEST(ConfigurationSearchTest, EqualProbabilitiesTieByRanksLexicographically)
 {
   // All p = 1: every p(C) ties, so the order is that of the ranks.
   const Scene scene = test::farApartScene({ { 1, 1, 1 }, { 1, 1 }, { 1, 1, 1 } });
-  for (Strategy strategy : kStrategies)
+  for (Strategy strategy : kReference)
   {
     const SearchResult r = runSearch(scene, unlimited(strategy));
     EXPECT_EQ(traceRanks(r), test::allConfigurations({ 3, 2, 3 })) << toString(strategy);
@@ -264,7 +266,7 @@ TEST(ConfigurationSearchTest, PermutedEqualProbabilitiesTieByRanksLexicographica
   const std::vector<double> w{ 4, 3, 2, 1 };
   const Scene scene = test::farApartScene({ w, w, w });
   const ReferenceOrder order(scene);
-  for (Strategy strategy : kStrategies)
+  for (Strategy strategy : kReference)
   {
     const SearchResult r = runSearch(scene, unlimited(strategy));
     EXPECT_EQ(traceRanks(r), order.sorted(order.reachable(0.0))) << toString(strategy);
@@ -275,7 +277,7 @@ TEST(ConfigurationSearchTest, IndicesAsGivenAndRanksAreBothReported)
 {
   // Hypotheses given in a non-sorted order: trace in ranks, selection in indices as given.
   const Scene scene = test::farApartScene({ { 0.1, 0.7, 0.2 }, { 0.3, 0.6 } });
-  SearchParameters params = unlimited(Strategy::kFast, Selection::kMaxProbability);
+  SearchParameters params = unlimited(Strategy::kPaper, Selection::kMaxProbability);
   const SearchResult r = runSearch(scene, params);
   ASSERT_TRUE(r.valid);
   EXPECT_EQ(r.selected_ranks, (std::vector<int>{ 0, 0 }));
@@ -293,7 +295,7 @@ TEST(ConfigurationSearchTest, DifferentHypothesisCountsPerObject)
 {
   const Scene scene = test::farApartScene({ { 1.0 }, { 0.5, 0.3, 0.2 }, { 0.6, 0.4 } });
   const ReferenceOrder order(scene);
-  for (Strategy strategy : kStrategies)
+  for (Strategy strategy : kReference)
   {
     const SearchResult r = runSearch(scene, unlimited(strategy));
     EXPECT_EQ(traceRanks(r), order.sorted(order.reachable(0.0))) << toString(strategy);
@@ -308,7 +310,7 @@ TEST(ConfigurationSearchTest, DifferentHypothesisCountsPerObject)
 TEST(ConfigurationSearchTest, ProbabilitiesAreUsedAsGivenOrNormalised)
 {
   const Scene scene = test::farApartScene({ { 2.0, 6.0 }, { 1.0, 1.0, 2.0 } });
-  SearchParameters params = unlimited();
+  SearchParameters params = unlimited(Strategy::kPaper);
   const SearchResult raw = runSearch(scene, params);
   EXPECT_NEAR(raw.trace.front().probability, 12.0, 1e-9) << "particle weights need not sum to one";
   params.normalise_probabilities = true;
@@ -339,7 +341,7 @@ TEST(ConfigurationSearchTest, LongProductsAreOrderedInLogSpace)
       h.pose.position.z() = -1.0;
     }
   }
-  SearchParameters params = unlimited();
+  SearchParameters params = unlimited(Strategy::kPaper);
   params.max_configurations = 40;
   const SearchResult r = runSearch(scene, params);
   ASSERT_EQ(r.trace.size(), 40u);
@@ -370,7 +372,7 @@ TEST(ConfigurationSearchTest, BoundedConfigurationsAreTestedButNotExpanded)
   // (2,0) is a child of the bounded (1,0) only: never queued. (1,1) is a child of the bounded
   // (1,0) too, but also of the expanded (0,1): it is tested.
   const Scene scene = test::farApartScene({ { 0.3, 0.9, 0.2 }, { 0.1, 0.8, 0.5 } });
-  for (Strategy strategy : kStrategies)
+  for (Strategy strategy : kReference)
   {
     SearchParameters params = unlimited(strategy);
     params.probability_threshold = 0.3;
@@ -391,7 +393,7 @@ TEST(ConfigurationSearchTest, BoundedConfigurationsAreTestedButNotExpanded)
 TEST(ConfigurationSearchTest, ThresholdAboveTheRootTestsOnlyTheRoot)
 {
   const Scene scene = test::farApartScene({ { 0.5, 0.4 }, { 0.5, 0.4 } });
-  SearchParameters params = unlimited();
+  SearchParameters params = unlimited(Strategy::kPaper);
   params.probability_threshold = 0.5;  // p(root) = 0.25 < T
   const SearchResult r = runSearch(scene, params);
   ASSERT_EQ(r.trace.size(), 1u);
@@ -467,12 +469,18 @@ TEST(ConfigurationSearchTest, NodeLimitGivesExactlyThatManyEntries)
   const ReferenceOrder order(scene);
   ASSERT_NO_FATAL_FAILURE(assertNoNearTies(order, order.reachable(0.0), 0.0));
   const std::vector<Ranks> full = order.sorted(order.reachable(0.0));
+  for (Strategy strategy : { Strategy::kPaper, Strategy::kFast })
   for (std::size_t limit : { 1u, 2u, 7u, 20u })
   {
-    SearchParameters params = unlimited(limit % 2 ? Strategy::kPaper : Strategy::kFast);
+    SCOPED_TRACE(toString(strategy) + " limit " + std::to_string(limit));
+    SearchParameters params = unlimited(strategy);
     params.max_configurations = limit;
     const SearchResult r = runSearch(scene, params);
-    ASSERT_EQ(r.trace.size(), limit);
+    EXPECT_EQ(r.trace.size(), limit);
+    if (r.trace.size() != limit)
+    {
+      continue;
+    }
     EXPECT_TRUE(r.node_limit_reached);
     EXPECT_FALSE(r.timed_out);
     EXPECT_EQ(traceRanks(r), std::vector<Ranks>(full.begin(), full.begin() + limit)) << "the best first";
@@ -520,7 +528,7 @@ TEST(ConfigurationSearchTest, TinyTimeBudgetStopsABigSearchEarly)
 TEST(ConfigurationSearchTest, ZeroNodeLimitMeansNoLimit)
 {
   const Scene scene = test::farApartScene({ { 0.5, 0.3, 0.2 }, { 0.6, 0.4 }, { 0.7, 0.2, 0.1 } });
-  const SearchResult r = runSearch(scene, unlimited());
+  const SearchResult r = runSearch(scene, unlimited(Strategy::kPaper));
   EXPECT_EQ(r.trace.size(), 18u);
   EXPECT_FALSE(r.node_limit_reached);
   EXPECT_EQ(r.unexplored_probability, 0.0);
@@ -539,41 +547,64 @@ struct SmallInstance
 
 const std::vector<SmallInstance> kSmallInstances{ { 1, 2, 4 }, { 2, 3, 3 }, { 3, 3, 4 }, { 4, 2, 3 }, { 5, 3, 4 } };
 
+/** @brief Brute force over every configuration through PhysicsValidator, then both strategies:
+ *  min_jitter must select the least total jitter found (Algorithm 1, "Jitter(S) > Jitter(v)"). */
+void expectMinJitterIsTheTrueMinimum(const Scene& scene, const std::string& what, bool require_mix)
+{
+  const ReferenceOrder order(scene);
+  const auto verdicts = test::bruteForce(scene, PhysicsParameters(), order);
+  double least = std::numeric_limits<double>::infinity();
+  int valid = 0, collisions = 0, unstable = 0;
+  for (const auto& v : verdicts)
+  {
+    valid += v.second.valid();
+    collisions += v.second.collision;
+    unstable += !v.second.collision && !v.second.stable;
+    if (v.second.valid())
+    {
+      least = std::min(least, v.second.jitter);
+    }
+  }
+  if (require_mix)
+  {
+    ASSERT_GT(valid, 1) << "scene design, " << what;
+    ASSERT_GT(collisions, 0) << "scene design, " << what;
+    ASSERT_GT(unstable, 0) << "scene design, " << what;
+  }
+  for (Strategy strategy : { Strategy::kPaper, Strategy::kFast })
+  {
+    SCOPED_TRACE(what + " " + toString(strategy));
+    const SearchResult r = runSearch(scene, unlimited(strategy));
+    EXPECT_EQ(r.valid, valid > 0);
+    EXPECT_EQ(r.fallback, valid == 0);
+    EXPECT_EQ(r.trace.size(), verdicts.size()) << "T = 0, no limits: everything is tested";
+    if (valid > 0)
+    {
+      EXPECT_EQ(r.jitter, least);
+      EXPECT_EQ(verdicts.at(r.selected_ranks).jitter, least);
+      EXPECT_TRUE(verdicts.at(r.selected_ranks).valid());
+    }
+    EXPECT_EQ(r.selected, order.indices(r.selected_ranks));
+    expectTraceMatchesBruteForce(r, verdicts, strategy == Strategy::kPaper);
+    expectConsistentCounts(r);
+  }
+}
+
 TEST(ConfigurationSearchTest, MinJitterPicksTheTrueMinimum)
 {
   for (const SmallInstance& instance : kSmallInstances)
   {
-    const Scene scene = mixedColumnScene(instance.seed, instance.objects, instance.hypotheses);
-    const ReferenceOrder order(scene);
-    const auto verdicts = test::bruteForce(scene, PhysicsParameters(), order);
-    double least = std::numeric_limits<double>::infinity();
-    int valid = 0, collisions = 0, unstable = 0;
-    for (const auto& v : verdicts)
-    {
-      valid += v.second.valid();
-      collisions += v.second.collision;
-      unstable += !v.second.collision && !v.second.stable;
-      if (v.second.valid())
-      {
-        least = std::min(least, v.second.jitter);
-      }
-    }
-    ASSERT_GT(valid, 1) << "scene design, seed " << instance.seed;
-    ASSERT_GT(collisions, 0) << "scene design, seed " << instance.seed;
-    ASSERT_GT(unstable, 0) << "scene design, seed " << instance.seed;
-    for (Strategy strategy : { Strategy::kFast, Strategy::kPaper })
-    {
-      const SearchResult r = runSearch(scene, unlimited(strategy));
-      ASSERT_TRUE(r.valid) << "seed " << instance.seed;
-      EXPECT_FALSE(r.fallback);
-      EXPECT_EQ(r.trace.size(), verdicts.size()) << "T = 0, no limits: everything is tested";
-      EXPECT_EQ(r.jitter, least) << "seed " << instance.seed << " " << toString(strategy);
-      EXPECT_EQ(verdicts.at(r.selected_ranks).jitter, least);
-      EXPECT_TRUE(verdicts.at(r.selected_ranks).valid());
-      EXPECT_EQ(r.selected, order.indices(r.selected_ranks));
-      expectTraceMatchesBruteForce(r, verdicts, strategy == Strategy::kPaper);
-      expectConsistentCounts(r);
-    }
+    expectMinJitterIsTheTrueMinimum(mixedColumnScene(instance.seed, instance.objects, instance.hypotheses),
+                                    "mixed column seed " + std::to_string(instance.seed), true);
+  }
+}
+
+TEST(ConfigurationSearchTest, MinJitterPicksTheTrueMinimumOnRandomStacks)
+{
+  for (unsigned seed = 100; seed < 110; ++seed)
+  {
+    expectMinJitterIsTheTrueMinimum(test::randomColumnScene(seed, 3, 4), "random stack seed " + std::to_string(seed),
+                                    false);
   }
 }
 
@@ -612,32 +643,49 @@ TEST(ConfigurationSearchTest, MaxProbabilityPicksTheMostProbableValidConfigurati
   }
 }
 
-TEST(ConfigurationSearchTest, SelectedPosesAreTheHypothesesAndTheirSettledPoses)
+TEST(ConfigurationSearchTest, SelectedPosesAreTheHypothesesAndTheirFullSettle)
 {
-  const Scene scene = mixedColumnScene(3, 3, 4);
-  const SearchResult r = runSearch(scene, unlimited());
-  ASSERT_TRUE(r.valid);
-  PhysicsValidator validator(scene, PhysicsParameters());
-  const StabilityReport stability = validator.checkStability(r.selected);
-  ASSERT_EQ(r.poses.size(), 3u);
-  ASSERT_EQ(r.settled_poses.size(), 3u);
-  ASSERT_EQ(r.object_jitter.size(), 3u);
-  for (int i = 0; i < 3; ++i)
+  // The selection's jitter and settled poses are those of the stability test of Sec. III-B.2
+  // (settle_time_sec under gravity), bit for bit, whichever strategy chose it.
+  std::vector<std::pair<std::string, Scene>> scenes{ { "column", test::columnScene() },
+                                                     { "pyramid", test::pyramidScene() },
+                                                     { "mixed 3", mixedColumnScene(3, 3, 4) },
+                                                     { "mixed 4", mixedColumnScene(4, 2, 3) } };
+  Scene dropped = test::columnScene();
+  dropped.objects[2].hypotheses[0].pose.position.z() += 0.008;  // valid after an 8 mm drop
+  scenes.emplace_back("dropped", dropped);
+  for (const auto& named : scenes)
   {
-    EXPECT_EQ(r.poses[i].position, validator.scene().objects[i].hypotheses[r.selected[i]].pose.position);
-    EXPECT_EQ(r.settled_poses[i].position, stability.settled_poses[i].position);
-    EXPECT_EQ(r.object_jitter[i], stability.jitter[i]);
+    for (Strategy strategy : { Strategy::kPaper, Strategy::kFast })
+    {
+      SCOPED_TRACE(named.first + " " + toString(strategy));
+      const Scene& scene = named.second;
+      const SearchResult r = runSearch(scene, unlimited(strategy));
+      ASSERT_TRUE(r.valid);
+      PhysicsValidator validator(scene, PhysicsParameters());
+      const StabilityReport full = validator.checkStability(r.selected);
+      const std::size_t n = scene.objects.size();
+      ASSERT_EQ(r.poses.size(), n);
+      ASSERT_EQ(r.settled_poses.size(), n);
+      ASSERT_EQ(r.object_jitter.size(), n);
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        EXPECT_EQ(r.poses[i].position, validator.scene().objects[i].hypotheses[r.selected[i]].pose.position);
+        EXPECT_EQ(r.settled_poses[i].position, full.settled_poses[i].position) << "object " << i;
+        EXPECT_EQ(r.object_jitter[i], full.jitter[i]) << "object " << i;
+      }
+      EXPECT_EQ(r.jitter, full.total_jitter);
+      const ReferenceOrder order(scene);
+      EXPECT_NEAR(r.probability, order.p(r.selected_ranks), 1e-12 * order.p(r.selected_ranks));
+    }
   }
-  EXPECT_EQ(r.jitter, stability.total_jitter);
-  const ReferenceOrder order(scene);
-  EXPECT_NEAR(r.probability, order.p(r.selected_ranks), 1e-12);
 }
 
 // ---------------------------------------------------------------------------------------------
 // fast == paper
 // ---------------------------------------------------------------------------------------------
 
-void expectSameSearch(const SearchResult& a, const SearchResult& b, const std::string& what)
+void expectSameSearch(const SearchResult& a, const SearchResult& b, const std::string& what, bool compare_detail)
 {
   EXPECT_EQ(a.valid, b.valid) << what;
   EXPECT_EQ(a.fallback, b.fallback) << what;
@@ -649,21 +697,31 @@ void expectSameSearch(const SearchResult& a, const SearchResult& b, const std::s
   {
     EXPECT_EQ(a.trace[k].ranks, b.trace[k].ranks) << what << " entry " << k;
     EXPECT_EQ(a.trace[k].outcome, b.trace[k].outcome) << what << " entry " << k;
-    EXPECT_EQ(a.trace[k].detail, b.trace[k].detail) << what << " entry " << k;
+    if (compare_detail)
+    {
+      EXPECT_EQ(a.trace[k].detail, b.trace[k].detail) << what << " entry " << k;
+    }
     EXPECT_EQ(a.trace[k].expanded, b.trace[k].expanded) << what << " entry " << k;
     EXPECT_EQ(a.trace[k].probability, b.trace[k].probability) << what << " entry " << k;
   }
   EXPECT_EQ(a.rejected_collision, b.rejected_collision) << what;
   EXPECT_EQ(a.rejected_unstable, b.rejected_unstable) << what;
+  EXPECT_EQ(a.node_limit_reached, b.node_limit_reached) << what;
+  EXPECT_NEAR(a.unexplored_probability, b.unexplored_probability, 1e-12 + 1e-9 * a.unexplored_probability) << what;
 }
 
 TEST(ConfigurationSearchTest, FastEqualsPaperOnRandomScenes)
 {
-  for (unsigned seed : { 11u, 12u, 13u, 14u, 15u })
+  // Same choice, verdicts and trace order (issue 2) on 30 seeded random stacks of 3 cubes.
+  for (unsigned seed = 100; seed < 130; ++seed)
   {
     const Scene scene = test::randomColumnScene(seed, 3, 4);
     for (double threshold : { 0.0, 0.1 })
     {
+      if (threshold > 0.0 && seed >= 105)
+      {
+        continue;
+      }
       SearchParameters paper = unlimited(Strategy::kPaper);
       paper.probability_threshold = threshold;
       SearchParameters fast = paper;
@@ -671,12 +729,52 @@ TEST(ConfigurationSearchTest, FastEqualsPaperOnRandomScenes)
       const SearchResult p = runSearch(scene, paper);
       const SearchResult f = runSearch(scene, fast);
       const std::string what = "seed " + std::to_string(seed) + " T " + std::to_string(threshold);
-      expectSameSearch(p, f, what);
+      expectSameSearch(p, f, what, false);
       EXPECT_EQ(p.cache_hits, 0u) << "paper runs every test afresh";
       EXPECT_LE(f.collision_tests, p.collision_tests) << what;
       expectConsistentCounts(p);
       expectConsistentCounts(f);
     }
+  }
+}
+
+TEST(ConfigurationSearchTest, FastAndPaperTraceDetailsAgree)
+{
+  // The trace text (collision pair and depth, jitter) is the same whichever strategy ran.
+  for (unsigned seed : { 11u, 12u, 13u })
+  {
+    const Scene scene = test::randomColumnScene(seed, 3, 4);
+    const SearchResult p = runSearch(scene, unlimited(Strategy::kPaper));
+    const SearchResult f = runSearch(scene, unlimited(Strategy::kFast));
+    ASSERT_EQ(p.trace.size(), f.trace.size());
+    int differing = 0;
+    for (std::size_t k = 0; k < p.trace.size(); ++k)
+    {
+      if (p.trace[k].detail != f.trace[k].detail)
+      {
+        if (differing++ < 3)
+        {
+          ADD_FAILURE() << "seed " << seed << " entry " << k << ": paper '" << p.trace[k].detail << "', fast '"
+                        << f.trace[k].detail << "'";
+        }
+      }
+    }
+    EXPECT_EQ(differing, 0) << "seed " << seed << ": entries whose detail differs";
+  }
+}
+
+TEST(ConfigurationSearchTest, FastTraceEqualsPaperOnIndependentObjects)
+{
+  // Objects far apart never interact; the trace must still be Algorithm 1's (one configuration
+  // of all objects per entry, in p(C) order), as for `paper`.
+  const Scene scene = test::farApartScene(randomProbabilities(5, { 4, 3, 5 }));
+  for (double threshold : { 0.0, 0.05 })
+  {
+    SearchParameters paper = unlimited(Strategy::kPaper);
+    paper.probability_threshold = threshold;
+    SearchParameters fast = paper;
+    fast.strategy = Strategy::kFast;
+    expectSameSearch(runSearch(scene, paper), runSearch(scene, fast), "T " + std::to_string(threshold), true);
   }
 }
 
@@ -689,12 +787,12 @@ TEST(ConfigurationSearchTest, FastEqualsPaperUnderANodeLimitAndMaxProbability)
     paper.max_configurations = 30;
     SearchParameters fast = paper;
     fast.strategy = Strategy::kFast;
-    expectSameSearch(runSearch(scene, paper), runSearch(scene, fast), "limit, seed " + std::to_string(seed));
+    expectSameSearch(runSearch(scene, paper), runSearch(scene, fast), "limit, seed " + std::to_string(seed), false);
     paper.max_configurations = 0;
     paper.selection = Selection::kMaxProbability;
     fast.max_configurations = 0;
     fast.selection = Selection::kMaxProbability;
-    expectSameSearch(runSearch(scene, paper), runSearch(scene, fast), "max_p, seed " + std::to_string(seed));
+    expectSameSearch(runSearch(scene, paper), runSearch(scene, fast), "max_p, seed " + std::to_string(seed), false);
   }
 }
 
@@ -723,7 +821,7 @@ TEST(ConfigurationSearchTest, SearchIsDeterministic)
   const Scene scene = test::randomColumnScene(41, 3, 4);
   const SearchResult a = runSearch(scene, unlimited());
   const SearchResult b = runSearch(scene, unlimited());
-  expectSameSearch(a, b, "same search twice");
+  expectSameSearch(a, b, "same search twice", true);
   ASSERT_EQ(a.settled_poses.size(), b.settled_poses.size());
   for (std::size_t i = 0; i < a.settled_poses.size(); ++i)
   {

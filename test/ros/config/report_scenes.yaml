@@ -1,0 +1,7 @@
+# Overlay of the node's rostests (loaded after config/default.yaml): the peg's block as a
+# configured static object, far from the other test scenes.
+static_world:
+  - {id: hole_block, model: square_hole_block, pose: {position: [1.0, 0.0, 0.0]}}
+# Generous budget: every test scene is exhausted in well under a second, and a slow CI machine
+# must not turn an exhausted search into a timed-out one.
+time_budget_sec: 20.0

@@ -1,0 +1,133 @@
+// Markers of the map and of the hypotheses (no roscore needed).
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "physics_mapper/ros/marker_builder.h"
+
+namespace physics_mapper
+{
+namespace
+{
+using visualization_msgs::Marker;
+
+/** Two cubes, the second with two hypotheses; the search tested (0,0) collision, (0,1) valid. */
+class MarkerBuilderTest : public ::testing::Test
+{
+protected:
+  MarkerBuilderTest()
+  {
+    core::SceneObject a;
+    a.id = "a";
+    a.model = core::ObjectModel::cube("cube", 0.2, 1.0);
+    a.model.color = {{0.1F, 0.2F, 0.3F, 1.0F}};
+    a.hypotheses = {core::Hypothesis(core::Pose::fromXyzRpy(0, 0, 0.1, 0, 0, 0), 1.0)};
+    core::SceneObject b = a;
+    b.id = "b";
+    b.hypotheses = {core::Hypothesis(core::Pose::fromXyzRpy(0, 0, 0.28, 0, 0, 0), 0.4),   // rank 1 (as sent 0)
+                    core::Hypothesis(core::Pose::fromXyzRpy(0, 0, 0.3, 0, 0, 0), 0.35),   // rank 2
+                    core::Hypothesis(core::Pose::fromXyzRpy(0, 0, 0.6, 0, 0, 0), 0.6)};   // rank 0
+    scene_.objects = {a, b};
+    core::StaticObject block;
+    block.id = "block";
+    block.primitives = {core::Primitive::box(0.5, 0.5, 0.1), core::Primitive::capsule(0.05, 0.2)};
+    scene_.static_world.objects = {block};
+
+    result_.valid = true;
+    result_.selected = {0, 1};
+    result_.selected_ranks = {0, 2};
+    result_.poses = {a.hypotheses[0].pose, b.hypotheses[1].pose};
+    result_.settled_poses = {a.hypotheses[0].pose, core::Pose::fromXyzRpy(0, 0, 0.25, 0, 0, 0)};
+    core::TraceEntry root;
+    root.ranks = {0, 0};
+    root.outcome = core::Outcome::kUnstable;
+    core::TraceEntry second;
+    second.ranks = {0, 1};
+    second.outcome = core::Outcome::kCollision;
+    core::TraceEntry chosen;
+    chosen.ranks = {0, 2};
+    chosen.outcome = core::Outcome::kValid;
+    result_.trace = {root, second, chosen};
+  }
+
+  core::Scene scene_;
+  core::SearchResult result_;
+  const ros::Time stamp_{5.0};
+};
+
+const Marker* find(const visualization_msgs::MarkerArray& array, const std::string& ns, int id)
+{
+  for (const Marker& m : array.markers)
+  {
+    if (m.ns == ns && m.id == id)
+    {
+      return &m;
+    }
+  }
+  return nullptr;
+}
+
+TEST_F(MarkerBuilderTest, MapStartsWithDeleteAllAndHasStableKeys)
+{
+  const visualization_msgs::MarkerArray map = MarkerBuilder("map").mapMarkers(scene_, result_, {"a", "b"}, stamp_);
+  ASSERT_FALSE(map.markers.empty());
+  EXPECT_EQ(map.markers[0].action, Marker::DELETEALL);
+  std::set<std::pair<std::string, int>> keys;
+  for (std::size_t k = 1; k < map.markers.size(); ++k)
+  {
+    const Marker& m = map.markers[k];
+    EXPECT_EQ(m.action, Marker::ADD);
+    EXPECT_EQ(m.header.frame_id, "map");
+    EXPECT_EQ(m.header.stamp, stamp_);
+    EXPECT_TRUE(keys.insert({m.ns, m.id}).second) << "duplicate key " << m.ns << " " << m.id;
+  }
+  const Marker* a = find(map, "a", 0);
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->type, Marker::CUBE);
+  EXPECT_DOUBLE_EQ(a->scale.x, 0.2);
+  EXPECT_FLOAT_EQ(a->color.b, 0.3F);
+  EXPECT_DOUBLE_EQ(find(map, "b", 0)->pose.position.z, 0.3);
+  const Marker* label = find(map, "b/label", 0);
+  ASSERT_NE(label, nullptr);
+  EXPECT_EQ(label->type, Marker::TEXT_VIEW_FACING);
+  EXPECT_NE(label->text.find("b"), std::string::npos);
+  // b settles 5 cm lower: a ghost; a does not move: none.
+  const Marker* ghost = find(map, "b/settled", 0);
+  ASSERT_NE(ghost, nullptr);
+  EXPECT_DOUBLE_EQ(ghost->pose.position.z, 0.25);
+  EXPECT_LT(ghost->color.a, 1.0F);
+  EXPECT_EQ(find(map, "a/settled", 0), nullptr);
+  // The static block: a box, and a capsule as a cylinder plus two spheres.
+  EXPECT_EQ(find(map, "static/block", 0)->type, Marker::CUBE);
+  EXPECT_EQ(find(map, "static/block", MarkerBuilder::kPartsPerPrimitive)->type, Marker::CYLINDER);
+  EXPECT_EQ(find(map, "static/block", MarkerBuilder::kPartsPerPrimitive + 1)->type, Marker::SPHERE);
+  EXPECT_EQ(find(map, "static/block", MarkerBuilder::kPartsPerPrimitive + 2)->type, Marker::SPHERE);
+}
+
+TEST_F(MarkerBuilderTest, HypothesisOutcomesFollowTheTrace)
+{
+  const auto outcomes = MarkerBuilder::hypothesisOutcomes(scene_, result_);
+  using O = MarkerBuilder::HypothesisOutcome;
+  EXPECT_EQ(outcomes[0][0], O::kSelected);
+  EXPECT_EQ(outcomes[1][2], O::kUnstable);   // rank 0 of b: only in the unstable root
+  EXPECT_EQ(outcomes[1][0], O::kCollision);  // rank 1 of b
+  EXPECT_EQ(outcomes[1][1], O::kSelected);   // rank 2 of b, valid and selected
+}
+
+TEST_F(MarkerBuilderTest, EveryHypothesisIsDrawnTranslucent)
+{
+  const visualization_msgs::MarkerArray array = MarkerBuilder("map").hypothesisMarkers(scene_, result_, stamp_);
+  ASSERT_EQ(array.markers.size(), 1U + 4U);
+  EXPECT_EQ(array.markers[0].action, Marker::DELETEALL);
+  const Marker* b2 = find(array, "b/hypotheses", 2 * MarkerBuilder::kIdsPerHypothesis);
+  ASSERT_NE(b2, nullptr);
+  EXPECT_DOUBLE_EQ(b2->pose.position.z, 0.6);
+  EXPECT_FLOAT_EQ(b2->color.a, MarkerBuilder::kHypothesisAlpha);
+  const std_msgs::ColorRGBA unstable = MarkerBuilder::outcomeColor(MarkerBuilder::HypothesisOutcome::kUnstable);
+  EXPECT_FLOAT_EQ(b2->color.r, unstable.r);
+  EXPECT_FLOAT_EQ(b2->color.g, unstable.g);
+}
+
+}  // namespace
+}  // namespace physics_mapper

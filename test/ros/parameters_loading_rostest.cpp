@@ -1,0 +1,104 @@
+// loadParameters() against the parameter server (rostest: parameters_loading.test).
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include "physics_mapper/ros/parameters.h"
+
+namespace physics_mapper
+{
+namespace
+{
+std::string loadError(const std::string& ns)
+{
+  try
+  {
+    loadParameters(ros::NodeHandle("~" + ns));
+  }
+  catch (const ParameterError& error)
+  {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(ParametersLoading, EveryShippedConfigurationLoadsAndValidates)
+{
+  std::vector<std::string> namespaces;
+  ASSERT_TRUE(ros::param::get("~config_namespaces", namespaces));
+  ASSERT_FALSE(namespaces.empty());
+  for (const std::string& ns : namespaces)
+  {
+    NodeParameters p;
+    EXPECT_NO_THROW(p = loadParameters(ros::NodeHandle("~" + ns))) << ns << ": " << loadError(ns);
+    EXPECT_EQ(p.validate(), "") << ns;
+  }
+}
+
+TEST(ParametersLoading, DefaultYamlMatchesTheStructDefaults)
+{
+  const NodeParameters loaded = loadParameters(ros::NodeHandle("~default"));
+  const NodeParameters defaults;
+  EXPECT_EQ(loaded.world_frame, defaults.world_frame);
+  EXPECT_DOUBLE_EQ(loaded.search.probability_threshold, defaults.search.probability_threshold);
+  EXPECT_DOUBLE_EQ(loaded.search.time_budget_sec, defaults.search.time_budget_sec);
+  EXPECT_EQ(loaded.search.max_configurations, defaults.search.max_configurations);
+  EXPECT_EQ(loaded.search.selection, defaults.search.selection);
+  EXPECT_EQ(loaded.search.strategy, defaults.search.strategy);
+  EXPECT_DOUBLE_EQ(loaded.physics.penetration_threshold_m, defaults.physics.penetration_threshold_m);
+  EXPECT_DOUBLE_EQ(loaded.physics.jitter_threshold, defaults.physics.jitter_threshold);
+  EXPECT_DOUBLE_EQ(loaded.physics.settle_time_sec, defaults.physics.settle_time_sec);
+  EXPECT_DOUBLE_EQ(loaded.physics.time_step_sec, defaults.physics.time_step_sec);
+  EXPECT_DOUBLE_EQ(loaded.max_hypothesis_age_sec, defaults.max_hypothesis_age_sec);
+  EXPECT_DOUBLE_EQ(loaded.max_rate_hz, defaults.max_rate_hz);
+  EXPECT_EQ(loaded.ground_plane, defaults.ground_plane);
+  // The shipped models, including the two generated static compounds.
+  for (const char* name : {"cube_20cm", "cube_10cm", "sphere_5cm", "peg", "can", "square_hole_block", "v_groove"})
+  {
+    EXPECT_EQ(loaded.object_models.count(name), 1U) << name;
+  }
+  EXPECT_EQ(loaded.object_models.at("square_hole_block").primitives.size(), 4U);
+  EXPECT_EQ(loaded.object_models.at("v_groove").primitives.size(), 2U);
+}
+
+TEST(ParametersLoading, ConfiguredStaticWorld)
+{
+  const NodeParameters p = loadParameters(ros::NodeHandle("~report_scenes"));
+  ASSERT_EQ(p.static_world.size(), 1U);
+  EXPECT_EQ(p.static_world[0].id, "hole_block");
+  EXPECT_DOUBLE_EQ(p.static_world[0].pose.position.x(), 1.0);
+  EXPECT_EQ(p.staticWorld().objects.size(), 1U);
+}
+
+TEST(ParametersLoading, BadValuesNameTheirFullKey)
+{
+  const std::string ns = ros::this_node::getName();
+  std::string error = loadError("bad_model");
+  EXPECT_NE(error.find(ns + "/bad_model/object_models/cube/primitives[0]/dimensions"), std::string::npos) << error;
+  error = loadError("bad_static");
+  EXPECT_NE(error.find(ns + "/bad_static/static_world[0]/model"), std::string::npos) << error;
+  error = loadError("bad_type");
+  EXPECT_NE(error.find(ns + "/bad_type/time_budget_sec"), std::string::npos) << error;
+
+  ros::param::set("~bad_range/max_rate_hz", -2.0);
+  error = loadError("bad_range");
+  EXPECT_NE(error.find(ns + "/bad_range/max_rate_hz"), std::string::npos) << error;
+  ros::param::set("~bad_selection/selection", "best");
+  error = loadError("bad_selection");
+  EXPECT_NE(error.find(ns + "/bad_selection/selection"), std::string::npos) << error;
+  ros::param::set("~bad_threshold/jitter_threshold", 0.0);
+  error = loadError("bad_threshold");
+  EXPECT_NE(error.find(ns + "/bad_threshold/jitter_threshold"), std::string::npos) << error;
+}
+
+}  // namespace
+}  // namespace physics_mapper
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "parameters_loading");
+  return RUN_ALL_TESTS();
+}

@@ -1,0 +1,221 @@
+// SceneHypotheses -> core::Scene with checks and frame transforms (no roscore needed).
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "physics_mapper/core/input_check.h"
+#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/ros/scene_converter.h"
+
+namespace physics_mapper
+{
+namespace
+{
+geometry_msgs::Pose at(double x, double y, double z)
+{
+  geometry_msgs::Pose pose;
+  pose.position.x = x;
+  pose.position.y = y;
+  pose.position.z = z;
+  pose.orientation.w = 1.0;
+  return pose;
+}
+
+ObjectHypotheses object(const std::string& id, const std::string& model, std::vector<double> heights,
+                        const std::string& frame = "")
+{
+  ObjectHypotheses o;
+  o.header.frame_id = frame;
+  o.object_id = id;
+  o.model = model;
+  for (double z : heights)
+  {
+    PoseHypothesis h;
+    h.pose = at(0, 0, z);
+    h.probability = 1.0 / heights.size();
+    o.hypotheses.push_back(h);
+  }
+  return o;
+}
+
+class SceneConverterTest : public ::testing::Test
+{
+protected:
+  SceneConverterTest()
+  {
+    models_["cube"] = core::ObjectModel::cube("cube", 0.2, 1.0);
+    models_["cube"].color = {{1.0F, 0.0F, 0.0F, 1.0F}};
+    core::StaticObject shelf;
+    shelf.id = "shelf";
+    shelf.primitives = {core::Primitive::box(1, 1, 0.1)};
+    world_.objects = {shelf};
+    scene_.header.frame_id = "map";
+    scene_.objects = {object("a", "cube", {0.1, 0.2}), object("b", "cube", {0.3})};
+  }
+
+  /** @brief Throws unless the converter asks for camera -> map, which is 1 m up. */
+  TransformLookup cameraLookup()
+  {
+    return [this](const std::string& target, const std::string& source, const ros::Time& stamp) {
+      ++lookups_;
+      last_stamp_ = stamp;
+      if (target == "map" && source == "camera")
+      {
+        return core::Pose::fromXyzRpy(0, 0, 1.0, 0, 0, M_PI / 2);
+      }
+      throw TransformError("no transform from '" + source + "' to '" + target + "'");
+    };
+  }
+
+  core::InputError errorOf(const SceneHypotheses& scene)
+  {
+    try
+    {
+      SceneConverter(models_, world_, "map").convert(scene, cameraLookup());
+    }
+    catch (const core::InputError& error)
+    {
+      return error;
+    }
+    ADD_FAILURE() << "no InputError";
+    return core::InputError("", -1, "", "");
+  }
+
+  ModelLibrary models_;
+  core::StaticWorld world_;
+  SceneHypotheses scene_;
+  int lookups_ = 0;
+  ros::Time last_stamp_;
+};
+
+TEST_F(SceneConverterTest, ConvertsInTheWorldFrameWithoutLookups)
+{
+  const core::Scene scene = SceneConverter(models_, world_, "map").convert(scene_, cameraLookup());
+  EXPECT_EQ(lookups_, 0);
+  ASSERT_EQ(scene.objects.size(), 2U);
+  EXPECT_EQ(scene.objects[0].id, "a");
+  EXPECT_EQ(scene.objects[0].model.name, "cube");
+  EXPECT_FLOAT_EQ(scene.objects[0].model.color[0], 1.0F);
+  ASSERT_EQ(scene.objects[0].hypotheses.size(), 2U);
+  EXPECT_DOUBLE_EQ(scene.objects[0].hypotheses[1].pose.position.z(), 0.2);
+  EXPECT_DOUBLE_EQ(scene.objects[0].hypotheses[1].probability, 0.5);
+  ASSERT_EQ(scene.static_world.objects.size(), 1U);  // the configured shelf
+  EXPECT_TRUE(scene.static_world.ground_plane);
+  EXPECT_EQ(SceneConverter::objectIds(scene_), (std::vector<std::string>{"a", "b"}));
+}
+
+TEST_F(SceneConverterTest, TransformsObjectsAndStaticObjects)
+{
+  scene_.header.frame_id = "camera";
+  scene_.header.stamp = ros::Time(42, 0);
+  scene_.objects[1].header.frame_id = "map";  // its own frame wins over the scene's
+  scene_.objects[0].hypotheses[0].pose = at(1.0, 0.0, -0.9);
+  StaticObject table;
+  table.object_id = "table";
+  table.model = "cube";
+  table.pose = at(2.0, 0.0, -1.0);
+  scene_.static_objects = {table};
+  const core::Scene scene = SceneConverter(models_, world_, "map").convert(scene_, cameraLookup());
+  EXPECT_EQ(last_stamp_, ros::Time(42, 0));
+  // camera x is map y (yaw 90 degrees), camera z + 1 is map z.
+  const core::Pose& h = scene.objects[0].hypotheses[0].pose;
+  EXPECT_NEAR(h.position.x(), 0.0, 1e-12);
+  EXPECT_NEAR(h.position.y(), 1.0, 1e-12);
+  EXPECT_NEAR(h.position.z(), 0.1, 1e-12);
+  EXPECT_NEAR(std::abs(h.orientation.z()), std::sqrt(0.5), 1e-12);
+  EXPECT_DOUBLE_EQ(scene.objects[1].hypotheses[0].pose.position.z(), 0.3);
+  ASSERT_EQ(scene.static_world.objects.size(), 2U);
+  EXPECT_EQ(scene.static_world.objects[1].id, "table");
+  EXPECT_NEAR(scene.static_world.objects[1].pose.position.y(), 2.0, 1e-12);
+  EXPECT_NEAR(scene.static_world.objects[1].pose.position.z(), 0.0, 1e-12);
+}
+
+TEST_F(SceneConverterTest, FailedLookupIsATransformError)
+{
+  scene_.objects[1].header.frame_id = "nowhere";
+  EXPECT_THROW(SceneConverter(models_, world_, "map").convert(scene_, cameraLookup()), TransformError);
+}
+
+TEST_F(SceneConverterTest, InlineShapesAndMass)
+{
+  ObjectHypotheses o = object("ball", "", {0.05});
+  shape_msgs::SolidPrimitive sphere;
+  sphere.type = shape_msgs::SolidPrimitive::SPHERE;
+  sphere.dimensions = {0.05};
+  o.shapes = {sphere};
+  o.shape_poses = {at(0, 0, 0)};
+  o.mass = 0.25;
+  scene_.objects.push_back(o);
+  const core::Scene scene = SceneConverter(models_, world_, "map").convert(scene_, cameraLookup());
+  EXPECT_EQ(scene.objects[2].model.primitives.size(), 1U);
+  EXPECT_DOUBLE_EQ(scene.objects[2].model.mass, 0.25);
+}
+
+TEST_F(SceneConverterTest, RejectsBadInputNamingObjectHypothesisAndField)
+{
+  SceneHypotheses s = scene_;
+  s.objects[1].hypotheses[0].probability = -0.5;
+  core::InputError e = errorOf(s);
+  EXPECT_EQ(e.object(), "b");
+  EXPECT_EQ(e.hypothesis(), 0);
+  EXPECT_EQ(e.field(), "probability");
+
+  s = scene_;
+  s.objects[0].hypotheses[1].pose.orientation.w = 0.0;
+  e = errorOf(s);
+  EXPECT_EQ(e.object(), "a");
+  EXPECT_EQ(e.hypothesis(), 1);
+  EXPECT_EQ(e.field(), "pose.orientation");
+
+  s = scene_;
+  s.objects[0].hypotheses.clear();
+  EXPECT_EQ(errorOf(s).field(), "hypotheses");
+
+  s = scene_;
+  s.objects[1].object_id = "a";
+  e = errorOf(s);
+  EXPECT_EQ(e.field(), "object_id");
+  EXPECT_NE(std::string(e.what()).find("duplicated"), std::string::npos);
+
+  s = scene_;
+  s.objects[1].model = "sofa";
+  e = errorOf(s);
+  EXPECT_EQ(e.field(), "model");
+  EXPECT_NE(std::string(e.what()).find("known: cube"), std::string::npos);
+
+  s = scene_;
+  s.header.frame_id = "";
+  EXPECT_EQ(errorOf(s).field(), "header.frame_id (and the scene's)");
+
+  s = scene_;
+  s.objects.clear();
+  EXPECT_EQ(errorOf(s).field(), "scene.objects");
+
+  s = scene_;
+  s.objects.assign(core::InputCheck::kMaxObjects + 1, s.objects[0]);
+  EXPECT_EQ(errorOf(s).field(), "scene.objects");
+
+  s = scene_;
+  s.objects[0].mass = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(errorOf(s).field(), "mass");
+
+  s = scene_;
+  for (PoseHypothesis& h : s.objects[0].hypotheses)
+  {
+    h.probability = 0.0;
+  }
+  EXPECT_EQ(errorOf(s).field(), "hypotheses.probability");
+
+  s = scene_;
+  StaticObject clash;
+  clash.object_id = "shelf";  // the configured static object's id
+  clash.model = "cube";
+  clash.pose = at(0, 0, 0);
+  s.static_objects = {clash};
+  EXPECT_EQ(errorOf(s).field(), "static_objects[0].object_id");
+}
+
+}  // namespace
+}  // namespace physics_mapper

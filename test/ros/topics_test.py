@@ -1,0 +1,197 @@
+#!/usr/bin/python3
+"""rostest: physics_mapper_node driven through its topics only.
+
+Hypotheses go in on the per-object topics and on ~scene_hypotheses (in a camera frame); the
+test reads ~result, ~map_markers, ~hypothesis_markers, the selected frames on tf and
+/diagnostics. Inputs are republished until the expected result arrives, as a perception
+pipeline keeps publishing, so that no assertion depends on timing.
+"""
+import math
+import threading
+import unittest
+
+import rospy
+import rostest
+import tf2_ros
+from diagnostic_msgs.msg import DiagnosticArray
+from visualization_msgs.msg import Marker, MarkerArray
+
+import scenes
+from physics_mapper.msg import ConfigurationResult, ObjectHypotheses, SceneHypotheses
+
+NODE = '/physics_mapper'
+WAIT_SEC = 60.0
+
+
+class Latest(object):
+    """Keeps every message of a topic; wait() returns the first one satisfying a predicate."""
+
+    def __init__(self, topic, msg_type):
+        self.messages = []
+        self.condition = threading.Condition()
+        self.subscriber = rospy.Subscriber(topic, msg_type, self.callback, queue_size=50)
+
+    def callback(self, msg):
+        with self.condition:
+            self.messages.append(msg)
+            self.condition.notify_all()
+
+    def find(self, predicate):
+        with self.condition:
+            for msg in reversed(self.messages):
+                if predicate(msg):
+                    return msg
+        return None
+
+    def wait(self, predicate, timeout=1.0):
+        deadline = rospy.get_time() + timeout
+        with self.condition:
+            while not rospy.is_shutdown():
+                for msg in reversed(self.messages):
+                    if predicate(msg):
+                        return msg
+                remaining = deadline - rospy.get_time()
+                if remaining <= 0:
+                    return None
+                self.condition.wait(min(remaining, 0.1))
+        return None
+
+
+def publish_until(publish, latest, predicate, attempts=int(WAIT_SEC)):
+    """Publishes, waits up to a second for a matching message; repeats."""
+    for _ in range(attempts):
+        publish()
+        msg = latest.wait(predicate, timeout=1.0)
+        if msg is not None:
+            return msg
+    return None
+
+
+def has_ids(ids, status=ConfigurationResult.SUCCESS):
+    return lambda r: r.status == status and set(ids) <= set(r.object_ids)
+
+
+class TopicsTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('topics_test')
+        cls.tf_buffer = tf2_ros.Buffer()
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
+        cls.results = Latest(NODE + '/result', ConfigurationResult)
+        cls.map_markers = Latest(NODE + '/map_markers', MarkerArray)
+        cls.hypothesis_markers = Latest(NODE + '/hypothesis_markers', MarkerArray)
+        cls.diagnostics = Latest('/diagnostics', DiagnosticArray)
+        cls.object_pubs = [rospy.Publisher('/perception/cube_%d' % i, ObjectHypotheses, queue_size=5)
+                           for i in range(3)]
+        cls.scene_pub = rospy.Publisher(NODE + '/scene_hypotheses', SceneHypotheses, queue_size=5)
+
+    def test_1_per_object_topics_give_result_markers_and_tf(self):
+        stack = scenes.stack()
+
+        def publish():
+            for pub, o in zip(self.object_pubs, stack.objects):
+                o.header.frame_id = 'map'
+                o.header.stamp = rospy.Time.now()
+                pub.publish(o)
+
+        ids = ['cube_0', 'cube_1', 'cube_2']
+        result = publish_until(publish, self.results, has_ids(ids))
+        self.assertIsNotNone(result, 'no SUCCESS result with %s' % ids)
+        index = {object_id: k for k, object_id in enumerate(result.object_ids)}
+        self.assertEqual([result.selected[index[i]] for i in ids], scenes.STACK_SELECTED, result.message)
+        self.assertEqual(result.header.frame_id, 'map')
+
+        # Map markers: DELETEALL first, then each cube in its model colour and a label.
+        markers = self.map_markers.wait(lambda a: any(m.ns == 'cube_2' for m in a.markers), WAIT_SEC)
+        self.assertIsNotNone(markers)
+        self.assertEqual(markers.markers[0].action, Marker.DELETEALL)
+        by_key = {(m.ns, m.id): m for m in markers.markers[1:]}
+        for object_id, z in zip(ids, (0.1, 0.3, 0.5)):
+            cube = by_key[(object_id, 0)]
+            self.assertEqual(cube.type, Marker.CUBE)
+            self.assertAlmostEqual(cube.pose.position.z, z, places=6)
+            self.assertAlmostEqual(cube.scale.x, 0.2)
+            self.assertAlmostEqual(cube.color.b, 0.9, places=5)  # cube_20cm's colour
+            self.assertIn(object_id, by_key[(object_id + '/label', 0)].text)
+
+        # Hypothesis markers: all 2 + 3 + 3 hypotheses, translucent.
+        hypotheses = self.hypothesis_markers.wait(
+            lambda a: sum(1 for m in a.markers if m.ns.startswith('cube_')) == 8, WAIT_SEC)
+        self.assertIsNotNone(hypotheses)
+        self.assertEqual(hypotheses.markers[0].action, Marker.DELETEALL)
+        for m in hypotheses.markers[1:]:
+            self.assertLess(m.color.a, 0.5)
+
+        # tf: world_frame -> object_id at the selected pose, stamped with the input stamp.
+        transform = self.tf_buffer.lookup_transform('map', 'cube_2', result.header.stamp, rospy.Duration(WAIT_SEC))
+        self.assertAlmostEqual(transform.transform.translation.z, 0.5, places=6)
+        self.assertAlmostEqual(transform.transform.translation.x, 0.0, places=6)
+
+    def test_2_scene_in_camera_frame_is_transformed(self):
+        # A second stack at map x = 3, given in the camera frame: p_camera = (y, 0.5 - x, z - 1)
+        # and the orientation yawed by -90 degrees (see topics.test).
+        self.tf_buffer.lookup_transform('map', 'camera', rospy.Time(0), rospy.Duration(WAIT_SEC))
+        scene = scenes.stack(frame='camera', offset=(3.0, 0.0, 0.0))
+        s = math.sqrt(0.5)
+        for o in scene.objects:
+            o.object_id = 'cam_' + o.object_id
+            for h in o.hypotheses:
+                x, y, z = h.pose.position.x, h.pose.position.y, h.pose.position.z
+                h.pose.position.x, h.pose.position.y, h.pose.position.z = y, 0.5 - x, z - 1.0
+                h.pose.orientation.z, h.pose.orientation.w = -s, s
+
+        def publish():
+            scene.header.stamp = rospy.Time.now()
+            self.scene_pub.publish(scene)
+
+        ids = ['cam_cube_0', 'cam_cube_1', 'cam_cube_2']
+        result = publish_until(publish, self.results, has_ids(ids))
+        self.assertIsNotNone(result, 'no SUCCESS result with %s' % ids)
+        index = {object_id: k for k, object_id in enumerate(result.object_ids)}
+        self.assertEqual([result.selected[index[i]] for i in ids], scenes.STACK_SELECTED, result.message)
+        for object_id, z in zip(ids, (0.1, 0.3, 0.5)):
+            p = result.poses[index[object_id]]
+            self.assertAlmostEqual(p.position.x, 3.0, places=6)
+            self.assertAlmostEqual(p.position.y, 0.0, places=6)
+            self.assertAlmostEqual(p.position.z, z, places=6)
+            self.assertAlmostEqual(abs(p.orientation.w), 1.0, places=6)
+        transform = self.tf_buffer.lookup_transform('map', 'cam_cube_1', result.header.stamp,
+                                                    rospy.Duration(WAIT_SEC))
+        self.assertAlmostEqual(transform.transform.translation.x, 3.0, places=6)
+        self.assertAlmostEqual(transform.transform.translation.z, 0.3, places=6)
+
+    def test_3_stale_hypotheses_are_dropped(self):
+        fresh = scenes.obj('fresh_cube', 'cube_20cm', [((-3.0, 0.0, 0.1), 1.0)], frame='map')
+        stale = scenes.obj('stale_cube', 'cube_20cm', [((-3.0, 2.0, 0.1), 1.0)], frame='map')
+        scene = scenes.scene([fresh, stale])
+
+        def publish():
+            now = rospy.Time.now()
+            fresh.header.stamp = now
+            stale.header.stamp = now - rospy.Duration(1000.0)  # beyond max_hypothesis_age_sec
+            scene.header.stamp = now
+            self.scene_pub.publish(scene)
+
+        result = publish_until(publish, self.results, has_ids(['fresh_cube']))
+        self.assertIsNotNone(result)
+        self.assertNotIn('stale_cube', result.object_ids)
+
+    def test_4_diagnostics(self):
+        def ours(array):
+            return any(s.name.endswith('search') and s.hardware_id == 'none' for s in array.status)
+
+        array = self.diagnostics.wait(ours, WAIT_SEC)
+        self.assertIsNotNone(array)
+        by_name = {s.name.split(': ', 1)[-1]: s for s in array.status}
+        self.assertIn('input', by_name)
+        self.assertIn('input rate', by_name)
+        keys = {kv.key for kv in by_name['input'].values}
+        self.assertIn('inputs skipped (superseded, latest wins)', keys)
+        self.assertIn('inputs received', keys)
+        search_keys = {kv.key for kv in by_name['search'].values}
+        self.assertIn('last status', search_keys)
+        self.assertIn('configurations tested', search_keys)
+
+
+if __name__ == '__main__':
+    rostest.rosrun('physics_mapper', 'topics', TopicsTest)
