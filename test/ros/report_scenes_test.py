@@ -7,6 +7,7 @@ configuration (see scenes.py), which the node must return.
 import math
 import unittest
 
+import dynamic_reconfigure.client
 import rospy
 import rostest
 import tf2_ros
@@ -142,6 +143,27 @@ class ReportScenesTest(unittest.TestCase):
         self.assertAlmostEqual(transform.header.stamp.to_sec(), result.header.stamp.to_sec(), places=6)
         self.assertAlmostEqual(transform.transform.translation.z, 0.3, places=6)
         self.assertAlmostEqual(transform.transform.translation.x, 0.0, places=6)
+
+    def test_z_dynamic_reconfigure_changes_the_policy(self):
+        # Runs last (alphabetical order): it changes the node's selection policy and restores it.
+        # Without the block at x = 2 the peg has two valid poses with nearly equal jitter.
+        client = dynamic_reconfigure.client.Client('/physics_mapper', timeout=30.0)
+        self.assertEqual(client.get_configuration(timeout=30.0)['selection'], 'min_jitter')
+        scene = scenes.peg_in_hole(scenes.REQUEST_BLOCK_X, send_block=False)
+        try:
+            client.update_configuration({'selection': 'max_probability'})
+            result = call(scene)
+            self.assertSelected(result, ['peg'], [0])
+            self.assertEqual(result.trace[-1].outcome, SearchNode.VALID)  # stopped at the first valid
+            # A value the node's checks reject is refused, and the policy in force is reported.
+            # (a settle time below the 2 ms integration step).
+            refused = client.update_configuration({'settle_time_sec': 0.001})
+            self.assertEqual(refused['settle_time_sec'], 0.5)
+            self.assertEqual(refused['selection'], 'max_probability')
+        finally:
+            restored = client.update_configuration({'selection': 'min_jitter'})
+        self.assertEqual(restored['selection'], 'min_jitter')
+        self.assertEqual(call(scene).configurations_tested, 3)  # min_jitter tests every configuration
 
 
 if __name__ == '__main__':
