@@ -147,6 +147,14 @@ install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_ros
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+# Demo scripts (issue 4): simulated perception, console view and their ROS-free package
+# physics_mapper_demo, installed beside them (the scripts import it from their own directory).
+catkin_install_python(PROGRAMS scripts/simulated_perception.py scripts/demo_console.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY scripts/physics_mapper_demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+  FILES_MATCHING PATTERN "*.py")
+install(PROGRAMS scripts/record_demo_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 install(TARGETS physics_mapper_core physics_mapper_tree
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -184,4 +192,13 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/report_scenes.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/topics.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
+  # Demo tests (issue 4)
+  # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).
+  catkin_run_tests_target(python_unittest demo_perception rosunit-demo_perception.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_perception_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_perception.xml")
+  add_rostest(test/demo/simulated_perception.test)
+  foreach(scene stack pyramid peg_in_hole sphere_groove table)
+    add_rostest(test/demo/demo_scene.test ARGS scene:=${scene} DEPENDENCIES ${PROJECT_NAME}_node)
+  endforeach()
+  add_rostest(test/demo/replay_bag.test DEPENDENCIES ${PROJECT_NAME}_node)
 endif()

@@ -1,0 +1,45 @@
+<?xml version="1.0"?>
+<!-- The physics_mapper demo (issue 4): simulated perception (one particle filter per object of a
+     ground-truth scene) feeds physics_mapper_node; a console view prints every search, rviz shows
+     it. Headless and bounded:
+       roslaunch physics_mapper demo.launch scene:=pyramid duration:=20
+     With rviz:
+       roslaunch physics_mapper demo.launch scene:=pyramid rviz:=true -->
+<launch>
+  <arg name="scene" default="pyramid" doc="config/scenes/NAME.yaml: stack, pyramid, peg_in_hole, sphere_groove, table"/>
+  <arg name="scene_file" default="$(find physics_mapper)/config/scenes/$(arg scene).yaml"
+       doc="scene yaml (ground truth + the node's overlay parameters); overrides scene"/>
+  <arg name="rviz" default="false" doc="true: start rviz with config/physics_mapper.rviz"/>
+  <arg name="console" default="true" doc="true: print a summary of every search"/>
+  <arg name="duration" default="0" doc="wall seconds before the console exits and the whole demo ends; 0: until Ctrl-C"/>
+  <arg name="mapper" default="true" doc="false: perception only (for recording a bag)"/>
+  <arg name="frame" default="map" doc="world frame of the hypotheses and of the node"/>
+  <arg name="rate" default="2.0" doc="perception cycles per second (Hz)"/>
+  <arg name="seed" default="" doc="perception seed; empty: the scene's or 0"/>
+  <arg name="num_hypotheses" default="" doc="hypotheses per object (M); empty: the scene's or 5"/>
+  <arg name="num_particles" default="" doc="particles per object; empty: the scene's or 1000"/>
+  <arg name="debug" default="false" doc="true: DEBUG log level of the node"/>
+
+  <include if="$(arg mapper)" file="$(find physics_mapper)/launch/physics_mapper.launch">
+    <arg name="params" value="$(arg scene_file)"/>
+    <arg name="world_frame" value="$(arg frame)"/>
+    <arg name="debug" value="$(arg debug)"/>
+  </include>
+
+  <node pkg="physics_mapper" type="simulated_perception.py" name="simulated_perception" output="screen">
+    <param name="scene_file" value="$(arg scene_file)"/>
+    <param name="frame_id" value="$(arg frame)"/>
+    <param name="rate_hz" value="$(arg rate)"/>
+    <param if="$(eval arg('seed') != '')" name="seed" value="$(arg seed)"/>
+    <param if="$(eval arg('num_hypotheses') != '')" name="num_hypotheses" value="$(arg num_hypotheses)"/>
+    <param if="$(eval arg('num_particles') != '')" name="num_particles" value="$(arg num_particles)"/>
+  </node>
+
+  <node if="$(arg console)" pkg="physics_mapper" type="demo_console.py" name="demo_console" output="screen"
+        required="$(eval float(arg('duration')) > 0)">
+    <rosparam command="load" file="$(arg scene_file)"/>
+    <param name="duration_sec" value="$(arg duration)" type="double"/>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find physics_mapper)/config/physics_mapper.rviz"/>
+</launch>

@@ -1,0 +1,33 @@
+<?xml version="1.0"?>
+<!-- Replays recorded hypothesis topics into physics_mapper_node on simulated time (issue 4):
+     rosbag play with clock publishing and /use_sim_time, the node with an overlay parameter file
+     (static_world, object_topics of the recorded scene), a console view and optional rviz.
+       roslaunch physics_mapper replay.launch bag:=/path/to/hypotheses.bag params:=/path/to/overlay.yaml
+     Default: the committed pyramid bag with the pyramid scene's overlay. -->
+<launch>
+  <arg name="bag" default="$(find physics_mapper)/test/data/pyramid_hypotheses.bag" doc="bag to play"/>
+  <arg name="params" default="$(find physics_mapper)/config/scenes/pyramid.yaml"
+       doc="overlay parameter file of the node; must list the bag's hypothesis topics in object_topics"/>
+  <arg name="rate" default="1.0" doc="playback speed factor"/>
+  <arg name="delay" default="1.0" doc="seconds to wait after advertising before playing"/>
+  <arg name="rviz" default="false" doc="true: start rviz with config/physics_mapper.rviz"/>
+  <arg name="console" default="true" doc="true: print a summary of every search"/>
+  <arg name="exit_at_end" default="false" doc="true: end the launch when the bag has been played"/>
+  <arg name="debug" default="false" doc="true: DEBUG log level of the node"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <include file="$(find physics_mapper)/launch/physics_mapper.launch">
+    <arg name="params" value="$(arg params)"/>
+    <arg name="debug" value="$(arg debug)"/>
+  </include>
+
+  <node pkg="rosbag" type="play" name="rosbag_play" output="screen" required="$(arg exit_at_end)"
+        args="--clock -d $(arg delay) -r $(arg rate) $(arg bag)"/>
+
+  <node if="$(arg console)" pkg="physics_mapper" type="demo_console.py" name="demo_console" output="screen">
+    <rosparam command="load" file="$(arg params)"/>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find physics_mapper)/config/physics_mapper.rviz"/>
+</launch>

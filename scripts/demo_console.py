@@ -1,0 +1,219 @@
+#!/usr/bin/python3
+"""Console view of the physics_mapper demo (issue 4): one short summary per search.
+
+For every ConfigurationResult it prints the hypothesis chosen for each object (rank, and the
+report's configuration code such as C_544), the jitter, the search time and the error against
+ground truth of the chosen configuration, of its settled poses and of the most probable
+configuration C_111 (every object's rank-0 hypothesis, taken from the hypothesis topics with the
+result's stamp). After ~duration_sec (wall time) it prints a total and exits, so that a launch
+file can mark it required and end by itself.
+
+Subscribed topics
+  ~result_topic (physics_mapper/ConfigurationResult, default /physics_mapper/result)
+  ~ground_truth_topic (physics_mapper/SceneHypotheses, default /simulated_perception/ground_truth)
+  every topic in ~object_topics (physics_mapper/ObjectHypotheses)
+
+Parameters (private)
+  ~object_topics (string list, default []): the hypothesis topics (the scene file's key).
+  ~duration_sec (double, default 0 = run until shut down, >= 0): wall time before exiting.
+  ~max_searches (int, default 0 = no limit): exit after printing this many searches.
+"""
+
+import os
+import sys
+import threading
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+
+import numpy as np  # noqa: E402
+import rospy  # noqa: E402
+
+from physics_mapper.msg import ConfigurationResult, ObjectHypotheses, SceneHypotheses  # noqa: E402
+from physics_mapper_demo.errors import configuration_error  # noqa: E402
+
+STATUS_NAMES = {
+    ConfigurationResult.SUCCESS: "SUCCESS",
+    ConfigurationResult.NO_VALID_CONFIGURATION: "NO_VALID_CONFIGURATION",
+    ConfigurationResult.INVALID_INPUT: "INVALID_INPUT",
+    ConfigurationResult.TRANSFORM_FAILED: "TRANSFORM_FAILED",
+    ConfigurationResult.INTERNAL_ERROR: "INTERNAL_ERROR",
+}
+#: Hypothesis messages kept per object, to find the one a result was computed from.
+HISTORY = 50
+
+
+def position(pose):
+    return [pose.position.x, pose.position.y, pose.position.z]
+
+
+def orientation(pose):
+    return [pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w]
+
+
+def same_position(a, b):
+    return (abs(a.position.x - b.position.x) < 1e-9 and abs(a.position.y - b.position.y) < 1e-9
+            and abs(a.position.z - b.position.z) < 1e-9)
+
+
+def configuration_code(ranks):
+    """The report's code of a configuration (ranks 0, 3, 3 -> "144"), or the ranks joined by
+    dots when one is 9 or more."""
+    if all(0 <= r < 9 for r in ranks):
+        return "".join(str(r + 1) for r in ranks)
+    return ".".join(str(r + 1) for r in ranks)
+
+
+class DemoConsole(object):
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.truth = {}  # object id -> (position, orientation)
+        self.hypotheses = {}  # object id -> list of ObjectHypotheses, oldest first
+        self.searches = 0
+        self.status_counts = {}
+        self.totals = []  # (chosen total, C_111 total, settled total) of searches with errors
+        self.elapsed = []
+        self.max_searches = int(rospy.get_param("~max_searches", 0))
+        self.duration = float(rospy.get_param("~duration_sec", 0.0))
+        if self.duration < 0 or self.max_searches < 0:
+            rospy.logfatal("%s and %s must be >= 0", rospy.resolve_name("~duration_sec"),
+                           rospy.resolve_name("~max_searches"))
+            sys.exit(1)
+        topics = rospy.get_param("~object_topics", [])
+        self.subscribers = [rospy.Subscriber(t, ObjectHypotheses, self.on_hypotheses, queue_size=20) for t in topics]
+        self.subscribers.append(rospy.Subscriber(rospy.get_param("~ground_truth_topic", "/simulated_perception/ground_truth"),
+                                                 SceneHypotheses, self.on_truth, queue_size=2))
+        self.subscribers.append(rospy.Subscriber(rospy.get_param("~result_topic", "/physics_mapper/result"),
+                                                 ConfigurationResult, self.on_result, queue_size=10))
+        self.done = threading.Event()
+        self.started = time.monotonic()
+        print("[demo_console] listening to %d hypothesis topics%s" %
+              (len(topics), "; ends after %.0f s" % self.duration if self.duration > 0 else ""), flush=True)
+
+    def on_truth(self, msg):
+        with self.lock:
+            for obj in msg.objects:
+                if obj.hypotheses:
+                    self.truth[obj.object_id] = (position(obj.hypotheses[0].pose), orientation(obj.hypotheses[0].pose))
+
+    def on_hypotheses(self, msg):
+        with self.lock:
+            history = self.hypotheses.setdefault(msg.object_id, [])
+            history.append(msg)
+            del history[:-HISTORY]
+
+    def input_of(self, object_id, stamp, selected=None, pose=None):
+        """The hypotheses message of an object that a result was computed from: the newest one
+        not after the result's stamp whose hypothesis `selected` is the chosen pose (the node
+        assembles each object's latest message, not always the one with the result's stamp);
+        else the one with the result's stamp; else the newest not after it."""
+        history = [m for m in self.hypotheses.get(object_id, []) if m.header.stamp <= stamp]
+        if pose is not None and selected is not None:
+            for msg in reversed(history):
+                if selected < len(msg.hypotheses) and same_position(msg.hypotheses[selected].pose, pose):
+                    return msg
+        for msg in reversed(history):
+            if msg.header.stamp == stamp:
+                return msg
+        return history[-1] if history else None
+
+    def on_result(self, result):
+        with self.lock:
+            lines = self.summarise(result)
+        print("\n".join(lines), flush=True)
+        if self.max_searches and self.searches >= self.max_searches:
+            self.done.set()
+
+    def summarise(self, r):
+        self.searches += 1
+        status = STATUS_NAMES.get(r.status, "status %d" % r.status)
+        self.status_counts[status] = self.status_counts.get(status, 0) + 1
+        self.elapsed.append(r.elapsed_sec)
+        head = "[search %d] %s%s: %d configurations tested (%d simulated), %.3f s%s" % (
+            self.searches, status, " (valid)" if r.valid else "", r.configurations_tested, r.configurations_simulated,
+            r.elapsed_sec, ", timed out" if r.timed_out else "")
+        lines = [head]
+        if r.message:
+            lines.append("  " + r.message)
+        n = len(r.object_ids)
+        if n == 0 or len(r.poses) != n or len(r.selected_ranks) != n:
+            return lines
+        ranks = list(r.selected_ranks)
+        lines[0] += "; chosen C_%s, p = %.3g, jitter %.1f mm" % (configuration_code(ranks), r.probability,
+                                                                 1000.0 * r.jitter)
+        have_truth = all(i in self.truth for i in r.object_ids)
+        c111 = []
+        for k, object_id in enumerate(r.object_ids):
+            msg = self.input_of(object_id, r.header.stamp, r.selected[k] if len(r.selected) == n else None,
+                                r.poses[k])
+            if msg is None or not msg.hypotheses:
+                c111 = None
+                break
+            best = int(np.argmax([h.probability for h in msg.hypotheses]))
+            c111.append(msg.hypotheses[best].pose)
+        if not have_truth:
+            lines.append("  (no ground truth yet: errors not shown)")
+            for object_id, rank in zip(r.object_ids, ranks):
+                lines.append("  %-14s rank %d" % (object_id, rank))
+            return lines
+        true_p = [self.truth[i][0] for i in r.object_ids]
+        true_q = [self.truth[i][1] for i in r.object_ids]
+        chosen = configuration_error([position(p) for p in r.poses], [orientation(p) for p in r.poses], true_p, true_q)
+        settled = None
+        if len(r.settled_poses) == n:
+            settled = configuration_error([position(p) for p in r.settled_poses],
+                                          [orientation(p) for p in r.settled_poses], true_p, true_q)
+        best = None
+        if c111 is not None:
+            best = configuration_error([position(p) for p in c111], [orientation(p) for p in c111], true_p, true_q)
+        jitter = list(r.object_jitter) if len(r.object_jitter) == n else [float("nan")] * n
+        lines.append("  %-14s %5s %10s %12s %12s %12s" % ("object", "rank", "jitter mm", "chosen cm", "settled cm",
+                                                          "C_111 cm"))
+
+        def cm(error, k):
+            return "%12.2f" % (100.0 * error.position_errors[k]) if error is not None else "%12s" % "-"
+
+        for k, object_id in enumerate(r.object_ids):
+            lines.append("  %-14s %5d %10.1f %s %s %s" % (object_id, ranks[k], 1000.0 * jitter[k], cm(chosen, k),
+                                                           cm(settled, k), cm(best, k)))
+
+        def total(error):
+            return "%12.2f" % (100.0 * error.total) if error is not None else "%12s" % "-"
+
+        lines.append("  %-14s %5s %10.1f %s %s %s" % ("total", "", 1000.0 * r.jitter, total(chosen), total(settled),
+                                                       total(best)))
+        if best is not None:
+            self.totals.append((chosen.total, best.total, settled.total if settled is not None else float("nan")))
+        return lines
+
+    def final_summary(self):
+        with self.lock:
+            counts = ", ".join("%d %s" % (v, k) for k, v in sorted(self.status_counts.items()))
+            lines = ["[demo_console] %d searches in %.0f s%s" % (self.searches, time.monotonic() - self.started,
+                                                                  (": " + counts) if counts else "")]
+            if self.elapsed:
+                lines.append("  search time: mean %.3f s, max %.3f s" % (np.mean(self.elapsed), np.max(self.elapsed)))
+            if self.totals:
+                t = np.array(self.totals)
+                lines.append("  mean total configuration error over %d searches: chosen %.2f cm, settled %.2f cm, "
+                             "C_111 %.2f cm" % (len(t), 100 * np.mean(t[:, 0]), 100 * np.nanmean(t[:, 2])
+                                                if not np.all(np.isnan(t[:, 2])) else float("nan"), 100 * np.mean(t[:, 1])))
+        print("\n".join(lines), flush=True)
+
+    def wait(self):
+        while not rospy.is_shutdown() and not self.done.is_set():
+            if self.duration > 0 and time.monotonic() - self.started >= self.duration:
+                break
+            self.done.wait(0.1)
+
+
+def main():
+    rospy.init_node("demo_console")
+    console = DemoConsole()
+    console.wait()
+    console.final_summary()
+    rospy.signal_shutdown("demo_console done")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Records the pyramid demo's inputs again into test/data/pyramid_hypotheses.bag (issue 4):
+# the simulated perception alone (no physics_mapper_node) publishes the three cubes' hypothesis
+# topics and the ground truth; rosbag records them for DURATION seconds (default 15).
+#   bash scripts/record_demo_bag.sh [output.bag]      (with the workspace's devel/setup.bash sourced)
+# The perception is seeded (seed 0), so the hypotheses are those of every other run; only the
+# stamps differ. Uses the running ROS master, or starts one through roslaunch.
+set -euo pipefail
+
+pkg_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+out="${1:-${pkg_dir}/test/data/pyramid_hypotheses.bag}"
+duration="${DURATION:-15}"
+topics=(
+  /perception/cube_left /perception/cube_right /perception/cube_top
+  /simulated_perception/ground_truth /simulated_perception/ground_truth_markers
+)
+
+roslaunch physics_mapper demo.launch scene:=pyramid mapper:=false console:=false &
+launch_pid=$!
+cleanup() {
+  kill -INT "${launch_pid}" 2>/dev/null || true
+  wait "${launch_pid}" 2>/dev/null || true
+}
+trap cleanup EXIT
+
+# Wait for the master (the first perception cycle is one period after the node starts).
+for _ in $(seq 1 100); do
+  rostopic list >/dev/null 2>&1 && break
+  sleep 0.1
+done
+rosbag record --duration="${duration}" -O "${out}" "${topics[@]}"
+rosbag info "${out}"

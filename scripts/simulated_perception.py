@@ -1,0 +1,209 @@
+#!/usr/bin/python3
+"""Simulated perception for the physics_mapper demo (issue 4).
+
+Loads a ground-truth scene (config/scenes/<name>.yaml), observes every object with Gaussian
+noise, runs one particle filter per object and publishes each object's best M particles as
+physics_mapper/ObjectHypotheses on the object's own topic, at a fixed rate. The maths is the
+ROS-free package physics_mapper_demo beside this script; this node only converts and publishes.
+
+Published topics
+  <topic of each object> (physics_mapper/ObjectHypotheses): the object's best ~num_hypotheses
+      particles, best first, probability = posterior particle weight. header.frame_id =
+      ~frame_id, header.stamp = the cycle's time (the same for all objects of one cycle).
+  ~ground_truth (physics_mapper/SceneHypotheses, latched): one hypothesis of probability 1 per
+      object at its true pose (objects in scene order) and the scene's static objects.
+      Republished every cycle with the cycle's stamp.
+  ~ground_truth_markers (visualization_msgs/MarkerArray, latched): wireframes and labels of
+      the true poses, ns "ground_truth" / "ground_truth_labels", id = object index.
+
+Parameters (private)
+  ~scene_file (string, required): path of the scene yaml.
+  ~object_models_file (string, default: the package's config/default.yaml): object_models.
+  ~frame_id (string, default "map"): frame of the published poses.
+  ~rate_hz (double, default 1.0, > 0): perception cycles per second.
+  ~max_cycles (int, default 0 = unlimited): stop publishing hypotheses after this many cycles.
+  ~seed, ~num_particles, ~num_hypotheses, ~position_sigma_m, ~rotation_sigma_rad,
+  ~diffusion_position_m, ~diffusion_rotation_rad, ~resample_threshold, ~initial_spread,
+  ~normalise_hypotheses: see physics_mapper_demo.perception.PerceptionSettings (docs/demo.md).
+      Precedence: this parameter if set, else the scene's ground_truth.perception, else the
+      default.
+"""
+
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+
+import rospkg  # noqa: E402
+import rospy  # noqa: E402
+from geometry_msgs.msg import Point, Pose  # noqa: E402
+from shape_msgs.msg import SolidPrimitive  # noqa: E402
+from std_msgs.msg import ColorRGBA, Header  # noqa: E402
+from visualization_msgs.msg import Marker, MarkerArray  # noqa: E402
+
+from physics_mapper.msg import ObjectHypotheses, PoseHypothesis, SceneHypotheses, StaticObject  # noqa: E402
+from physics_mapper_demo.geometry import compose, model_bounds, primitive_pose, wireframe_segments  # noqa: E402
+from physics_mapper_demo.perception import PerceptionSettings, SimulatedPerception  # noqa: E402
+from physics_mapper_demo.scene import SceneError, load_object_models, load_scene, parse_pose  # noqa: E402
+
+
+def to_pose(position, orientation):
+    pose = Pose()
+    pose.position.x, pose.position.y, pose.position.z = (float(v) for v in position)
+    (pose.orientation.x, pose.orientation.y, pose.orientation.z, pose.orientation.w) = (float(v) for v in orientation)
+    return pose
+
+
+def to_solid_primitive(primitive):
+    """SolidPrimitive of an object_models primitive dict, or None for a type it cannot hold."""
+    shape = SolidPrimitive()
+    dims = [float(d) for d in primitive["dimensions"]]
+    if primitive["type"] == "box":
+        shape.type, shape.dimensions = SolidPrimitive.BOX, dims
+    elif primitive["type"] == "sphere":
+        shape.type, shape.dimensions = SolidPrimitive.SPHERE, dims[:1]
+    elif primitive["type"] == "cylinder":
+        shape.type = SolidPrimitive.CYLINDER
+        shape.dimensions = [0.0, 0.0]
+        shape.dimensions[SolidPrimitive.CYLINDER_RADIUS] = dims[0]
+        shape.dimensions[SolidPrimitive.CYLINDER_HEIGHT] = dims[1]
+    else:
+        return None
+    return shape
+
+
+class SimulatedPerceptionNode(object):
+    """Owns the ROS-free SimulatedPerception and publishes its estimates."""
+
+    def __init__(self):
+        self.ok = self.read_parameters()
+        if not self.ok:
+            return
+        self.perception = SimulatedPerception(self.scene, self.settings)
+        self.publishers = [rospy.Publisher(o.topic, ObjectHypotheses, queue_size=5) for o in self.scene.objects]
+        self.truth_pub = rospy.Publisher("~ground_truth", SceneHypotheses, queue_size=1, latch=True)
+        self.marker_pub = rospy.Publisher("~ground_truth_markers", MarkerArray, queue_size=1, latch=True)
+        self.cycles = 0
+        self.publish_markers()
+        rospy.loginfo("simulated_perception: scene '%s' (%d objects: %s), %d particles, M = %d, seed %d, %.2f Hz",
+                      self.scene.name, len(self.scene.objects), ", ".join(self.scene.object_ids),
+                      self.settings.num_particles, self.settings.num_hypotheses, self.settings.seed, self.rate_hz)
+        self.timer = rospy.Timer(rospy.Duration(1.0 / self.rate_hz), self.cycle)
+
+    def fail(self, message):
+        rospy.logfatal("simulated_perception: %s", message)
+        return False
+
+    def read_parameters(self):
+        """Read and check every parameter; log the parameter's full name on a bad value."""
+        if not rospy.has_param("~scene_file"):
+            return self.fail("missing required parameter %s" % rospy.resolve_name("~scene_file"))
+        scene_file = rospy.get_param("~scene_file")
+        models_file = rospy.get_param("~object_models_file", "")
+        if not models_file:
+            models_file = os.path.join(rospkg.RosPack().get_path("physics_mapper"), "config", "default.yaml")
+        try:
+            self.models = load_object_models(models_file)
+            self.scene = load_scene(scene_file, self.models)
+        except (IOError, OSError, SceneError) as e:
+            return self.fail("cannot load %s: %s" % (rospy.resolve_name("~scene_file"), e))
+        self.models.update(self.scene.node_parameters.get("object_models", {}) or {})
+        self.frame_id = rospy.get_param("~frame_id", "map")
+        if not self.frame_id or self.frame_id.startswith("/"):
+            return self.fail("%s must be a non-empty frame id without a leading '/', got '%s'" %
+                             (rospy.resolve_name("~frame_id"), self.frame_id))
+        self.rate_hz = float(rospy.get_param("~rate_hz", 1.0))
+        if not (math.isfinite(self.rate_hz) and self.rate_hz > 0.0):
+            return self.fail("%s must be > 0, got %s" % (rospy.resolve_name("~rate_hz"), self.rate_hz))
+        self.max_cycles = int(rospy.get_param("~max_cycles", 0))
+        if self.max_cycles < 0:
+            return self.fail("%s must be >= 0, got %d" % (rospy.resolve_name("~max_cycles"), self.max_cycles))
+        settings = PerceptionSettings()
+        try:
+            settings.update(self.scene.perception_overrides)
+        except ValueError as e:
+            return self.fail("%s: ground_truth.perception: %s" % (self.scene.path, e))
+        for name in PerceptionSettings.FIELDS:
+            if rospy.has_param("~" + name):
+                setattr(settings, name, rospy.get_param("~" + name))
+        try:
+            self.settings = settings.validate()
+        except (ValueError, TypeError) as e:
+            return self.fail("bad perception parameter under %s: %s" % (rospy.resolve_name("~"), e))
+        return True
+
+    def header(self, stamp):
+        return Header(stamp=stamp, frame_id=self.frame_id)
+
+    def cycle(self, _event):
+        if self.max_cycles and self.cycles >= self.max_cycles:
+            return
+        stamp = rospy.Time.now()
+        estimates = self.perception.step()
+        for publisher, estimate in zip(self.publishers, estimates):
+            msg = ObjectHypotheses(header=self.header(stamp), object_id=estimate.object_id, model=estimate.model)
+            msg.hypotheses = [
+                PoseHypothesis(pose=to_pose(p, q), probability=float(w))
+                for p, q, w in zip(estimate.positions, estimate.orientations, estimate.probabilities)
+            ]
+            publisher.publish(msg)
+        self.truth_pub.publish(self.ground_truth(stamp))
+        self.cycles += 1
+
+    def ground_truth(self, stamp):
+        msg = SceneHypotheses(header=self.header(stamp))
+        for obj in self.scene.objects:
+            msg.objects.append(ObjectHypotheses(
+                header=self.header(stamp), object_id=obj.object_id, model=obj.model,
+                hypotheses=[PoseHypothesis(pose=to_pose(obj.position, obj.orientation), probability=1.0)]))
+        for entry in self.scene.static_world:
+            static = StaticObject(object_id=str(entry["id"]), model=str(entry.get("model", "")))
+            static.pose = to_pose(*parse_pose(entry.get("pose", {"position": [0.0, 0.0, 0.0]}), entry["id"]))
+            for primitive in entry.get("primitives", []):
+                shape = to_solid_primitive(primitive)
+                if shape is not None:
+                    static.shapes.append(shape)
+                    static.shape_poses.append(to_pose(*primitive_pose(primitive)))
+            msg.static_objects.append(static)
+        return msg
+
+    def publish_markers(self):
+        """Wireframe and label of every true pose: DELETEALL first, then stable (ns, id)."""
+        array = MarkerArray()
+        array.markers.append(Marker(action=Marker.DELETEALL))
+        header = Header(frame_id=self.frame_id)  # stamp 0: the latest transform
+        for index, obj in enumerate(self.scene.objects):
+            model = self.models[obj.model]
+            lines = Marker(header=header, ns="ground_truth", id=index, type=Marker.LINE_LIST, action=Marker.ADD)
+            lines.pose.orientation.w = 1.0
+            lines.scale.x = 0.004
+            lines.color = ColorRGBA(0.1, 0.85, 0.1, 1.0)
+            for primitive in model.get("primitives", []):
+                p_local, q_local = primitive_pose(primitive)
+                position, orientation = compose(obj.position, obj.orientation, p_local, q_local)
+                for a, b in wireframe_segments(primitive, position, orientation):
+                    lines.points.append(Point(*a))
+                    lines.points.append(Point(*b))
+            array.markers.append(lines)
+            label = Marker(header=header, ns="ground_truth_labels", id=index, type=Marker.TEXT_VIEW_FACING,
+                           action=Marker.ADD, text="%s (truth)" % obj.object_id)
+            _, upper = model_bounds(model.get("primitives", []), obj.position, obj.orientation)
+            label.pose = to_pose([obj.position[0], obj.position[1], upper[2] + 0.03], [0.0, 0.0, 0.0, 1.0])
+            label.scale.z = 0.03
+            label.color = ColorRGBA(0.1, 0.85, 0.1, 1.0)
+            array.markers.append(label)
+        self.marker_pub.publish(array)
+
+
+def main():
+    rospy.init_node("simulated_perception")
+    node = SimulatedPerceptionNode()
+    if not node.ok:
+        rospy.signal_shutdown("bad parameters")
+        sys.exit(1)
+    rospy.spin()
+
+
+if __name__ == "__main__":
+    main()
