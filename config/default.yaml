@@ -46,6 +46,9 @@ max_hypothesis_age_sec: 5.0
 # At most this many searches per second on topic input (Hz), > 0; the latest input wins and
 # skipped inputs are counted in diagnostics. Default: 2.0.
 max_rate_hz: 2.0
+# How long a tf2 lookup of a hypothesis frame -> world_frame may wait for a transform at the
+# input's stamp (s), in [0, 60]; a failed lookup gives TRANSFORM_FAILED. Default: 0.1.
+transform_timeout_sec: 0.1
 
 # --- Object models ---
 # name -> {mass (kg, > 0), friction (>= 0), color [r, g, b, a] in [0, 1], primitives: list of

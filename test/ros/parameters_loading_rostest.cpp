@@ -53,6 +53,7 @@ TEST(ParametersLoading, DefaultYamlMatchesTheStructDefaults)
   EXPECT_DOUBLE_EQ(loaded.physics.time_step_sec, defaults.physics.time_step_sec);
   EXPECT_DOUBLE_EQ(loaded.max_hypothesis_age_sec, defaults.max_hypothesis_age_sec);
   EXPECT_DOUBLE_EQ(loaded.max_rate_hz, defaults.max_rate_hz);
+  EXPECT_DOUBLE_EQ(loaded.transform_timeout_sec, defaults.transform_timeout_sec);
   EXPECT_EQ(loaded.ground_plane, defaults.ground_plane);
   // The shipped models, including the two generated static compounds.
   for (const char* name : {"cube_20cm", "cube_10cm", "sphere_5cm", "peg", "can", "square_hole_block", "v_groove"})
