@@ -201,4 +201,9 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/demo/demo_scene.test ARGS scene:=${scene} DEPENDENCIES ${PROJECT_NAME}_node)
   endforeach()
   add_rostest(test/demo/replay_bag.test DEPENDENCIES ${PROJECT_NAME}_node)
+  # Evaluation tests (issue 5)
+  # A few seeded runs of the pyramid and the sphere through physics_mapper_solve (rosunit XML).
+  catkin_run_tests_target(python_unittest evaluation_regression rosunit-evaluation_regression.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evaluation/evaluation_regression_test.py --solver $<TARGET_FILE:physics_mapper_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-evaluation_regression.xml"
+    DEPENDENCIES physics_mapper_solve)
 endif()

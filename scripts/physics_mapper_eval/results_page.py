@@ -1,0 +1,313 @@
+"""docs/results.md: for each experiment the report's finding and ours side by side, from the
+numbers of the run that writes the page (nothing here is typed in by hand except the report's
+own findings, quoted from Sec. IV)."""
+
+import platform
+
+COMMAND = "/usr/bin/python3 scripts/evaluate.py"
+
+
+def f(value, digits=2):
+    return ("%%.%df" % digits) % value
+
+
+def ci(pair, digits=2):
+    return "%s ± %s" % (f(pair[0], digits), f(pair[1], digits))
+
+
+def pct(share):
+    return "%.0f%%" % (100.0 * share)
+
+
+def header(meta):
+    return [
+        "# Results: the report's experiments with physics_mapper",
+        "",
+        "Wagle and Correll, *Multiple Object 3D-Mapping using a Physics Simulator* (CU-CS-1069-10),",
+        "Sec. IV, reproduced with this package's core (`physics_mapper_solve`, Algorithm 1) and the",
+        "demo's particle filters (`scripts/physics_mapper_demo`). Every number and plot on this page",
+        "was written by one run of",
+        "",
+        "```",
+        "%s    # from the package root, after catkin_make; --help for options" % COMMAND,
+        "```",
+        "",
+        "Run: profile `%s`, %d searches, %.1f min wall time on %s (%s cores), solver `%s`." %
+        (meta["profile"], meta["searches"], meta["wall_sec"] / 60.0, platform.node() or "this machine",
+         meta["cores"], meta["solver"]),
+        "All randomness is seeded (seeds below); the searches use node limits, not wall-clock budgets,",
+        "except the largest scenes (see *Beyond the report*), so a rerun gives the same numbers there",
+        "up to the time-budgeted searches, whose count is reported.",
+        "",
+        "Errors are distances between mapped and true object centres (the report's measure), in cm.",
+        "C_1 (C_111 for three objects) is every filter's best particle; \"physics\" is the configuration",
+        "Algorithm 1 selects (least jitter among the valid ones; when none is valid the core's fallback,",
+        "docs/design.md). Jitter is the core's length (translation + angle x bounding radius).",
+        "",
+        "**Choices where the report is silent** (all in `scripts/physics_mapper_eval/settings.py`):",
+        "",
+        "- *Penetration threshold.* The core's default, 5 mm, is for accurate inputs. Hypotheses from",
+        "  a 3 cm perception overlap by centimetres, and with 5 mm almost no configuration of them is",
+        "  collision-free (sensitivity rows below). The report says only that the threshold \"is",
+        "  selected in order to discount for jitter in the model\"; the particle-filter experiments use",
+        "  %s cm (the jitter threshold stays at the core's 2 cm). The peg uses 5 mm (its clearance)." %
+        f(100 * meta["matched_penetration_m"], 0),
+        "- *Which particles are the hypotheses.* The M particles of highest weight (`top`), each",
+        "  filter's best as rank 1; a `spread` variant (best + weighted draws) is reported beside it.",
+        "- *Probabilities.* Particle weights, normalised over each object's M hypotheses by the search.",
+        "",
+    ]
+
+
+def tree_section(t, png):
+    s = t["settings"]
+    lines = [
+        "## Fig. 4: the branch-and-bound tree (three stacked cubes)",
+        "",
+        "Three 20 cm cubes stacked (config/scenes/stack.yaml), %d random hypotheses per object (noise" % s["hypotheses"],
+        "%s cm and %s° per axis, weights Dirichlet(%s), seed %d), T = %s, penetration threshold %s cm." %
+        (f(100 * s["sigma_m"], 0), f(s["rotation_sigma_rad"] * 57.29578, 0), f(s["dirichlet_alpha"], 1), s["seed"],
+         s["threshold"], f(100 * s["penetration_threshold_m"], 0)),
+        "The picture shows the first %d configurations taken from the queue, as the report's figure;" %
+        s["figure_nodes"],
+        "green valid (J in cm), red collision, orange unstable, dashed not expanded (p < T), thick",
+        "border the selection of these %d." % s["figure_nodes"],
+        "",
+        "![Fig. 4 tree](%s)" % png,
+        "",
+        "| order | C | p(C) | outcome | expanded | detail |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    from .tree_experiment import code
+
+    for k, e in enumerate(t["trace"]):
+        outcome = ("J = %s cm" % f(100 * e["jitter"])) if e["outcome"] == "valid" else e["outcome"]
+        lines.append("| %d | %s | %.5f | %s | %s | %s |" % (k + 1, code(e["ranks"]), e["probability"], outcome,
+                                                          "yes" if e["expanded"] else "no (p < T)",
+                                                          e["detail"].replace("|", "/")))
+    r = t["result"]
+    full = t["full"]
+    chosen = ("C%s (p = %.5f, J = %s cm): the valid configuration with the least jitter among those tested" %
+              (t["selected_code"], r["probability"], f(100 * r["jitter"]))) if r["valid"] else \
+        ("none valid; the fallback is C%s" % t["selected_code"])
+    lines += [
+        "",
+        "| | report (Fig. 4) | ours |",
+        "| --- | --- | --- |",
+        "| root C_111 | invalid: collision, 2 cubes hovering | %s (%s) |" % (t["trace"][0]["outcome"],
+                                                                          t["trace"][0]["detail"]),
+        "| expansion order | 111 112 113 121 211 122 212 123 131 213 221 132 311 222 | %s |" % " ".join(t["order"]),
+        "| first valid | C_211, J = 0.99 | %s |" % (("C%s, J = %s cm" % (t["order"][t["first_valid"]],
+                                                                       f(100 * t["trace"][t["first_valid"]]["jitter"])))
+                                                 if t["first_valid"] is not None else "none in the first %d" %
+                                                 s["figure_nodes"]),
+        "| selected | C_311, J = 0.75 (less jitter than C_211) | %s |" % chosen,
+        "| full search (no node limit) | not shown (\"if this tree was extended further ...\") | %d tested, %d expanded (p >= T), %d valid, first valid C%s, selected C%s (J = %s cm), %s ms |" %
+        (full["configurations_tested"], t["full_expanded"], t["full_valid_count"], t["full_first_valid"],
+         t["full_selected_code"], f(100 * full["jitter"]), f(1000 * full["elapsed_sec"], 1)),
+        "",
+        "Differences: the report's hypotheses and probabilities are not given, so the tree's shape and",
+        "codes cannot match; the mechanics do (best-first order by p(C), one child per object, a",
+        "valid configuration replaced by a later one with less jitter, nodes below T tested but not",
+        "expanded). The report's jitter values have no unit; ours are cm. With normalised weights over",
+        "5 hypotheses p(C) rarely falls below T = 0.0002, so the full tree is larger than 14 nodes.",
+        "",
+    ]
+    return lines
+
+
+def pyramid_section(p, png_errors, png_times):
+    m = p["main"]
+    s = m["settings"]
+    lines = [
+        "## Figs. 5-6: pyramid of three 20 cm cubes",
+        "",
+        "config/scenes/pyramid.yaml; per cube a %d-particle filter (demo `ParticleFilter`), noise" % s["particles"],
+        "sigma = %s cm per position axis and %s° per rotation axis, %d iterations, %d runs (seeds %d-%d);" %
+        (f(100 * s["sigma_m"], 0), f(s["rotation_sigma_rad"] * 57.29578, 0), s["iterations"], s["runs"], s["seed"],
+         s["seed"] + s["runs"] - 1),
+        "at every iteration the %d best particles of each filter are the hypotheses (%d configurations," %
+        (s["hypotheses"], s["hypotheses"] ** 3),
+        "all tested: T = 0, no node limit), penetration threshold %s cm." % f(100 * s["penetration_threshold_m"], 0),
+        "",
+        "![Fig. 6](%s)" % png_errors,
+        "",
+        "| iteration | C_111 total | physics total | C_111 per object | physics per object | valid found | selection != C_111 |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for it in m["per_iteration"]:
+        lines.append("| %d | %s | %s | %s | %s | %s | %s |" % (it["iteration"], f(it["c1_total"]), f(it["physics_total"]),
+                                                          f(it["c1_mean"]), f(it["physics_mean"]),
+                                                          pct(it["valid_share"]), pct(it["changed_share"])))
+    lines += [
+        "",
+        "| | report | ours (all %d searches) |" % m["searches"],
+        "| --- | --- | --- |",
+        "| total error, C_111 vs physics | physics lower at every iteration (plot only) | %s vs %s cm (mean ± 95%% CI); physics lower at %d of %d iterations |" %
+        (ci(m["c1_total_ci"]), ci(m["physics_total_ci"]),
+         sum(it["physics_total"] < it["c1_total"] for it in m["per_iteration"]), len(m["per_iteration"])),
+        "| per-run difference C_111 - physics | | %s cm; physics better in %s, worse in %s of searches |" %
+        (ci(m["difference_total_ci"]), pct(m["better_share"]), pct(m["worse_share"])),
+        "| Kruskal-Wallis, total errors | p = 0.0307 | p = %.4f (H = %s) |" % (m["kruskal_total"][1], f(m["kruskal_total"][0])),
+        "| Kruskal-Wallis, per-object errors | | p = %.4f |" % m["kruskal_mean"][1],
+        "| a valid configuration exists among the hypotheses | C_544 at iteration 7 | %s of searches |" % pct(m["valid_share"]),
+        "| time per search | not reported | mean %s ms, median %s ms, max %s ms (%s configurations tested, %s simulated on average) |" %
+        (f(m["search_ms"]["mean"], 0), f(m["search_ms"]["median"], 0), f(m["search_ms"]["max"], 0),
+         f(m["tested_mean"], 0), f(m["simulated_mean"], 0)),
+        "",
+        "![search times](%s)" % png_times,
+        "",
+        "Sensitivity (same seeds, so C_111 is the same in every row):",
+        "",
+        "| hypotheses | penetration threshold | C_111 total | physics total | difference | valid found | Kruskal-Wallis p | mean search ms |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for v in [m] + p["variants"]:
+        vs = v["settings"]
+        lines.append("| %s | %s cm | %s | %s | %s | %s | %.4f | %s |" % (
+            vs["hypothesis_mode"], f(100 * vs["penetration_threshold_m"], 1), f(v["c1_total_ci"][0]),
+            f(v["physics_total_ci"][0]), ci(v["difference_total_ci"]), pct(v["valid_share"]), v["kruskal_total"][1],
+            f(v["search_ms"]["mean"], 0)))
+    lines.append("")
+    return lines
+
+
+def sphere_section(sp, png):
+    s = sp["settings"]
+    main = sp["variants"][0]
+    lines = [
+        "## Figs. 7-8: a 5 cm sphere in a V-groove",
+        "",
+        "config/scenes/sphere_groove.yaml (faces inclined 0.3 rad), the groove lengthened to %s m along" % f(s["groove_length_m"], 1),
+        "its axis (default.yaml's is 0.3 m; Fig. 7 is a cross-section and a sphere mapped past an end",
+        "would fall off it). One %d-particle filter, %d iterations, %d runs (seeds %d-%d), %d best" %
+        (s["particles"], s["iterations"], s["runs"], s["seed"], s["seed"] + s["runs"] - 1, s["hypotheses"]),
+        "particles as hypotheses, no rotation noise (a sphere's orientation does not change its error).",
+        "\"With\" the simulator is the selection's settled pose: a sphere on a slope is never stable,",
+        "so unless a hypothesis lies within the jitter threshold of the minimum the search falls back",
+        "to the most probable collision-free hypothesis and `settled_poses` is where it comes to rest.",
+        "",
+        "**Unit of the report's sigma = 10: cm.** The report gives the pyramid's sigma = 3 next to",
+        "centimetre errors, so its unit is cm, and we read the sphere's sigma the same way: 10 cm",
+        "(twice the radius) puts the estimate on the slope, the situation Sec. IV-C describes, whereas",
+        "10 mm would mostly keep it within the jitter threshold of the minimum. Both are shown.",
+        "",
+        "![Fig. 8](%s)" % png,
+        "",
+        "| | report | ours: %s |" % main["variant"]["name"],
+        "| --- | --- | --- |",
+        "| error without vs with the simulator, all iterations | \"significant improvement over the C_1 hypothesis\" (plot only) | %s vs %s cm (Wilcoxon signed-rank p = %.2g, %d searches); with is better in %s |" %
+        (ci(main["c1_ci"]), ci(main["settled_ci"]), main["wilcoxon_all"], main["searches"], pct(main["better_share"])),
+        "| at iteration %d | | %s vs %s cm (Kruskal-Wallis p = %.3f); across the groove (y, z) %s vs %s cm |" %
+        (s["iterations"], ci(main["last_c1_ci"]), ci(main["last_settled_ci"]), main["kruskal_last"][1],
+         f(main["last_c1_lateral"]), f(main["last_settled_lateral"])),
+        "| every hypothesis collides (no settled pose, C_1 kept) | | %s of searches |" % pct(main["all_collide_share"]),
+        "",
+        "| variant | without (C_1) | with (settled) | Wilcoxon p | with better | all collide | mean search ms |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for v in sp["variants"]:
+        lines.append("| %s | %s | %s | %.2g | %s | %s | %s |" % (v["variant"]["name"], ci(v["c1_ci"]), ci(v["settled_ci"]),
+                                                              v["wilcoxon_all"], pct(v["better_share"]),
+                                                              pct(v["all_collide_share"]), f(v["search_ms"], 1)))
+    lines += [
+        "",
+        "The error along the groove (x) is untouched by the simulator: the sphere does not roll along",
+        "a level groove, so it keeps the perception's x error; the gain is across the groove.",
+        "",
+    ]
+    return lines
+
+
+def peg_section(pg, png):
+    s = pg["settings"]
+    share = pg["overlapping_rejected_share"]
+    lines = [
+        "## Figs. 3 and 9: peg in a hole",
+        "",
+        "config/scenes/peg_in_hole.yaml: a 4 x 4 x 15 cm peg in the 5 cm square hole of a static 20 cm",
+        "block (5 mm clearance per side). Fig. 3: %d hypotheses of the peg, noise %s cm and %s° per" %
+        (pg["hypotheses"], f(100 * s["sigma_m"], 0), f(s["rotation_sigma_rad"] * 57.29578, 0)),
+        "axis (seed %d), each tested alone; which ones overlap a wall by more than the penetration" % s["seed"],
+        "threshold (%s mm) is decided independently of ODE by a separating-axis computation" % f(1000 * s["penetration_threshold_m"], 0),
+        "(`box_overlap.py`).",
+        "",
+        "![Figs. 3 and 9](%s)" % png,
+        "",
+        "| | report | ours |",
+        "| --- | --- | --- |",
+        "| overlapping hypotheses rejected | the overlapping poses of Fig. 3 \"are not valid\" | %d of %d (%s, 95%% CI %s-%s); %d of them reported against the block, the rest against the ground, which the same test checks first |" %
+        (pg["overlapping_rejected"], pg["overlapping"], pct(share[0]), pct(share[1]), pct(share[2]),
+         pg["overlapping_rejected_by_wall"]),
+        "| overlapping by 0-%s mm (within the threshold) | | %d, of which %d rejected (by the ground) |" %
+        (f(1000 * s["penetration_threshold_m"], 0), pg["shallow"], pg["shallow_rejected"]),
+        "| not overlapping a wall | | %d: %d rejected by a collision, %d unstable, %d valid |" %
+        (pg["clear"], pg["clear_rejected_collision"], pg["clear_unstable"], pg["clear_valid"]),
+        "",
+        "Fig. 9: the peg released with its bottom 2 cm above the block (true centre height %s cm):" % f(100 * pg["truth_z"], 1),
+        "",
+        "| lateral offset | tilt | outcome of the test | rest position (x, y, z) cm | inside the hole |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for r in pg["releases"]:
+        lines.append("| %s mm | %s° | %s | %s | %s |" % (f(1000 * r["dx"], 0), f(r["tilt_deg"], 0), r["outcome"],
+                                                       ", ".join(f(100 * v, 1) for v in r["end"]),
+                                                       "yes (%s mm from the true height)" % f(r["depth_error_mm"], 1)
+                                                       if r["inside"] else "no"))
+    lines += [
+        "",
+        "The report shows one release that \"falls straight into the hole\"; so does ours when the peg",
+        "starts within the clearance. Outside it the peg lands on the block's rim and tips over: the",
+        "simulator gives the robot the negative example too (Sec. V).",
+        "",
+    ]
+    return lines
+
+
+def scaling_section(sc, png):
+    s = sc["settings"]
+    lines = [
+        "## Beyond the report: 3, 6, 10 and 20 objects",
+        "",
+        "The report claims that \"the benefits of the reduction in the total configuration error",
+        "accumulate as the number of objects in the scene increase\" but shows three objects. Scenes",
+        "(`scene_generators.py`): columns of cubes (stacks), 2-D pyramids, and the cluttered table of",
+        "config/scenes/table.yaml (its first 3 or 6 objects, all 10, or two tables). %d runs per" % s["runs"],
+        "scene (seeded), %d-particle filters, sigma %s cm / %s°, %d iterations, %d best particles per" %
+        (s["particles"], f(100 * s["sigma_m"], 0), f(s["rotation_sigma_rad"] * 57.29578, 0), s["iterations"],
+         s["hypotheses"]),
+        "object; search: T = 0, node limit %d, time budget %s s, penetration threshold %s cm." %
+        (s["search"]["max_configurations"], f(s["search"]["time_budget_sec"], 1), f(100 * s["penetration_threshold_m"], 0)),
+        "Intervals are 95% t-intervals over the runs; the share of physically impossible C_1 has a",
+        "Wilson interval.",
+        "",
+        "![scaling](%s)" % png,
+        "",
+        "| N | scene | runs | C_1 total | physics total | settled total | C_1 - physics | C_1 impossible | valid found | configs tested | mean / max search ms | timed out |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for g in sc["groups"]:
+        lines.append("| %d | %s | %d | %s | %s | %s | %s | %s (%s-%s) | %s | %s | %s / %s | %d |" % (
+            g["n"], "**all**" if g["scene"] == "all" else g["scene"], g["runs"], ci(g["c1_ci"], 1), ci(g["physics_ci"], 1),
+            ci(g["settled_ci"], 1), ci(g["gain_ci"], 1), pct(g["c1_impossible"][0]), pct(g["c1_impossible"][1]),
+            pct(g["c1_impossible"][2]), pct(g["valid_share"]), f(g["tested_mean"], 0), f(g["search_ms_mean"], 0),
+            f(g["search_ms_max"], 0), g["timed_out"]))
+    lines.append("")
+    return lines
+
+
+def write(path, meta, results, plots, discussion):
+    lines = header(meta)
+    if "tree" in results:
+        lines += tree_section(results["tree"], plots["tree"])
+    if "pyramid" in results:
+        lines += pyramid_section(results["pyramid"], plots["pyramid"], plots["pyramid_times"])
+    if "sphere" in results:
+        lines += sphere_section(results["sphere"], plots["sphere"])
+    if "peg" in results:
+        lines += peg_section(results["peg"], plots["peg"])
+    if "scaling" in results:
+        lines += scaling_section(results["scaling"], plots["scaling"])
+    lines += discussion
+    with open(path, "w") as out:
+        out.write("\n".join(lines).rstrip() + "\n")

@@ -1,0 +1,74 @@
+#!/usr/bin/python3
+"""Regression test of the evaluation (issue 5): a few seeded runs of the report's pyramid
+(Figs. 5-6) and sphere (Figs. 7-8) through the real batch solver, with the settings of
+``scripts/evaluate.py --profile quick``.
+
+Asserts behaviour, not time: on the pyramid, physics selection's mean total configuration
+error is no worse than C_111's; on the sphere, the settled selection's mean error is below
+C_1's. JUnit XML through rosunit (``--gtest_output=xml:PATH``).
+
+Usage: evaluation_regression_test.py [--solver PATH] [--gtest_output=xml:PATH] [--text]
+"""
+
+import os
+import sys
+import unittest
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(PACKAGE_DIR, "scripts"))
+
+from physics_mapper_eval import pyramid_experiment, sphere_experiment  # noqa: E402
+from physics_mapper_eval.problem import default_models  # noqa: E402
+from physics_mapper_eval.settings import profile  # noqa: E402
+from physics_mapper_eval.solver import Solver  # noqa: E402
+
+SOLVER = None  # set from --solver in main
+
+
+class EvaluationRegressionTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.settings = profile("quick")
+        cls.models = default_models()
+        cls.solver = Solver(SOLVER)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.solver.close()
+
+    def test_pyramid_physics_no_worse_than_c111(self):
+        result = pyramid_experiment.run(self.solver, self.models, self.settings["pyramid"])
+        c111, physics = result["c1_total_ci"][0], result["physics_total_ci"][0]
+        self.assertEqual(result["searches"], self.settings["pyramid"]["runs"] * self.settings["pyramid"]["iterations"])
+        self.assertLessEqual(physics, c111, "pyramid: physics %.2f cm > C_111 %.2f cm" % (physics, c111))
+        # The search did something: some valid configuration was found and chosen over C_111.
+        self.assertGreater(result["valid_share"], 0.0)
+        self.assertGreater(result["changed_share"], 0.0)
+
+    def test_settled_sphere_better_than_c1(self):
+        result = sphere_experiment.run(self.solver, self.models, self.settings["sphere"])
+        main = result["variants"][0]
+        c1, settled = main["c1_ci"][0], main["settled_ci"][0]
+        self.assertLess(settled, c1, "sphere: settled %.2f cm >= C_1 %.2f cm" % (settled, c1))
+        # The settled poses are at the groove's minimum across it more often than C_1 is.
+        self.assertLess(main["last_settled_lateral"], main["last_c1_lateral"])
+
+
+def main():
+    global SOLVER
+    argv = list(sys.argv)
+    if "--solver" in argv:
+        k = argv.index("--solver")
+        SOLVER = argv[k + 1]
+        del argv[k:k + 2]
+    import rosunit
+
+    rosunit.unitrun("physics_mapper", "evaluation_regression", EvaluationRegressionTest, sysargs=argv)
+
+
+if __name__ == "__main__":
+    main()
