@@ -40,10 +40,16 @@ HypothesisOrder::HypothesisOrder(const Scene& scene, bool normalise)
 
 double HypothesisOrder::logProbability(const std::vector<int>& ranks) const
 {
-  // Eq. (3) in log space: the product of 50 probabilities of 1e-7 would underflow.
-  double sum = 0.0;
+  // Eq. (3) in log space: the product of 50 probabilities of 1e-7 would underflow. The terms
+  // are added in sorted order, so configurations made of the same probabilities get exactly the
+  // same value whichever objects they belong to, and ties are then broken by ranks alone.
+  std::vector<double> terms(ranks.size());
   for (std::size_t i = 0; i < ranks.size(); ++i)
-    sum += log_probability_[i][ranks[i]];
+    terms[i] = log_probability_[i][ranks[i]];
+  std::sort(terms.begin(), terms.end());
+  double sum = 0.0;
+  for (double t : terms)
+    sum += t;
   return sum;
 }
 

@@ -351,8 +351,12 @@ int OdeWorld::settleToRest(const std::vector<Pose>& start, int max_steps, int wi
   const std::vector<bool> active(objectCount(), true);
   *diverged = false;
   prepare(start, active);
-  dWorldSetLinearDamping(world_, kDamping);
-  dWorldSetAngularDamping(world_, kDamping);
+  // Bodies copy the world's damping when created, so set it on each body.
+  for (const Body& b : bodies_)
+  {
+    dBodySetLinearDamping(b.body, kDamping);
+    dBodySetAngularDamping(b.body, kDamping);
+  }
   std::vector<Pose> window_start(objectCount());
   for (int i = 0; i < objectCount(); ++i)
     window_start[i] = objectPose(i);
@@ -380,8 +384,11 @@ int OdeWorld::settleToRest(const std::vector<Pose>& start, int max_steps, int wi
         break;
     }
   }
-  dWorldSetLinearDamping(world_, 0.0);
-  dWorldSetAngularDamping(world_, 0.0);
+  for (const Body& b : bodies_)
+  {
+    dBodySetLinearDamping(b.body, 0.0);
+    dBodySetAngularDamping(b.body, 0.0);
+  }
   finish(start, active, *diverged, settled);
   return run;
 }
