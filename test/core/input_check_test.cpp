@@ -224,6 +224,29 @@ TEST(InputCheckDeathTest, BadValuesNeverAbortTheProcess)
   EXPECT_EXIT(constructOrExit(Scene()), ::testing::ExitedWithCode(0), "") << "empty scene";
 }
 
+TEST(InputCheckDeathTest, MassTooSmallForOdeIsRejectedNotAborted)
+{
+  // A positive but subnormal mass passes "mass > 0" yet makes dBodySetMass abort (dMassCheck:
+  // the inertia underflows). The check must stop it with an InputError naming the mass.
+  ::testing::FLAGS_gtest_death_test_style = "threadsafe";
+  for (double mass : { 1e-310, 5e-324 })
+  {
+    Scene scene = baseScene();
+    scene.objects[1].model.mass = mass;
+    EXPECT_EXIT(constructOrExit(scene), ::testing::ExitedWithCode(0), "") << "mass " << mass;
+    try
+    {
+      InputCheck::sanitise(scene);
+      ADD_FAILURE() << "mass " << mass << " accepted";
+    }
+    catch (const InputError& e)
+    {
+      EXPECT_EQ(e.object(), "cube_b");
+      EXPECT_NE(e.field().find("mass"), std::string::npos) << e.field();
+    }
+  }
+}
+
 TEST(InputCheckTest, NearlyUnitQuaternionIsNormalised)
 {
   Scene scene = baseScene();
