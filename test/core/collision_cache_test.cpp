@@ -46,6 +46,20 @@ TEST(CollisionCacheTest, StoresAndFindsPairAndStaticEntries)
   EXPECT_EQ(cache.findStatic(2, 3), nullptr);
 }
 
+TEST(CollisionCacheTest, APairIsUnordered)
+{
+  // (i, a, j, b) and (j, b, i, a) are the same pair of placed objects.
+  CollisionCache cache;
+  cache.storePair(3, 7, 1, 2, 0.04);
+  ASSERT_NE(cache.findPair(1, 2, 3, 7), nullptr);
+  EXPECT_DOUBLE_EQ(cache.findPair(1, 2, 3, 7)->depth, 0.04);
+  ASSERT_NE(cache.findPair(3, 7, 1, 2), nullptr);
+  EXPECT_EQ(cache.findPair(1, 7, 3, 2), nullptr);
+  cache.storePair(1, 2, 3, 7, 0.05);
+  EXPECT_EQ(cache.size(), 1u) << "storing the same pair again replaces it";
+  EXPECT_DOUBLE_EQ(cache.findPair(3, 7, 1, 2)->depth, 0.05);
+}
+
 TEST(CollisionCacheTest, StaticAndPairEntriesAreSeparate)
 {
   CollisionCache cache;

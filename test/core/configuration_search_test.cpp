@@ -778,6 +778,32 @@ TEST(ConfigurationSearchTest, FastTraceEqualsPaperOnIndependentObjects)
   }
 }
 
+TEST(ConfigurationSearchTest, FastAndPaperAgreeUnderAThresholdOnIndependentObjects)
+{
+  // Two cubes 2 m apart, each hypothesis 0 hovering 5 cm (p 0.6), hypothesis 1 resting (p 0.4).
+  // T = 0.3: the root (0.36) is expanded, (1,0) and (0,1) (0.24) are tested but bounded, so
+  // (1,1) (0.16), the only valid configuration, is never reached (Algorithm 1): no valid
+  // configuration. A search that pieces (1,1) together from per-object results answers a
+  // question Algorithm 1 did not ask.
+  Scene scene;
+  scene.objects.push_back(test::cubeObject(
+      "left", { Hypothesis(at(0, 0, kHalf + kHover), 0.6), Hypothesis(at(0, 0, kHalf), 0.4) }));
+  scene.objects.push_back(test::cubeObject(
+      "right", { Hypothesis(at(2, 0, kHalf + kHover), 0.6), Hypothesis(at(2, 0, kHalf), 0.4) }));
+  for (Strategy strategy : { Strategy::kPaper, Strategy::kFast })
+  {
+    SCOPED_TRACE(toString(strategy));
+    SearchParameters params = unlimited(strategy);
+    params.probability_threshold = 0.3;
+    const SearchResult r = runSearch(scene, params);
+    EXPECT_FALSE(r.valid);
+    EXPECT_TRUE(r.fallback);
+    EXPECT_EQ(r.trace.size(), 3u);
+    EXPECT_EQ(r.rejected_unstable, 3u);
+    EXPECT_EQ(r.selected, (std::vector<int>{ 0, 0 })) << "fallback: the most probable collision-free one";
+  }
+}
+
 TEST(ConfigurationSearchTest, FastEqualsPaperUnderANodeLimitAndMaxProbability)
 {
   for (unsigned seed : { 21u, 22u, 23u })
