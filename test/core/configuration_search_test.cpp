@@ -390,6 +390,22 @@ TEST(ConfigurationSearchTest, BoundedConfigurationsAreTestedButNotExpanded)
   }
 }
 
+TEST(ConfigurationSearchTest, ConfigurationAtExactlyTheThresholdIsExpanded)
+{
+  // Algorithm 1: "if p(v) >= T then Add(V, Children(v))". Powers of two make p(C) == T exact.
+  const Scene scene = test::farApartScene({ { 0.5, 0.25, 0.125, 0.0625 } });
+  for (Strategy strategy : { Strategy::kPaper, Strategy::kFast })
+  {
+    SearchParameters params = unlimited(strategy);
+    params.probability_threshold = 0.25;
+    const SearchResult r = runSearch(scene, params);
+    ASSERT_EQ(r.trace.size(), 3u) << toString(strategy);
+    EXPECT_TRUE(r.trace[0].expanded);
+    EXPECT_TRUE(r.trace[1].expanded) << "p == T is expanded";
+    EXPECT_FALSE(r.trace[2].expanded);
+  }
+}
+
 TEST(ConfigurationSearchTest, ThresholdAboveTheRootTestsOnlyTheRoot)
 {
   const Scene scene = test::farApartScene({ { 0.5, 0.4 }, { 0.5, 0.4 } });
