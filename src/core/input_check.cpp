@@ -28,6 +28,7 @@ std::string indexed(const std::string& name, std::size_t i)
 constexpr double InputCheck::kMinSize;
 constexpr double InputCheck::kMaxSize;
 constexpr double InputCheck::kMaxCoordinate;
+constexpr double InputCheck::kMinMass;
 constexpr double InputCheck::kMaxMass;
 constexpr double InputCheck::kMaxFriction;
 constexpr double InputCheck::kQuaternionTolerance;
@@ -98,9 +99,9 @@ void InputCheck::checkModel(const ObjectModel& model, const std::string& object)
     throw InputError(object, -1, "model.primitives",
                      "has " + std::to_string(model.primitives.size()) + " entries, more than " +
                          std::to_string(kMaxPrimitivesPerObject));
-  checkRange(model.mass, 0.0, kMaxMass, object, -1, "model.mass");
-  if (!(model.mass > 0.0))
+  if (std::isfinite(model.mass) && model.mass <= 0.0)
     throw InputError(object, -1, "model.mass", "must be positive (is " + number(model.mass) + ")");
+  checkRange(model.mass, kMinMass, kMaxMass, object, -1, "model.mass");
   checkRange(model.friction, 0.0, kMaxFriction, object, -1, "model.friction");
   for (std::size_t k = 0; k < model.primitives.size(); ++k)
     checkPrimitive(model.primitives[k], object, indexed("model.primitives", k));
