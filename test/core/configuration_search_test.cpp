@@ -273,6 +273,29 @@ TEST(ConfigurationSearchTest, PermutedEqualProbabilitiesTieByRanksLexicographica
   }
 }
 
+TEST(ConfigurationSearchTest, EqualProductsOfDifferentWeightsTieByRanksLexicographically)
+{
+  // Weights 10, 6, 5, 3, 2, 1: exact integer products tie across different factors, e.g.
+  // 10*3*1 = 6*5*1 = 30 or 10*6*1 = 10*3*2 = 6*5*2 = 60. These are ties too.
+  const std::vector<double> w{ 10, 6, 5, 3, 2, 1 };
+  const Scene scene = test::farApartScene({ w, w, w });
+  const ReferenceOrder order(scene);
+  const SearchResult r = runSearch(scene, unlimited(Strategy::kPaper));
+  const std::vector<Ranks> expected = order.sorted(order.reachable(0.0));
+  ASSERT_EQ(r.trace.size(), expected.size());
+  int misplaced = 0;
+  for (std::size_t k = 0; k < expected.size(); ++k)
+  {
+    if (r.trace[k].ranks != expected[k] && misplaced++ < 3)
+    {
+      ADD_FAILURE() << "entry " << k << ": ranks " << ::testing::PrintToString(r.trace[k].ranks) << " (p "
+                    << order.p(r.trace[k].ranks) << "), expected " << ::testing::PrintToString(expected[k]) << " (p "
+                    << order.p(expected[k]) << ")";
+    }
+  }
+  EXPECT_EQ(misplaced, 0);
+}
+
 TEST(ConfigurationSearchTest, IndicesAsGivenAndRanksAreBothReported)
 {
   // Hypotheses given in a non-sorted order: trace in ranks, selection in indices as given.
