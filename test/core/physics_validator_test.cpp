@@ -281,6 +281,97 @@ TEST(PhysicsValidatorTest, GroundHeightAndNoGround)
 }
 
 // ---------------------------------------------------------------------------------------------
+// Compound objects and other primitives
+// ---------------------------------------------------------------------------------------------
+
+/** @brief A table: a 40 x 40 x 2 cm top on legs 2 x 2 x 20 cm at the given (x, y) corners;
+ *  its frame is on the floor under the centre of the top. */
+ObjectModel tableModel(const std::vector<Eigen::Vector2d>& legs)
+{
+  ObjectModel table;
+  table.name = "table";
+  table.mass = 3.0;
+  table.primitives.push_back(Primitive::box(0.4, 0.4, 0.02, at(0, 0, 0.21)));
+  for (const auto& leg : legs)
+  {
+    table.primitives.push_back(Primitive::box(0.02, 0.02, 0.2, at(leg.x(), leg.y(), 0.1)));
+  }
+  return table;
+}
+
+TEST(PhysicsValidatorTest, ObjectWhoseFrameIsOffItsVolumeRestsInPlace)
+{
+  // The object's frame is 0.3 m from its only box (the centre of mass is not the frame origin).
+  ObjectModel offset;
+  offset.name = "offset";
+  offset.primitives.push_back(Primitive::box(0.2, 0.2, 0.2, at(0.3, 0, 0)));
+  Scene scene = test::singleHypothesisScene({ { offset, test::atYaw(0, 0, kHalf, M_PI / 2) } });
+  // A cube where the yawed box really is, (0, 0.3), overlapping it by 3 cm.
+  scene.objects.push_back(test::cubeObject("cube", { Hypothesis(at(0, 0.3 + kCube - kOverlap, kHalf), 1.0) }));
+  PhysicsValidator validator(scene, PhysicsParameters());
+  const CollisionReport report = validator.checkVolumeSeparation({ 0, 0 });
+  ASSERT_EQ(report.colliding.size(), 1u);
+  EXPECT_EQ(report.colliding[0].first, 0);
+  EXPECT_EQ(report.colliding[0].second, 1);
+  EXPECT_NEAR(report.colliding[0].depth, kOverlap, 0.002);
+  // Alone, it rests on the ground: its frame stays where it was.
+  PhysicsValidator alone(test::singleHypothesisScene({ { offset, test::atYaw(0, 0, kHalf, M_PI / 2) } }),
+                         PhysicsParameters());
+  EXPECT_TRUE(alone.checkVolumeSeparation({ 0 }).separated);
+  const StabilityReport stability = alone.checkStability({ 0 });
+  EXPECT_TRUE(stability.stable);
+  EXPECT_LT(stability.jitter[0], kRestTolerance);
+  EXPECT_LT((stability.settled_poses[0].position - Eigen::Vector3d(0, 0, kHalf)).norm(), kRestTolerance);
+}
+
+TEST(PhysicsValidatorTest, TableOnFourLegsStandsOnTwoLegsFalls)
+{
+  const double c = 0.19;
+  PhysicsValidator four(test::singleHypothesisScene(
+                            { { tableModel({ { c, c }, { -c, c }, { c, -c }, { -c, -c } }), at(0, 0, 0) } }),
+                        PhysicsParameters());
+  EXPECT_TRUE(four.checkVolumeSeparation({ 0 }).separated);
+  EXPECT_TRUE(four.checkStability({ 0 }).stable);
+  // Both legs under one edge: the top's weight is beyond them.
+  PhysicsValidator two(test::singleHypothesisScene({ { tableModel({ { c, c }, { c, -c } }), at(0, 0, 0) } }),
+                       PhysicsParameters());
+  EXPECT_TRUE(two.checkVolumeSeparation({ 0 }).separated);
+  EXPECT_FALSE(two.checkStability({ 0 }).stable);
+}
+
+TEST(PhysicsValidatorTest, SphereCylinderAndCapsuleRestOnFlatGround)
+{
+  const ObjectModel can = ObjectModel::cylinder("can", 0.035, 0.12, 0.35);
+  ObjectModel capsule;
+  capsule.name = "capsule";
+  capsule.primitives.push_back(Primitive::capsule(0.03, 0.1));
+  const Scene scene = test::singleHypothesisScene(
+      { { ObjectModel::sphere("ball", 0.05, 0.5), at(0, 0, 0.05) },
+        { can, at(1, 0, 0.06) },                               // standing
+        { can, Pose::fromXyzRpy(2, 0, 0.035, M_PI / 2, 0, 0) },  // lying on its side
+        { capsule, Pose::fromXyzRpy(3, 0, 0.03, 0, M_PI / 2, 0) } });  // lying
+  PhysicsValidator validator(scene, PhysicsParameters());
+  const CollisionReport collision = validator.checkVolumeSeparation({ 0, 0, 0, 0 });
+  EXPECT_TRUE(collision.separated) << "max depth " << collision.max_depth;
+  const StabilityReport stability = validator.checkStability({ 0, 0, 0, 0 });
+  EXPECT_TRUE(stability.stable);
+  for (int i = 0; i < 4; ++i)
+  {
+    EXPECT_LT(stability.jitter[i], kRestTolerance) << validator.scene().objects[i].id;
+  }
+}
+
+TEST(PhysicsValidatorTest, CylinderSunkIntoTheGroundCollides)
+{
+  const Scene scene = test::singleHypothesisScene(
+      { { ObjectModel::cylinder("can", 0.035, 0.12, 0.35), at(0, 0, 0.06 - kOverlap) } });
+  PhysicsValidator validator(scene, PhysicsParameters());
+  const CollisionReport report = validator.checkVolumeSeparation({ 0 });
+  EXPECT_FALSE(report.separated);
+  EXPECT_NEAR(validator.staticDepth(0, 0), kOverlap, 0.003);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Peg in a hole (Sec. IV-A, Fig. 3 and 9)
 // ---------------------------------------------------------------------------------------------
 
