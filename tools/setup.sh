@@ -49,6 +49,10 @@ if [ -z "${PHYSICS_MAPPER_WS:-}" ]; then
 fi
 export PHYSICS_MAPPER_WS
 mkdir -p "${PHYSICS_MAPPER_WS}/src"
+# catkin writes the environment of `catkin_make run_tests` (build/catkin_generated/setup_cached.sh)
+# at the first configure and only lists directories that exist then: without this one the
+# generated Python messages are missing from the rostests' PYTHONPATH on a fresh workspace.
+mkdir -p "${PHYSICS_MAPPER_WS}/devel/lib/python3/dist-packages"
 ln -sfn "${repo}" "${PHYSICS_MAPPER_WS}/src/physics_mapper"
 
 echo "[setup] building in ${PHYSICS_MAPPER_WS}" >&2
