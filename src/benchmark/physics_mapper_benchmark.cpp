@@ -241,7 +241,8 @@ int main(int argc, char** argv)
       const bool is_fast = r == &fast;
       const SearchResult& s = r->result;
       std::cout << std::left << std::setw(22) << c.name << std::right << std::setw(4) << c.scene.objects.size()
-                << std::setw(4) << c.scene.objects.front().hypotheses.size() << std::setw(8) << c.threshold
+                << std::setw(4) << c.scene.objects.front().hypotheses.size() << std::setw(8) << std::defaultfloat
+                << c.threshold
                 << std::setw(7) << (is_fast ? "fast" : "paper") << std::setw(11) << std::fixed << std::setprecision(2)
                 << r->median_ms << std::setw(10) << s.configurations_tested << std::setw(8)
                 << s.configurations_simulated << std::setw(9) << s.component_simulations << std::setw(9)
