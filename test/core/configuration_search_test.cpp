@@ -13,6 +13,7 @@
 #include <set>
 
 #include "physics_mapper/core/configuration_search.h"
+#include "physics_mapper/core/hypothesis_order.h"
 #include "physics_mapper/core/input_error.h"
 #include "test_scenes.h"
 
@@ -972,6 +973,83 @@ TEST(ConfigurationSearchTest, SphereOnASlopeFallsBackToWhereItComesToRest)
   EXPECT_TRUE(r.fallback);
   ASSERT_EQ(r.settled_poses.size(), 1u);
   EXPECT_NEAR(r.settled_poses[0].position.y(), origin.y(), 0.01) << "at the groove's minimum";
+}
+
+TEST(ConfigurationSearchTest, PegInTheHoleThroughTheSearch)
+{
+  // Fig. 3 and 9 as hypotheses: through the wall (most probable), released above the hole,
+  // standing in it (least probable). Only the last is valid.
+  Scene scene;
+  scene.static_world.objects.push_back(test::holeBlock());
+  scene.objects.push_back(test::makeObject(
+      "peg", test::pegModel(),
+      { Hypothesis(at(0, 0, 0.075), 0.2), Hypothesis(at(0.03, 0, 0.075), 0.5),
+        Hypothesis(at(0, 0, test::kHoleHeight + 0.075 + 0.02), 0.3) }));
+  for (Strategy strategy : { Strategy::kPaper, Strategy::kFast })
+  {
+    SCOPED_TRACE(toString(strategy));
+    const SearchResult r = runSearch(scene, unlimited(strategy));
+    ASSERT_EQ(r.trace.size(), 3u);
+    EXPECT_EQ(r.trace[0].outcome, Outcome::kCollision);
+    EXPECT_NE(r.trace[0].detail.find("hole_block"), std::string::npos) << r.trace[0].detail;
+    EXPECT_EQ(r.trace[1].outcome, Outcome::kUnstable);
+    EXPECT_EQ(r.trace[2].outcome, Outcome::kValid);
+    ASSERT_TRUE(r.valid);
+    EXPECT_EQ(r.selected, (std::vector<int>{ 0 }));
+  }
+}
+
+TEST(ConfigurationSearchTest, SphereAtTheMinimumIsPreferredToTheMoreProbableSlope)
+{
+  // Sec. IV-C with two hypotheses: on the slope (p 0.7) and at the groove's minimum (p 0.3).
+  const Eigen::Vector3d origin(0.0, 0.0, 0.1);
+  Scene scene = test::grooveScene(origin, test::sphereOnGrooveFace(origin, 0.1, test::kSphereRadius));
+  scene.objects[0].hypotheses[0].probability = 0.7;
+  scene.objects[0].hypotheses.emplace_back(
+      Pose(origin + Eigen::Vector3d(0, 0, test::kSphereRadius / std::cos(test::kGrooveSlope)),
+           Eigen::Quaterniond::Identity()),
+      0.3);
+  for (Selection selection : { Selection::kMinJitter, Selection::kMaxProbability })
+  {
+    const SearchResult r = runSearch(scene, unlimited(Strategy::kPaper, selection));
+    ASSERT_TRUE(r.valid) << toString(selection);
+    EXPECT_EQ(r.selected, (std::vector<int>{ 1 })) << toString(selection);
+    EXPECT_EQ(r.trace.front().outcome, Outcome::kUnstable);
+  }
+}
+
+TEST(ConfigurationSearchTest, ZeroProbabilitiesAreRankedLastAndStillSearched)
+{
+  // Particle weights of zero: p(C) = 0 (log p = -inf). With T = 0 every configuration is still
+  // reached, in rank order among the zero ones; with T > 0 a zero configuration is not expanded.
+  const Scene scene = test::farApartScene({ { 0.0, 0.5 }, { 0.0, 0.0, 1.0 } });
+  const HypothesisOrder order(scene, false);
+  EXPECT_EQ(order.index(0, 0), 1);
+  EXPECT_EQ(order.index(1, 0), 2);
+  const SearchResult all = runSearch(scene, unlimited(Strategy::kPaper));
+  const std::vector<Ranks> expected{ { 0, 0 }, { 0, 1 }, { 0, 2 }, { 1, 0 }, { 1, 1 }, { 1, 2 } };
+  EXPECT_EQ(traceRanks(all), expected);
+  EXPECT_EQ(all.trace[1].probability, 0.0);
+  EXPECT_FALSE(std::isnan(all.trace[1].log_probability));
+  SearchParameters bounded = unlimited(Strategy::kPaper);
+  bounded.probability_threshold = 0.1;
+  const SearchResult r = runSearch(scene, bounded);
+  EXPECT_EQ(traceRanks(r), (std::vector<Ranks>{ { 0, 0 }, { 0, 1 }, { 1, 0 } }));
+  for (std::size_t k = 1; k < r.trace.size(); ++k)
+  {
+    EXPECT_FALSE(r.trace[k].expanded);
+  }
+}
+
+TEST(ConfigurationSearchTest, MaxProbabilityStopsAtTheFirstValidAndLeavesMassUnexplored)
+{
+  const Scene scene = test::farApartScene({ { 0.5, 0.3, 0.2 }, { 0.6, 0.4 } });
+  const SearchResult r = runSearch(scene, unlimited(Strategy::kPaper, Selection::kMaxProbability));
+  ASSERT_EQ(r.trace.size(), 1u) << "the root is valid";
+  EXPECT_TRUE(r.valid);
+  EXPECT_NEAR(r.unexplored_probability, 0.3 * 0.6 + 0.5 * 0.4, 1e-12) << "its two children stay queued";
+  EXPECT_FALSE(r.timed_out);
+  EXPECT_FALSE(r.node_limit_reached);
 }
 
 TEST(ConfigurationSearchTest, BadInputsAreInputErrors)
