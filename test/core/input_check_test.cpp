@@ -35,7 +35,8 @@ Scene baseScene()
   scene.static_world.objects.push_back(test::holeBlock());
   scene.objects.push_back(test::cubeObject(
       "cube_a", { Hypothesis(at(1, 0, 0.1), 0.5), Hypothesis(at(1, 0.5, 0.1), 0.3), Hypothesis(at(1, 1, 0.1), 0.2) }));
-  scene.objects.push_back(test::cubeObject("cube_b", { Hypothesis(at(2, 0, 0.1), 0.6), Hypothesis(at(2, 1, 0.1), 0.4) }));
+  scene.objects.push_back(
+      test::cubeObject("cube_b", { Hypothesis(at(2, 0, 0.1), 0.6), Hypothesis(at(2, 1, 0.1), 0.4) }));
   return scene;
 }
 

@@ -49,7 +49,8 @@ inline Pose atYaw(double x, double y, double z, double yaw)
 }
 
 /** @brief An object with one model and the given hypotheses (poses, probabilities). */
-inline SceneObject makeObject(const std::string& id, const ObjectModel& model, const std::vector<Hypothesis>& hypotheses)
+inline SceneObject makeObject(const std::string& id, const ObjectModel& model,
+                              const std::vector<Hypothesis>& hypotheses)
 {
   SceneObject object;
   object.id = id;
