@@ -136,7 +136,9 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
   diagnostics_.add(*input_frequency_);
   diagnostics_.add("input", this, &MapperNode::diagnoseInput);
   diagnostics_.add("search", this, &MapperNode::diagnoseSearch);
-  diagnostics_timer_ = private_nh_.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) {
+  // update() publishes once per ~diagnostic_period (1 s); calling it at that same period would
+  // skip every other call, so poll faster.
+  diagnostics_timer_ = private_nh_.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) {
     diagnostics_.update();
   });
 

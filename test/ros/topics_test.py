@@ -177,21 +177,29 @@ class TopicsTest(unittest.TestCase):
         self.assertNotIn('stale_cube', result.object_ids)
 
     def test_4_diagnostics(self):
+        # Arrays published before the tests above ran do not report them: wait for one that
+        # reports a search and test_3's stale array.
+        def value(status, key):
+            return next((kv.value for kv in status.values if kv.key == key), None)
+
         def ours(array):
-            return any(s.name.endswith('search') and s.hardware_id == 'none' for s in array.status)
+            return (any(s.name.endswith(': search') and s.hardware_id == 'none' and value(s, 'last status')
+                        for s in array.status) and
+                    any(s.name.endswith(': input') and int(value(s, 'hypothesis arrays dropped as stale') or 0) >= 1
+                        for s in array.status))
 
         array = self.diagnostics.wait(ours, WAIT_SEC)
-        self.assertIsNotNone(array)
+        self.assertIsNotNone(array, '%d arrays, none reports a search' % len(self.diagnostics.messages))
         by_name = {s.name.split(': ', 1)[-1]: s for s in array.status}
         self.assertIn('input', by_name)
         self.assertIn('input rate', by_name)
-        keys = {kv.key for kv in by_name['input'].values}
-        self.assertIn('inputs skipped (superseded, latest wins)', keys)
-        self.assertIn('inputs received', keys)
-        search_keys = {kv.key for kv in by_name['search'].values}
-        self.assertIn('last status', search_keys)
-        self.assertIn('configurations tested', search_keys)
-
+        inputs = {kv.key: kv.value for kv in by_name['input'].values}
+        self.assertIn('inputs skipped (superseded, latest wins)', inputs)
+        self.assertGreaterEqual(int(inputs['inputs received']), 3)
+        self.assertGreaterEqual(int(inputs['hypothesis arrays dropped as stale']), 1)  # test_3's
+        search = {kv.key: kv.value for kv in by_name['search'].values}
+        self.assertEqual(search['last status'], 'SUCCESS')
+        self.assertGreater(int(search['configurations tested']), 0)
 
 if __name__ == '__main__':
     rostest.rosrun('physics_mapper', 'topics', TopicsTest)
