@@ -89,6 +89,7 @@ add_library(physics_mapper_core SHARED
   src/core/ode_world.cpp
   src/core/physics_validator.cpp
   src/core/search_parameters.cpp
+  src/core/scaled_probability.cpp
   src/core/hypothesis_order.cpp
   src/core/collision_cache.cpp
   src/core/bounding_box.cpp

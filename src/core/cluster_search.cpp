@@ -32,7 +32,7 @@ constexpr std::size_t kMaxRefined = 4;
  *  always comes before its children even when probabilities are equal. */
 struct Node
 {
-  double log_probability;
+  ScaledProbability probability;
   std::vector<int> ranks;
 };
 
@@ -40,8 +40,8 @@ struct LowerPriority
 {
   bool operator()(const Node& a, const Node& b) const
   {
-    if (a.log_probability != b.log_probability)
-      return a.log_probability < b.log_probability;
+    if (a.probability != b.probability)
+      return a.probability < b.probability;
     return a.ranks > b.ranks;
   }
 };
@@ -230,7 +230,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
   std::priority_queue<Node, std::vector<Node>, LowerPriority> queue;
   std::set<std::vector<int>> seen;
   const std::vector<int> root(n, 0);
-  queue.push(Node{order.logProbability(root), root});
+  queue.push(Node{order.configurationProbability(root), root});
   seen.insert(root);
 
   struct Candidate
@@ -263,12 +263,12 @@ SearchResult ClusterSearch::run(const Limits& limits)
 
     TraceEntry entry;
     entry.ranks = node.ranks;
-    entry.log_probability = node.log_probability;
-    entry.probability = std::exp(node.log_probability);
+    entry.log_probability = node.probability.log();
+    entry.probability = node.probability.value();
 
     // Branch (Algorithm 1, "if p(v) >= T then Add(V, Children(v))"): one child per object,
     // that object's hypothesis replaced by its next. Below T the node is tested, not expanded.
-    if (node.log_probability >= limits.log_threshold)
+    if (node.probability >= limits.threshold)
     {
       entry.expanded = true;
       for (int i = 0; i < n; ++i)
@@ -278,7 +278,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
         std::vector<int> child = node.ranks;
         ++child[i];
         if (seen.insert(child).second)
-          queue.push(Node{order.logProbability(child), child});
+          queue.push(Node{order.configurationProbability(child), child});
       }
     }
 
@@ -350,7 +350,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
 
   while (!queue.empty())
   {
-    result.unexplored_probability += std::exp(queue.top().log_probability);
+    result.unexplored_probability += queue.top().probability.value();
     queue.pop();
   }
 
@@ -401,7 +401,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
   const std::vector<int> ranks = best ? best->ranks : fallback_ranks;
   result.selected_ranks = ranks;
   result.selected = order.indices(ranks);
-  result.probability = std::exp(order.logProbability(ranks));
+  result.probability = order.configurationProbability(ranks).value();
   for (int i = 0; i < n; ++i)
     result.poses.push_back(validator.scene().objects[i].hypotheses[result.selected[i]].pose);
   StabilityReport chosen;

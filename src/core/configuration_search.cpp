@@ -45,15 +45,14 @@ ConfigurationSearch::ConfigurationSearch(const Scene& scene, const PhysicsParame
 SearchResult ConfigurationSearch::run()
 {
   const Clock::time_point start = Clock::now();
-  const double log_threshold = search_.probability_threshold > 0.0 ? std::log(search_.probability_threshold)
-                                                                   : -std::numeric_limits<double>::infinity();
+  const ScaledProbability threshold = ScaledProbability::of(search_.probability_threshold);
   std::vector<std::vector<int>> clusters;
   if (search_.strategy == Strategy::kFast && search_.decompose)
     clusters = InteractionGraph::clusters(scene_, physics_.interactionMargin());
   if (clusters.size() <= 1)
   {
     ClusterSearch::Limits limits;
-    limits.log_threshold = log_threshold;
+    limits.threshold = threshold;
     limits.time_budget_sec = search_.time_budget_sec;
     limits.max_configurations = search_.max_configurations;
     return ClusterSearch(scene_, physics_, search_).run(limits);
@@ -63,18 +62,19 @@ SearchResult ConfigurationSearch::run()
   // during a settle that ends "stable", so a configuration is valid iff each cluster's part is,
   // p(C) is the product of the parts' and the jitter their sum. Each cluster is searched alone.
   // T is shared so that a cluster's configuration is expanded iff the global configuration made
-  // of it and every other cluster's most probable hypotheses would be: log T_k = log T - sum of
-  // the other clusters' root log-probabilities.
+  // of it and every other cluster's most probable hypotheses would be: T_k = T divided by the
+  // product of the other clusters' root probabilities.
   const HypothesisOrder order(scene_, search_.normalise_probabilities);
   const int n = order.objectCount();
-  std::vector<double> root_log(clusters.size(), 0.0);
-  double root_total = 0.0;
+  std::vector<ScaledProbability> root(clusters.size(), ScaledProbability::of(1.0));
+  std::vector<ScaledProbability> others(clusters.size(), ScaledProbability::of(1.0));
   for (std::size_t k = 0; k < clusters.size(); ++k)
-  {
     for (int i : clusters[k])
-      root_log[k] += std::log(order.probability(i, 0));
-    root_total += root_log[k];
-  }
+      root[k] = root[k] * ScaledProbability::of(order.probability(i, 0));
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    for (std::size_t l = 0; l < clusters.size(); ++l)
+      if (l != k)
+        others[k] = others[k] * root[l];
 
   // Small clusters first: whatever budget they leave flows to the larger ones.
   std::vector<std::size_t> sequence(clusters.size());
@@ -93,7 +93,7 @@ SearchResult ConfigurationSearch::run()
   result.poses.resize(n);
   result.settled_poses.resize(n);
   result.object_jitter.assign(n, 0.0);
-  double log_probability = 0.0;
+  ScaledProbability probability = ScaledProbability::of(1.0);
   std::size_t tests_left = search_.max_configurations;
   for (std::size_t s = 0; s < sequence.size(); ++s)
   {
@@ -102,7 +102,7 @@ SearchResult ConfigurationSearch::run()
     const std::size_t remaining = sequence.size() - s;
     const double spent = std::chrono::duration<double>(Clock::now() - start).count();
     ClusterSearch::Limits limits;
-    limits.log_threshold = log_threshold - (root_total - root_log[k]);
+    limits.threshold = threshold / others[k];
     limits.time_budget_sec = std::max(0.0, search_.time_budget_sec - spent) / static_cast<double>(remaining);
     limits.max_configurations =
         search_.max_configurations > 0 ? std::max<std::size_t>(1, tests_left / remaining) : 0;
@@ -129,7 +129,7 @@ SearchResult ConfigurationSearch::run()
       result.object_jitter[i] = part.object_jitter[m];
     }
     result.valid = result.valid && part.valid;
-    log_probability += std::log(part.probability);
+    probability = probability * ScaledProbability::of(part.probability);
     result.jitter += part.jitter;
     result.configurations_tested += part.configurations_tested;
     result.configurations_simulated += part.configurations_simulated;
@@ -143,11 +143,11 @@ SearchResult ConfigurationSearch::run()
     result.node_limit_reached = result.node_limit_reached || part.node_limit_reached;
     // Unexplored mass in the global sense: each cluster's leftover times the other clusters'
     // most probable parts, the same sharing as for T.
-    result.unexplored_probability += part.unexplored_probability * std::exp(root_total - root_log[k]);
+    result.unexplored_probability += part.unexplored_probability * others[k].value();
     tests_left = tests_left > part.configurations_tested ? tests_left - part.configurations_tested : 0;
   }
   result.fallback = !result.valid;
-  result.probability = std::exp(log_probability);
+  result.probability = probability.value();
   result.elapsed_sec = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }

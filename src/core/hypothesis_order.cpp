@@ -14,7 +14,6 @@ HypothesisOrder::HypothesisOrder(const Scene& scene, bool normalise)
   const std::size_t n = scene.objects.size();
   index_.resize(n);
   probability_.resize(n);
-  log_probability_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
   {
     const std::vector<Hypothesis>& h = scene.objects[i].hypotheses;
@@ -33,24 +32,23 @@ HypothesisOrder::HypothesisOrder(const Scene& scene, bool normalise)
     {
       const double p = h[k].probability * scale;
       probability_[i].push_back(p);
-      log_probability_[i].push_back(p > 0.0 ? std::log(p) : -std::numeric_limits<double>::infinity());
     }
   }
 }
 
-double HypothesisOrder::logProbability(const std::vector<int>& ranks) const
+ScaledProbability HypothesisOrder::configurationProbability(const std::vector<int>& ranks) const
 {
-  // Eq. (3) in log space: the product of 50 probabilities of 1e-7 would underflow. The terms
-  // are added in sorted order, so configurations made of the same probabilities get exactly the
-  // same value whichever objects they belong to, and ties are then broken by ranks alone.
-  std::vector<double> terms(ranks.size());
+  // Eq. (3). The factors are multiplied in sorted order, so configurations made of the same
+  // probabilities get exactly the same value whichever objects they belong to, and ties are
+  // then broken by ranks alone.
+  std::vector<double> factors(ranks.size());
   for (std::size_t i = 0; i < ranks.size(); ++i)
-    terms[i] = log_probability_[i][ranks[i]];
-  std::sort(terms.begin(), terms.end());
-  double sum = 0.0;
-  for (double t : terms)
-    sum += t;
-  return sum;
+    factors[i] = probability_[i][ranks[i]];
+  std::sort(factors.begin(), factors.end());
+  ScaledProbability p = ScaledProbability::of(1.0);
+  for (double f : factors)
+    p = p * ScaledProbability::of(f);
+  return p;
 }
 
 std::vector<int> HypothesisOrder::indices(const std::vector<int>& ranks) const

@@ -7,6 +7,7 @@
 #include <cstddef>
 
 #include "physics_mapper/core/physics_parameters.h"
+#include "physics_mapper/core/scaled_probability.h"
 #include "physics_mapper/core/scene.h"
 #include "physics_mapper/core/search_parameters.h"
 #include "physics_mapper/core/search_result.h"
@@ -18,14 +19,14 @@ namespace core
 /**
  * @brief The branch-and-bound search of Algorithm 1 over every object of `scene`.
  * ConfigurationSearch runs it on the whole scene (`paper`) or once per independent cluster
- * (`fast`), with the threshold expressed in log space and the budget already shared.
+ * (`fast`), with the threshold and the budget already shared between clusters.
  */
 class ClusterSearch
 {
 public:
   struct Limits
   {
-    double log_threshold = -1e300;  ///< log T for this cluster (configurations below: not expanded)
+    ScaledProbability threshold;  ///< T for this cluster: configurations below it are not expanded
     double time_budget_sec = 1.0;
     std::size_t max_configurations = 0;  ///< 0: no limit
   };

@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "physics_mapper/core/scaled_probability.h"
 #include "physics_mapper/core/scene.h"
 
 namespace physics_mapper
@@ -14,7 +15,8 @@ namespace core
 {
 /**
  * @brief Sorts each H_i by decreasing probability (ties keep the given order) and computes
- * configuration probabilities in log space, so that long products do not underflow.
+ * configuration probabilities as ScaledProbability products, which neither underflow nor break
+ * exact ties.
  */
 class HypothesisOrder
 {
@@ -28,15 +30,18 @@ public:
   int index(int object, int rank) const { return index_[object][rank]; }
   /** @brief Probability (after optional normalisation) of rank `rank` of `object`. */
   double probability(int object, int rank) const { return probability_[object][rank]; }
-  /** @brief log p(C) = sum of log p(h) (Eq. 3 in log space). */
-  double logProbability(const std::vector<int>& ranks) const;
+  /** @brief p(C) = product of p(h) (Eq. 3); factors in ascending order, so that the result
+   *  does not depend on which object carries which factor. */
+  ScaledProbability configurationProbability(const std::vector<int>& ranks) const;
+  /** @brief log p(C). */
+  double logProbability(const std::vector<int>& ranks) const { return configurationProbability(ranks).log(); }
   /** @brief Hypothesis indices as given of a configuration in ranks. */
   std::vector<int> indices(const std::vector<int>& ranks) const;
 
 private:
   std::vector<std::vector<int>> index_;
   std::vector<std::vector<double>> probability_;
-  std::vector<std::vector<double>> log_probability_;
+
 };
 
 }  // namespace core
