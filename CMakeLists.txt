@@ -156,7 +156,7 @@ install(DIRECTORY scripts/physics_mapper_demo DESTINATION ${CATKIN_PACKAGE_BIN_D
   FILES_MATCHING PATTERN "*.py")
 install(PROGRAMS scripts/record_demo_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS physics_mapper_core physics_mapper_tree
+install(TARGETS physics_mapper_core physics_mapper_tree physics_mapper_benchmark
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
