@@ -87,8 +87,9 @@ core::Pose poseFromMsgChecked(const geometry_msgs::Pose& msg, const std::string&
     checkFinite(position[k], object, hypothesis, name);
     if (std::abs(position[k]) > InputCheck::kMaxCoordinate)
     {
-      throw InputError(object, hypothesis, name,
-                       "is " + describe(position[k]) + " m, |value| must be <= " + describe(InputCheck::kMaxCoordinate));
+      throw InputError(
+          object, hypothesis, name,
+          "is " + describe(position[k]) + " m, |value| must be <= " + describe(InputCheck::kMaxCoordinate));
     }
   }
   const double q[4] = {msg.orientation.x, msg.orientation.y, msg.orientation.z, msg.orientation.w};
@@ -114,7 +115,8 @@ core::Primitive primitiveFromMsg(const shape_msgs::SolidPrimitive& shape, const 
 {
   const core::Pose placement = poseFromMsgChecked(pose, object, -1, field + "_pose");
   const std::vector<double>& d = shape.dimensions;
-  auto expect = [&](std::size_t count, const char* layout) {
+  auto expect = [&](std::size_t count, const char* layout)
+  {
     if (d.size() != count)
     {
       throw InputError(object, -1, field + ".dimensions",

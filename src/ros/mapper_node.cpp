@@ -1,12 +1,12 @@
 #include "physics_mapper/ros/mapper_node.h"
 
-#include <cmath>
-#include <exception>
-#include <sstream>
-
 #include <geometry_msgs/TransformStamped.h>
 #include <tf2/exceptions.h>
 #include <tf2_eigen/tf2_eigen.h>
+
+#include <cmath>
+#include <exception>
+#include <sstream>
 
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/input_error.h"
@@ -75,14 +75,17 @@ std::string applyOverrides(const ValidateConfiguration::Request& request, NodePa
   std::string error;
   core::SearchParameters& search = parameters->search;
   core::PhysicsParameters& physics = parameters->physics;
-  if (error.empty()) error = overridePositive(request.time_budget_sec, "time_budget_sec", &search.time_budget_sec);
+  if (error.empty())
+    error = overridePositive(request.time_budget_sec, "time_budget_sec", &search.time_budget_sec);
   if (error.empty())
     error = overridePositive(request.probability_threshold, "probability_threshold", &search.probability_threshold);
   if (error.empty())
-    error = overridePositive(request.penetration_threshold_m, "penetration_threshold_m",
-                             &physics.penetration_threshold_m);
-  if (error.empty()) error = overridePositive(request.jitter_threshold, "jitter_threshold", &physics.jitter_threshold);
-  if (error.empty()) error = overridePositive(request.settle_time_sec, "settle_time_sec", &physics.settle_time_sec);
+    error =
+        overridePositive(request.penetration_threshold_m, "penetration_threshold_m", &physics.penetration_threshold_m);
+  if (error.empty())
+    error = overridePositive(request.jitter_threshold, "jitter_threshold", &physics.jitter_threshold);
+  if (error.empty())
+    error = overridePositive(request.settle_time_sec, "settle_time_sec", &physics.settle_time_sec);
   if (!error.empty())
   {
     return error;
@@ -98,18 +101,19 @@ std::string applyOverrides(const ValidateConfiguration::Request& request, NodePa
   }
   if (!request.strategy.empty() && !core::parseStrategy(request.strategy, &search.strategy))
   {
-    return "request field 'strategy' is '" + request.strategy + "': must be fast, paper or empty (the node's parameter)";
+    return "request field 'strategy' is '" + request.strategy +
+           "': must be fast, paper or empty (the node's parameter)";
   }
   const std::string invalid = parameters->validate("request field ");
   return invalid;
 }
 
 MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)
-  : nh_(nh)
-  , private_nh_(private_nh)
-  , parameters_(loadParameters(private_nh))
-  , tf_listener_(tf_buffer_)
-  , diagnostics_(nh, private_nh)
+    : nh_(nh),
+      private_nh_(private_nh),
+      parameters_(loadParameters(private_nh)),
+      tf_listener_(tf_buffer_),
+      diagnostics_(nh, private_nh)
 {
   const NodeParameters p = parameters_;
   assembler_.setMaxAge(p.max_hypothesis_age_sec);
@@ -127,8 +131,8 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
     boost::recursive_mutex::scoped_lock lock(reconfigure_mutex_);
     reconfigure_server_->updateConfig(initial);
   }
-  reconfigure_server_->setCallback(
-      [this](PhysicsMapperConfig& config, uint32_t level) { onReconfigure(config, level); });
+  reconfigure_server_->setCallback([this](PhysicsMapperConfig& config, uint32_t level)
+                                   { onReconfigure(config, level); });
 
   diagnostics_.setHardwareID("none");
   input_frequency_.reset(new diagnostic_updater::FrequencyStatus(
@@ -138,9 +142,8 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
   diagnostics_.add("search", this, &MapperNode::diagnoseSearch);
   // update() publishes once per ~diagnostic_period (1 s); calling it at that same period would
   // skip every other call, so poll faster.
-  diagnostics_timer_ = private_nh_.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) {
-    diagnostics_.update();
-  });
+  diagnostics_timer_ =
+      private_nh_.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { diagnostics_.update(); });
 
   scene_sub_ = private_nh_.subscribe(names::kSceneHypotheses, 1, &MapperNode::onSceneHypotheses, this);
   for (const std::string& topic : p.object_topics)
@@ -152,9 +155,8 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
   deferred_timer_ = private_nh_.createTimer(ros::Duration(1.0), &MapperNode::onDeferredSearch, this, true, false);
 
   ROS_INFO_STREAM("physics_mapper: world frame '" << p.world_frame << "', " << p.object_models.size()
-                                                   << " object models, " << p.static_world.size()
-                                                   << " static objects, " << p.object_topics.size()
-                                                   << " object topics");
+                                                  << " object models, " << p.static_world.size() << " static objects, "
+                                                  << p.object_topics.size() << " object topics");
 }
 
 NodeParameters MapperNode::parameters() const
@@ -181,18 +183,33 @@ void MapperNode::onReconfigure(PhysicsMapperConfig& config, uint32_t /*level*/)
 
 void MapperNode::onSceneHypotheses(const SceneHypotheses::ConstPtr& msg)
 {
-  input_frequency_->tick();
-  ++counters_.inputs;
-  assembler_.addScene(*msg, ros::Time::now());
-  scheduleSearch();
+  try
+  {
+    input_frequency_->tick();
+    ++counters_.inputs;
+    assembler_.addScene(*msg, ros::Time::now());
+    scheduleSearch();
+  }
+  catch (const std::exception& error)
+  {
+    // process() reports every failure in a result; this guards the code around it.
+    ROS_ERROR_STREAM_THROTTLE(2.0, "physics_mapper: scene_hypotheses input: " << error.what());
+  }
 }
 
 void MapperNode::onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg)
 {
-  input_frequency_->tick();
-  ++counters_.inputs;
-  assembler_.addObject(*msg, ros::Time::now());
-  scheduleSearch();
+  try
+  {
+    input_frequency_->tick();
+    ++counters_.inputs;
+    assembler_.addObject(*msg, ros::Time::now());
+    scheduleSearch();
+  }
+  catch (const std::exception& error)
+  {
+    ROS_ERROR_STREAM_THROTTLE(2.0, "physics_mapper: object hypotheses input: " << error.what());
+  }
 }
 
 void MapperNode::scheduleSearch()
@@ -217,9 +234,16 @@ void MapperNode::scheduleSearch()
 
 void MapperNode::onDeferredSearch(const ros::TimerEvent& /*event*/)
 {
-  if (pending_)
+  try
   {
-    searchAssembled();
+    if (pending_)
+    {
+      searchAssembled();
+    }
+  }
+  catch (const std::exception& error)
+  {
+    ROS_ERROR_STREAM_THROTTLE(2.0, "physics_mapper: deferred search: " << error.what());
   }
 }
 
@@ -284,12 +308,11 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
     {
       if (!scene.static_objects.empty() && scene.header.frame_id != request.scene.header.frame_id)
       {
-        response.result = failureResult(ConfigurationResult::INVALID_INPUT,
-                                        "field 'scene.static_objects': the request's frame '" +
-                                            request.scene.header.frame_id +
-                                            "' differs from that of the assembled scene's static objects '" +
-                                            scene.header.frame_id + "'",
-                                        header);
+        response.result = failureResult(
+            ConfigurationResult::INVALID_INPUT,
+            "field 'scene.static_objects': the request's frame '" + request.scene.header.frame_id +
+                "' differs from that of the assembled scene's static objects '" + scene.header.frame_id + "'",
+            header);
         return true;
       }
       scene.header.frame_id = request.scene.header.frame_id;
@@ -336,10 +359,9 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
   try
   {
     const SceneConverter converter(p.object_models, p.staticWorld(), p.world_frame);
-    const TransformLookup lookup = [this, &p](const std::string& target, const std::string& source,
-                                              const ros::Time& stamp) {
-      return lookupTransform(target, source, stamp, p.transform_timeout_sec);
-    };
+    const TransformLookup lookup =
+        [this, &p](const std::string& target, const std::string& source, const ros::Time& stamp)
+    { return lookupTransform(target, source, stamp, p.transform_timeout_sec); };
     const core::Scene scene = converter.convert(msg, lookup);
     core::ConfigurationSearch search(scene, p.physics, p.search);
     const core::SearchResult found = search.run();

@@ -112,8 +112,7 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
 
   for (const core::StaticObject& object : scene.static_world.objects)
   {
-    addShapes(object.primitives, object.pose, "static/" + object.id, 0, rgba(0.75F, 0.75F, 0.75F, 1.0F), stamp,
-              &array);
+    addShapes(object.primitives, object.pose, "static/" + object.id, 0, rgba(0.75F, 0.75F, 0.75F, 1.0F), stamp, &array);
   }
   const std::size_t count = std::min(scene.objects.size(), result.poses.size());
   for (std::size_t i = 0; i < count; ++i)

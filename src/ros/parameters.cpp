@@ -11,8 +11,8 @@ namespace physics_mapper
 {
 namespace
 {
-using XmlRpc::XmlRpcValue;
 using core::InputCheck;
+using XmlRpc::XmlRpcValue;
 
 std::string typeName(const XmlRpcValue& value)
 {
@@ -194,8 +194,8 @@ core::ObjectModel parseGenerator(const std::string& name, const XmlRpcValue& val
     checkSize(height, key + "/height");
     if (hole + 2.0 * InputCheck::kMinSize > outer)
     {
-      throw ParameterError(key + "/hole_size", "is " + number(hole) + " m, must be smaller than outer_size " +
-                                                   number(outer) + " m");
+      throw ParameterError(key + "/hole_size",
+                           "is " + number(hole) + " m, must be smaller than outer_size " + number(outer) + " m");
     }
     model.primitives = core::StaticObject::squareHoleBlock(name, outer, hole, height).primitives;
   }
@@ -333,8 +333,8 @@ core::ObjectModel parseObjectModel(const std::string& name, const XmlRpcValue& v
     const std::vector<double> color = toNumbers(value["color"], key + "/color", -1);
     if (color.size() != 3 && color.size() != 4)
     {
-      throw ParameterError(key + "/color", "must be [r, g, b] or [r, g, b, a], got " + std::to_string(color.size()) +
-                                               " numbers");
+      throw ParameterError(key + "/color",
+                           "must be [r, g, b] or [r, g, b, a], got " + std::to_string(color.size()) + " numbers");
     }
     for (std::size_t k = 0; k < color.size(); ++k)
     {
@@ -365,9 +365,8 @@ core::ObjectModel parseObjectModel(const std::string& name, const XmlRpcValue& v
   }
   if (primitives.size() > InputCheck::kMaxPrimitivesPerObject)
   {
-    throw ParameterError(key + "/primitives",
-                         "has " + std::to_string(primitives.size()) + " entries, at most " +
-                             std::to_string(InputCheck::kMaxPrimitivesPerObject) + " allowed");
+    throw ParameterError(key + "/primitives", "has " + std::to_string(primitives.size()) + " entries, at most " +
+                                                  std::to_string(InputCheck::kMaxPrimitivesPerObject) + " allowed");
   }
   for (int k = 0; k < primitives.size(); ++k)
   {
@@ -525,10 +524,12 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
   XmlRpcValue value;
   auto get = [&](const std::string& name) { return private_nh.getParam(name, value); };
 
-  if (get("world_frame")) p.world_frame = toString(value, ns + "world_frame");
+  if (get("world_frame"))
+    p.world_frame = toString(value, ns + "world_frame");
   if (get("probability_threshold"))
     p.search.probability_threshold = toNumber(value, ns + "probability_threshold");
-  if (get("time_budget_sec")) p.search.time_budget_sec = toNumber(value, ns + "time_budget_sec");
+  if (get("time_budget_sec"))
+    p.search.time_budget_sec = toNumber(value, ns + "time_budget_sec");
   if (get("max_configurations"))
   {
     const int count = toInt(value, ns + "max_configurations");
@@ -558,14 +559,22 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
     p.search.normalise_probabilities = toBool(value, ns + "normalise_probabilities");
   if (get("penetration_threshold_m"))
     p.physics.penetration_threshold_m = toNumber(value, ns + "penetration_threshold_m");
-  if (get("jitter_threshold")) p.physics.jitter_threshold = toNumber(value, ns + "jitter_threshold");
-  if (get("settle_time_sec")) p.physics.settle_time_sec = toNumber(value, ns + "settle_time_sec");
-  if (get("time_step_sec")) p.physics.time_step_sec = toNumber(value, ns + "time_step_sec");
-  if (get("ground_plane")) p.ground_plane = toBool(value, ns + "ground_plane");
-  if (get("ground_height_m")) p.ground_height_m = toNumber(value, ns + "ground_height_m");
-  if (get("max_hypothesis_age_sec")) p.max_hypothesis_age_sec = toNumber(value, ns + "max_hypothesis_age_sec");
-  if (get("max_rate_hz")) p.max_rate_hz = toNumber(value, ns + "max_rate_hz");
-  if (get("transform_timeout_sec")) p.transform_timeout_sec = toNumber(value, ns + "transform_timeout_sec");
+  if (get("jitter_threshold"))
+    p.physics.jitter_threshold = toNumber(value, ns + "jitter_threshold");
+  if (get("settle_time_sec"))
+    p.physics.settle_time_sec = toNumber(value, ns + "settle_time_sec");
+  if (get("time_step_sec"))
+    p.physics.time_step_sec = toNumber(value, ns + "time_step_sec");
+  if (get("ground_plane"))
+    p.ground_plane = toBool(value, ns + "ground_plane");
+  if (get("ground_height_m"))
+    p.ground_height_m = toNumber(value, ns + "ground_height_m");
+  if (get("max_hypothesis_age_sec"))
+    p.max_hypothesis_age_sec = toNumber(value, ns + "max_hypothesis_age_sec");
+  if (get("max_rate_hz"))
+    p.max_rate_hz = toNumber(value, ns + "max_rate_hz");
+  if (get("transform_timeout_sec"))
+    p.transform_timeout_sec = toNumber(value, ns + "transform_timeout_sec");
   if (get("object_topics"))
   {
     if (value.getType() != XmlRpcValue::TypeArray)
@@ -577,8 +586,10 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
       p.object_topics.push_back(toString(value[k], ns + "object_topics[" + std::to_string(k) + "]"));
     }
   }
-  if (get("object_models")) p.object_models = parseObjectModels(value, ns + "object_models");
-  if (get("static_world")) p.static_world = parseStaticWorld(value, ns + "static_world", p.object_models);
+  if (get("object_models"))
+    p.object_models = parseObjectModels(value, ns + "object_models");
+  if (get("static_world"))
+    p.static_world = parseStaticWorld(value, ns + "static_world", p.object_models);
 
   const std::string error = p.validate(ns);
   if (!error.empty())

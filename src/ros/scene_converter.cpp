@@ -49,7 +49,7 @@ std::string knownModels(const ModelLibrary& models)
 
 SceneConverter::SceneConverter(const ModelLibrary& models, const core::StaticWorld& configured_world,
                                const std::string& world_frame)
-  : models_(models), configured_world_(configured_world), world_frame_(world_frame)
+    : models_(models), configured_world_(configured_world), world_frame_(world_frame)
 {
 }
 
@@ -111,9 +111,8 @@ core::Scene SceneConverter::convert(const SceneHypotheses& msg, const TransformL
 
   if (!msg.static_objects.empty())
   {
-    const core::Pose world_from_scene =
-        lookupChecked(msg.header.frame_id, "", "scene.header.frame_id (frame of static_objects)", msg.header.stamp,
-                      lookup);
+    const core::Pose world_from_scene = lookupChecked(
+        msg.header.frame_id, "", "scene.header.frame_id (frame of static_objects)", msg.header.stamp, lookup);
     std::set<std::string> used;
     for (const auto& entry : first_index)
     {
@@ -151,8 +150,10 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
   if (msg.object_id[0] == '/' || msg.object_id == world_frame_)
   {
     throw InputError(name, -1, "object_id",
-                     "is '" + msg.object_id + "': it names a tf frame, so it must not start with '/' nor equal "
-                                              "world_frame '" + world_frame_ + "'");
+                     "is '" + msg.object_id +
+                         "': it names a tf frame, so it must not start with '/' nor equal "
+                         "world_frame '" +
+                         world_frame_ + "'");
   }
 
   // Geometry: a model of the library, or inline shapes.
@@ -183,9 +184,9 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
   {
     if (!std::isfinite(msg.mass) || msg.mass < 0.0 || msg.mass > InputCheck::kMaxMass)
     {
-      throw InputError(name, -1, "mass",
-                       "is " + number(msg.mass) + " kg, must be 0 (the model's) or in (0, " +
-                           number(InputCheck::kMaxMass) + "]");
+      throw InputError(
+          name, -1, "mass",
+          "is " + number(msg.mass) + " kg, must be 0 (the model's) or in (0, " + number(InputCheck::kMaxMass) + "]");
     }
     object.model.mass = msg.mass;
   }

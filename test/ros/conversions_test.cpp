@@ -1,12 +1,13 @@
 // Conversions between messages and the core (no roscore needed).
+#include "physics_mapper/ros/conversions.h"
+
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include <gtest/gtest.h>
-
 #include "physics_mapper/core/input_error.h"
-#include "physics_mapper/ros/conversions.h"
 
 namespace physics_mapper
 {
@@ -72,7 +73,8 @@ TEST(Conversions, CheckedPoseRejectsLikeTf2)
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  core::InputError e = inputErrorOf([] { poseFromMsgChecked(makePose(0, 0, 0, 0, 0, 0, std::sqrt(1.011)), "a", 3, "pose"); });
+  core::InputError e =
+      inputErrorOf([] { poseFromMsgChecked(makePose(0, 0, 0, 0, 0, 0, std::sqrt(1.011)), "a", 3, "pose"); });
   EXPECT_EQ(e.object(), "a");
   EXPECT_EQ(e.hypothesis(), 3);
   EXPECT_EQ(e.field(), "pose.orientation");
@@ -120,21 +122,30 @@ TEST(Conversions, BadSolidPrimitives)
 {
   const geometry_msgs::Pose origin = makePose(0, 0, 0);
   core::InputError e = inputErrorOf(
-      [&] { primitiveFromMsg(shape(shape_msgs::SolidPrimitive::CONE, {0.2, 0.1}), origin, "o", "shapes[1]"); });
+      [&] {
+        primitiveFromMsg(shape(shape_msgs::SolidPrimitive::CONE, {0.2, 0.1}), origin, "o", "shapes[1]");
+      });
   EXPECT_EQ(e.field(), "shapes[1].type");
   EXPECT_NE(std::string(e.what()).find("CONE"), std::string::npos);
   e = inputErrorOf([&] { primitiveFromMsg(shape(17, {0.1}), origin, "o", "shapes[0]"); });
   EXPECT_EQ(e.field(), "shapes[0].type");
   e = inputErrorOf([&] { primitiveFromMsg(shape(shape_msgs::SolidPrimitive::BOX, {0.1, 0.1}), origin, "o", "s"); });
   EXPECT_EQ(e.field(), "s.dimensions");
-  e = inputErrorOf([&] { primitiveFromMsg(shape(shape_msgs::SolidPrimitive::BOX, {0.1, -0.1, 0.1}), origin, "o", "s"); });
+  e = inputErrorOf(
+      [&] {
+        primitiveFromMsg(shape(shape_msgs::SolidPrimitive::BOX, {0.1, -0.1, 0.1}), origin, "o", "s");
+      });
   EXPECT_EQ(e.field(), "s.dimensions[BOX_Y]");
   e = inputErrorOf([&] { primitiveFromMsg(shape(shape_msgs::SolidPrimitive::SPHERE, {0.0}), origin, "o", "s"); });
   EXPECT_EQ(e.field(), "s.dimensions[SPHERE_RADIUS]");
-  e = inputErrorOf([&] { primitiveFromMsg(shape(shape_msgs::SolidPrimitive::CYLINDER, {1e3, 0.1}), origin, "o", "s"); });
+  e = inputErrorOf(
+      [&] {
+        primitiveFromMsg(shape(shape_msgs::SolidPrimitive::CYLINDER, {1e3, 0.1}), origin, "o", "s");
+      });
   EXPECT_EQ(e.field(), "s.dimensions[CYLINDER_HEIGHT]");
   e = inputErrorOf(
-      [&] { primitiveFromMsg(shape(shape_msgs::SolidPrimitive::SPHERE, {0.1}), makePose(0, 0, 0, 0, 0, 0, 0), "o", "s"); });
+      [&]
+      { primitiveFromMsg(shape(shape_msgs::SolidPrimitive::SPHERE, {0.1}), makePose(0, 0, 0, 0, 0, 0, 0), "o", "s"); });
   EXPECT_EQ(e.field(), "s_pose.orientation");
 }
 

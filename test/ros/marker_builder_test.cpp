@@ -1,10 +1,10 @@
 // Markers of the map and of the hypotheses (no roscore needed).
-#include <set>
-#include <string>
+#include "physics_mapper/ros/marker_builder.h"
 
 #include <gtest/gtest.h>
 
-#include "physics_mapper/ros/marker_builder.h"
+#include <set>
+#include <string>
 
 namespace physics_mapper
 {
@@ -15,7 +15,7 @@ using visualization_msgs::Marker;
 /** Two cubes, the second with two hypotheses; the search tested (0,0) collision, (0,1) valid. */
 class MarkerBuilderTest : public ::testing::Test
 {
-protected:
+ protected:
   MarkerBuilderTest()
   {
     core::SceneObject a;
@@ -25,9 +25,9 @@ protected:
     a.hypotheses = {core::Hypothesis(core::Pose::fromXyzRpy(0, 0, 0.1, 0, 0, 0), 1.0)};
     core::SceneObject b = a;
     b.id = "b";
-    b.hypotheses = {core::Hypothesis(core::Pose::fromXyzRpy(0, 0, 0.28, 0, 0, 0), 0.4),   // rank 1 (as sent 0)
-                    core::Hypothesis(core::Pose::fromXyzRpy(0, 0, 0.3, 0, 0, 0), 0.35),   // rank 2
-                    core::Hypothesis(core::Pose::fromXyzRpy(0, 0, 0.6, 0, 0, 0), 0.6)};   // rank 0
+    b.hypotheses = {core::Hypothesis(core::Pose::fromXyzRpy(0, 0, 0.28, 0, 0, 0), 0.4),  // rank 1 (as sent 0)
+                    core::Hypothesis(core::Pose::fromXyzRpy(0, 0, 0.3, 0, 0, 0), 0.35),  // rank 2
+                    core::Hypothesis(core::Pose::fromXyzRpy(0, 0, 0.6, 0, 0, 0), 0.6)};  // rank 0
     scene_.objects = {a, b};
     core::StaticObject block;
     block.id = "block";

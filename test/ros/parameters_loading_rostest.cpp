@@ -1,9 +1,9 @@
 // loadParameters() against the parameter server (rostest: parameters_loading.test).
-#include <string>
-#include <vector>
-
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+
+#include <string>
+#include <vector>
 
 #include "physics_mapper/ros/parameters.h"
 

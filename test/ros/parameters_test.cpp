@@ -1,12 +1,13 @@
 // XmlRpc parsing of the node's parameters and per-call overrides (no roscore needed).
+#include "physics_mapper/ros/parameters.h"
+
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <string>
 
-#include <gtest/gtest.h>
-
 #include "physics_mapper/ros/mapper_node.h"
-#include "physics_mapper/ros/parameters.h"
 
 namespace physics_mapper
 {
@@ -141,12 +142,11 @@ TEST(Parameters, ModelErrorsNameTheFullKey)
   const std::string key = "/physics_mapper/object_models/cube";
   XmlRpcValue m = cubeModel();
   m["primitives"][0]["dimensions"] = list({0.2, 0.2});
-  EXPECT_TRUE(contains(parameterErrorOf([&] { parseObjectModel("cube", m, key); }),
-                       key + "/primitives[0]/dimensions"));
+  EXPECT_TRUE(contains(parameterErrorOf([&] { parseObjectModel("cube", m, key); }), key + "/primitives[0]/dimensions"));
   m = cubeModel();
   m["primitives"][0]["dimensions"] = list({0.2, -0.2, 0.2});
-  EXPECT_TRUE(contains(parameterErrorOf([&] { parseObjectModel("cube", m, key); }),
-                       key + "/primitives[0]/dimensions[1]"));
+  EXPECT_TRUE(
+      contains(parameterErrorOf([&] { parseObjectModel("cube", m, key); }), key + "/primitives[0]/dimensions[1]"));
   m = cubeModel();
   m["primitives"][0]["type"] = "cone";
   EXPECT_TRUE(contains(parameterErrorOf([&] { parseObjectModel("cube", m, key); }), key + "/primitives[0]/type"));
@@ -164,8 +164,8 @@ TEST(Parameters, ModelErrorsNameTheFullKey)
   EXPECT_TRUE(contains(parameterErrorOf([&] { parseObjectModel("cube", m, key); }), key + "/color[0]"));
   m = cubeModel();
   m["primitives"][0]["orientation"] = list({0, 0, 0, 0});
-  EXPECT_TRUE(contains(parameterErrorOf([&] { parseObjectModel("cube", m, key); }),
-                       key + "/primitives[0]/orientation"));
+  EXPECT_TRUE(
+      contains(parameterErrorOf([&] { parseObjectModel("cube", m, key); }), key + "/primitives[0]/orientation"));
   m = cubeModel();
   m["generator"] = "v_groove";
   EXPECT_TRUE(contains(parameterErrorOf([&] { parseObjectModel("cube", m, key); }), "exactly one"));
@@ -202,8 +202,8 @@ TEST(Parameters, ParsesTheStaticWorld)
   EXPECT_DOUBLE_EQ(objects[1].friction, 0.3);
 
   world[1]["id"] = "base";
-  EXPECT_TRUE(contains(parameterErrorOf([&] { parseStaticWorld(world, "/n/static_world", models); }),
-                       "/n/static_world[1]/id"));
+  EXPECT_TRUE(
+      contains(parameterErrorOf([&] { parseStaticWorld(world, "/n/static_world", models); }), "/n/static_world[1]/id"));
   world[1]["id"] = "wall";
   world[0]["model"] = "sofa";
   EXPECT_TRUE(contains(parameterErrorOf([&] { parseStaticWorld(world, "/n/static_world", models); }),

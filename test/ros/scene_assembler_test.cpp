@@ -1,7 +1,7 @@
 // Latest hypotheses per object and age filtering (no roscore needed).
-#include <gtest/gtest.h>
-
 #include "physics_mapper/ros/scene_assembler.h"
+
+#include <gtest/gtest.h>
 
 namespace physics_mapper
 {

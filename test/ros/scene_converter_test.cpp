@@ -1,13 +1,14 @@
 // SceneHypotheses -> core::Scene with checks and frame transforms (no roscore needed).
+#include "physics_mapper/ros/scene_converter.h"
+
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <string>
 
-#include <gtest/gtest.h>
-
 #include "physics_mapper/core/input_check.h"
 #include "physics_mapper/core/input_error.h"
-#include "physics_mapper/ros/scene_converter.h"
 
 namespace physics_mapper
 {
@@ -42,7 +43,7 @@ ObjectHypotheses object(const std::string& id, const std::string& model, std::ve
 
 class SceneConverterTest : public ::testing::Test
 {
-protected:
+ protected:
   SceneConverterTest()
   {
     models_["cube"] = core::ObjectModel::cube("cube", 0.2, 1.0);
@@ -58,7 +59,8 @@ protected:
   /** @brief Throws unless the converter asks for camera -> map, which is 1 m up. */
   TransformLookup cameraLookup()
   {
-    return [this](const std::string& target, const std::string& source, const ros::Time& stamp) {
+    return [this](const std::string& target, const std::string& source, const ros::Time& stamp)
+    {
       ++lookups_;
       last_stamp_ = stamp;
       if (target == "map" && source == "camera")

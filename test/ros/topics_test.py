@@ -18,6 +18,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 import scenes
 from physics_mapper.msg import ConfigurationResult, ObjectHypotheses, SceneHypotheses
+from physics_mapper.srv import ValidateConfiguration, ValidateConfigurationRequest
 
 NODE = '/physics_mapper'
 WAIT_SEC = 60.0
@@ -200,6 +201,22 @@ class TopicsTest(unittest.TestCase):
         search = {kv.key: kv.value for kv in by_name['search'].values}
         self.assertEqual(search['last status'], 'SUCCESS')
         self.assertGreater(int(search['configurations tested']), 0)
+    def test_5_service_without_objects_uses_the_topics(self):
+        # An empty request searches the scene assembled from the topics (tests 1-3), plus the
+        # request's static objects.
+        rospy.wait_for_service(NODE + '/validate_configuration', timeout=WAIT_SEC)
+        proxy = rospy.ServiceProxy(NODE + '/validate_configuration', ValidateConfiguration)
+        request = ValidateConfigurationRequest()
+        request.scene.header.frame_id = 'map'
+        request.scene.static_objects = [scenes.static('far_block', 'cube_20cm', (10.0, 0.0, 0.1))]
+        result = proxy(request).result
+        self.assertEqual(result.status, ConfigurationResult.SUCCESS, result.message)
+        for object_id in ('cube_0', 'cube_1', 'cube_2', 'cam_cube_0', 'fresh_cube'):
+            self.assertIn(object_id, result.object_ids)
+        self.assertNotIn('stale_cube', result.object_ids)
+        markers = self.map_markers.wait(lambda a: any(m.ns == 'static/far_block' for m in a.markers), WAIT_SEC)
+        self.assertIsNotNone(markers)
+
 
 if __name__ == '__main__':
     rostest.rosrun('physics_mapper', 'topics', TopicsTest)

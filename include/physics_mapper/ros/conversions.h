@@ -9,12 +9,12 @@
  */
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <geometry_msgs/Pose.h>
 #include <shape_msgs/SolidPrimitive.h>
 #include <std_msgs/Header.h>
+
+#include <string>
+#include <vector>
 
 #include "physics_mapper/ConfigurationResult.h"
 #include "physics_mapper/SearchNode.h"

@@ -5,14 +5,6 @@
  */
 #pragma once
 
-#include <cstdint>
-#include <map>
-#include <memory>
-#include <mutex>
-#include <string>
-#include <vector>
-
-#include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
 #include <dynamic_reconfigure/server.h>
@@ -20,6 +12,14 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
+
+#include <boost/thread/recursive_mutex.hpp>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
 
 #include "physics_mapper/ConfigurationResult.h"
 #include "physics_mapper/ObjectHypotheses.h"
@@ -63,7 +63,7 @@ std::string applyOverrides(const ValidateConfiguration::Request& request, NodePa
  */
 class MapperNode
 {
-public:
+ public:
   /**
    * @param nh resolves object_topics
    * @param private_nh parameters, topics and the service
@@ -71,7 +71,7 @@ public:
    */
   MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
 
-private:
+ private:
   /** @brief Statistics shown in the diagnostics. */
   struct Counters
   {

@@ -5,12 +5,12 @@
  */
 #pragma once
 
-#include <string>
-#include <vector>
-
 #include <ros/time.h>
 #include <std_msgs/ColorRGBA.h>
 #include <visualization_msgs/MarkerArray.h>
+
+#include <string>
+#include <vector>
 
 #include "physics_mapper/core/scene.h"
 #include "physics_mapper/core/search_result.h"
@@ -28,7 +28,7 @@ namespace physics_mapper
  */
 class MarkerBuilder
 {
-public:
+ public:
   /** A capsule is drawn as a cylinder and two spheres: up to 3 markers per primitive. */
   static constexpr int kPartsPerPrimitive = 3;
   static constexpr int kIdsPerHypothesis = 256 * kPartsPerPrimitive;
@@ -73,7 +73,7 @@ public:
    *  untested grey; alpha kHypothesisAlpha. */
   static std_msgs::ColorRGBA outcomeColor(HypothesisOutcome outcome);
 
-private:
+ private:
   /** @brief Markers of the primitives of an object at `pose`, ids from `first_id`. */
   void addShapes(const std::vector<core::Primitive>& primitives, const core::Pose& pose, const std::string& ns,
                  int first_id, const std_msgs::ColorRGBA& color, const ros::Time& stamp,

@@ -9,13 +9,13 @@
  */
 #pragma once
 
+#include <ros/node_handle.h>
+#include <xmlrpcpp/XmlRpcValue.h>
+
 #include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <ros/node_handle.h>
-#include <xmlrpcpp/XmlRpcValue.h>
 
 #include "physics_mapper/core/object_model.h"
 #include "physics_mapper/core/physics_parameters.h"
@@ -31,16 +31,19 @@ using ModelLibrary = std::map<std::string, core::ObjectModel>;
 /** @brief A parameter that cannot be parsed or is out of range; what() names its full key. */
 class ParameterError : public std::runtime_error
 {
-public:
+ public:
   ParameterError(const std::string& key, const std::string& problem)
-    : std::runtime_error("parameter " + key + ": " + problem), key_(key)
+      : std::runtime_error("parameter " + key + ": " + problem), key_(key)
   {
   }
   /** @brief An error whose message already names the parameter (from validate()). */
   explicit ParameterError(const std::string& message) : std::runtime_error(message) {}
-  const std::string& key() const { return key_; }
+  const std::string& key() const
+  {
+    return key_;
+  }
 
-private:
+ private:
   std::string key_;
 };
 
@@ -94,8 +97,7 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh);
  * @param key the full parameter key of the entry, used in error messages
  * @throws ParameterError
  */
-core::ObjectModel parseObjectModel(const std::string& name, const XmlRpc::XmlRpcValue& value,
-                                   const std::string& key);
+core::ObjectModel parseObjectModel(const std::string& name, const XmlRpc::XmlRpcValue& value, const std::string& key);
 
 /** @brief Parses the whole object_models struct. @throws ParameterError */
 ModelLibrary parseObjectModels(const XmlRpc::XmlRpcValue& value, const std::string& key);

@@ -6,11 +6,11 @@
  */
 #pragma once
 
+#include <ros/time.h>
+
 #include <map>
 #include <string>
 #include <vector>
-
-#include <ros/time.h>
 
 #include "physics_mapper/ObjectHypotheses.h"
 #include "physics_mapper/SceneHypotheses.h"
@@ -28,11 +28,14 @@ namespace physics_mapper
  */
 class SceneAssembler
 {
-public:
+ public:
   /** @param max_age_sec 0 keeps every array forever */
   explicit SceneAssembler(double max_age_sec = 5.0) : max_age_sec_(max_age_sec) {}
 
-  void setMaxAge(double max_age_sec) { max_age_sec_ = max_age_sec; }
+  void setMaxAge(double max_age_sec)
+  {
+    max_age_sec_ = max_age_sec;
+  }
 
   /** @brief Stores (replaces) the array of msg.object_id. */
   void addObject(const ObjectHypotheses& msg, const ros::Time& receipt);
@@ -49,11 +52,17 @@ public:
   SceneHypotheses assemble(std::vector<std::string>* dropped = nullptr);
 
   /** @brief No object is stored. */
-  bool empty() const { return objects_.empty(); }
+  bool empty() const
+  {
+    return objects_.empty();
+  }
 
-  std::size_t size() const { return objects_.size(); }
+  std::size_t size() const
+  {
+    return objects_.size();
+  }
 
-private:
+ private:
   double max_age_sec_;
   std::map<std::string, ObjectHypotheses> objects_;
   std::vector<StaticObject> static_objects_;

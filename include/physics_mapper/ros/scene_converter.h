@@ -5,12 +5,12 @@
  */
 #pragma once
 
+#include <ros/time.h>
+
 #include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <ros/time.h>
 
 #include "physics_mapper/SceneHypotheses.h"
 #include "physics_mapper/core/scene.h"
@@ -21,7 +21,7 @@ namespace physics_mapper
 /** @brief A tf2 lookup failed; what() names the frames. Becomes TRANSFORM_FAILED. */
 class TransformError : public std::runtime_error
 {
-public:
+ public:
   explicit TransformError(const std::string& message) : std::runtime_error(message) {}
 };
 
@@ -46,7 +46,7 @@ using TransformLookup =
  */
 class SceneConverter
 {
-public:
+ public:
   SceneConverter(const ModelLibrary& models, const core::StaticWorld& configured_world, const std::string& world_frame);
 
   /**
@@ -58,10 +58,11 @@ public:
   /** @brief Ids of the message's objects in order (for the result's object_ids). */
   static std::vector<std::string> objectIds(const SceneHypotheses& msg);
 
-private:
+ private:
   core::SceneObject convertObject(const ObjectHypotheses& msg, std::size_t index, const std::string& scene_frame,
                                   const ros::Time& scene_stamp, const TransformLookup& lookup) const;
-  core::StaticObject convertStatic(const StaticObject& msg, std::size_t index, const core::Pose& world_from_scene) const;
+  core::StaticObject convertStatic(const StaticObject& msg, std::size_t index,
+                                   const core::Pose& world_from_scene) const;
   /** @brief world_frame <- frame; identity when frame is world_frame. */
   core::Pose lookupChecked(const std::string& frame, const std::string& object, const std::string& field,
                            const ros::Time& stamp, const TransformLookup& lookup) const;
