@@ -1,7 +1,10 @@
 // loadParameters() against the parameter server (rostest: parameters_loading.test).
+#include <dirent.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -34,6 +37,53 @@ TEST(ParametersLoading, EveryShippedConfigurationLoadsAndValidates)
     NodeParameters p;
     EXPECT_NO_THROW(p = loadParameters(ros::NodeHandle("~" + ns))) << ns << ": " << loadError(ns);
     EXPECT_EQ(p.validate(), "") << ns;
+  }
+}
+
+/** @brief The *.yaml files of `dir`, sorted. */
+std::vector<std::string> yamlFiles(const std::string& dir)
+{
+  std::vector<std::string> files;
+  DIR* handle = opendir(dir.c_str());
+  if (handle == nullptr)
+  {
+    return files;
+  }
+  while (const dirent* entry = readdir(handle))
+  {
+    const std::string name = entry->d_name;
+    if (name.size() > 5 && name.compare(name.size() - 5, 5, ".yaml") == 0)
+    {
+      files.push_back(name);
+    }
+  }
+  closedir(handle);
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST(ParametersLoading, EveryShippedSceneOverlayLoadsAndValidates)
+{
+  // As demo.launch does: default.yaml, then the scene file, into one private namespace.
+  std::string default_yaml;
+  std::string scenes_dir;
+  ASSERT_TRUE(ros::param::get("~default_yaml", default_yaml));
+  ASSERT_TRUE(ros::param::get("~scenes_dir", scenes_dir));
+  const std::vector<std::string> scenes = yamlFiles(scenes_dir);
+  ASSERT_FALSE(scenes.empty()) << "no *.yaml in " << scenes_dir;
+  for (const std::string& file : scenes)
+  {
+    const std::string ns = "scene_" + file.substr(0, file.size() - 5);
+    const std::string target = ros::this_node::getName() + "/" + ns;
+    for (const std::string& yaml : {default_yaml, scenes_dir + "/" + file})
+    {
+      const std::string command = "rosparam load '" + yaml + "' '" + target + "'";
+      ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    }
+    NodeParameters p;
+    EXPECT_NO_THROW(p = loadParameters(ros::NodeHandle("~" + ns))) << file << ": " << loadError(ns);
+    EXPECT_EQ(p.validate(), "") << file;
+    EXPECT_FALSE(p.object_topics.empty()) << file << ": a demo scene names its hypothesis topics";
   }
 }
 
