@@ -130,6 +130,7 @@ add_library(${PROJECT_NAME}_ros SHARED
   src/ros/mapper_node.cpp
   src/ros/marker_builder.cpp
   src/ros/parameters.cpp
+  src/ros/rate_limiter.cpp
   src/ros/scene_assembler.cpp
   src/ros/scene_converter.cpp
 )

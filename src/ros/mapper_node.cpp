@@ -214,29 +214,28 @@ void MapperNode::onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg)
 
 void MapperNode::scheduleSearch()
 {
-  if (pending_)
+  rate_limiter_.setRate(parameters().max_rate_hz);
+  ros::Duration delay;
+  switch (rate_limiter_.onInput(ros::Time::now(), &delay))
   {
-    ++counters_.skipped_inputs;  // the waiting input is superseded by this one (latest wins)
-    return;
+    case RateLimiter::Action::kSearchNow:
+      searchAssembled();
+      break;
+    case RateLimiter::Action::kDefer:
+      deferred_timer_.stop();
+      deferred_timer_.setPeriod(delay);
+      deferred_timer_.start();
+      break;
+    case RateLimiter::Action::kSupersede:
+      break;  // the waiting search will see this input too (latest wins)
   }
-  pending_ = true;
-  const ros::Duration period(1.0 / parameters().max_rate_hz);
-  const ros::Time now = ros::Time::now();
-  if (last_search_start_.isZero() || now - last_search_start_ >= period)
-  {
-    searchAssembled();
-    return;
-  }
-  deferred_timer_.stop();
-  deferred_timer_.setPeriod(period - (now - last_search_start_));
-  deferred_timer_.start();
 }
 
 void MapperNode::onDeferredSearch(const ros::TimerEvent& /*event*/)
 {
   try
   {
-    if (pending_)
+    if (rate_limiter_.onTimer(ros::Time::now()))
     {
       searchAssembled();
     }
@@ -249,8 +248,6 @@ void MapperNode::onDeferredSearch(const ros::TimerEvent& /*event*/)
 
 void MapperNode::searchAssembled()
 {
-  pending_ = false;
-  last_search_start_ = ros::Time::now();
   std::vector<std::string> dropped;
   const NodeParameters p = parameters();
   assembler_.setMaxAge(p.max_hypothesis_age_sec);
@@ -426,7 +423,7 @@ void MapperNode::diagnoseInput(diagnostic_updater::DiagnosticStatusWrapper& stat
 {
   status.summary(diagnostic_msgs::DiagnosticStatus::OK, "receiving");
   status.add("inputs received", counters_.inputs);
-  status.add("inputs skipped (superseded, latest wins)", counters_.skipped_inputs);
+  status.add("inputs skipped (superseded, latest wins)", rate_limiter_.skipped());
   status.add("hypothesis arrays dropped as stale", counters_.dropped_stale);
   status.add("objects assembled", assembler_.size());
   status.add("service calls", counters_.service_calls);

@@ -30,6 +30,7 @@
 #include "physics_mapper/core/search_result.h"
 #include "physics_mapper/ros/marker_builder.h"
 #include "physics_mapper/ros/parameters.h"
+#include "physics_mapper/ros/rate_limiter.h"
 #include "physics_mapper/ros/scene_assembler.h"
 
 namespace physics_mapper
@@ -76,7 +77,6 @@ class MapperNode
   struct Counters
   {
     std::uint64_t inputs = 0;
-    std::uint64_t skipped_inputs = 0;
     std::uint64_t dropped_stale = 0;
     std::uint64_t searches = 0;
     std::uint64_t service_calls = 0;
@@ -85,8 +85,8 @@ class MapperNode
 
   void onSceneHypotheses(const SceneHypotheses::ConstPtr& msg);
   void onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg);
-  /** @brief Latest-wins rate limiting: search now, or once the period since the last search
-   *  has passed. */
+  /** @brief Latest-wins rate limiting (RateLimiter): search now, or once the period since the
+   *  last search has passed. */
   void scheduleSearch();
   void onDeferredSearch(const ros::TimerEvent& event);
   void searchAssembled();
@@ -121,8 +121,7 @@ class MapperNode
   std::map<std::string, ros::Time> last_tf_stamp_;
 
   SceneAssembler assembler_;
-  bool pending_ = false;
-  ros::Time last_search_start_;
+  RateLimiter rate_limiter_;
   ros::Timer deferred_timer_;
 
   ros::Publisher result_pub_;
