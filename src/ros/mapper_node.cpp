@@ -279,9 +279,7 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
     const std::string error = applyOverrides(request, &p);
     if (!error.empty())
     {
-      response.result = failureResult(ConfigurationResult::INVALID_INPUT, error, header);
-      ++counters_.by_status[response.result.status];
-      result_pub_.publish(response.result);
+      response.result = report(failureResult(ConfigurationResult::INVALID_INPUT, error, header));
       return true;
     }
     if (!request.scene.objects.empty())
@@ -293,23 +291,21 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
     SceneHypotheses scene = assembler_.assemble();
     if (scene.objects.empty())
     {
-      response.result = failureResult(ConfigurationResult::INVALID_INPUT,
-                                      "field 'scene.objects' is empty and no hypotheses have arrived on the topics "
-                                      "(~scene_hypotheses, object_topics)",
-                                      header);
-      ++counters_.by_status[response.result.status];
-      result_pub_.publish(response.result);
+      response.result = report(failureResult(ConfigurationResult::INVALID_INPUT,
+                                             "field 'scene.objects' is empty and no hypotheses have arrived on the "
+                                             "topics (~scene_hypotheses, object_topics)",
+                                             header));
       return true;
     }
     if (!request.scene.static_objects.empty())
     {
       if (!scene.static_objects.empty() && scene.header.frame_id != request.scene.header.frame_id)
       {
-        response.result = failureResult(
+        response.result = report(failureResult(
             ConfigurationResult::INVALID_INPUT,
             "field 'scene.static_objects': the request's frame '" + request.scene.header.frame_id +
                 "' differs from that of the assembled scene's static objects '" + scene.header.frame_id + "'",
-            header);
+            header));
         return true;
       }
       scene.header.frame_id = request.scene.header.frame_id;
@@ -324,6 +320,19 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
     response.result = failureResult(ConfigurationResult::INTERNAL_ERROR, error.what(), std_msgs::Header());
   }
   return true;
+}
+
+ConfigurationResult MapperNode::report(const ConfigurationResult& result)
+{
+  ++counters_.by_status[result.status];
+  last_result_ = result;
+  have_result_ = true;
+  result_pub_.publish(result);
+  if (result.status != ConfigurationResult::SUCCESS && result.status != ConfigurationResult::NO_VALID_CONFIGURATION)
+  {
+    diagnostics_.force_update();
+  }
+  return result;
 }
 
 core::Pose MapperNode::lookupTransform(const std::string& target, const std::string& source, const ros::Time& stamp,
@@ -378,15 +387,7 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
   {
     result = failureResult(ConfigurationResult::INTERNAL_ERROR, std::string("internal error: ") + error.what(), header);
   }
-  ++counters_.by_status[result.status];
-  last_result_ = result;
-  have_result_ = true;
-  result_pub_.publish(result);
-  if (result.status != ConfigurationResult::SUCCESS && result.status != ConfigurationResult::NO_VALID_CONFIGURATION)
-  {
-    diagnostics_.force_update();
-  }
-  return result;
+  return report(result);
 }
 
 void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& found, const ConfigurationResult& msg)

@@ -98,6 +98,8 @@ class MapperNode
    * result's status and message (which is also published on ~result).
    */
   ConfigurationResult process(const SceneHypotheses& msg, const NodeParameters& parameters);
+  /** @brief Counts, keeps for the diagnostics and publishes on ~result; returns `result`. */
+  ConfigurationResult report(const ConfigurationResult& result);
   void publishMap(const core::Scene& scene, const core::SearchResult& result, const ConfigurationResult& msg);
   core::Pose lookupTransform(const std::string& target, const std::string& source, const ros::Time& stamp,
                              double timeout_sec);
