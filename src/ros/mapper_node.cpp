@@ -187,6 +187,10 @@ void MapperNode::onSceneHypotheses(const SceneHypotheses::ConstPtr& msg)
   {
     input_frequency_->tick();
     ++counters_.inputs;
+    if (!acceptInput(*msg, "scene_hypotheses"))
+    {
+      return;
+    }
     assembler_.addScene(*msg, ros::Time::now());
     scheduleSearch();
   }
@@ -203,12 +207,43 @@ void MapperNode::onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg)
   {
     input_frequency_->tick();
     ++counters_.inputs;
+    SceneHypotheses single;
+    single.objects.push_back(*msg);
+    if (!acceptInput(single, "hypotheses of '" + msg->object_id + "'"))
+    {
+      return;
+    }
     assembler_.addObject(*msg, ros::Time::now());
     scheduleSearch();
   }
   catch (const std::exception& error)
   {
     ROS_ERROR_STREAM_THROTTLE(2.0, "physics_mapper: object hypotheses input: " << error.what());
+  }
+}
+
+bool MapperNode::acceptInput(const SceneHypotheses& msg, const std::string& what)
+{
+  // The values alone (frames are looked up when the assembled scene is searched): a bad array
+  // must not replace an object's last good one and block every later search.
+  const NodeParameters p = parameters();
+  const TransformLookup identity = [](const std::string&, const std::string&, const ros::Time&)
+  { return core::Pose(); };
+  try
+  {
+    SceneConverter(p.object_models, p.staticWorld(), p.world_frame).convert(msg, identity);
+    return true;
+  }
+  catch (const core::InputError& error)
+  {
+    ++counters_.rejected_inputs;
+    const std::string message = "rejected " + what + " (the previous input is kept): " + error.what();
+    ROS_WARN_STREAM_THROTTLE(2.0, "physics_mapper: " << message);
+    std_msgs::Header header;
+    header.frame_id = p.world_frame;
+    header.stamp = ros::Time::now();
+    report(failureResult(ConfigurationResult::INVALID_INPUT, message, header));
+    return false;
   }
 }
 
@@ -425,6 +460,7 @@ void MapperNode::diagnoseInput(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.summary(diagnostic_msgs::DiagnosticStatus::OK, "receiving");
   status.add("inputs received", counters_.inputs);
   status.add("inputs skipped (superseded, latest wins)", rate_limiter_.skipped());
+  status.add("inputs rejected (bad values)", counters_.rejected_inputs);
   status.add("hypothesis arrays dropped as stale", counters_.dropped_stale);
   status.add("objects assembled", assembler_.size());
   status.add("service calls", counters_.service_calls);

@@ -217,6 +217,39 @@ class TopicsTest(unittest.TestCase):
         markers = self.map_markers.wait(lambda a: any(m.ns == 'static/far_block' for m in a.markers), WAIT_SEC)
         self.assertIsNotNone(markers)
 
+    def test_6_bad_topic_input_keeps_the_previous_array(self):
+        # A NaN on cube_1's topic is rejected and reported; cube_1's last good array (test_1)
+        # stays in the assembled scene, so the next search still finds the stack.
+        bad = scenes.stack().objects[1]
+        bad.header.frame_id = 'map'
+        bad.hypotheses[0].pose.position.z = float('nan')
+
+        def publish_bad():
+            bad.header.stamp = rospy.Time.now()
+            self.object_pubs[1].publish(bad)
+
+        rejected = publish_until(publish_bad, self.results,
+                                 lambda r: r.status == ConfigurationResult.INVALID_INPUT and 'rejected' in r.message)
+        self.assertIsNotNone(rejected)
+        self.assertIn("'cube_1'", rejected.message)
+        self.assertIn('hypothesis 0', rejected.message)
+        self.assertIn('position.z', rejected.message)
+
+        good = scenes.stack().objects[0]
+        good.header.frame_id = 'map'
+
+        def publish_good():
+            good.header.stamp = rospy.Time.now()
+            self.object_pubs[0].publish(good)
+
+        after = rejected.header.stamp
+        result = publish_until(publish_good, self.results,
+                               lambda r: r.header.stamp > after and has_ids(['cube_0', 'cube_1', 'cube_2'])(r))
+        self.assertIsNotNone(result)
+        index = {object_id: k for k, object_id in enumerate(result.object_ids)}
+        self.assertEqual(result.selected[index['cube_1']], scenes.STACK_SELECTED[1])
+        self.assertAlmostEqual(result.poses[index['cube_1']].position.z, 0.3, places=6)
+
 
 if __name__ == '__main__':
     rostest.rosrun('physics_mapper', 'topics', TopicsTest)

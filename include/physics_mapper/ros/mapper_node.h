@@ -77,6 +77,7 @@ class MapperNode
   struct Counters
   {
     std::uint64_t inputs = 0;
+    std::uint64_t rejected_inputs = 0;
     std::uint64_t dropped_stale = 0;
     std::uint64_t searches = 0;
     std::uint64_t service_calls = 0;
@@ -85,6 +86,9 @@ class MapperNode
 
   void onSceneHypotheses(const SceneHypotheses::ConstPtr& msg);
   void onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg);
+  /** @brief Checks the values of a topic input (not its frames) before it is stored; a bad one
+   *  is reported as INVALID_INPUT on ~result and dropped. */
+  bool acceptInput(const SceneHypotheses& msg, const std::string& what);
   /** @brief Latest-wins rate limiting (RateLimiter): search now, or once the period since the
    *  last search has passed. */
   void scheduleSearch();
