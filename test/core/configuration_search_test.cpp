@@ -38,6 +38,14 @@ SearchParameters unlimited(Strategy strategy = Strategy::kFast, Selection select
   p.max_configurations = 0;
   p.strategy = strategy;
   p.selection = selection;
+  // Issue 2's `fast`: the pair cache only, whose trace must equal `paper`'s bit for bit. The
+  // later additions (cluster decomposition, which searches clusters apart and so lists their
+  // configurations differently; memoised components and early verdicts, which agree with the
+  // full settle on verdicts but not on jitter's last digits) are tested against brute force and
+  // `paper` in cluster_search_test.cpp.
+  p.decompose = false;
+  p.memoise_stability = false;
+  p.early_verdicts = false;
   return p;
 }
 
