@@ -18,6 +18,7 @@
   <arg name="seed" default="" doc="perception seed; empty: the scene's or 0"/>
   <arg name="num_hypotheses" default="" doc="hypotheses per object (M); empty: the scene's or 5"/>
   <arg name="num_particles" default="" doc="particles per object; empty: the scene's or 1000"/>
+  <arg name="cycles" default="0" doc="perception cycles before the hypotheses stop (the last map stays); 0: no limit"/>
   <arg name="debug" default="false" doc="true: DEBUG log level of the node"/>
 
   <include if="$(arg mapper)" file="$(find physics_mapper)/launch/physics_mapper.launch">
@@ -30,6 +31,7 @@
     <param name="scene_file" value="$(arg scene_file)"/>
     <param name="frame_id" value="$(arg frame)"/>
     <param name="rate_hz" value="$(arg rate)"/>
+    <param name="max_cycles" value="$(arg cycles)"/>
     <param if="$(eval arg('seed') != '')" name="seed" value="$(arg seed)"/>
     <param if="$(eval arg('num_hypotheses') != '')" name="num_hypotheses" value="$(arg num_hypotheses)"/>
     <param if="$(eval arg('num_particles') != '')" name="num_particles" value="$(arg num_particles)"/>

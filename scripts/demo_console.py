@@ -133,7 +133,7 @@ class DemoConsole(object):
             self.searches, status, " (valid)" if r.valid else "", r.configurations_tested, r.configurations_simulated,
             r.elapsed_sec, ", timed out" if r.timed_out else "")
         lines = [head]
-        if r.message:
+        if r.message and r.status not in (ConfigurationResult.SUCCESS, ConfigurationResult.NO_VALID_CONFIGURATION):
             lines.append("  " + r.message)
         n = len(r.object_ids)
         if n == 0 or len(r.poses) != n or len(r.selected_ranks) != n:

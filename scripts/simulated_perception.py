@@ -86,6 +86,8 @@ class SimulatedPerceptionNode(object):
         self.marker_pub = rospy.Publisher("~ground_truth_markers", MarkerArray, queue_size=1, latch=True)
         self.cycles = 0
         self.publish_markers()
+        # Latched before the first cycle, so that error measurements can start with it.
+        self.truth_pub.publish(self.ground_truth(rospy.Time.now()))
         rospy.loginfo("simulated_perception: scene '%s' (%d objects: %s), %d particles, M = %d, seed %d, %.2f Hz",
                       self.scene.name, len(self.scene.objects), ", ".join(self.scene.object_ids),
                       self.settings.num_particles, self.settings.num_hypotheses, self.settings.seed, self.rate_hz)

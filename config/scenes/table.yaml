@@ -37,11 +37,10 @@ static_world:
 
 ground_truth:
   description: "Ten objects: a cluttered table top with two stacks, and a stack and a ball on the floor"
-  # Not a scene of the report: perceived as by a good RGB-D pipeline, 1 cm and 1 degree per axis
-  # (with the report's 3 cm, all ten objects rarely have a physically possible hypothesis at once).
+  # Not a scene of the report: perceived as by a good RGB-D pipeline, 1 cm per axis (with the
+  # report's 3 cm, all ten objects rarely have a physically possible hypothesis at once).
   perception:
     position_sigma_m: [0.01, 0.01, 0.01]
-    rotation_sigma_rad: [0.0175, 0.0175, 0.0175]
   objects:
     # On the table top (z = 0.40).
     - {id: box_large, model: cube_20cm, topic: /perception/box_large, pose: {position: [-0.22, 0.08, 0.50], rpy: [0.0, 0.0, 0.2]}}

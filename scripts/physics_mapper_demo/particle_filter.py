@@ -19,9 +19,13 @@ from .geometry import (normalise_quaternion, quaternion_conjugate, quaternion_fr
 
 #: The report's observation noise: 3 cm per position axis (Fig. 6).
 DEFAULT_POSITION_SIGMA_M = 0.03
-#: Our choice of orientation noise: 3 degrees per axis. The report says "sigma = 3 in each
-#: dimension" of its 6-DOF hypotheses; read in its units (cm, degrees) that is 3 degrees.
-DEFAULT_ROTATION_SIGMA_RAD = math.radians(3.0)
+#: Our choice of orientation noise: 1 degree per axis. The report gives "sigma = 3 in each
+#: dimension" of its 6-DOF hypotheses without a unit for the angles. Read as 3 degrees, a tilt of
+#: one sigma dips the edge of a 20 cm cube resting on a face by 0.1 m * sin(3 deg) = 5.2 mm, the
+#: penetration threshold itself, so almost every hypothesis of a cube on the ground or on another
+#: cube collides, unlike the valid pyramids the report shows; 1 degree (1.7 mm) keeps the position
+#: noise the dominant error, as in the report's plots of centre errors.
+DEFAULT_ROTATION_SIGMA_RAD = math.radians(1.0)
 
 
 def _three(values, name):

@@ -25,7 +25,7 @@ class PerceptionSettings(object):
         "position_sigma_m": ([DEFAULT_POSITION_SIGMA_M] * 3,
                              "observation noise per axis x, y, z (m, >= 0; report: 3 cm)"),
         "rotation_sigma_rad": ([DEFAULT_ROTATION_SIGMA_RAD] * 3,
-                               "observation noise per rotation axis (rad, >= 0; default 3 deg)"),
+                               "observation noise per rotation axis (rad, >= 0; default 1 deg)"),
         "diffusion_position_m": ([0.001] * 3, "random-walk step of each particle per update (m, >= 0)"),
         "diffusion_rotation_rad": ([0.002] * 3, "random-walk step per update (rad, >= 0)"),
         "resample_threshold": (0.5, "resample when ESS < this * num_particles, in [0, 1]"),

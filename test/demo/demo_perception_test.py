@@ -74,10 +74,10 @@ class GeometryTest(unittest.TestCase):
 
 
 class NoiseModelTest(unittest.TestCase):
-    def test_defaults_are_the_reports_three_centimetres(self):
+    def test_defaults_are_the_reports_three_centimetres_and_one_degree(self):
         noise = NoiseModel()
         np.testing.assert_allclose(noise.position_sigma, [0.03] * 3)
-        np.testing.assert_allclose(noise.rotation_sigma, [math.radians(3.0)] * 3)
+        np.testing.assert_allclose(noise.rotation_sigma, [math.radians(1.0)] * 3)
 
     def test_samples_have_the_configured_mean_and_sigma_per_axis(self):
         noise = NoiseModel([0.01, 0.02, 0.03], [0.01, 0.05, 0.1])
