@@ -65,35 +65,31 @@ CollisionReport PhysicsValidator::checkVolumeSeparation(const std::vector<int>& 
   const int n = static_cast<int>(configuration.size());
   for (int i = 0; i < n; ++i)
     world_->placeObject(i, scene_.objects[i].hypotheses[configuration[i]].pose);
+  // Records one pair; true when the test may stop there.
+  const auto record = [&](const PairDepth& pair) {
+    ++report.pair_tests;
+    report.max_depth = std::max(report.max_depth, pair.depth);
+    if (pair.depth <= parameters_.penetration_threshold_m)
+      return false;
+    report.separated = false;
+    report.colliding.push_back(pair);
+    return stop_at_first;
+  };
   for (int i = 0; i < n; ++i)
   {
     PairDepth s;
     s.first = i;
     s.depth = world_->staticDepth(i, &s.static_id);
-    ++report.pair_tests;
-    report.max_depth = std::max(report.max_depth, s.depth);
-    if (s.depth > parameters_.penetration_threshold_m)
-    {
-      report.separated = false;
-      report.colliding.push_back(s);
-      if (stop_at_first)
-        return report;
-    }
+    if (record(s))
+      return report;
     for (int j = i + 1; j < n; ++j)
     {
       PairDepth p;
       p.first = i;
       p.second = j;
       p.depth = world_->objectDepth(i, j);
-      ++report.pair_tests;
-      report.max_depth = std::max(report.max_depth, p.depth);
-      if (p.depth > parameters_.penetration_threshold_m)
-      {
-        report.separated = false;
-        report.colliding.push_back(p);
-        if (stop_at_first)
-          return report;
-      }
+      if (record(p))
+        return report;
     }
   }
   return report;
