@@ -72,6 +72,7 @@ def run(solver, models, settings):
         "overlapping_rejected_share": share_ci(rejected, len(overlapping)),
         "overlapping_rejected_by_wall": sum(r["wall_collision"] for r in overlapping),
         "shallow": len(shallow), "shallow_rejected": sum(r["outcome"] == "collision" for r in shallow),
+        "shallow_rejected_by_ground": sum(r["outcome"] == "collision" and "ground" in r["detail"] for r in shallow),
         "clear": len(clear),
         "clear_rejected_collision": sum(r["outcome"] == "collision" for r in clear),
         "clear_ground_collision": sum(r["outcome"] == "collision" and r["ground_depth"] > threshold for r in clear),
@@ -96,7 +97,9 @@ def run(solver, models, settings):
         r["end"] = end.tolist()
         r["end_q"] = result["settled_poses"][0]["orientation"]
         r["outcome"] = result["trace"][0]["outcome"]
-        inside = abs(end[0] - block[0]) < 0.5 * float(models["square_hole_block"]["hole_size"]) and end[2] < block[2] + height
+        half_hole = 0.5 * float(models["square_hole_block"]["hole_size"])
+        inside = (abs(end[0] - block[0]) < half_hole and abs(end[1] - block[1]) < half_hole
+                  and end[2] < block[2] + height)
         r["inside"] = bool(inside)
         r["depth_error_mm"] = 1000.0 * float(end[2] - peg.position[2])
     summary["releases"] = releases

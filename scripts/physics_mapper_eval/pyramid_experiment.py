@@ -33,9 +33,13 @@ def problems(scene, models, settings, records):
         for iteration in range(settings["iterations"]):
             perception.step()
             hypotheses = scene_hypotheses(perception, settings["hypotheses"], settings["hypothesis_mode"], pick)
-            problem_id = "pyramid/%s/%g/run%02d/it%02d" % (settings["hypothesis_mode"],
-                                                            settings["penetration_threshold_m"], run, iteration + 1)
-            records[problem_id] = {"run": run, "iteration": iteration + 1, "hypotheses": hypotheses}
+            problem_id = "pyramid/%s/%g/%g/run%02d/it%02d" % (settings["hypothesis_mode"],
+                                                               settings["penetration_threshold_m"],
+                                                               settings["rotation_sigma_rad"], run, iteration + 1)
+            means = [pf.mean() for pf in perception.filters]  # the filters' weighted means, for reference
+            resamples = float(np.mean([pf.resamples for pf in perception.filters]))
+            records[problem_id] = {"run": run, "iteration": iteration + 1, "hypotheses": hypotheses, "means": means,
+                                   "resamples": resamples}
             yield scene_problem(problem_id, scene, models, hypotheses, settings["search"],
                                 physics={"penetration_threshold_m": settings["penetration_threshold_m"]})
 
@@ -58,8 +62,11 @@ def run(solver, models, settings):
         chosen = result_positions(result)
         c1_mean, c1_total = errors_cm(c1[0], c1[1], scene)
         ph_mean, ph_total = errors_cm(chosen[0], chosen[1], scene)
+        _, filter_mean_total = errors_cm(np.array([m[0] for m in record["means"]]),
+                                         np.array([m[1] for m in record["means"]]), scene)
         rows.append({"run": record["run"], "iteration": record["iteration"], "c1_mean": c1_mean,
                      "c1_total": c1_total, "physics_mean": ph_mean, "physics_total": ph_total,
+                     "filter_mean_total": filter_mean_total, "resamples": record["resamples"],
                      "valid": result["valid"], "code": "".join(str(r + 1) for r in result["selected_ranks"]),
                      "tested": result["configurations_tested"], "simulated": result["configurations_simulated"],
                      "elapsed_sec": result["elapsed_sec"], "timed_out": result["timed_out"]})
@@ -78,8 +85,10 @@ def summarise(rows, settings, wall):
             "physics_mean": float(np.mean([r["physics_mean"] for r in sel])),
             "c1_total": float(np.mean([r["c1_total"] for r in sel])),
             "physics_total": float(np.mean([r["physics_total"] for r in sel])),
+            "filter_mean_total": float(np.mean([r["filter_mean_total"] for r in sel])),
             "valid_share": float(np.mean([r["valid"] for r in sel])),
             "changed_share": float(np.mean([r["code"] != "111" for r in sel])),
+            "kruskal_total": kruskal([r["c1_total"] for r in sel], [r["physics_total"] for r in sel]),
         })
     c1_total = [r["c1_total"] for r in rows]
     ph_total = [r["physics_total"] for r in rows]
@@ -92,8 +101,14 @@ def summarise(rows, settings, wall):
         "per_iteration": per_iteration,
         "kruskal_total": kruskal(c1_total, ph_total),
         "kruskal_mean": kruskal(c1_mean, ph_mean),
+        # The report's plotted lines are per-iteration means: the test on those 2 x 10 values.
+        "kruskal_iteration_means": kruskal([p["c1_total"] for p in per_iteration],
+                                           [p["physics_total"] for p in per_iteration]),
         "c1_total_ci": mean_ci(c1_total),
         "physics_total_ci": mean_ci(ph_total),
+        "filter_mean_total_ci": mean_ci([r["filter_mean_total"] for r in rows]),
+        # Resampling steps per filter by the last iteration (the first update only initialises).
+        "resamples_last": float(np.mean([r["resamples"] for r in rows if r["iteration"] == settings["iterations"]])),
         "difference_total_ci": mean_ci(np.subtract(c1_total, ph_total)),
         "better_share": float(np.mean(np.subtract(c1_total, ph_total) > 1e-9)),
         "worse_share": float(np.mean(np.subtract(c1_total, ph_total) < -1e-9)),
@@ -142,8 +157,9 @@ def run_all(solver, models, settings):
     """The main setting and its sensitivity variants (hypothesis mode, penetration threshold)."""
     main = run(solver, models, settings)
     variants = []
-    for mode, threshold in settings.get("variants", []):
+    for mode, threshold, rotation_sigma in settings.get("variants", []):
         variant = dict(settings)
-        variant.update({"hypothesis_mode": mode, "penetration_threshold_m": threshold})
+        variant.update({"hypothesis_mode": mode, "penetration_threshold_m": threshold,
+                        "rotation_sigma_rad": rotation_sigma})
         variants.append(run(solver, models, variant))
     return {"main": main, "variants": variants}

@@ -19,6 +19,10 @@ def pct(share):
     return "%.0f%%" % (100.0 * share)
 
 
+def pct1(share):
+    return "%.1f%%" % (100.0 * share)
+
+
 def header(meta):
     return [
         "# Results: the report's experiments with physics_mapper",
@@ -35,9 +39,9 @@ def header(meta):
         "Run: profile `%s`, %d searches, %.1f min wall time on %s (%s cores), solver `%s`." %
         (meta["profile"], meta["searches"], meta["wall_sec"] / 60.0, platform.node() or "this machine",
          meta["cores"], meta["solver"]),
-        "All randomness is seeded (seeds below); the searches use node limits, not wall-clock budgets,",
-        "except the largest scenes (see *Beyond the report*), so a rerun gives the same numbers there",
-        "up to the time-budgeted searches, whose count is reported.",
+        "All randomness is seeded (seeds below) and ODE is reseeded before every settle, so a rerun",
+        "gives the same numbers, except for searches stopped by their wall-clock budget (a safety net",
+        "of 60 s, 10 s in the scaling runs): the tables count them (\"timed out\").",
         "",
         "Errors are distances between mapped and true object centres (the report's measure), in cm.",
         "C_1 (C_111 for three objects) is every filter's best particle; \"physics\" is the configuration",
@@ -61,6 +65,11 @@ def header(meta):
 
 def tree_section(t, png):
     s = t["settings"]
+    r = t["result"]
+    from .tree_experiment import code
+
+    shown = ("up to and including the selected configuration (%d of the %d tested)" % (len(t["trace"]), t["tested"])
+             if r["valid"] else "for its first %d configurations (none was valid)" % len(t["trace"]))
     lines = [
         "## Fig. 4: the branch-and-bound tree (three stacked cubes)",
         "",
@@ -68,27 +77,24 @@ def tree_section(t, png):
         "%s cm and %s° per axis, weights Dirichlet(%s), seed %d), T = %s, penetration threshold %s cm." %
         (f(100 * s["sigma_m"], 0), f(s["rotation_sigma_rad"] * 57.29578, 0), f(s["dirichlet_alpha"], 1), s["seed"],
          s["threshold"], f(100 * s["penetration_threshold_m"], 0)),
-        "The picture shows the first %d configurations taken from the queue, as the report's figure;" %
-        s["figure_nodes"],
-        "green valid (J in cm), red collision, orange unstable, dashed not expanded (p < T), thick",
-        "border the selection of these %d." % s["figure_nodes"],
+        "One search without node limit; the picture and the table show its trace %s, in the" % shown,
+        "order taken from the queue. Green valid (J = total jitter in cm), red collision, orange",
+        "unstable, dashed not expanded (p < T), thick border the selection.",
         "",
         "![Fig. 4 tree](%s)" % png,
         "",
         "| order | C | p(C) | outcome | expanded | detail |",
         "| --- | --- | --- | --- | --- | --- |",
     ]
-    from .tree_experiment import code
-
     for k, e in enumerate(t["trace"]):
-        outcome = ("J = %s cm" % f(100 * e["jitter"])) if e["outcome"] == "valid" else e["outcome"]
+        outcome = ("**J = %s cm**" % f(100 * e["jitter"])) if e["outcome"] == "valid" else e["outcome"]
         lines.append("| %d | %s | %.5f | %s | %s | %s |" % (k + 1, code(e["ranks"]), e["probability"], outcome,
                                                           "yes" if e["expanded"] else "no (p < T)",
                                                           e["detail"].replace("|", "/")))
-    r = t["result"]
-    full = t["full"]
-    chosen = ("C%s (p = %.5f, J = %s cm): the valid configuration with the least jitter among those tested" %
-              (t["selected_code"], r["probability"], f(100 * r["jitter"]))) if r["valid"] else \
+    first = t["first_valid"]
+    chosen = ("C%s (p = %.5f, J = %s cm): least total jitter of the %d valid configurations (%s)" %
+              (t["selected_code"], r["probability"], f(100 * r["jitter"]), len(t["valid_nodes"]),
+               ", ".join("C" + c for c in t["valid_nodes"]))) if r["valid"] else \
         ("none valid; the fallback is C%s" % t["selected_code"])
     lines += [
         "",
@@ -96,21 +102,21 @@ def tree_section(t, png):
         "| --- | --- | --- |",
         "| root C_111 | invalid: collision, 2 cubes hovering | %s (%s) |" % (t["trace"][0]["outcome"],
                                                                           t["trace"][0]["detail"]),
-        "| expansion order | 111 112 113 121 211 122 212 123 131 213 221 132 311 222 | %s |" % " ".join(t["order"]),
-        "| first valid | C_211, J = 0.99 | %s |" % (("C%s, J = %s cm" % (t["order"][t["first_valid"]],
-                                                                       f(100 * t["trace"][t["first_valid"]]["jitter"])))
-                                                 if t["first_valid"] is not None else "none in the first %d" %
-                                                 s["figure_nodes"]),
+        "| order | 111 112 113 121 211 122 212 123 131 213 221 132 311 222 | %s |" % " ".join(t["order"]),
+        "| first valid | C_211, J = 0.99 | %s |" % (("C%s (taken as no. %d), J = %s cm" % (
+            t["order"][first], first + 1, f(100 * t["trace"][first]["jitter"]))) if first is not None else "none"),
         "| selected | C_311, J = 0.75 (less jitter than C_211) | %s |" % chosen,
-        "| full search (no node limit) | not shown (\"if this tree was extended further ...\") | %d tested, %d expanded (p >= T), %d valid, first valid C%s, selected C%s (J = %s cm), %s ms |" %
-        (full["configurations_tested"], t["full_expanded"], t["full_valid_count"], t["full_first_valid"],
-         t["full_selected_code"], f(100 * full["jitter"]), f(1000 * full["elapsed_sec"], 1)),
+        "| size of the search | 14 nodes drawn; C_222 bounded (p = 0.0001 < T) | %d tested, %d expanded, %d below T; %s ms |" %
+        (t["tested"], t["expanded"], t["below_threshold"], f(1000 * r["elapsed_sec"], 1)),
         "",
         "Differences: the report's hypotheses and probabilities are not given, so the tree's shape and",
-        "codes cannot match; the mechanics do (best-first order by p(C), one child per object, a",
-        "valid configuration replaced by a later one with less jitter, nodes below T tested but not",
-        "expanded). The report's jitter values have no unit; ours are cm. With normalised weights over",
-        "5 hypotheses p(C) rarely falls below T = 0.0002, so the full tree is larger than 14 nodes.",
+        "codes cannot match; the mechanics do (best-first order by p(C), one child per object, the",
+        "first valid configuration replaced by later ones with less jitter, nodes below T tested but",
+        "not expanded). The report's jitter values have no unit; ours are cm. With weights normalised",
+        "over 5 hypotheses p(C) of three objects is rarely below T = 0.0002 (%d of the %d configurations" %
+        (t["below_threshold"], t["tested"]),
+        "here), so T bounds little and the whole 5^3 tree is searched; the report's probabilities must",
+        "have been far less uniform (its C_222 has p = 0.0001).",
         "",
     ]
     return lines
@@ -132,13 +138,13 @@ def pyramid_section(p, png_errors, png_times):
         "",
         "![Fig. 6](%s)" % png_errors,
         "",
-        "| iteration | C_111 total | physics total | C_111 per object | physics per object | valid found | selection != C_111 |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "| iteration | C_111 total | physics total | C_111 per object | physics per object | valid found | selection != C_111 | Kruskal-Wallis p (%d runs) |" % s["runs"],
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for it in m["per_iteration"]:
-        lines.append("| %d | %s | %s | %s | %s | %s | %s |" % (it["iteration"], f(it["c1_total"]), f(it["physics_total"]),
-                                                          f(it["c1_mean"]), f(it["physics_mean"]),
-                                                          pct(it["valid_share"]), pct(it["changed_share"])))
+        lines.append("| %d | %s | %s | %s | %s | %s | %s | %.3f |" % (
+            it["iteration"], f(it["c1_total"]), f(it["physics_total"]), f(it["c1_mean"]), f(it["physics_mean"]),
+            pct(it["valid_share"]), pct(it["changed_share"]), it["kruskal_total"][1]))
     lines += [
         "",
         "| | report | ours (all %d searches) |" % m["searches"],
@@ -148,24 +154,29 @@ def pyramid_section(p, png_errors, png_times):
          sum(it["physics_total"] < it["c1_total"] for it in m["per_iteration"]), len(m["per_iteration"])),
         "| per-run difference C_111 - physics | | %s cm; physics better in %s, worse in %s of searches |" %
         (ci(m["difference_total_ci"]), pct(m["better_share"]), pct(m["worse_share"])),
-        "| Kruskal-Wallis, total errors | p = 0.0307 | p = %.4f (H = %s) |" % (m["kruskal_total"][1], f(m["kruskal_total"][0])),
-        "| Kruskal-Wallis, per-object errors | | p = %.4f |" % m["kruskal_mean"][1],
+        "| for reference: the filters' weighted means | not reported | %s cm total (not a configuration the search can pick) |" %
+        ci(m["filter_mean_total_ci"]),
+        "| Kruskal-Wallis | p = 0.0307 (\"on the errors\"; sample not stated) | all %d total errors per method: p = %.2g (H = %s); the %d per-iteration means per method (the plotted lines): p = %.2g |" %
+        (m["searches"], m["kruskal_total"][1], f(m["kruskal_total"][0]), len(m["per_iteration"]),
+         m["kruskal_iteration_means"][1]),
         "| a valid configuration exists among the hypotheses | C_544 at iteration 7 | %s of searches |" % pct(m["valid_share"]),
-        "| time per search | not reported | mean %s ms, median %s ms, max %s ms (%s configurations tested, %s simulated on average) |" %
+        "| time per search | not reported | mean %s ms, median %s ms, max %s ms (%s configurations tested, %s simulated on average; %d timed out) |" %
         (f(m["search_ms"]["mean"], 0), f(m["search_ms"]["median"], 0), f(m["search_ms"]["max"], 0),
-         f(m["tested_mean"], 0), f(m["simulated_mean"], 0)),
+         f(m["tested_mean"], 0), f(m["simulated_mean"], 1), m["timed_out"]),
         "",
         "![search times](%s)" % png_times,
         "",
-        "Sensitivity (same seeds, so C_111 is the same in every row):",
+        "Sensitivity (same seeds: with the same rotation noise C_111 is the same; the first row is the",
+        "main setting above; 1° is the demo's default rotation noise):",
         "",
-        "| hypotheses | penetration threshold | C_111 total | physics total | difference | valid found | Kruskal-Wallis p | mean search ms |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| hypotheses | penetration threshold | rotation sigma | C_111 total | physics total | difference | valid found | Kruskal-Wallis p | mean search ms |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for v in [m] + p["variants"]:
         vs = v["settings"]
-        lines.append("| %s | %s cm | %s | %s | %s | %s | %.4f | %s |" % (
-            vs["hypothesis_mode"], f(100 * vs["penetration_threshold_m"], 1), f(v["c1_total_ci"][0]),
+        lines.append("| %s | %s cm | %s° | %s | %s | %s | %s | %.2g | %s |" % (
+            vs["hypothesis_mode"], f(100 * vs["penetration_threshold_m"], 1), f(vs["rotation_sigma_rad"] * 57.29578, 0),
+            f(v["c1_total_ci"][0]),
             f(v["physics_total_ci"][0]), ci(v["difference_total_ci"]), pct(v["valid_share"]), v["kruskal_total"][1],
             f(v["search_ms"]["mean"], 0)))
     lines.append("")
@@ -237,10 +248,11 @@ def peg_section(pg, png):
         "| | report | ours |",
         "| --- | --- | --- |",
         "| overlapping hypotheses rejected | the overlapping poses of Fig. 3 \"are not valid\" | %d of %d (%s, 95%% CI %s-%s); %d of them reported against the block, the rest against the ground, which the same test checks first |" %
-        (pg["overlapping_rejected"], pg["overlapping"], pct(share[0]), pct(share[1]), pct(share[2]),
+        (pg["overlapping_rejected"], pg["overlapping"], pct1(share[0]), pct1(share[1]), pct1(share[2]),
          pg["overlapping_rejected_by_wall"]),
-        "| overlapping by 0-%s mm (within the threshold) | | %d, of which %d rejected (by the ground) |" %
-        (f(1000 * s["penetration_threshold_m"], 0), pg["shallow"], pg["shallow_rejected"]),
+        "| overlapping by 0-%s mm (within the threshold) | | %d, of which %d rejected (%d by the ground) |" %
+        (f(1000 * s["penetration_threshold_m"], 0), pg["shallow"], pg["shallow_rejected"],
+         pg["shallow_rejected_by_ground"]),
         "| not overlapping a wall | | %d: %d rejected by a collision, %d unstable, %d valid |" %
         (pg["clear"], pg["clear_rejected_collision"], pg["clear_unstable"], pg["clear_valid"]),
         "",
@@ -296,7 +308,7 @@ def scaling_section(sc, png):
     return lines
 
 
-def write(path, meta, results, plots, discussion):
+def write(path, meta, results, plots, extra=()):
     lines = header(meta)
     if "tree" in results:
         lines += tree_section(results["tree"], plots["tree"])
@@ -308,6 +320,121 @@ def write(path, meta, results, plots, discussion):
         lines += peg_section(results["peg"], plots["peg"])
     if "scaling" in results:
         lines += scaling_section(results["scaling"], plots["scaling"])
-    lines += discussion
+    lines += discussion_lines(results, meta)
+    lines += extra
     with open(path, "w") as out:
         out.write("\n".join(lines).rstrip() + "\n")
+
+
+def _word(condition, yes, no):
+    return yes if condition else no
+
+
+def discussion_lines(results, meta):
+    """The closing discussion: every comparison in it is computed from this run's numbers."""
+    lines = ["## Discussion: where we differ from the report, and why", ""]
+    if "pyramid" in results:
+        m = results["pyramid"]["main"]
+        its = m["per_iteration"]
+        lower = sum(it["physics_total"] < it["c1_total"] for it in its)
+        strict = [v for v in results["pyramid"]["variants"] if v["settings"]["penetration_threshold_m"] < 0.01
+                  and abs(v["settings"]["rotation_sigma_rad"] - m["settings"]["rotation_sigma_rad"]) < 1e-9]
+        gentle = [v for v in results["pyramid"]["variants"] if v["settings"]["penetration_threshold_m"] < 0.01
+                  and v["settings"]["rotation_sigma_rad"] < m["settings"]["rotation_sigma_rad"] - 1e-9]
+        lines += [
+            "- **Pyramid.** Physics selection is lower than C_111 at %d of %d iterations and over all" % (lower, len(its)),
+            "  searches by %s cm; Kruskal-Wallis gives p = %.2g on all total errors and p = %.2g on the" %
+            (ci(m["difference_total_ci"]), m["kruskal_total"][1], m["kruskal_iteration_means"][1]),
+            "  per-iteration means (report: 0.0307; which sample it tested is not stated): %s." %
+            (_word(m["kruskal_total"][1] < 0.05, "significant", "not significant") + " on all searches, " +
+             _word(m["kruskal_iteration_means"][1] < 0.05, "significant", "not significant") +
+             " on the ten means at the 0.05 level"),
+        ]
+        if strict:
+            lines += [
+                "  It depends on a penetration threshold that matches the perception noise: with the core's",
+                "  5 mm a valid configuration is found in only %s of the searches, the selection stays at or" %
+                " / ".join(pct(v["valid_share"]) for v in strict),
+                "  next to C_111 and the difference is %s cm (Kruskal-Wallis p = %s; sensitivity table)." %
+                (" / ".join(ci(v["difference_total_ci"]) for v in strict),
+                 " / ".join("%.2g" % v["kruskal_total"][1] for v in strict)),
+                "  The report does not give its threshold.",
+            ]
+        for v in gentle:
+            lines += [
+                "  With %s° rotation noise (the demo's default) and 5 mm the search finds a valid" %
+                f(v["settings"]["rotation_sigma_rad"] * 57.29578, 0),
+                "  configuration in %s of the searches and gains %s cm (p = %.2g)." %
+                (pct(v["valid_share"]), ci(v["difference_total_ci"]), v["kruskal_total"][1]),
+            ]
+        lines += [
+            "- **C_111 is not the best the filters know.** Over all searches the filters' weighted means",
+            "  have a total error of %s cm, C_111 %s cm and the physics selection %s cm (iteration %d:" %
+            (f(m["filter_mean_total_ci"][0]), f(m["c1_total_ci"][0]), f(m["physics_total_ci"][0]), its[-1]["iteration"]),
+            "  %s, %s and %s cm). The demo's filter resampled at %s of its %d updates after the first, after" %
+            (f(its[-1]["filter_mean_total"]), f(its[-1]["c1_total"]), f(its[-1]["physics_total"]),
+             f(m["resamples_last"], 1), its[-1]["iteration"] - 1),
+            "  which the weights hold only the latest observation, so its best particles lean towards that",
+            "  observation. The search can only",
+            "  choose among the hypotheses it is given (the report: it \"cannot improve the error beyond the",
+            "  quality of the particle filter hypotheses\"); the comparison with the mean is ours.",
+        ]
+    if "sphere" in results:
+        main = results["sphere"]["variants"][0]
+        lines += [
+            "- **Sphere.** The simulator %s the error (%s vs %s cm over all searches). What it removes is the" %
+            (_word(main["settled_ci"][0] < main["c1_ci"][0], "reduces", "does not reduce"), f(main["c1_ci"][0]),
+             f(main["settled_ci"][0])),
+            "  error across the groove; the error along it stays, and in %s of the searches every" % pct(main["all_collide_share"]),
+            "  hypothesis overlaps the groove by more than the threshold, the fallback is C_1 itself, and",
+            "  nothing is corrected. The report discusses neither; its sigma has no unit (we chose cm).",
+        ]
+    if "peg" in results:
+        pg = results["peg"]
+        lines += [
+            "- **Peg.** %d of %d hypotheses that overlap a wall beyond the threshold are rejected; hypotheses" %
+            (pg["overlapping_rejected"], pg["overlapping"]),
+            "  that overlap by less are accepted by design (the threshold discounts jitter), and a peg",
+            "  released within the clearance falls into the hole. The report only illustrates both.",
+        ]
+    if "scaling" in results:
+        groups = results["scaling"]["groups"]
+        overall = [g for g in groups if g["scene"] == "all"]
+        by_n = lambda key, fmt: ", ".join("N = %d: %s" % (g["n"], fmt(g[key])) for g in overall)  # noqa: E731
+        grows = all(b["gain_ci"][0] > a["gain_ci"][0] for a, b in zip(overall, overall[1:]))
+        hard = [g for g in groups if g["scene"] != "all" and g["valid_share"] == 0.0]
+        lines += [
+            "- **More objects.** C_1 is physically impossible in %s of the runs." % by_n("c1_impossible", lambda v: pct(v[0])),
+            "  The total-error gain of physics selection is %s:" % by_n("gain_ci", lambda v: ci(v, 1) + " cm"),
+            "  %s, as the report claims; per object it is %s." % (
+                _word(grows, "it grows with N", "it does not grow steadily with N"),
+                by_n("gain_per_object_ci", lambda v: f(v[0]) + " cm")),
+            "  A valid configuration is found in %s of the runs; where none is, the" % by_n("valid_share", pct),
+            "  selection is the core's fallback (the most probable collision-free configuration), and that",
+            "  still gains %s (valid selections: %s)." % (
+                by_n("gain_fallback_ci", lambda v: ci(v, 1) + " cm"), by_n("gain_valid_ci", lambda v: ci(v, 1) + " cm")),
+        ]
+        if hard:
+            lines += [
+                "  No valid configuration was found in any run of %s (gains %s cm)." %
+                (", ".join(g["scene"] for g in hard), ", ".join(ci(g["gain_ci"], 1) for g in hard)),
+            ]
+            if all(g["scene"].startswith("pyramids") for g in hard):
+                lines += [
+                    "  Interlocked pyramids couple every cube to its neighbours, so one object without a",
+                    "  compatible hypothesis invalidates every configuration, and they cannot be split into",
+                    "  independent groups the way separate stacks and table-top clusters can.",
+                ]
+        settled_lower = [g["n"] for g in overall if g["settled_ci"][0] < g["physics_ci"][0]]
+        lines += [
+            "  The settled poses of the selection (the simulator's rest poses) have a lower mean total",
+            "  error than its hypothesised poses for N = %s of %s." % (
+                ", ".join(str(n) for n in settled_lower) or "none", ", ".join(str(g["n"]) for g in overall)),
+        ]
+    lines += [
+        "- **Run time.** This page took %.1f min for %d searches on this %s-core machine (shared with other" %
+        (meta["wall_sec"] / 60.0, meta["searches"], meta["cores"]),
+        "  work); one solver process, single-threaded, and the particle filters in Python beside it.",
+        "",
+    ]
+    return lines

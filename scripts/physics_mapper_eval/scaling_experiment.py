@@ -85,6 +85,9 @@ def summarise(rows, settings, wall):
             "c1_ci": mean_ci(c1), "physics_ci": mean_ci(ph), "settled_ci": mean_ci(st),
             "gain_ci": mean_ci(c1 - ph), "gain_settled_ci": mean_ci(c1 - st),
             "gain_per_object_ci": mean_ci((c1 - ph) / n),
+            # Where the gain comes from: runs with a valid selection and runs left with the fallback.
+            "gain_valid_ci": mean_ci([r["c1_total"] - r["physics_total"] for r in sel if r["valid"]]),
+            "gain_fallback_ci": mean_ci([r["c1_total"] - r["physics_total"] for r in sel if not r["valid"]]),
             "wilcoxon": wilcoxon(c1 - ph),
             "c1_impossible": share_ci(impossible, len(sel)),
             "c1_collision_share": float(np.mean([r["c1_collision"] for r in sel])),
@@ -120,8 +123,9 @@ def plot(summary, path):
     axes[1].set_ylabel("C_1 error - physics error (cm)")
     axes[1].legend(fontsize=8)
     share = [g["c1_impossible"] for g in overall]
-    axes[2].errorbar(ns, [100 * s[0] for s in share], yerr=[[100 * (s[0] - s[1]) for s in share],
-                                                            [100 * (s[2] - s[0]) for s in share]], fmt="r-o", capsize=3)
+    below = [max(0.0, 100 * (s[0] - s[1])) for s in share]  # Wilson bounds, clipped against rounding
+    above = [max(0.0, 100 * (s[2] - s[0])) for s in share]
+    axes[2].errorbar(ns, [100 * s[0] for s in share], yerr=[below, above], fmt="r-o", capsize=3)
     axes[2].set_ylim(0, 105)
     axes[2].set_ylabel("C_1 physically impossible (%)")
     for ax in axes:

@@ -20,8 +20,12 @@ FULL = {
                 "penetration_threshold_m": MATCHED_PENETRATION_M,
                 "search": {"probability_threshold": 0.0, "max_configurations": 0, "time_budget_sec": 60.0,
                            "normalise_probabilities": True},
-                # Sensitivity: (hypothesis mode, penetration threshold) besides the main one.
-                "variants": [("spread", MATCHED_PENETRATION_M), ("top", 0.005), ("spread", 0.005)]},
+                # Sensitivity: (hypothesis mode, penetration threshold m, rotation sigma rad) besides
+                # the main one. 1 degree is the demo's default rotation noise (its reading of the
+                # report's unitless "3" for angles); 3 degrees is ours (cm and degrees).
+                "variants": [("spread", MATCHED_PENETRATION_M, math.radians(3.0)), ("top", 0.005, math.radians(3.0)),
+                             ("spread", 0.005, math.radians(3.0)), ("top", MATCHED_PENETRATION_M, math.radians(1.0)),
+                             ("top", 0.005, math.radians(1.0))]},
     "sphere": {"seed": 2000, "runs": 20, "iterations": 10, "particles": 1000, "hypotheses": 10,
                "hypothesis_mode": "top", "groove_length_m": 2.0,
                "search": {"probability_threshold": 0.0, "max_configurations": 0, "time_budget_sec": 60.0,
@@ -33,13 +37,13 @@ FULL = {
             "penetration_threshold_m": 0.005,
             "releases": [(0.0, 0.0), (0.003, 0.0), (0.0, 3.0), (0.006, 0.0), (0.004, 5.0), (0.012, 0.0),
                          (0.03, 0.0)]},
-    "scaling": {"seed": 5000, "runs": 10, "iterations": 10, "particles": 1000, "hypotheses": 5, "sigma_m": 0.03,
+    "scaling": {"seed": 5000, "runs": 20, "iterations": 10, "particles": 1000, "hypotheses": 5, "sigma_m": 0.03,
                 # 'spread' hypotheses: with the 5 'top' particles the search found nothing valid
                 # beyond 3 objects in a trial run (the pyramid's sensitivity rows compare the two).
                 "rotation_sigma_rad": math.radians(3.0), "hypothesis_mode": "spread",
                 "penetration_threshold_m": MATCHED_PENETRATION_M,
-                "search": {"probability_threshold": 0.0, "normalise_probabilities": True, "max_configurations": 5000,
-                           "time_budget_sec": 3.0},
+                "search": {"probability_threshold": 0.0, "normalise_probabilities": True, "max_configurations": 50000,
+                           "time_budget_sec": 10.0},
                 "search_by_size": {}},
 }
 
@@ -52,5 +56,6 @@ def profile(name):
         quick = copy.deepcopy(FULL)
         quick["pyramid"].update({"runs": 3, "iterations": 10, "variants": []})
         quick["sphere"].update({"runs": 4, "variants": quick["sphere"]["variants"][:1]})
+        quick["scaling"].update({"runs": 2})
         return quick
     raise ValueError("unknown profile '%s' (full, quick)" % name)

@@ -60,8 +60,6 @@ def run_variant(solver, scene, models, settings, variant):
                      "settled_lateral": 100.0 * float(np.linalg.norm((settled - truth)[1:])),
                      "c1_lateral": 100.0 * float(np.linalg.norm((c1 - truth)[1:])),
                      "valid": result["valid"], "fallback": result["fallback"],
-                     "rested": result["fallback"] and result["configurations_simulated"] > 0
-                     and any(e["outcome"] == "unstable" for e in result.get("trace", [])) or None,
                      "all_collide": result["rejected_collision"] == result["configurations_tested"],
                      "elapsed_sec": result["elapsed_sec"]})
     last = [r for r in rows if r["iteration"] == settings["iterations"]]

@@ -60,24 +60,27 @@ def label(entry):
 
 
 def run(solver, models, settings):
+    """One full search (no node limit). The figure and table show its trace up to and including
+    the selected configuration (so the first valid one and every replacement are in it), or the
+    first ``figure_nodes`` when nothing is valid."""
     scene = load_scene("stack", models)
     hyps = hypotheses(scene, settings)
-    physics = {"penetration_threshold_m": settings["penetration_threshold_m"]}
     search = {"probability_threshold": settings["threshold"], "max_configurations": 0, "time_budget_sec": 60.0}
-    full = solver.solve(scene_problem("fig4/full", scene, models, hyps, search, physics=physics, trace=True))
-    search["max_configurations"] = settings["figure_nodes"]
-    result = solver.solve(scene_problem("fig4/figure", scene, models, hyps, search, physics=physics, trace=True))
-    trace = result["trace"]
-    tree_parents = parents(trace)
-    valid = [k for k, e in enumerate(trace) if e["outcome"] == "valid"]
-    first_valid = valid[0] if valid else None
-    full_valid = [e for e in full["trace"] if e["outcome"] == "valid"]
+    result = solver.solve(scene_problem("fig4", scene, models, hyps, search,
+                                        physics={"penetration_threshold_m": settings["penetration_threshold_m"]},
+                                        trace=True))
+    full = result["trace"]
+    selected = code(result["selected_ranks"])
+    cut = settings["figure_nodes"]
+    if result["valid"]:
+        cut = 1 + next(k for k, e in enumerate(full) if code(e["ranks"]) == selected)
+    trace = full[:cut]
+    valid = [k for k, e in enumerate(full) if e["outcome"] == "valid"]
     return {"settings": settings, "result": {k: v for k, v in result.items() if k != "trace"}, "trace": trace,
-            "full": {k: v for k, v in full.items() if k != "trace"}, "full_selected_code": code(full["selected_ranks"]),
-            "full_valid_count": len(full_valid), "full_expanded": sum(e["expanded"] for e in full["trace"]),
-            "full_first_valid": code(full_valid[0]["ranks"]) if full_valid else None,
-            "parents": tree_parents, "first_valid": first_valid, "selected_code": code(result["selected_ranks"]),
-            "order": [code(e["ranks"]) for e in trace],
+            "parents": parents(trace), "selected_code": selected, "order": [code(e["ranks"]) for e in trace],
+            "first_valid": valid[0] if valid else None, "valid_nodes": [code(full[k]["ranks"]) for k in valid],
+            "tested": len(full), "expanded": sum(e["expanded"] for e in full),
+            "below_threshold": sum(e["probability"] < settings["threshold"] for e in full),
             "hypotheses": [[{"position": h[0][k].tolist(), "probability": float(h[2][k])}
                             for k in np.argsort(-h[2], kind="stable")] for h in hyps]}
 
@@ -86,6 +89,8 @@ def dot_source(summary):
     lines = ["digraph fig4 {", '  graph [rankdir=TB, nodesep=0.15, ranksep=0.3];',
              '  node [shape=box, style="rounded,filled", fontname="Helvetica", fontsize=9, margin="0.05,0.02"];']
     selected = summary["selected_code"] if summary["result"]["valid"] else None
+    lines.insert(1, '  graph [label="Fig. 4 (ours): [n] = order taken from the queue; green valid, red collision, '
+                    'orange unstable, thick border selected", labelloc=t, fontname="Helvetica", fontsize=11];')
     for k, e in enumerate(summary["trace"]):
         c = code(e["ranks"])
         colour = {"valid": "#c7e9c0", "collision": "#fcbba1", "unstable": "#fdd0a2"}[e["outcome"]]
@@ -109,5 +114,5 @@ def plot(summary, path_png, path_dot):
         f.write(dot_source(summary))
     if not shutil.which("dot"):
         return False
-    subprocess.run(["dot", "-Tpng", "-Gdpi=60", "-o", path_png, path_dot], check=True)
+    subprocess.run(["dot", "-Tpng", "-Gdpi=70", "-o", path_png, path_dot], check=True)
     return True
