@@ -151,9 +151,9 @@ install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_ros
 
 # Demo scripts (issue 4): simulated perception, console view and their ROS-free package
 # physics_mapper_demo, installed beside them (the scripts import it from their own directory).
-catkin_install_python(PROGRAMS scripts/simulated_perception.py scripts/demo_console.py
+catkin_install_python(PROGRAMS scripts/demo_console.py scripts/simulated_perception.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY scripts/physics_mapper_demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+install(DIRECTORY scripts/${PROJECT_NAME}_demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   FILES_MATCHING PATTERN "*.py")
 install(PROGRAMS scripts/record_demo_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
