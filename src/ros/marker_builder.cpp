@@ -32,6 +32,11 @@ std_msgs::ColorRGBA modelColor(const core::ObjectModel& model, float alpha_scale
   return rgba(model.color[0], model.color[1], model.color[2], model.color[3] * alpha_scale);
 }
 
+bool isFinite(const core::Pose& pose)
+{
+  return pose.position.allFinite() && pose.orientation.coeffs().allFinite() && pose.orientation.norm() > 0.5;
+}
+
 /** @brief Rank of an outcome for "best outcome" merging. */
 int strength(MarkerBuilder::HypothesisOutcome outcome)
 {
@@ -124,7 +129,8 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
 
     bool moved = false;
     double distance = 0.0;
-    if (i < result.settled_poses.size())
+    // A diverged simulation can leave non-finite settled poses, which rviz rejects: no ghost.
+    if (i < result.settled_poses.size() && isFinite(result.settled_poses[i]))
     {
       const core::Pose& settled = result.settled_poses[i];
       distance = (settled.position - pose.position).norm();

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <set>
 #include <string>
 
@@ -103,6 +105,18 @@ TEST_F(MarkerBuilderTest, MapStartsWithDeleteAllAndHasStableKeys)
   EXPECT_EQ(find(map, "static/block", MarkerBuilder::kPartsPerPrimitive)->type, Marker::CYLINDER);
   EXPECT_EQ(find(map, "static/block", MarkerBuilder::kPartsPerPrimitive + 1)->type, Marker::SPHERE);
   EXPECT_EQ(find(map, "static/block", MarkerBuilder::kPartsPerPrimitive + 2)->type, Marker::SPHERE);
+}
+
+TEST_F(MarkerBuilderTest, NoGhostForANonFiniteSettledPose)
+{
+  result_.settled_poses[1].position.z() = std::numeric_limits<double>::quiet_NaN();  // diverged
+  const visualization_msgs::MarkerArray map = MarkerBuilder("map").mapMarkers(scene_, result_, {"a", "b"}, stamp_);
+  EXPECT_EQ(find(map, "b/settled", 0), nullptr);
+  EXPECT_NE(find(map, "b", 0), nullptr);
+  for (const Marker& m : map.markers)
+  {
+    EXPECT_TRUE(std::isfinite(m.pose.position.z)) << m.ns;
+  }
 }
 
 TEST_F(MarkerBuilderTest, HypothesisOutcomesFollowTheTrace)
