@@ -7,8 +7,10 @@
 # stamps differ. Uses the running ROS master, or starts one through roslaunch.
 set -euo pipefail
 
-pkg_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-out="${1:-${pkg_dir}/test/data/pyramid_hypotheses.bag}"
+# Default output: the source tree's test/data (installed, the script has none: ./ instead).
+data_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/test/data"
+[ -d "${data_dir}" ] || data_dir="${PWD}"
+out="${1:-${data_dir}/pyramid_hypotheses.bag}"
 duration="${DURATION:-15}"
 topics=(
   /perception/cube_left /perception/cube_right /perception/cube_top

@@ -65,6 +65,15 @@ class DemoResultTest(unittest.TestCase):
         is_complete = complete(cls.scene.object_ids)
         cls.results.wait_for(lambda rs: sum(1 for r in rs if is_complete(r)) >= cls.count, WAIT_SEC)
 
+        def newer_than_first_inputs(results):
+            firsts = [c.snapshot()[:1] for c in cls.inputs.values()]
+            if not all(firsts):
+                return False
+            first = max(f[0].header.stamp for f in firsts)
+            return any(is_complete(r) and r.header.stamp > first for r in results)
+
+        cls.results.wait_for(newer_than_first_inputs, WAIT_SEC)
+
     def complete_results(self):
         return [r for r in self.results.snapshot() if complete(self.scene.object_ids)(r)]
 
@@ -76,6 +85,11 @@ class DemoResultTest(unittest.TestCase):
 
     def test_chosen_poses_are_the_selected_hypotheses_near_the_truth(self):
         truth = {o.object_id: o.position for o in self.scene.objects}
+        # A result may use messages sent before this test subscribed: compare only results newer
+        # than the first message received of every object.
+        firsts = [c.snapshot()[0].header.stamp for c in self.inputs.values() if c.snapshot()]
+        self.assertEqual(len(firsts), len(self.inputs), "every object's hypotheses arrive")
+        first = max(firsts)
         matched = 0
         for r in self.complete_results():
             for k, object_id in enumerate(r.object_ids):
@@ -86,13 +100,13 @@ class DemoResultTest(unittest.TestCase):
                 # object's messages (not always the one with the result's stamp: the node
                 # assembles the latest message of each object, some from the cycle before).
                 sent = [m for m in self.inputs[object_id].snapshot() if m.header.stamp <= r.header.stamp]
-                if sent:
+                if r.header.stamp > first:
                     self.assertTrue(any(same_position(m.hypotheses[r.selected[k]].pose.position, p)
                                         for m in sent if r.selected[k] < len(m.hypotheses)),
                                     "%s: pose of result %s is not its hypothesis %d as sent" %
                                     (object_id, r.header.stamp, r.selected[k]))
                     matched += 1
-        self.assertGreater(matched, 0, "no input hypotheses were received before a result")
+        self.assertGreater(matched, 0, "no result after the first hypotheses received")
 
     def test_markers_are_published(self):
         self.assertTrue(self.map_markers.wait_for(lambda m: any(len(a.markers) > 0 for a in m), WAIT_SEC))
