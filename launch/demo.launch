@@ -20,11 +20,13 @@
   <arg name="num_particles" default="" doc="particles per object; empty: the scene's or 1000"/>
   <arg name="cycles" default="0" doc="perception cycles before the hypotheses stop (the last map stays); 0: no limit"/>
   <arg name="debug" default="false" doc="true: DEBUG log level of the node"/>
+  <arg name="node_output" default="log" doc="output of the node: log (the console view is the screen) or screen"/>
 
   <include if="$(arg mapper)" file="$(find physics_mapper)/launch/physics_mapper.launch">
     <arg name="params" value="$(arg scene_file)"/>
     <arg name="world_frame" value="$(arg frame)"/>
     <arg name="debug" value="$(arg debug)"/>
+    <arg name="output" value="$(arg node_output)"/>
   </include>
 
   <node pkg="physics_mapper" type="simulated_perception.py" name="simulated_perception" output="screen">
