@@ -905,6 +905,83 @@ TEST(ConfigurationSearchTest, SearchIsDeterministic)
 }
 
 // ---------------------------------------------------------------------------------------------
+// The default search (SearchParameters() as shipped: fast with every later addition). Whatever
+// it does inside, the contract of the headers holds: at most max_configurations are taken,
+// nothing below T is expanded, and the selection is reported from the full settle.
+// ---------------------------------------------------------------------------------------------
+
+SearchParameters shipped()
+{
+  SearchParameters p;  // defaults, as the node runs them
+  p.time_budget_sec = 600.0;
+  return p;
+}
+
+TEST(ConfigurationSearchTest, DefaultSearchTakesAtMostMaxConfigurations)
+{
+  // SearchParameters::max_configurations: "At most this many configurations are taken from the
+  // queue". Three independent objects, limits below and above the number of objects.
+  const Scene scene = test::farApartScene(randomProbabilities(9, { 4, 4, 4 }));
+  for (std::size_t limit : { 1u, 2u, 5u })
+  {
+    SearchParameters params = shipped();
+    params.max_configurations = limit;
+    const SearchResult r = runSearch(scene, params);
+    EXPECT_LE(r.trace.size(), limit) << "limit " << limit;
+    EXPECT_LE(r.configurations_tested, limit) << "limit " << limit;
+    EXPECT_FALSE(r.selected.empty());
+  }
+}
+
+TEST(ConfigurationSearchTest, DefaultSearchSelectsOnlyConfigurationsAlgorithm1Reaches)
+{
+  // The scene of FastAndPaperAgreeUnderAThresholdOnIndependentObjects: with T = 0.3 the only
+  // valid configuration (both cubes resting, p = 0.16) lies below two bounded nodes and is never
+  // reached, so Algorithm 1 finds nothing valid.
+  Scene scene;
+  scene.objects.push_back(test::cubeObject(
+      "left", { Hypothesis(at(0, 0, kHalf + kHover), 0.6), Hypothesis(at(0, 0, kHalf), 0.4) }));
+  scene.objects.push_back(test::cubeObject(
+      "right", { Hypothesis(at(2, 0, kHalf + kHover), 0.6), Hypothesis(at(2, 0, kHalf), 0.4) }));
+  SearchParameters params = shipped();
+  params.probability_threshold = 0.3;
+  const SearchResult r = runSearch(scene, params);
+  EXPECT_FALSE(r.valid) << "selected " << ::testing::PrintToString(r.selected) << " with p(C) " << r.probability
+                        << " < T, below bounded nodes";
+  EXPECT_GE(r.probability, 0.24 - 1e-12) << "the selection is one Algorithm 1 takes from the queue (p >= 0.24)";
+}
+
+TEST(ConfigurationSearchTest, DefaultSearchReportsTheSelectionFromTheFullSettle)
+{
+  // SearchParameters::early_verdicts: "The selected configuration is always re-simulated in
+  // full". Single-stack scenes (one cluster, one contact component): the full settle of the
+  // selection is the validator's checkStability, up to rounding.
+  std::vector<std::pair<std::string, Scene>> scenes{ { "column", test::columnScene() },
+                                                     { "pyramid", test::pyramidScene() },
+                                                     { "mixed 3", mixedColumnScene(3, 3, 4) } };
+  for (Selection selection : { Selection::kMinJitter, Selection::kMaxProbability })
+  {
+    for (const auto& named : scenes)
+    {
+      SCOPED_TRACE(named.first + " " + toString(selection));
+      SearchParameters params = shipped();
+      params.selection = selection;
+      const SearchResult r = runSearch(named.second, params);
+      ASSERT_TRUE(r.valid);
+      PhysicsValidator validator(named.second, PhysicsParameters());
+      const StabilityReport full = validator.checkStability(r.selected);
+      ASSERT_EQ(r.settled_poses.size(), full.settled_poses.size());
+      for (std::size_t i = 0; i < full.settled_poses.size(); ++i)
+      {
+        EXPECT_LT((r.settled_poses[i].position - full.settled_poses[i].position).norm(), 1e-9) << "object " << i;
+        EXPECT_NEAR(r.object_jitter[i], full.jitter[i], 1e-9) << "object " << i;
+      }
+      EXPECT_NEAR(r.jitter, full.total_jitter, 1e-9);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Collision details, fallbacks, bad input
 // ---------------------------------------------------------------------------------------------
 
