@@ -13,6 +13,7 @@ largest scenes, which the page counts). ``--profile quick`` is the regression te
 import argparse
 import json
 import os
+import subprocess
 import sys
 import time
 
@@ -92,6 +93,20 @@ def plot_all(results, models, output_dir):
     return plots
 
 
+def source_version():
+    """Commit of the package source, marked when the core or the evaluation has local changes."""
+    try:
+        commit = subprocess.run(["git", "-C", PACKAGE_DIR, "rev-parse", "--short", "HEAD"], stdout=subprocess.PIPE,
+                                stderr=subprocess.DEVNULL, universal_newlines=True, timeout=30).stdout.strip()
+        dirty = subprocess.run(["git", "-C", PACKAGE_DIR, "status", "--porcelain", "--", "src/core",
+                                "include/physics_mapper/core", "src/tools", "scripts/physics_mapper_eval",
+                                "scripts/physics_mapper_demo", "config"], stdout=subprocess.PIPE,
+                               stderr=subprocess.DEVNULL, universal_newlines=True, timeout=30).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return (commit or "unknown") + (" with local changes" if dirty else "")
+
+
 def main(argv=None):
     args = parse_args(sys.argv[1:] if argv is None else argv)
     models = default_models()
@@ -104,10 +119,12 @@ def main(argv=None):
     else:
         started = time.time()
         with Solver(args.solver) as solver:
+            log("solver %s" % solver.path)
             results = run_experiments(profile(args.profile), models, solver, args.only)
             searches, solver_path = solver.solved, solver.path
         meta = {"profile": args.profile, "wall_sec": time.time() - started, "searches": searches,
-                "cores": os.cpu_count(), "solver": os.path.basename(solver_path),
+                "cores": os.cpu_count(), "solver": solver_path, "source": source_version(),
+                "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
                 "matched_penetration_m": MATCHED_PENETRATION_M}
         if args.json:
             with open(args.json, "w") as f:

@@ -34,11 +34,13 @@ def header(meta):
         "",
         "```",
         "%s    # from the package root, after catkin_make; --help for options" % COMMAND,
+        "# the solver: --solver PATH, $PHYSICS_MAPPER_SOLVE, else catkin_find (source devel/setup.bash)",
         "```",
         "",
-        "Run: profile `%s`, %d searches, %.1f min wall time on %s (%s cores), solver `%s`." %
-        (meta["profile"], meta["searches"], meta["wall_sec"] / 60.0, platform.node() or "this machine",
-         meta["cores"], meta["solver"]),
+        "Run: %s, profile `%s`, %d searches, %.1f min wall time on %s (%s cores), source %s, solver" %
+        (meta.get("date", "?"), meta["profile"], meta["searches"], meta["wall_sec"] / 60.0,
+         platform.node() or "this machine", meta["cores"], meta.get("source", "?")),
+        "`%s` (built from that source; the numbers depend on the core's version)." % meta["solver"],
         "All randomness is seeded (seeds below) and ODE is reseeded before every settle, so a rerun",
         "gives the same numbers, except for searches stopped by their wall-clock budget (a safety net",
         "of 60 s, 10 s in the scaling runs): the tables count them (\"timed out\").",
