@@ -34,7 +34,9 @@ def wilcoxon(differences):
     differences = np.asarray(differences, dtype=float)
     if np.count_nonzero(differences) == 0:
         return 1.0
-    return float(stats.wilcoxon(differences).pvalue)
+    # Zero differences (unchanged selections) rule out the exact distribution: say so up front.
+    method = "approx" if np.any(differences == 0) else "auto"
+    return float(stats.wilcoxon(differences, method=method).pvalue)
 
 
 def share_ci(successes, trials, confidence=0.95):
