@@ -75,9 +75,14 @@ class GeometryTest(unittest.TestCase):
 
 class NoiseModelTest(unittest.TestCase):
     def test_defaults_are_the_reports_three_centimetres_and_one_degree(self):
+        self.assertEqual(DEFAULT_POSITION_SIGMA_M, 0.03)
+        self.assertAlmostEqual(DEFAULT_ROTATION_SIGMA_RAD, math.radians(1.0))
         noise = NoiseModel()
-        np.testing.assert_allclose(noise.position_sigma, [0.03] * 3)
-        np.testing.assert_allclose(noise.rotation_sigma, [math.radians(1.0)] * 3)
+        np.testing.assert_allclose(noise.position_sigma, [DEFAULT_POSITION_SIGMA_M] * 3)
+        np.testing.assert_allclose(noise.rotation_sigma, [DEFAULT_ROTATION_SIGMA_RAD] * 3)
+        settings = PerceptionSettings()
+        np.testing.assert_allclose(settings.position_sigma_m, noise.position_sigma)
+        np.testing.assert_allclose(settings.rotation_sigma_rad, noise.rotation_sigma)
 
     def test_samples_have_the_configured_mean_and_sigma_per_axis(self):
         noise = NoiseModel([0.01, 0.02, 0.03], [0.01, 0.05, 0.1])
