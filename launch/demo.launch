@@ -10,6 +10,9 @@
   <arg name="scene_file" default="$(find physics_mapper)/config/scenes/$(arg scene).yaml"
        doc="scene yaml (ground truth + the node's overlay parameters); overrides scene"/>
   <arg name="rviz" default="false" doc="true: start rviz with config/physics_mapper.rviz"/>
+  <arg name="rviz_config"
+       default="$(eval find('physics_mapper') + '/config/' + ('physics_mapper_wide' if arg('scene') == 'table' else 'physics_mapper') + '.rviz')"
+       doc="rviz configuration; default: config/physics_mapper.rviz (physics_mapper_wide.rviz for the table)"/>
   <arg name="console" default="true" doc="true: print a summary of every search"/>
   <arg name="duration" default="0" doc="wall seconds before the console exits and the whole demo ends; 0: until Ctrl-C"/>
   <arg name="mapper" default="true" doc="false: perception only (for recording a bag)"/>
@@ -45,5 +48,5 @@
     <param name="duration_sec" value="$(arg duration)" type="double"/>
   </node>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find physics_mapper)/config/physics_mapper.rviz"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
 </launch>

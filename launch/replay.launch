@@ -11,6 +11,7 @@
   <arg name="rate" default="1.0" doc="playback speed factor"/>
   <arg name="delay" default="1.0" doc="seconds to wait after advertising before playing"/>
   <arg name="rviz" default="false" doc="true: start rviz with config/physics_mapper.rviz"/>
+  <arg name="rviz_config" default="$(find physics_mapper)/config/physics_mapper.rviz" doc="rviz configuration"/>
   <arg name="console" default="true" doc="true: print a summary of every search"/>
   <arg name="exit_at_end" default="false" doc="true: end the launch when the bag has been played"/>
   <arg name="debug" default="false" doc="true: DEBUG log level of the node"/>
@@ -29,5 +30,5 @@
     <rosparam command="load" file="$(arg params)"/>
   </node>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find physics_mapper)/config/physics_mapper.rviz"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
 </launch>
