@@ -27,7 +27,7 @@ from demo_checks import Collector, check_result  # noqa: E402
 from physics_mapper.msg import ConfigurationResult, ObjectHypotheses, SceneHypotheses  # noqa: E402
 from physics_mapper_demo.scene import load_scene  # noqa: E402
 
-WAIT_SEC = 100.0
+WAIT_SEC = 40.0  # per wait; two waits stay within the rostest time limits (90 s, 120 s)
 
 
 def same_position(a, b):
