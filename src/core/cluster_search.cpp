@@ -1,5 +1,6 @@
 #include "physics_mapper/core/cluster_search.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -237,10 +238,32 @@ SearchResult ClusterSearch::run(const Limits& limits)
   {
     std::vector<int> ranks;
     StabilityReport stability;
+    std::size_t trace_index;
   };
   std::vector<Candidate> valid;  // every valid configuration tested, in order
   bool have_fallback = false;
   std::vector<int> fallback_ranks = root;
+
+  // Re-simulates an early-accepted configuration for the full settle_time_sec. The full settle
+  // has the last word: its jitter and settled poses replace the early ones, and if it disagrees
+  // (about 1 in 1000, docs/performance.md) the trace entry is corrected to unstable.
+  const auto confirm = [&](Candidate& c) {
+    StabilityReport full = validator.checkStability(order.indices(c.ranks));
+    ++result.component_simulations;
+    TraceEntry& e = result.trace[c.trace_index];
+    e.jitter = full.total_jitter;
+    if (!full.stable)
+    {
+      e.outcome = Outcome::kUnstable;
+      e.detail = "unstable: " + validator.scene().objects[full.worst_object].id + " moved " +
+                 metres(full.peak_jitter[full.worst_object]) + " (full settle)";
+      c.stability = full;
+      return false;
+    }
+    e.detail = "valid, jitter " + metres(full.total_jitter);
+    c.stability = full;
+    return true;
+  };
 
   while (!queue.empty())
   {
@@ -331,11 +354,6 @@ SearchResult ClusterSearch::run(const Limits& limits)
                                         : "unstable: " + validator.scene().objects[w].id + " moved " +
                                               metres(stability.jitter[w]);
       ++result.rejected_unstable;
-      if (!have_fallback)
-      {
-        have_fallback = true;
-        fallback_ranks = node.ranks;
-      }
       result.trace.push_back(entry);
       continue;
     }
@@ -343,9 +361,15 @@ SearchResult ClusterSearch::run(const Limits& limits)
     entry.outcome = Outcome::kValid;
     entry.detail = "valid, jitter " + metres(stability.total_jitter);
     result.trace.push_back(entry);
-    valid.push_back(Candidate{node.ranks, stability});
+    valid.push_back(Candidate{node.ranks, stability, result.trace.size() - 1});
     if (search_.selection == Selection::kMaxProbability)
-      break;  // the first valid configuration taken from the queue is the most probable valid one
+    {
+      // The first valid configuration taken from the queue is the most probable valid one; an
+      // early acceptance is confirmed by the full settle first, so the choice is the report's.
+      if (!early || confirm(valid.back()))
+        break;
+      valid.pop_back();
+    }
   }
 
   while (!queue.empty())
@@ -356,41 +380,56 @@ SearchResult ClusterSearch::run(const Limits& limits)
 
   // Bound (Algorithm 1, "if Jitter(S) > Jitter(v) then S = v"): least total jitter; ties keep
   // the earlier, more probable configuration. Early verdicts stop at rest, a little before
-  // settle_time_sec, so the closest candidates are re-simulated in full before choosing: the
-  // choice is then made on the same jitter as the report's full settle.
+  // settle_time_sec, so candidates are confirmed by the full settle in order of their early
+  // jitter: the best and every one within kRefineMargin of it (near ties, at most kMaxRefined),
+  // then further ones only while none has been confirmed. The choice is then made on the
+  // report's own full-settle jitter.
   const Candidate* best = nullptr;
-  StabilityReport best_full;
-  for (const Candidate& c : valid)
-    if (!best || c.stability.total_jitter < best->stability.total_jitter)
-      best = &c;
-  std::size_t near_best = 0;
-  if (best)
-    for (const Candidate& c : valid)
-      near_best += c.stability.total_jitter <= best->stability.total_jitter + kRefineMargin ? 1 : 0;
-  if (best && early && near_best > 1)
+  if (early && search_.selection == Selection::kMinJitter && !valid.empty())
   {
-    const double limit = best->stability.total_jitter + kRefineMargin;
-    const Candidate* refined = nullptr;
-    std::size_t count = 0;
-    for (const Candidate& c : valid)
+    std::vector<std::size_t> by_jitter(valid.size());
+    for (std::size_t k = 0; k < valid.size(); ++k)
+      by_jitter[k] = k;
+    std::stable_sort(by_jitter.begin(), by_jitter.end(), [&valid](std::size_t a, std::size_t b) {
+      return valid[a].stability.total_jitter < valid[b].stability.total_jitter;
+    });
+    const double limit = valid[by_jitter.front()].stability.total_jitter + kRefineMargin;
+    std::size_t confirmed = 0;
+    std::vector<bool> ok(valid.size(), false);
+    for (std::size_t k : by_jitter)
     {
-      if (c.stability.total_jitter > limit || count >= kMaxRefined)
-        continue;
-      ++count;
-      StabilityReport full = validator.checkStability(order.indices(c.ranks));
-      ++result.component_simulations;
-      if (full.stable && (!refined || full.total_jitter < best_full.total_jitter))
-      {
-        refined = &c;
-        best_full = full;
-      }
+      const bool near = valid[k].stability.total_jitter <= limit && confirmed < kMaxRefined;
+      if (!near && best)
+        break;
+      ok[k] = confirm(valid[k]);
+      ++confirmed;
+      if (ok[k] && (!best || valid[k].stability.total_jitter < best->stability.total_jitter ||
+                    (valid[k].stability.total_jitter == best->stability.total_jitter &&
+                     valid[k].trace_index < best->trace_index)))
+        best = &valid[k];
     }
-    if (refined)
-      best = refined;
-    else
-      best_full = best->stability;
   }
-  else if (best)
+  else
+  {
+    for (const Candidate& c : valid)
+      if (!best || c.stability.total_jitter < best->stability.total_jitter)
+        best = &c;
+  }
+  // Counts and fallback from the final trace (a confirmation may have turned valid to unstable).
+  result.rejected_unstable = 0;
+  for (const TraceEntry& e : result.trace)
+  {
+    if (e.outcome != Outcome::kUnstable)
+      continue;
+    ++result.rejected_unstable;
+    if (!have_fallback)
+    {
+      have_fallback = true;
+      fallback_ranks = e.ranks;
+    }
+  }
+  StabilityReport best_full;
+  if (best)
     best_full = best->stability;
 
   // The selection, or when nothing was valid the fallback: the most probable collision-free

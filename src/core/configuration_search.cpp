@@ -28,6 +28,22 @@ Scene subScene(const Scene& scene, const std::vector<int>& objects)
     sub.objects.push_back(scene.objects[i]);
   return sub;
 }
+/** A cluster the node limit left no test for: its most probable hypotheses, not validated. */
+SearchResult untested(const Scene& sub, bool normalise)
+{
+  const HypothesisOrder order(sub, normalise);
+  SearchResult part;
+  part.node_limit_reached = true;
+  part.selected_ranks.assign(sub.objects.size(), 0);
+  part.selected = order.indices(part.selected_ranks);
+  part.probability = order.configurationProbability(part.selected_ranks).value();
+  for (std::size_t m = 0; m < sub.objects.size(); ++m)
+    part.poses.push_back(sub.objects[m].hypotheses[part.selected[m]].pose);
+  part.settled_poses = part.poses;
+  part.object_jitter.assign(sub.objects.size(), 0.0);
+  part.unexplored_probability = part.probability;
+  return part;
+}
 }  // namespace
 
 ConfigurationSearch::ConfigurationSearch(const Scene& scene, const PhysicsParameters& physics,
@@ -104,11 +120,16 @@ SearchResult ConfigurationSearch::run()
     ClusterSearch::Limits limits;
     limits.threshold = threshold / others[k];
     limits.time_budget_sec = std::max(0.0, search_.time_budget_sec - spent) / static_cast<double>(remaining);
-    limits.max_configurations =
-        search_.max_configurations > 0 ? std::max<std::size_t>(1, tests_left / remaining) : 0;
+    // The node limit is hard: the tests left are shared out (rounded up, so small clusters come
+    // first) and a cluster left with none is not tested at all.
+    limits.max_configurations = search_.max_configurations > 0 ? (tests_left + remaining - 1) / remaining : 0;
 
     const Scene sub = subScene(scene_, objects);
-    SearchResult part = ClusterSearch(sub, physics_, search_).run(limits);
+    SearchResult part;
+    if (search_.max_configurations > 0 && limits.max_configurations == 0)
+      part = untested(sub, search_.normalise_probabilities);
+    else
+      part = ClusterSearch(sub, physics_, search_).run(limits);
 
     for (TraceEntry entry : part.trace)
     {

@@ -933,11 +933,15 @@ TEST(ConfigurationSearchTest, DefaultSearchTakesAtMostMaxConfigurations)
   }
 }
 
-TEST(ConfigurationSearchTest, DefaultSearchSelectsOnlyConfigurationsAlgorithm1Reaches)
+TEST(ConfigurationSearchTest, ThresholdBoundsEachClusterUnderDecomposition)
 {
   // The scene of FastAndPaperAgreeUnderAThresholdOnIndependentObjects: with T = 0.3 the only
-  // valid configuration (both cubes resting, p = 0.16) lies below two bounded nodes and is never
-  // reached, so Algorithm 1 finds nothing valid.
+  // valid configuration (both cubes resting, p = 0.16) lies below two bounded nodes, so
+  // Algorithm 1 on the whole scene never reaches it. The default search splits the two far-apart
+  // cubes into clusters and shares T as docs/performance.md defines: a cluster's configuration is
+  // expanded iff it would be with every other cluster at its most probable hypotheses
+  // (T_k = T / 0.6 = 0.5 here). Each cube's root (0.6) is expanded, each cube's resting
+  // hypothesis (0.4) is tested, and the combination is valid.
   Scene scene;
   scene.objects.push_back(test::cubeObject(
       "left", { Hypothesis(at(0, 0, kHalf + kHover), 0.6), Hypothesis(at(0, 0, kHalf), 0.4) }));
@@ -945,10 +949,17 @@ TEST(ConfigurationSearchTest, DefaultSearchSelectsOnlyConfigurationsAlgorithm1Re
       "right", { Hypothesis(at(2, 0, kHalf + kHover), 0.6), Hypothesis(at(2, 0, kHalf), 0.4) }));
   SearchParameters params = shipped();
   params.probability_threshold = 0.3;
-  const SearchResult r = runSearch(scene, params);
-  EXPECT_FALSE(r.valid) << "selected " << ::testing::PrintToString(r.selected) << " with p(C) " << r.probability
-                        << " < T, below bounded nodes";
-  EXPECT_GE(r.probability, 0.24 - 1e-12) << "the selection is one Algorithm 1 takes from the queue (p >= 0.24)";
+  const SearchResult decomposed = runSearch(scene, params);
+  EXPECT_EQ(decomposed.clusters, 2u);
+  EXPECT_TRUE(decomposed.valid);
+  EXPECT_EQ(decomposed.selected, (std::vector<int>{ 1, 1 }));
+  EXPECT_NEAR(decomposed.probability, 0.16, 1e-12);
+  // Without decomposition the default search keeps Algorithm 1's global reachability.
+  params.decompose = false;
+  const SearchResult whole = runSearch(scene, params);
+  EXPECT_EQ(whole.clusters, 1u);
+  EXPECT_FALSE(whole.valid) << "selected " << ::testing::PrintToString(whole.selected);
+  EXPECT_GE(whole.probability, 0.24 - 1e-12) << "the selection is one Algorithm 1 takes from the queue";
 }
 
 TEST(ConfigurationSearchTest, DefaultSearchReportsTheSelectionFromTheFullSettle)

@@ -37,7 +37,7 @@ struct SearchParameters
   Strategy strategy = Strategy::kFast;
   /** `fast` only: decide stability early (PhysicsParameters::min_rest_time_sec and the rest
    *  window) instead of always simulating settle_time_sec. The selected configuration is
-   *  always re-simulated in full. */
+   *  always confirmed by the full settle, whose jitter and settled poses are reported. */
   bool early_verdicts = true;
   /** `fast` only: split the scene into independent clusters (docs/performance.md). */
   bool decompose = true;
