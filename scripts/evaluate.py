@@ -118,12 +118,14 @@ def main(argv=None):
         meta, results = dump["meta"], dump["results"]
     else:
         started = time.time()
+        source = source_version()  # at the start: others may commit while it runs
         with Solver(args.solver) as solver:
             log("solver %s" % solver.path)
             results = run_experiments(profile(args.profile), models, solver, args.only)
             searches, solver_path = solver.solved, solver.path
         meta = {"profile": args.profile, "wall_sec": time.time() - started, "searches": searches,
-                "cores": os.cpu_count(), "solver": solver_path, "source": source_version(),
+                "cores": os.cpu_count(), "solver": solver_path, "source": source,
+                "solver_built": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(os.path.getmtime(solver_path))),
                 "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
                 "matched_penetration_m": MATCHED_PENETRATION_M}
         if args.json:

@@ -37,10 +37,11 @@ def header(meta):
         "# the solver: --solver PATH, $PHYSICS_MAPPER_SOLVE, else catkin_find (source devel/setup.bash)",
         "```",
         "",
-        "Run: %s, profile `%s`, %d searches, %.1f min wall time on %s (%s cores), source %s, solver" %
+        "Run: %s, profile `%s`, %d searches, %.1f min wall time on %s (%s cores); package source %s" %
         (meta.get("date", "?"), meta["profile"], meta["searches"], meta["wall_sec"] / 60.0,
          platform.node() or "this machine", meta["cores"], meta.get("source", "?")),
-        "`%s` (built from that source; the numbers depend on the core's version)." % meta["solver"],
+        "when the run started; solver `%s`, built %s (the numbers depend on the core it was built from)." %
+        (meta["solver"], meta.get("solver_built", "?")),
         "All randomness is seeded (seeds below) and ODE is reseeded before every settle, so a rerun",
         "gives the same numbers, except for searches stopped by their wall-clock budget (a safety net",
         "of 60 s, 10 s in the scaling runs): the tables count them (\"timed out\").",
