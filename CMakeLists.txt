@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.10)
 project(physics_mapper)
+# catkin_lint: the developer scripts under tools/ and scripts/evaluate.py, plot_benchmark.py
+# write into the source tree and are not installed.
+#catkin_lint: ignore uninstalled_script
 
 set(CMAKE_CXX_STANDARD 14)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -9,39 +12,45 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp
-  std_msgs
-  geometry_msgs
-  shape_msgs
-  visualization_msgs
-  tf2
-  tf2_ros
-  tf2_eigen
   diagnostic_updater
   dynamic_reconfigure
+  geometry_msgs
   message_generation
+  roscpp
+  shape_msgs
+  std_msgs
+  tf2
+  tf2_eigen
+  tf2_ros
+  visualization_msgs
 )
 find_package(Eigen3 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(ODE REQUIRED ode)
+# ODE: Debian's libode-dev (double precision). Found as a plain library so that catkin can export it.
+find_path(ODE_INCLUDE_DIR ode/ode.h)
+find_library(ODE_LIBRARY ode)
+if(NOT ODE_INCLUDE_DIR OR NOT ODE_LIBRARY)
+  message(FATAL_ERROR "ODE not found: install libode-dev")
+endif()
+set(ODE_INCLUDE_DIRS ${ODE_INCLUDE_DIR})
+set(ODE_LIBRARIES ${ODE_LIBRARY})
 
 add_message_files(FILES
-  PoseHypothesis.msg
+  ConfigurationResult.msg
   ObjectHypotheses.msg
-  StaticObject.msg
+  PoseHypothesis.msg
   SceneHypotheses.msg
   SearchNode.msg
-  ConfigurationResult.msg
+  StaticObject.msg
 )
 add_service_files(FILES ValidateConfiguration.srv)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs shape_msgs)
+generate_messages(DEPENDENCIES geometry_msgs shape_msgs std_msgs)
 generate_dynamic_reconfigure_options(cfg/PhysicsMapper.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES physics_mapper_core physics_mapper_ros
-  CATKIN_DEPENDS roscpp std_msgs geometry_msgs shape_msgs visualization_msgs tf2 tf2_ros tf2_eigen
-                 diagnostic_updater dynamic_reconfigure message_runtime
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime roscpp shape_msgs
+                 std_msgs tf2 tf2_eigen tf2_ros visualization_msgs
   DEPENDS EIGEN3 ODE
 )
 
@@ -53,6 +62,8 @@ catkin_package(
 # a private "guard" directory, searched first, that shadows every ROS header with an #error.
 # ---------------------------------------------------------------------------------------------
 set(CORE_ROS_GUARD_DIR ${CMAKE_CURRENT_BINARY_DIR}/core_ros_guard)
+# The guard directory is generated below, at configure time.
+#catkin_lint: ignore missing_directory
 set(CORE_FORBIDDEN_HEADER_DIRS
   ros roscpp rosconsole rosbag ros_type_introspection xmlrpcpp message_filters actionlib
   std_msgs std_srvs geometry_msgs shape_msgs sensor_msgs visualization_msgs diagnostic_msgs
@@ -63,64 +74,64 @@ foreach(header_dir ${CORE_FORBIDDEN_HEADER_DIRS})
   file(GLOB_RECURSE forbidden RELATIVE /usr/include /usr/include/${header_dir}/*.h /usr/include/${header_dir}/*.hpp)
   foreach(header ${forbidden})
     file(WRITE ${CORE_ROS_GUARD_DIR}/${header}
-      "#error \"physics_mapper_core must not depend on ROS: <${header}> included\"\n")
+      "#error \"${PROJECT_NAME}_core must not depend on ROS: <${header}> included\"\n")
   endforeach()
 endforeach()
-file(WRITE ${CORE_ROS_GUARD_DIR}/physics_mapper/ConfigurationResult.h
-  "#error \"physics_mapper_core must not depend on ROS messages\"\n")
+file(WRITE ${CORE_ROS_GUARD_DIR}/${PROJECT_NAME}/ConfigurationResult.h
+  "#error \"${PROJECT_NAME}_core must not depend on ROS messages\"\n")
 # Prove at configure time that the guard works.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/core_ros_guard_check.cpp "#include <ros/ros.h>\nint main() { return 0; }\n")
 try_compile(CORE_GUARD_LEAKS ${CMAKE_CURRENT_BINARY_DIR}/core_ros_guard_check
   ${CMAKE_CURRENT_BINARY_DIR}/core_ros_guard_check.cpp
   CMAKE_FLAGS "-DINCLUDE_DIRECTORIES=${CORE_ROS_GUARD_DIR}")
 if(CORE_GUARD_LEAKS)
-  message(FATAL_ERROR "The ROS-header guard of physics_mapper_core does not work: <ros/ros.h> compiled")
+  message(FATAL_ERROR "The ROS-header guard of ${PROJECT_NAME}_core does not work: <ros/ros.h> compiled")
 endif()
 
-add_library(physics_mapper_core SHARED
+add_library(${PROJECT_NAME}_core SHARED
+  src/core/bounding_box.cpp
+  src/core/cluster_search.cpp
+  src/core/collision_cache.cpp
+  src/core/configuration_search.cpp
+  src/core/hypothesis_order.cpp
+  src/core/input_check.cpp
+  src/core/input_error.cpp
+  src/core/interaction_graph.cpp
+  src/core/object_model.cpp
+  src/core/ode_world.cpp
+  src/core/physics_parameters.cpp
+  src/core/physics_validator.cpp
   src/core/pose.cpp
   src/core/primitive.cpp
-  src/core/object_model.cpp
-  src/core/static_world.cpp
-  src/core/scene.cpp
-  src/core/input_error.cpp
-  src/core/input_check.cpp
-  src/core/physics_parameters.cpp
-  src/core/ode_world.cpp
-  src/core/physics_validator.cpp
-  src/core/search_parameters.cpp
   src/core/scaled_probability.cpp
-  src/core/hypothesis_order.cpp
-  src/core/collision_cache.cpp
-  src/core/bounding_box.cpp
-  src/core/interaction_graph.cpp
-  src/core/cluster_search.cpp
-  src/core/configuration_search.cpp
+  src/core/scene.cpp
+  src/core/search_parameters.cpp
+  src/core/static_world.cpp
 )
-target_include_directories(physics_mapper_core BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_include_directories(physics_mapper_core PUBLIC
+target_include_directories(${PROJECT_NAME}_core BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+target_include_directories(${PROJECT_NAME}_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_include_directories(physics_mapper_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS})
-target_compile_options(physics_mapper_core PUBLIC ${ODE_CFLAGS_OTHER})
-target_link_libraries(physics_mapper_core PUBLIC ${ODE_LIBRARIES})
+#catkin_lint: ignore_once external_interface_path
+target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${ODE_LIBRARIES})
 
 # Example: the report's 3-cube scenes from the command line, with a Fig. 4-style tree.
-add_executable(physics_mapper_tree src/tools/physics_mapper_tree.cpp)
-target_include_directories(physics_mapper_tree BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_link_libraries(physics_mapper_tree physics_mapper_core)
+add_executable(${PROJECT_NAME}_tree src/tools/physics_mapper_tree.cpp)
+target_include_directories(${PROJECT_NAME}_tree BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+target_link_libraries(${PROJECT_NAME}_tree ${PROJECT_NAME}_core)
 
 # Evaluation tools (issue 5): the batch solver of scripts/evaluate.py, one JSON problem per line
 # on stdin, one JSON result per line on stdout. Core + header-only nlohmann JSON, no ROS.
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(physics_mapper_solve src/tools/physics_mapper_solve.cpp src/tools/scene_json.cpp)
-target_include_directories(physics_mapper_solve BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_link_libraries(physics_mapper_solve physics_mapper_core nlohmann_json::nlohmann_json)
-install(TARGETS physics_mapper_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+add_executable(${PROJECT_NAME}_solve src/tools/physics_mapper_solve.cpp src/tools/scene_json.cpp)
+target_include_directories(${PROJECT_NAME}_solve BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+target_link_libraries(${PROJECT_NAME}_solve ${PROJECT_NAME}_core nlohmann_json::nlohmann_json)
+install(TARGETS ${PROJECT_NAME}_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmark (issue 6): paper vs fast strategies side by side; core only.
-add_executable(physics_mapper_benchmark src/benchmark/physics_mapper_benchmark.cpp src/benchmark/benchmark_scenes.cpp)
-target_include_directories(physics_mapper_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_link_libraries(physics_mapper_benchmark physics_mapper_core)
+add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/physics_mapper_benchmark.cpp)
+target_include_directories(${PROJECT_NAME}_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core)
 
 # ---------------------------------------------------------------------------------------------
 # ROS layer: conversions, parameters, markers and the node. Owns the core, decides nothing.
@@ -157,7 +168,7 @@ install(DIRECTORY scripts/${PROJECT_NAME}_demo DESTINATION ${CATKIN_PACKAGE_BIN_
   FILES_MATCHING PATTERN "*.py")
 install(PROGRAMS scripts/record_demo_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS physics_mapper_core physics_mapper_tree physics_mapper_benchmark
+install(TARGETS ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_tree
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -169,12 +180,12 @@ install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # ---------------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
   file(GLOB CORE_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test/core/*_test.cpp)
-  catkin_add_gtest(physics_mapper_core_test ${CORE_TEST_SOURCES})
-  if(TARGET physics_mapper_core_test)
-    target_include_directories(physics_mapper_core_test BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-    target_compile_definitions(physics_mapper_core_test PRIVATE
-      PHYSICS_MAPPER_CORE_LIBRARY="$<TARGET_FILE:physics_mapper_core>")
-    target_link_libraries(physics_mapper_core_test physics_mapper_core)
+  catkin_add_gtest(${PROJECT_NAME}_core_test ${CORE_TEST_SOURCES})
+  if(TARGET ${PROJECT_NAME}_core_test)
+    target_include_directories(${PROJECT_NAME}_core_test BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+    target_compile_definitions(${PROJECT_NAME}_core_test PRIVATE
+      PHYSICS_MAPPER_CORE_LIBRARY="$<TARGET_FILE:${PROJECT_NAME}_core>")
+    target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
   endif()
   # ROS layer: conversion gtests (no roscore), a parameter-server gtest and node rostests that
   # use only the node's topics, service and tf.
@@ -206,6 +217,6 @@ if(CATKIN_ENABLE_TESTING)
   # Evaluation tests (issue 5)
   # A few seeded runs of the pyramid and the sphere through physics_mapper_solve (rosunit XML).
   catkin_run_tests_target(python_unittest evaluation_regression rosunit-evaluation_regression.xml
-    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evaluation/evaluation_regression_test.py --solver $<TARGET_FILE:physics_mapper_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-evaluation_regression.xml"
-    DEPENDENCIES physics_mapper_solve)
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evaluation/evaluation_regression_test.py --solver $<TARGET_FILE:${PROJECT_NAME}_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-evaluation_regression.xml"
+    DEPENDENCIES ${PROJECT_NAME}_solve)
 endif()
