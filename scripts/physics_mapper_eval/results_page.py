@@ -54,8 +54,8 @@ def header(meta):
         "**Choices where the report is silent** (all in `scripts/physics_mapper_eval/settings.py`):",
         "",
         "- *Penetration threshold.* The core's default, 5 mm, is for accurate inputs. Hypotheses from",
-        "  a 3 cm perception overlap by centimetres, and with 5 mm almost no configuration of them is",
-        "  collision-free (sensitivity rows below). The report says only that the threshold \"is",
+        "  a 3 cm perception overlap by centimetres, and with 5 mm few searches find any valid",
+        "  configuration (sensitivity rows below). The report says only that the threshold \"is",
         "  selected in order to discount for jitter in the model\"; the particle-filter experiments use",
         "  %s cm (the jitter threshold stays at the core's 2 cm). The peg uses 5 mm (its clearance)." %
         f(100 * meta["matched_penetration_m"], 0),
@@ -217,17 +217,17 @@ def sphere_section(sp, png):
          f(main["last_c1_lateral"]), f(main["last_settled_lateral"])),
         "| every hypothesis collides (no settled pose, C_1 kept) | | %s of searches |" % pct(main["all_collide_share"]),
         "",
-        "| variant | without (C_1) | with (settled) | Wilcoxon p | with better | all collide | mean search ms |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "| variant | without (C_1) | with (settled) | Wilcoxon p | with better | valid (within the jitter threshold of the minimum) | all collide | mean search ms |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for v in sp["variants"]:
-        lines.append("| %s | %s | %s | %.2g | %s | %s | %s |" % (v["variant"]["name"], ci(v["c1_ci"]), ci(v["settled_ci"]),
-                                                              v["wilcoxon_all"], pct(v["better_share"]),
-                                                              pct(v["all_collide_share"]), f(v["search_ms"], 1)))
+        lines.append("| %s | %s | %s | %.2g | %s | %s | %s | %s |" % (
+            v["variant"]["name"], ci(v["c1_ci"]), ci(v["settled_ci"]), v["wilcoxon_all"], pct(v["better_share"]),
+            pct(v["valid_share"]), pct(v["all_collide_share"]), f(v["search_ms"], 1)))
     lines += [
         "",
-        "The error along the groove (x) is untouched by the simulator: the sphere does not roll along",
-        "a level groove, so it keeps the perception's x error; the gain is across the groove.",
+        "The error along the groove (x) is not corrected: the sphere does not roll along a level",
+        "groove, so it keeps the perception's x error; the gain is across the groove.",
         "",
     ]
     return lines
@@ -250,7 +250,7 @@ def peg_section(pg, png):
         "",
         "| | report | ours |",
         "| --- | --- | --- |",
-        "| overlapping hypotheses rejected | the overlapping poses of Fig. 3 \"are not valid\" | %d of %d (%s, 95%% CI %s-%s); %d of them reported against the block, the rest against the ground, which the same test checks first |" %
+        "| overlapping hypotheses rejected | the overlapping poses of Fig. 3 \"are not valid\" | %d of %d (%s, 95%% CI %s-%s); %d of them reported against the block, the rest against the ground, which they overlap more deeply (the test names the deepest static part) |" %
         (pg["overlapping_rejected"], pg["overlapping"], pct1(share[0]), pct1(share[1]), pct1(share[2]),
          pg["overlapping_rejected_by_wall"]),
         "| overlapping by 0-%s mm (within the threshold) | | %d, of which %d rejected (%d by the ground) |" %
