@@ -23,6 +23,12 @@ def pct1(share):
     return "%.1f%%" % (100.0 * share)
 
 
+def regenerate(name):
+    """The line that reruns one section alone (into a scratch directory, not over this page)."""
+    return ["", "Regenerate this section alone: `%s --only %s --output-dir /tmp/%s` (same seeds, same numbers)." %
+            (COMMAND, name, name), ""]
+
+
 def header(meta):
     return [
         "# Results: the report's experiments with physics_mapper",
@@ -75,7 +81,7 @@ def tree_section(t, png):
              if r["valid"] else "for its first %d configurations (none was valid)" % len(t["trace"]))
     lines = [
         "## Fig. 4: the branch-and-bound tree (three stacked cubes)",
-        "",
+    ] + regenerate("tree") + [
         "Three 20 cm cubes stacked (config/scenes/stack.yaml), %d random hypotheses per object (noise" % s["hypotheses"],
         "%s cm and %s° per axis, weights Dirichlet(%s), seed %d), T = %s, penetration threshold %s cm." %
         (f(100 * s["sigma_m"], 0), f(s["rotation_sigma_rad"] * 57.29578, 0), f(s["dirichlet_alpha"], 1), s["seed"],
@@ -130,7 +136,7 @@ def pyramid_section(p, png_errors, png_times):
     s = m["settings"]
     lines = [
         "## Figs. 5-6: pyramid of three 20 cm cubes",
-        "",
+    ] + regenerate("pyramid") + [
         "config/scenes/pyramid.yaml; per cube a %d-particle filter (demo `ParticleFilter`), noise" % s["particles"],
         "sigma = %s cm per position axis and %s° per rotation axis, %d iterations, %d runs (seeds %d-%d);" %
         (f(100 * s["sigma_m"], 0), f(s["rotation_sigma_rad"] * 57.29578, 0), s["iterations"], s["runs"], s["seed"],
@@ -191,7 +197,7 @@ def sphere_section(sp, png):
     main = sp["variants"][0]
     lines = [
         "## Figs. 7-8: a 5 cm sphere in a V-groove",
-        "",
+    ] + regenerate("sphere") + [
         "config/scenes/sphere_groove.yaml (faces inclined 0.3 rad), the groove lengthened to %s m along" % f(s["groove_length_m"], 1),
         "its axis (default.yaml's is 0.3 m; Fig. 7 is a cross-section and a sphere mapped past an end",
         "would fall off it). One %d-particle filter, %d iterations, %d runs (seeds %d-%d), %d best" %
@@ -238,7 +244,7 @@ def peg_section(pg, png):
     share = pg["overlapping_rejected_share"]
     lines = [
         "## Figs. 3 and 9: peg in a hole",
-        "",
+    ] + regenerate("peg") + [
         "config/scenes/peg_in_hole.yaml: a 4 x 4 x 15 cm peg in the 5 cm square hole of a static 20 cm",
         "block (5 mm clearance per side). Fig. 3: %d hypotheses of the peg, noise %s cm and %s° per" %
         (pg["hypotheses"], f(100 * s["sigma_m"], 0), f(s["rotation_sigma_rad"] * 57.29578, 0)),
@@ -283,7 +289,7 @@ def scaling_section(sc, png):
     s = sc["settings"]
     lines = [
         "## Beyond the report: 3, 6, 10 and 20 objects",
-        "",
+    ] + regenerate("scaling") + [
         "The report claims that \"the benefits of the reduction in the total configuration error",
         "accumulate as the number of objects in the scene increase\" but shows three objects. Scenes",
         "(`scene_generators.py`): columns of cubes (stacks), 2-D pyramids, and the cluttered table of",
