@@ -214,6 +214,10 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/demo/demo_scene.test ARGS scene:=${scene} DEPENDENCIES ${PROJECT_NAME}_node)
   endforeach()
   add_rostest(test/demo/replay_bag.test DEPENDENCIES ${PROJECT_NAME}_node)
+  # The Quick start: roslaunch demo.launch duration:=8 ends by itself and prints the summaries.
+  catkin_run_tests_target(python_unittest demo_quick_start rosunit-demo_quick_start.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/quick_start_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_quick_start.xml"
+    DEPENDENCIES ${PROJECT_NAME}_node)
   # Evaluation tests (issue 5)
   # A few seeded runs of the pyramid and the sphere through physics_mapper_solve (rosunit XML).
   catkin_run_tests_target(python_unittest evaluation_regression rosunit-evaluation_regression.xml
