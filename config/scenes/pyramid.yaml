@@ -9,6 +9,11 @@
 #   frame `map`), each with the topic its hypotheses are published on.
 # Resting contacts are exact: bottom faces at z = 0, the top cube's bottom face at z = 0.2.
 
+# Volume separation tolerance for this demo (m): the simulated perception's particle filters
+# leave centimetre errors, against which the 5 mm default rejects most configurations (the
+# evaluation uses the same 2 cm, docs/results.md "Penetration threshold").
+penetration_threshold_m: 0.02
+
 # Per-object hypothesis topics (physics_mapper/ObjectHypotheses), one per cube.
 object_topics:
   - /perception/cube_left

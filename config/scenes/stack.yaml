@@ -8,6 +8,11 @@
 #   frame `map`), each with the topic its hypotheses are published on.
 # Resting contacts are exact: each cube's bottom face is at the top face of the one below (or z = 0).
 
+# Volume separation tolerance for this demo (m): the simulated perception's particle filters
+# leave centimetre errors, against which the 5 mm default rejects most configurations (the
+# evaluation uses the same 2 cm, docs/results.md "Penetration threshold").
+penetration_threshold_m: 0.02
+
 # Per-object hypothesis topics (physics_mapper/ObjectHypotheses), one per cube.
 object_topics:
   - /perception/cube_bottom
