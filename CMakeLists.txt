@@ -98,6 +98,7 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/input_error.cpp
   src/core/interaction_graph.cpp
   src/core/object_model.cpp
+  src/core/ode_log.cpp
   src/core/ode_world.cpp
   src/core/physics_parameters.cpp
   src/core/physics_validator.cpp

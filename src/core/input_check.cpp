@@ -112,6 +112,8 @@ void InputCheck::checkStaticObject(const StaticObject& object)
   const std::string& id = object.id.empty() ? std::string("(static, unnamed)") : object.id;
   if (object.id.empty())
     throw InputError(id, -1, "id", "is empty");
+  if (object.id == "ground")
+    throw InputError(id, -1, "id", "is reserved for the ground plane");
   if (object.primitives.empty())
     throw InputError(id, -1, "primitives", "is empty: a static object needs at least one volume");
   checkRange(object.friction, 0.0, kMaxFriction, id, -1, "friction");

@@ -1,5 +1,7 @@
 #include "physics_mapper/core/ode_world.h"
 
+#include "physics_mapper/core/ode_log.h"
+
 #include <algorithm>
 #include <cmath>
 #include <mutex>
@@ -15,14 +17,16 @@ constexpr int kMaxContacts = 8;
 // surface layer so resting contacts do not chatter.
 constexpr double kSoftErp = 0.2;
 constexpr double kSoftCfm = 1e-5;
-constexpr double kSurfaceLayer = 0.001;
 constexpr double kMaxCorrectingVelocity = 0.1;
 constexpr double kFiniteRange = 1e6;  // m: a body beyond this has left the scene
 
 void initialiseOde()
 {
   static std::once_flag once;
-  std::call_once(once, [] { dInitODE2(0); });
+  std::call_once(once, [] {
+    dInitODE2(0);
+    OdeLog::install();
+  });
   thread_local bool allocated = false;
   if (!allocated)
   {
@@ -88,7 +92,7 @@ OdeWorld::OdeWorld(const Scene& scene, const PhysicsParameters& parameters) : pa
   space_ = dSimpleSpaceCreate(nullptr);
   contacts_ = dJointGroupCreate(0);
   dWorldSetGravity(world_, 0, 0, -parameters_.gravity);
-  dWorldSetContactSurfaceLayer(world_, kSurfaceLayer);
+  dWorldSetContactSurfaceLayer(world_, PhysicsParameters::kContactSurfaceLayer);
   dWorldSetContactMaxCorrectingVel(world_, kMaxCorrectingVelocity);
   // Auto-disable means "stopped", not "stable" (ODE_NOTES): never let ODE freeze a body.
   dWorldSetAutoDisableFlag(world_, 0);

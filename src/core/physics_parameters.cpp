@@ -7,6 +7,8 @@ namespace physics_mapper
 {
 namespace core
 {
+constexpr double PhysicsParameters::kContactSurfaceLayer;
+
 namespace
 {
 std::string outside(const std::string& name, double value, const std::string& range)
@@ -36,10 +38,12 @@ std::string PhysicsParameters::validate() const
     return outside("settle_time_sec / time_step_sec", settle_time_sec / time_step_sec, "at most 1e6 steps");
   if (!inRange(rest_time_sec, 0.0, 60.0))
     return outside("rest_time_sec", rest_time_sec, "in [0, 60] s");
-  if (!inRange(min_rest_time_sec, 0.0, settle_time_sec))
-    return outside("min_rest_time_sec", min_rest_time_sec, "in [0, settle_time_sec]");
-  if (!inRange(rest_window_sec, time_step_sec, settle_time_sec))
-    return outside("rest_window_sec", rest_window_sec, "in [time_step_sec, settle_time_sec]");
+  // No bound against settle_time_sec: a settle shorter than the minimum rest time simply never
+  // ends early, which is still the full settle.
+  if (!inRange(min_rest_time_sec, 0.0, 60.0))
+    return outside("min_rest_time_sec", min_rest_time_sec, "in [0, 60] s");
+  if (!inRange(rest_window_sec, 1e-5, 60.0))
+    return outside("rest_window_sec", rest_window_sec, "in [1e-05, 60] s");
   if (!inRange(rest_tolerance_m, 0.0, jitter_threshold))
     return outside("rest_tolerance_m", rest_tolerance_m, "in [0, jitter_threshold]");
   if (!inRange(gravity, 0.0, 1000.0))
@@ -49,8 +53,7 @@ std::string PhysicsParameters::validate() const
 
 double PhysicsParameters::interactionMargin() const
 {
-  constexpr double kSurfaceLayer = 0.001;  // ODE contact surface layer (ode_world.cpp)
-  return jitter_threshold + kSurfaceLayer;
+  return jitter_threshold + kContactSurfaceLayer;
 }
 
 }  // namespace core

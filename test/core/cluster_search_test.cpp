@@ -132,7 +132,9 @@ TEST(ClusterSearchTest, MaxProbabilityEqualsBruteForceOnMultiClusterScenes)
         ConfigurationSearch(scene, PhysicsParameters(), exhaustive(Strategy::kFast, Selection::kMaxProbability)).run();
     ASSERT_EQ(r.valid, reference.any_valid) << "seed " << seed;
     if (reference.any_valid)
+    {
       EXPECT_EQ(r.selected, reference.most_probable) << "seed " << seed;
+    }
   }
 }
 
@@ -267,6 +269,19 @@ TEST(EarlyVerdictTest, RejectIsExactBecauseTheVerdictUsesThePeakJitter)
   EXPECT_GT(full.peak_jitter[0], validator.parameters().jitter_threshold);
   EXPECT_GE(full.peak_jitter[0], full.jitter[0] - 1e-12);
   EXPECT_FALSE(full.stable);
+}
+
+TEST(EarlyVerdictTest, SettleShorterThanTheMinimumRestTimeIsTheFullSettle)
+{
+  PhysicsParameters physics;
+  physics.settle_time_sec = 0.04;  // below min_rest_time_sec (0.06): never accepted early
+  EXPECT_EQ(physics.validate(), "");
+  PhysicsValidator validator(test::columnScene(), physics);
+  const StabilityReport early = validator.checkStability({ 0, 0, 0 }, {}, true);
+  const StabilityReport full = validator.checkStability({ 0, 0, 0 });
+  EXPECT_TRUE(early.stable);
+  EXPECT_EQ(early.steps, full.steps);
+  EXPECT_EQ(early.total_jitter, full.total_jitter);
 }
 
 TEST(EarlyVerdictTest, FullSettleStaysAvailable)

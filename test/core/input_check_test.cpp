@@ -346,6 +346,23 @@ TEST(InputCheckTest, BadStaticCompoundNeverReachesOde)
   EXPECT_TRUE(rejected);
 }
 
+TEST(InputCheckTest, StaticObjectMayNotBeCalledGround)
+{
+  Scene scene = baseScene();
+  StaticObject block = StaticObject::squareHoleBlock("ground", 0.2, 0.05, 0.1);
+  scene.static_world.objects.push_back(block);
+  try
+  {
+    InputCheck::sanitise(scene);
+    ADD_FAILURE() << "a static object named ground was accepted";
+  }
+  catch (const InputError& e)
+  {
+    EXPECT_EQ(e.object(), "ground");
+    EXPECT_EQ(e.field(), "id");
+  }
+}
+
 }  // namespace
 }  // namespace core
 }  // namespace physics_mapper

@@ -13,6 +13,10 @@ namespace core
 /** @brief Settings of PhysicsValidator. Defaults are discussed in docs/design.md. */
 struct PhysicsParameters
 {
+  /** ODE's contact surface layer (m): contacts may sink this deep without being corrected, so
+   *  resting objects do not chatter; thresholds must exceed it. */
+  static constexpr double kContactSurfaceLayer = 0.001;
+
   /** Volume separation (Sec. III-B.1): a pair overlapping deeper than this collides (m). */
   double penetration_threshold_m = 0.005;
   /** Stability (Sec. III-B.2): an object whose jitter J_i exceeds this is unstable (m). */
