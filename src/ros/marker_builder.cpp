@@ -14,6 +14,8 @@ constexpr int MarkerBuilder::kIdsPerHypothesis;
 constexpr double MarkerBuilder::kGhostMinDistance;
 constexpr float MarkerBuilder::kHypothesisAlpha;
 constexpr float MarkerBuilder::kGhostAlpha;
+constexpr double MarkerBuilder::kLabelClearance;
+constexpr double MarkerBuilder::kLabelTextHeight;
 
 namespace
 {
@@ -147,8 +149,8 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
     label.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
     label.pose.position.x = pose.position.x();
     label.pose.position.y = pose.position.y();
-    label.pose.position.z = pose.position.z() + object.model.boundingRadius() + 0.03;
-    label.scale.z = 0.04;
+    label.pose.position.z = pose.position.z() + object.model.boundingRadius() + kLabelClearance;
+    label.scale.z = kLabelTextHeight;
     label.color = rgba(1.0F, 1.0F, 1.0F, 1.0F);
     std::ostringstream text;
     text << id;

@@ -36,6 +36,10 @@ class MarkerBuilder
   static constexpr double kGhostMinDistance = 0.002;
   static constexpr float kHypothesisAlpha = 0.25F;
   static constexpr float kGhostAlpha = 0.35F;
+  /** The label floats this far above the object's bounding sphere (m). */
+  static constexpr double kLabelClearance = 0.03;
+  /** Height of the label's capital letters (m; a TEXT marker's scale.z). */
+  static constexpr double kLabelTextHeight = 0.04;
 
   /** @brief Outcome of a hypothesis in the last search (see hypothesisOutcomes()). */
   enum class HypothesisOutcome
