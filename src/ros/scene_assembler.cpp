@@ -2,7 +2,39 @@
 
 namespace physics_mapper
 {
-void SceneAssembler::addObject(const ObjectHypotheses& msg, const ros::Time& receipt)
+constexpr double SceneAssembler::kTimeJumpSec;
+
+void SceneAssembler::clear()
+{
+  objects_.clear();
+  static_objects_.clear();
+  static_frame_.clear();
+  last_receipt_ = ros::Time();
+}
+
+bool SceneAssembler::clearOnTimeJump(const std::vector<ObjectHypotheses>& stamped, const ros::Time& receipt)
+{
+  const ros::Duration jump(kTimeJumpSec);
+  bool jumped = !last_receipt_.isZero() && receipt + jump < last_receipt_;
+  for (const ObjectHypotheses& msg : stamped)
+  {
+    const auto stored = objects_.find(msg.object_id);
+    const ros::Time stamp = msg.header.stamp.isZero() ? receipt : msg.header.stamp;
+    if (stored != objects_.end() && stamp + jump < stored->second.header.stamp)
+    {
+      jumped = true;
+    }
+  }
+  if (jumped)
+  {
+    clear();
+    ++time_jumps_;
+  }
+  last_receipt_ = receipt;
+  return jumped;
+}
+
+void SceneAssembler::store(const ObjectHypotheses& msg, const ros::Time& receipt)
 {
   ObjectHypotheses& stored = objects_[msg.object_id];
   stored = msg;
@@ -12,24 +44,38 @@ void SceneAssembler::addObject(const ObjectHypotheses& msg, const ros::Time& rec
   }
 }
 
-void SceneAssembler::addScene(const SceneHypotheses& msg, const ros::Time& receipt)
+bool SceneAssembler::addObject(const ObjectHypotheses& msg, const ros::Time& receipt)
+{
+  const bool jumped = clearOnTimeJump({msg}, receipt);
+  store(msg, receipt);
+  return jumped;
+}
+
+bool SceneAssembler::addScene(const SceneHypotheses& msg, const ros::Time& receipt)
 {
   const ros::Time stamp = msg.header.stamp.isZero() ? receipt : msg.header.stamp;
-  for (const ObjectHypotheses& object : msg.objects)
+  std::vector<ObjectHypotheses> filled = msg.objects;
+  for (ObjectHypotheses& object : filled)
   {
-    ObjectHypotheses filled = object;
-    if (filled.header.frame_id.empty())
+    if (object.header.frame_id.empty())
     {
-      filled.header.frame_id = msg.header.frame_id;
+      object.header.frame_id = msg.header.frame_id;
     }
-    if (filled.header.stamp.isZero())
+    if (object.header.stamp.isZero())
     {
-      filled.header.stamp = stamp;
+      object.header.stamp = stamp;
     }
-    addObject(filled, receipt);
+  }
+  // One decision for the whole message, so that a jump seen at its second object does not
+  // clear its first.
+  const bool jumped = clearOnTimeJump(filled, receipt);
+  for (const ObjectHypotheses& object : filled)
+  {
+    store(object, receipt);
   }
   static_objects_ = msg.static_objects;
   static_frame_ = msg.header.frame_id;
+  return jumped;
 }
 
 SceneHypotheses SceneAssembler::assemble(std::vector<std::string>* dropped)

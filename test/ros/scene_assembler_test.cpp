@@ -81,6 +81,80 @@ TEST(SceneAssembler, SceneMessagesFillFrameAndStampAndBringStatics)
   EXPECT_EQ(assembled.static_objects[0].object_id, "table");
 }
 
+TEST(SceneAssembler, AClockJumpBackStartsAgainFromTheNewInput)
+{
+  // rosbag play --loop: the second pass restarts at the bag's first stamp.
+  SceneAssembler assembler(5.0);
+  EXPECT_FALSE(assembler.addObject(object("a", 104.0, "map", 0.1), ros::Time(104.0)));
+  EXPECT_FALSE(assembler.addObject(object("b", 105.0), ros::Time(105.0)));
+  EXPECT_TRUE(assembler.addObject(object("a", 100.0, "map", 0.2), ros::Time(100.0)));
+  EXPECT_EQ(assembler.timeJumps(), 1U);
+  std::vector<std::string> dropped;
+  SceneHypotheses scene = assembler.assemble(&dropped);
+  EXPECT_TRUE(dropped.empty());         // the fresh array is not dropped as stale against 105
+  ASSERT_EQ(scene.objects.size(), 1U);  // b's array from before the jump is gone
+  EXPECT_EQ(scene.objects[0].object_id, "a");
+  EXPECT_DOUBLE_EQ(scene.objects[0].hypotheses[0].pose.position.z, 0.2);
+  EXPECT_EQ(scene.header.stamp, ros::Time(100.0));
+  EXPECT_FALSE(assembler.addObject(object("b", 100.5), ros::Time(100.5)));
+  scene = assembler.assemble(&dropped);
+  EXPECT_TRUE(dropped.empty());
+  EXPECT_EQ(scene.objects.size(), 2U);
+}
+
+TEST(SceneAssembler, AReceiptClockJumpBackClearsEvenForNewObjects)
+{
+  // A restarted simulation: new ids only, but ros::Time::now() went back.
+  SceneAssembler assembler(5.0);
+  assembler.addObject(object("before", 500.0), ros::Time(500.0));
+  EXPECT_TRUE(assembler.addObject(object("after", 3.0), ros::Time(3.0)));
+  std::vector<std::string> dropped;
+  const SceneHypotheses scene = assembler.assemble(&dropped);
+  EXPECT_TRUE(dropped.empty());
+  ASSERT_EQ(scene.objects.size(), 1U);
+  EXPECT_EQ(scene.objects[0].object_id, "after");
+}
+
+TEST(SceneAssembler, ALaggingEstimatorIsStaleNotAClockJump)
+{
+  // Its own stamps increase: its arrays are dropped as stale, the others are kept.
+  SceneAssembler assembler(5.0);
+  assembler.addObject(object("lagging", 90.0), ros::Time(100.0));
+  assembler.addObject(object("fresh", 100.0), ros::Time(100.0));
+  EXPECT_FALSE(assembler.addObject(object("lagging", 90.5), ros::Time(100.5)));
+  EXPECT_FALSE(assembler.addObject(object("fresh", 99.5), ros::Time(100.6)));  // reordered by < 1 s
+  std::vector<std::string> dropped;
+  const SceneHypotheses scene = assembler.assemble(&dropped);
+  EXPECT_EQ(assembler.timeJumps(), 0U);
+  ASSERT_EQ(dropped.size(), 1U);
+  EXPECT_EQ(dropped[0], "lagging");
+  ASSERT_EQ(scene.objects.size(), 1U);
+  EXPECT_EQ(scene.objects[0].object_id, "fresh");
+}
+
+TEST(SceneAssembler, AClockJumpInASceneMessageKeepsAllOfIt)
+{
+  SceneAssembler assembler(5.0);
+  SceneHypotheses first;
+  first.header.frame_id = "map";
+  first.header.stamp = ros::Time(200.0);
+  first.objects = {object("a", 0.0, ""), object("b", 0.0, "")};
+  StaticObject table;
+  table.object_id = "table";
+  first.static_objects = {table};
+  assembler.addScene(first, ros::Time(200.0));
+  SceneHypotheses second = first;
+  second.header.stamp = ros::Time(10.0);
+  second.objects = {object("c", 0.0, ""), object("b", 0.0, "")};  // b went back
+  second.static_objects.clear();
+  EXPECT_TRUE(assembler.addScene(second, ros::Time(10.0)));
+  const SceneHypotheses scene = assembler.assemble();
+  ASSERT_EQ(scene.objects.size(), 2U);
+  EXPECT_EQ(scene.objects[0].object_id, "b");
+  EXPECT_EQ(scene.objects[1].object_id, "c");
+  EXPECT_TRUE(scene.static_objects.empty());
+}
+
 TEST(SceneAssembler, ZeroStampBecomesTheReceiptTime)
 {
   SceneAssembler assembler(5.0);
