@@ -275,8 +275,18 @@ ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<st
     else
     {
       text << "; reporting the fallback " << describeRanks(result.selected_ranks) << " (p = " << result.probability
-           << "), the most probable collision-free configuration tested (else the most probable one), with its"
-              " settled poses";
+           << "), the most probable collision-free configuration tested (else the most probable one)";
+      if (result.node_limit_reached)
+      {
+        // A cluster the node limit left untested reports its most probable hypotheses, not
+        // simulated: their settled_poses are the hypothesised poses (core SearchResult).
+        text << ", with its settled poses except in any cluster max_configurations left untested, whose objects"
+                " keep their hypothesised poses (not simulated)";
+      }
+      else
+      {
+        text << ", with its settled poses";
+      }
     }
   }
   if (result.timed_out)

@@ -229,6 +229,20 @@ TEST(Conversions, FallbackIsReportedAsNoValidConfiguration)
   EXPECT_EQ(msg.selected, (std::vector<int32_t>{2, 0}));
   EXPECT_NE(msg.message.find("fallback"), std::string::npos) << msg.message;
   EXPECT_EQ(msg.trace[1].outcome, SearchNode::UNSTABLE);
+  EXPECT_NE(msg.message.find("with its settled poses"), std::string::npos) << msg.message;
+  EXPECT_EQ(msg.message.find("untested"), std::string::npos) << msg.message;
+}
+
+TEST(Conversions, FallbackAfterTheNodeLimitDoesNotClaimSettledPoses)
+{
+  // A cluster the node limit left untested keeps its hypothesised poses (core SearchResult).
+  core::SearchResult result = twoObjectResult(false);
+  result.node_limit_reached = true;
+  const ConfigurationResult msg = toMsg(result, {"a", "b"}, std_msgs::Header());
+  EXPECT_EQ(msg.status, ConfigurationResult::NO_VALID_CONFIGURATION);
+  EXPECT_EQ(msg.message.find("with its settled poses;"), std::string::npos) << msg.message;
+  EXPECT_NE(msg.message.find("left untested"), std::string::npos) << msg.message;
+  EXPECT_NE(msg.message.find("max_configurations was reached"), std::string::npos) << msg.message;
 }
 
 TEST(Conversions, FailureResult)
