@@ -415,6 +415,10 @@ std::vector<core::StaticObject> parseStaticWorld(const XmlRpcValue& value, const
     {
       throw ParameterError(entry_key + "/id", "must not be empty");
     }
+    if (object.id == kGroundId)
+    {
+      throw ParameterError(entry_key + "/id", "'ground' is reserved for the ground plane (see ground_plane)");
+    }
     if (!ids.insert(object.id).second)
     {
       throw ParameterError(entry_key + "/id", "duplicate id '" + object.id + "'");

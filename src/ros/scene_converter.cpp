@@ -104,9 +104,24 @@ core::Scene SceneConverter::convert(const SceneHypotheses& msg, const TransformL
                            std::to_string(i) + "] have it");
     }
   }
+  // Every frame the scene's poses are given in: an object id naming one of them would make the
+  // node broadcast world_frame -> that frame, a second parent for it (REP 105: a tree).
+  std::map<std::string, std::string> frames;
+  if (!msg.header.frame_id.empty())
+  {
+    frames.emplace(msg.header.frame_id, "the scene's header.frame_id");
+  }
   for (std::size_t i = 0; i < msg.objects.size(); ++i)
   {
-    scene.objects.push_back(convertObject(msg.objects[i], i, msg.header.frame_id, msg.header.stamp, lookup));
+    const std::string& frame = msg.objects[i].header.frame_id;
+    if (!frame.empty())
+    {
+      frames.emplace(frame, "objects[" + std::to_string(i) + "].header.frame_id");
+    }
+  }
+  for (std::size_t i = 0; i < msg.objects.size(); ++i)
+  {
+    scene.objects.push_back(convertObject(msg.objects[i], i, msg.header.frame_id, msg.header.stamp, frames, lookup));
   }
 
   if (!msg.static_objects.empty())
@@ -133,11 +148,14 @@ core::Scene SceneConverter::convert(const SceneHypotheses& msg, const TransformL
       scene.static_world.objects.push_back(object);
     }
   }
-  return scene;
+  // The core's own checks (core::InputCheck), so that whatever the search would reject is
+  // rejected here, where a topic input can still be refused before it is stored.
+  return InputCheck::sanitise(scene);
 }
 
 core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std::size_t index,
                                                 const std::string& scene_frame, const ros::Time& scene_stamp,
+                                                const std::map<std::string, std::string>& frames,
                                                 const TransformLookup& lookup) const
 {
   core::SceneObject object;
@@ -154,6 +172,25 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
                          "': it names a tf frame, so it must not start with '/' nor equal "
                          "world_frame '" +
                          world_frame_ + "'");
+  }
+  if (msg.object_id == kGroundId)
+  {
+    throw InputError(name, -1, "object_id", "is 'ground', which is reserved for the ground plane");
+  }
+  const auto frame_user = frames.find(msg.object_id);
+  if (frame_user != frames.end())
+  {
+    throw InputError(name, -1, "object_id",
+                     "is '" + msg.object_id + "', also the frame of " + frame_user->second +
+                         ": the node broadcasts world_frame -> object_id, which would give that frame a second "
+                         "parent");
+  }
+  for (const core::StaticObject& configured : configured_world_.objects)
+  {
+    if (configured.id == msg.object_id)
+    {
+      throw InputError(name, -1, "object_id", "is '" + msg.object_id + "', the id of a static_world object");
+    }
   }
 
   // Geometry: a model of the library, or inline shapes.
@@ -182,11 +219,11 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
   }
   if (msg.mass != 0.0)
   {
-    if (!std::isfinite(msg.mass) || msg.mass < 0.0 || msg.mass > InputCheck::kMaxMass)
+    if (!std::isfinite(msg.mass) || msg.mass < InputCheck::kMinMass || msg.mass > InputCheck::kMaxMass)
     {
-      throw InputError(
-          name, -1, "mass",
-          "is " + number(msg.mass) + " kg, must be 0 (the model's) or in (0, " + number(InputCheck::kMaxMass) + "]");
+      throw InputError(name, -1, "mass",
+                       "is " + number(msg.mass) + " kg, must be 0 (the model's) or in [" +
+                           number(InputCheck::kMinMass) + ", " + number(InputCheck::kMaxMass) + "]");
     }
     object.model.mass = msg.mass;
   }
@@ -244,6 +281,10 @@ core::StaticObject SceneConverter::convertStatic(const StaticObject& msg, std::s
   if (msg.object_id.empty())
   {
     throw InputError(name, -1, "object_id", "is empty: every static object needs a unique id");
+  }
+  if (msg.object_id == kGroundId)
+  {
+    throw InputError(name, -1, field + ".object_id", "is 'ground', which is reserved for the ground plane");
   }
   core::StaticObject object;
   object.id = msg.object_id;

@@ -101,6 +101,26 @@ def static_id_clash(request):
     request.scene.static_objects = [scenes.static('cube_1', 'cube_20cm', (5, 0, 0))]
 
 
+def object_id_is_its_frame(request):
+    o = request.scene.objects[0]
+    o.object_id, o.header.frame_id = 'camera', 'camera'
+
+
+def object_id_is_the_scene_frame(request):
+    request.scene.header.frame_id = 'camera'
+    for o in request.scene.objects:
+        o.header.frame_id = 'map'
+    request.scene.objects[0].object_id = 'camera'
+
+
+def object_id_is_another_objects_frame(request):
+    request.scene.objects[1].header.frame_id = 'cube_0'
+
+
+def static_named_ground(request):
+    request.scene.static_objects = [scenes.static('ground', 'cube_20cm', (5, 0, 0))]
+
+
 def cone(request):
     shape = SolidPrimitive(type=SolidPrimitive.CONE, dimensions=[0.2, 0.1])
     request.scene.objects[2].model = ''
@@ -129,7 +149,16 @@ BAD_INPUTS = [
     ('duplicate object ids', duplicate_id, INVALID, ['cube_0', 'object_id', 'duplicated']),
     ('empty object id', set_object(1, object_id=''), INVALID, ['objects[1]', 'object_id', 'empty']),
     ('object id is the world frame', set_object(1, object_id='map'), INVALID, ['object_id', 'world_frame']),
+    ('object id is its own frame', object_id_is_its_frame, INVALID, ['camera', 'object_id', 'second parent']),
+    ('object id is the scene frame', object_id_is_the_scene_frame, INVALID,
+     ['camera', 'object_id', "scene's header.frame_id"]),
+    ("object id is another object's frame", object_id_is_another_objects_frame, INVALID,
+     ['cube_0', 'object_id', 'objects[1].header.frame_id']),
+    ('object id is the ground plane', set_object(1, object_id='ground'), INVALID, ['ground', 'object_id', 'reserved']),
+    ('object id of a static_world object', set_object(1, object_id='hole_block'), INVALID,
+     ['hole_block', 'object_id', 'static_world']),
     ('negative mass', set_object(1, mass=-1.0), INVALID, ['cube_1', 'mass']),
+    ('mass below the core minimum', set_object(1, mass=1e-7), INVALID, ['cube_1', 'mass', '1e-06']),
     ('NaN mass', set_object(1, mass=NAN), INVALID, ['cube_1', 'mass']),
     ('shapes without poses', inline_shapes([scenes.box(0.2, 0.2, 0.2)], []), INVALID, ['cube_2', 'shape_poses']),
     ('negative box size', inline_shapes([scenes.box(0.2, -0.2, 0.2)], [scenes.pose(0, 0, 0)]), INVALID,
@@ -148,6 +177,8 @@ BAD_INPUTS = [
     ('unknown frame', frames('map', 'nowhere'), TF_FAILED, ['nowhere', 'map']),
     ('unknown static model', unknown_static_model, INVALID, ['shelf', 'model', 'no_such_model']),
     ('static id used by an object', static_id_clash, INVALID, ['cube_1', 'static_objects[0].object_id']),
+    ('static object named ground', static_named_ground, INVALID,
+     ['ground', 'static_objects[0].object_id', 'reserved']),
     ('too many objects (absurd M^N)', too_many_objects, INVALID, ['objects', '1001', '1000']),
     ('NaN time budget', set_request(time_budget_sec=NAN), INVALID, ['time_budget_sec']),
     ('unknown selection', set_request(selection='best'), INVALID, ['selection', 'best']),

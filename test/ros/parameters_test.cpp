@@ -204,6 +204,10 @@ TEST(Parameters, ParsesTheStaticWorld)
   world[1]["id"] = "base";
   EXPECT_TRUE(
       contains(parameterErrorOf([&] { parseStaticWorld(world, "/n/static_world", models); }), "/n/static_world[1]/id"));
+  world[1]["id"] = "ground";  // the ground plane's name
+  const std::string ground = parameterErrorOf([&] { parseStaticWorld(world, "/n/static_world", models); });
+  EXPECT_TRUE(contains(ground, "/n/static_world[1]/id")) << ground;
+  EXPECT_TRUE(contains(ground, "reserved")) << ground;
   world[1]["id"] = "wall";
   world[0]["model"] = "sofa";
   EXPECT_TRUE(contains(parameterErrorOf([&] { parseStaticWorld(world, "/n/static_world", models); }),

@@ -219,5 +219,72 @@ TEST_F(SceneConverterTest, RejectsBadInputNamingObjectHypothesisAndField)
   EXPECT_EQ(errorOf(s).field(), "static_objects[0].object_id");
 }
 
+TEST_F(SceneConverterTest, RejectsWhatTheCoreWouldRejectInTheSearch)
+{
+  // These passed the converter and failed only in core::InputCheck::sanitise() inside the
+  // search, so a stored topic array with them made every later search INVALID_INPUT.
+  SceneHypotheses s = scene_;
+  s.objects[1].object_id = "ground";
+  core::InputError e = errorOf(s);
+  EXPECT_EQ(e.object(), "ground");
+  EXPECT_EQ(e.field(), "object_id");
+  EXPECT_NE(std::string(e.what()).find("reserved"), std::string::npos) << e.what();
+
+  s = scene_;
+  s.objects[0].mass = 1e-7;  // below core::InputCheck::kMinMass
+  e = errorOf(s);
+  EXPECT_EQ(e.object(), "a");
+  EXPECT_EQ(e.field(), "mass");
+
+  s = scene_;
+  s.objects[0].object_id = "shelf";  // the configured static object's id
+  e = errorOf(s);
+  EXPECT_EQ(e.field(), "object_id");
+  EXPECT_NE(std::string(e.what()).find("static_world"), std::string::npos) << e.what();
+}
+
+TEST_F(SceneConverterTest, RejectsAnObjectIdThatIsAFrameOfTheScene)
+{
+  // The node broadcasts world_frame -> object_id: that frame would get a second parent.
+  SceneHypotheses s = scene_;
+  s.objects[0].object_id = "camera";
+  s.objects[0].header.frame_id = "camera";  // its own hypotheses' frame
+  core::InputError e = errorOf(s);
+  EXPECT_EQ(e.object(), "camera");
+  EXPECT_EQ(e.field(), "object_id");
+  EXPECT_NE(std::string(e.what()).find("second parent"), std::string::npos) << e.what();
+
+  s = scene_;
+  s.header.frame_id = "camera";
+  s.objects[0].header.frame_id = "map";
+  s.objects[1].header.frame_id = "map";
+  s.objects[1].object_id = "camera";  // the scene's frame
+  e = errorOf(s);
+  EXPECT_EQ(e.object(), "camera");
+  EXPECT_EQ(e.field(), "object_id");
+  EXPECT_NE(std::string(e.what()).find("scene's header.frame_id"), std::string::npos) << e.what();
+
+  s = scene_;
+  s.objects[1].header.frame_id = "a";  // b's hypotheses in a's frame
+  e = errorOf(s);
+  EXPECT_EQ(e.object(), "a");
+  EXPECT_NE(std::string(e.what()).find("objects[1].header.frame_id"), std::string::npos) << e.what();
+  EXPECT_EQ(lookups_, 0);
+}
+
+TEST_F(SceneConverterTest, RejectsAStaticObjectNamedGround)
+{
+  SceneHypotheses s = scene_;
+  StaticObject ground;
+  ground.object_id = "ground";
+  ground.model = "cube";
+  ground.pose = at(3, 0, 0);
+  s.static_objects = {ground};
+  const core::InputError e = errorOf(s);
+  EXPECT_EQ(e.object(), "ground");
+  EXPECT_EQ(e.field(), "static_objects[0].object_id");
+  EXPECT_NE(std::string(e.what()).find("reserved"), std::string::npos) << e.what();
+}
+
 }  // namespace
 }  // namespace physics_mapper

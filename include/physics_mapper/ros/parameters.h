@@ -25,6 +25,10 @@
 
 namespace physics_mapper
 {
+/** @brief The core's name of the ground plane (core::InputCheck): no object nor static object
+ *  may take it. */
+constexpr char kGroundId[] = "ground";
+
 /** @brief The object_models parameter: model name -> model. */
 using ModelLibrary = std::map<std::string, core::ObjectModel>;
 

@@ -8,6 +8,7 @@
 #include <ros/time.h>
 
 #include <functional>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -39,10 +40,14 @@ using TransformLookup =
  * objects of the message are in the scene's frame. Every pose is transformed into world_frame
  * (no lookup when the frame already is world_frame). Checks, each throwing core::InputError
  * that names the object, the hypothesis and the field: object count (1 to
- * core::InputCheck::kMaxObjects), non-empty unique ids that are valid frame ids, known model
- * xor valid inline shapes, mass, a non-empty hypothesis list of at most
+ * core::InputCheck::kMaxObjects), non-empty unique ids that are valid frame ids (not
+ * world_frame, not a frame the scene's poses are given in, not "ground", not a static_world
+ * id), known model xor valid inline shapes, mass (0 or in [core::InputCheck::kMinMass,
+ * core::InputCheck::kMaxMass]), a non-empty hypothesis list of at most
  * core::InputCheck::kMaxHypothesesPerObject, finite non-negative probabilities not all zero,
- * finite poses with tf2-valid quaternions, and non-empty frames without a leading '/'.
+ * finite poses with tf2-valid quaternions, non-empty frames without a leading '/', and static
+ * objects with unique ids other than "ground". Last, core::InputCheck::sanitise(): whatever the
+ * search would reject is rejected by convert().
  */
 class SceneConverter
 {
@@ -60,7 +65,8 @@ class SceneConverter
 
  private:
   core::SceneObject convertObject(const ObjectHypotheses& msg, std::size_t index, const std::string& scene_frame,
-                                  const ros::Time& scene_stamp, const TransformLookup& lookup) const;
+                                  const ros::Time& scene_stamp, const std::map<std::string, std::string>& frames,
+                                  const TransformLookup& lookup) const;
   core::StaticObject convertStatic(const StaticObject& msg, std::size_t index,
                                    const core::Pose& world_from_scene) const;
   /** @brief world_frame <- frame; identity when frame is world_frame. */
