@@ -1,5 +1,7 @@
 #include "physics_mapper/ros/parameters.h"
 
+#include <ros/names.h>
+
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -493,10 +495,22 @@ std::string NodeParameters::validate(const std::string& ns) const
   std::set<std::string> topics;
   for (std::size_t k = 0; k < object_topics.size(); ++k)
   {
-    if (object_topics[k].empty() || !topics.insert(object_topics[k]).second)
+    const std::string& topic = object_topics[k];
+    const std::string key = ns + "object_topics[" + std::to_string(k) + "] is '" + topic + "': ";
+    if (topic.empty() || !topics.insert(topic).second)
     {
-      return ns + "object_topics[" + std::to_string(k) + "] is '" + object_topics[k] +
-             "': topics must be non-empty and distinct";
+      return key + "topics must be non-empty and distinct";
+    }
+    // What NodeHandle::subscribe() would otherwise throw (ros::InvalidNameException) when the
+    // node starts; the topics are resolved in the node's namespace, where '~' is not allowed.
+    std::string invalid;
+    if (!ros::names::validate(topic, invalid))
+    {
+      return key + "not a valid graph resource name (" + invalid + ")";
+    }
+    if (topic[0] == '~')
+    {
+      return key + "a private name ('~'), but object_topics are resolved in the node's namespace";
     }
   }
   const std::string search_error = search.validate();

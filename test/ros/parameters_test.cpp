@@ -98,6 +98,21 @@ TEST(Parameters, ValidateNamesTheParameter)
   EXPECT_TRUE(contains(p.validate(), "object_topics[1]"));
 }
 
+TEST(Parameters, ObjectTopicsMustBeValidNames)
+{
+  // NodeHandle::subscribe() throws ros::InvalidNameException on these, which aborted the node.
+  NodeParameters p;
+  p.object_topics = {"/perception/cube_0", "perception/cube_1", "cube_2"};
+  EXPECT_EQ(p.validate(), "");
+  for (const char* bad : {"per ception", "1cube", "/perception/cube-0", "~cube"})
+  {
+    p.object_topics = {"/perception/cube_0", bad};
+    const std::string error = p.validate("/physics_mapper/");
+    EXPECT_TRUE(contains(error, "/physics_mapper/object_topics[1]")) << bad << ": " << error;
+    EXPECT_TRUE(contains(error, bad)) << error;
+  }
+}
+
 TEST(Parameters, ParsesAPrimitiveModel)
 {
   XmlRpcValue m = cubeModel();
