@@ -49,6 +49,10 @@ max_rate_hz: 2.0
 # How long a tf2 lookup of a hypothesis frame -> world_frame may wait for a transform at the
 # input's stamp (s), in [0, 60]; a failed lookup gives TRANSFORM_FAILED. Default: 0.1.
 transform_timeout_sec: 0.1
+# Rate at which topic input (all topics together) should arrive (Hz), in [0, 1e6]: the "input
+# rate" diagnostic warns below 90 % of it and errors when nothing arrived; 0 means no rate
+# check (and no such diagnostic). Default: 0.0.
+expected_input_rate_hz: 0.0
 
 # --- Object models ---
 # name -> {mass (kg, > 0), friction (>= 0), color [r, g, b, a] in [0, 1], primitives: list of
@@ -108,5 +112,6 @@ object_models:
 
 # --- Static world ---
 # List of {id, model (a key of object_models) or primitives (as above), pose: {position
-# [x, y, z], orientation [x, y, z, w] or rpy [r, p, y]}} in world_frame. Default: [].
+# [x, y, z], orientation [x, y, z, w] or rpy [r, p, y]}} in world_frame; ids unique, not
+# "ground" (the ground plane's). Default: [].
 static_world: []

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <sstream>
 
 #include "physics_mapper/core/configuration_search.h"
@@ -31,6 +32,13 @@ std::string overridePositive(double value, const char* field, double* target)
     *target = value;
   }
   return "";
+}
+
+bool samePose(const geometry_msgs::Pose& a, const geometry_msgs::Pose& b)
+{
+  return a.position.x == b.position.x && a.position.y == b.position.y && a.position.z == b.position.z &&
+         a.orientation.x == b.orientation.x && a.orientation.y == b.orientation.y &&
+         a.orientation.z == b.orientation.z && a.orientation.w == b.orientation.w;
 }
 
 void toConfig(const NodeParameters& p, PhysicsMapperConfig* config)
@@ -118,9 +126,10 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
   const NodeParameters p = parameters_;
   assembler_.setMaxAge(p.max_hypothesis_age_sec);
 
-  result_pub_ = private_nh_.advertise<ConfigurationResult>(names::kResult, 1, true);
-  map_markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>(names::kMapMarkers, 1, true);
-  hypothesis_markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>(names::kHypothesisMarkers, 1, true);
+  result_pub_ = private_nh_.advertise<ConfigurationResult>(names::kResult, kOutputQueueSize, true);
+  map_markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>(names::kMapMarkers, kOutputQueueSize, true);
+  hypothesis_markers_pub_ =
+      private_nh_.advertise<visualization_msgs::MarkerArray>(names::kHypothesisMarkers, kOutputQueueSize, true);
 
   // dynamic_reconfigure: seed the server with the validated parameters so that the callback's
   // first call (level ~0) sees them rather than values clamped to the .cfg ranges.
@@ -135,20 +144,25 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
                                    { onReconfigure(config, level); });
 
   diagnostics_.setHardwareID("none");
-  input_frequency_.reset(new diagnostic_updater::FrequencyStatus(
-      diagnostic_updater::FrequencyStatusParam(&min_input_hz_, &max_input_hz_, 0.1, 10), "input rate"));
-  diagnostics_.add(*input_frequency_);
+  if (p.expected_input_rate_hz > 0.0)
+  {
+    // Warns below 90 % of the expected rate over the last 10 diagnostic periods (~10 s); no upper bound,
+    // since inputs faster than max_rate_hz are merged (latest wins), not a fault.
+    min_input_hz_ = p.expected_input_rate_hz;
+    max_input_hz_ = std::numeric_limits<double>::infinity();
+    input_frequency_.reset(new diagnostic_updater::FrequencyStatus(
+        diagnostic_updater::FrequencyStatusParam(&min_input_hz_, &max_input_hz_, 0.1, 10), "input rate"));
+    diagnostics_.add(*input_frequency_);
+  }
   diagnostics_.add("input", this, &MapperNode::diagnoseInput);
   diagnostics_.add("search", this, &MapperNode::diagnoseSearch);
-  // update() publishes once per ~diagnostic_period (1 s); calling it at that same period would
-  // skip every other call, so poll faster.
-  diagnostics_timer_ =
-      private_nh_.createTimer(ros::Duration(0.1), [this](const ros::TimerEvent&) { diagnostics_.update(); });
+  diagnostics_timer_ = private_nh_.createTimer(ros::Duration(kDiagnosticsPollSec),
+                                               [this](const ros::TimerEvent&) { diagnostics_.update(); });
 
-  scene_sub_ = private_nh_.subscribe(names::kSceneHypotheses, 1, &MapperNode::onSceneHypotheses, this);
+  scene_sub_ = private_nh_.subscribe(names::kSceneHypotheses, kSceneQueueSize, &MapperNode::onSceneHypotheses, this);
   for (const std::string& topic : p.object_topics)
   {
-    object_subs_.push_back(nh_.subscribe(topic, 5, &MapperNode::onObjectHypotheses, this));
+    object_subs_.push_back(nh_.subscribe(topic, kObjectQueueSize, &MapperNode::onObjectHypotheses, this));
   }
   validate_service_ =
       private_nh_.advertiseService(names::kValidateConfiguration, &MapperNode::onValidateConfiguration, this);
@@ -185,13 +199,22 @@ void MapperNode::onSceneHypotheses(const SceneHypotheses::ConstPtr& msg)
 {
   try
   {
-    input_frequency_->tick();
+    if (input_frequency_)
+    {
+      input_frequency_->tick();
+    }
     ++counters_.inputs;
-    if (!acceptInput(*msg, "scene_hypotheses"))
+    const ros::Time receipt = ros::Time::now();
+    SceneAssembler trial = assembler_;
+    trial.addScene(*msg, receipt);
+    if (!acceptInput(&trial, msg->header, "scene_hypotheses"))
     {
       return;
     }
-    assembler_.addScene(*msg, ros::Time::now());
+    if (assembler_.addScene(*msg, receipt))
+    {
+      onTimeJump("scene_hypotheses");
+    }
     scheduleSearch();
   }
   catch (const std::exception& error)
@@ -205,15 +228,23 @@ void MapperNode::onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg)
 {
   try
   {
-    input_frequency_->tick();
+    if (input_frequency_)
+    {
+      input_frequency_->tick();
+    }
     ++counters_.inputs;
-    SceneHypotheses single;
-    single.objects.push_back(*msg);
-    if (!acceptInput(single, "hypotheses of '" + msg->object_id + "'"))
+    const ros::Time receipt = ros::Time::now();
+    const std::string what = "hypotheses of '" + msg->object_id + "'";
+    SceneAssembler trial = assembler_;
+    trial.addObject(*msg, receipt);
+    if (!acceptInput(&trial, msg->header, what))
     {
       return;
     }
-    assembler_.addObject(*msg, ros::Time::now());
+    if (assembler_.addObject(*msg, receipt))
+    {
+      onTimeJump(what);
+    }
     scheduleSearch();
   }
   catch (const std::exception& error)
@@ -222,16 +253,22 @@ void MapperNode::onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg)
   }
 }
 
-bool MapperNode::acceptInput(const SceneHypotheses& msg, const std::string& what)
+bool MapperNode::acceptInput(SceneAssembler* trial, const std_msgs::Header& input, const std::string& what)
 {
-  // The values alone (frames are looked up when the assembled scene is searched): a bad array
-  // must not replace an object's last good one and block every later search.
   const NodeParameters p = parameters();
+  trial->setMaxAge(p.max_hypothesis_age_sec);
+  const SceneHypotheses scene = trial->assemble();
+  if (scene.objects.empty())
+  {
+    return true;  // the input is stale already: the search drops and counts it
+  }
+  // Frames as world_frame: local coordinates are bounded as world ones (1000 m), so this
+  // rejects nothing a search with the real transforms would accept for its values.
   const TransformLookup identity = [](const std::string&, const std::string&, const ros::Time&)
   { return core::Pose(); };
   try
   {
-    SceneConverter(p.object_models, p.staticWorld(), p.world_frame).convert(msg, identity);
+    SceneConverter(p.object_models, p.staticWorld(), p.world_frame).convert(scene, identity);
     return true;
   }
   catch (const core::InputError& error)
@@ -241,10 +278,19 @@ bool MapperNode::acceptInput(const SceneHypotheses& msg, const std::string& what
     ROS_WARN_STREAM_THROTTLE(2.0, "physics_mapper: " << message);
     std_msgs::Header header;
     header.frame_id = p.world_frame;
-    header.stamp = ros::Time::now();
+    header.stamp = input.stamp.isZero() ? ros::Time::now() : input.stamp;
     report(failureResult(ConfigurationResult::INVALID_INPUT, message, header));
     return false;
   }
+}
+
+void MapperNode::onTimeJump(const std::string& what)
+{
+  last_tf_.clear();
+  ROS_WARN_STREAM("physics_mapper: the clock jumped back by more than "
+                  << SceneAssembler::kTimeJumpSec << " s at the " << what
+                  << " (rosbag play --loop, a restarted simulation?): forgot every stored hypothesis array and "
+                     "static object and started again from this input");
 }
 
 void MapperNode::scheduleSearch()
@@ -295,7 +341,14 @@ void MapperNode::searchAssembled()
                                       << " s against the newest input");
   }
   const ConfigurationResult result = process(scene, p);
-  if (result.status != ConfigurationResult::SUCCESS)
+  // Separate call sites, hence separate throttles: frequent NO_VALID_CONFIGURATION warnings
+  // must not hide a rarer failure.
+  if (result.status == ConfigurationResult::NO_VALID_CONFIGURATION)
+  {
+    ROS_WARN_STREAM_THROTTLE(kNoValidWarningPeriodSec,
+                             "physics_mapper: " << statusName(result.status) << ": " << result.message);
+  }
+  else if (result.status != ConfigurationResult::SUCCESS)
   {
     ROS_WARN_STREAM_THROTTLE(2.0, "physics_mapper: " << statusName(result.status) << ": " << result.message);
   }
@@ -305,12 +358,12 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
                                          ValidateConfiguration::Response& response)
 {
   ++counters_.service_calls;
+  NodeParameters p = parameters();
+  std_msgs::Header header;
+  header.frame_id = p.world_frame;
+  header.stamp = request.scene.header.stamp.isZero() ? ros::Time::now() : request.scene.header.stamp;
   try
   {
-    NodeParameters p = parameters();
-    std_msgs::Header header;
-    header.frame_id = p.world_frame;
-    header.stamp = request.scene.header.stamp.isZero() ? ros::Time::now() : request.scene.header.stamp;
     const std::string error = applyOverrides(request, &p);
     if (!error.empty())
     {
@@ -352,7 +405,8 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
   catch (const std::exception& error)
   {
     // process() catches everything itself; this guards the code around it.
-    response.result = failureResult(ConfigurationResult::INTERNAL_ERROR, error.what(), std_msgs::Header());
+    response.result =
+        failureResult(ConfigurationResult::INTERNAL_ERROR, std::string("internal error: ") + error.what(), header);
   }
   return true;
 }
@@ -434,14 +488,29 @@ void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& 
   std::vector<geometry_msgs::TransformStamped> transforms;
   for (std::size_t i = 0; i < msg.object_ids.size() && i < msg.poses.size(); ++i)
   {
-    ros::Time& last = last_tf_stamp_[msg.object_ids[i]];
-    if (last == msg.header.stamp)
+    const geometry_msgs::Pose& pose = msg.poses[i];
+    ros::Time stamp = msg.header.stamp;
+    SentTransform& last = last_tf_[msg.object_ids[i]];
+    // A stamp already sent (a second search of the same input stamp, e.g. the assembled scene
+    // when only an older object changed) would be dropped by tf2 as TF_REPEATED_DATA, leaving
+    // the frame at the old pose: the same pose needs nothing, a new one goes out a step later.
+    if (!last.sent_stamp.isZero() && stamp >= last.input_stamp && stamp <= last.sent_stamp)
     {
-      continue;  // tf2 would drop it as TF_REPEATED_DATA; the frame already has this stamp
+      if (samePose(pose, last.pose))
+      {
+        continue;
+      }
+      stamp = last.sent_stamp + ros::Duration(0, kRepeatedStampStepNsec);
     }
-    last = msg.header.stamp;
+    else
+    {
+      last.input_stamp = stamp;
+    }
+    last.sent_stamp = stamp;
+    last.pose = pose;
     geometry_msgs::TransformStamped transform;
     transform.header = msg.header;
+    transform.header.stamp = stamp;
     transform.child_frame_id = msg.object_ids[i];
     transform.transform.translation.x = msg.poses[i].position.x;
     transform.transform.translation.y = msg.poses[i].position.y;
@@ -462,6 +531,7 @@ void MapperNode::diagnoseInput(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.add("inputs skipped (superseded, latest wins)", rate_limiter_.skipped());
   status.add("inputs rejected (bad values)", counters_.rejected_inputs);
   status.add("hypothesis arrays dropped as stale", counters_.dropped_stale);
+  status.add("clock jumps back (stored input cleared)", assembler_.timeJumps());
   status.add("objects assembled", assembler_.size());
   status.add("service calls", counters_.service_calls);
 }

@@ -488,6 +488,11 @@ std::string NodeParameters::validate(const std::string& ns) const
   {
     error << ns << "ground_height_m is " << ground_height_m << ": |value| must be <= " << InputCheck::kMaxCoordinate;
   }
+  else if (!(expected_input_rate_hz >= 0.0 && expected_input_rate_hz <= kMaxExpectedInputRateHz))
+  {
+    error << ns << "expected_input_rate_hz is " << expected_input_rate_hz << ": must be in [0, "
+          << kMaxExpectedInputRateHz << "] (0: no rate check)";
+  }
   if (!error.str().empty())
   {
     return error.str();
@@ -593,6 +598,8 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
     p.max_rate_hz = toNumber(value, ns + "max_rate_hz");
   if (get("transform_timeout_sec"))
     p.transform_timeout_sec = toNumber(value, ns + "transform_timeout_sec");
+  if (get("expected_input_rate_hz"))
+    p.expected_input_rate_hz = toNumber(value, ns + "expected_input_rate_hz");
   if (get("object_topics"))
   {
     if (value.getType() != XmlRpcValue::TypeArray)

@@ -96,6 +96,13 @@ TEST(Parameters, ValidateNamesTheParameter)
   p = NodeParameters();
   p.object_topics = {"a", "a"};
   EXPECT_TRUE(contains(p.validate(), "object_topics[1]"));
+  p = NodeParameters();
+  p.expected_input_rate_hz = -1.0;
+  EXPECT_TRUE(contains(p.validate(), "~expected_input_rate_hz"));
+  p.expected_input_rate_hz = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(contains(p.validate(), "~expected_input_rate_hz"));
+  p.expected_input_rate_hz = 10.0;
+  EXPECT_EQ(p.validate(), "");
 }
 
 TEST(Parameters, ObjectTopicsMustBeValidNames)

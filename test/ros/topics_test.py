@@ -13,7 +13,7 @@ import unittest
 import rospy
 import rostest
 import tf2_ros
-from diagnostic_msgs.msg import DiagnosticArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from visualization_msgs.msg import Marker, MarkerArray
 
 import scenes
@@ -193,7 +193,10 @@ class TopicsTest(unittest.TestCase):
         self.assertIsNotNone(array, '%d arrays, none reports a search' % len(self.diagnostics.messages))
         by_name = {s.name.split(': ', 1)[-1]: s for s in array.status}
         self.assertIn('input', by_name)
+        # expected_input_rate_hz is 1000 Hz in topics.yaml, far above the test's inputs.
         self.assertIn('input rate', by_name)
+        self.assertIn(by_name['input rate'].level, (DiagnosticStatus.WARN, DiagnosticStatus.ERROR),
+                      by_name['input rate'].message)
         inputs = {kv.key: kv.value for kv in by_name['input'].values}
         self.assertIn('inputs skipped (superseded, latest wins)', inputs)
         self.assertGreaterEqual(int(inputs['inputs received']), 3)
@@ -201,6 +204,7 @@ class TopicsTest(unittest.TestCase):
         search = {kv.key: kv.value for kv in by_name['search'].values}
         self.assertEqual(search['last status'], 'SUCCESS')
         self.assertGreater(int(search['configurations tested']), 0)
+
     def test_5_service_without_objects_uses_the_topics(self):
         # An empty request searches the scene assembled from the topics (tests 1-3), plus the
         # request's static objects.
@@ -224,8 +228,11 @@ class TopicsTest(unittest.TestCase):
         bad.header.frame_id = 'map'
         bad.hypotheses[0].pose.position.z = float('nan')
 
+        sent = []
+
         def publish_bad():
             bad.header.stamp = rospy.Time.now()
+            sent.append(bad.header.stamp)
             self.object_pubs[1].publish(bad)
 
         rejected = publish_until(publish_bad, self.results,
@@ -234,6 +241,9 @@ class TopicsTest(unittest.TestCase):
         self.assertIn("'cube_1'", rejected.message)
         self.assertIn('hypothesis 0', rejected.message)
         self.assertIn('position.z', rejected.message)
+        # Stamped with the rejected input's stamp, in world_frame.
+        self.assertIn(rejected.header.stamp, sent)
+        self.assertEqual(rejected.header.frame_id, 'map')
 
         good = scenes.stack().objects[0]
         good.header.frame_id = 'map'
@@ -249,6 +259,84 @@ class TopicsTest(unittest.TestCase):
         index = {object_id: k for k, object_id in enumerate(result.object_ids)}
         self.assertEqual(result.selected[index['cube_1']], scenes.STACK_SELECTED[1])
         self.assertAlmostEqual(result.poses[index['cube_1']].position.z, 0.3, places=6)
+
+    def test_7_arrays_only_the_core_rejects_do_not_block_later_searches(self):
+        # These pass the message checks and failed only inside the search (or at its tf lookup):
+        # stored, they made every later search fail until they aged out.
+        def too_light(o):
+            o.mass = 1e-7  # below the core's 1e-6 kg
+
+        def named_ground(o):
+            o.object_id = 'ground'
+
+        def named_as_its_frame(o):
+            o.object_id = o.header.frame_id = 'cube_2_frame'
+
+        stack = scenes.stack()
+        for o in stack.objects:
+            o.header.frame_id = 'map'
+
+        def publish(indices):
+            def send():
+                for i in indices:
+                    stack.objects[i].header.stamp = rospy.Time.now()
+                    self.object_pubs[i].publish(stack.objects[i])
+            return send
+
+        ids = ['cube_0', 'cube_1', 'cube_2']
+        for spoil, words in ((too_light, ["'cube_2'", 'mass']), (named_ground, ["'ground'", 'reserved']),
+                             (named_as_its_frame, ["'cube_2_frame'", 'second parent'])):
+            fresh = publish_until(publish([0, 1, 2]), self.results, has_ids(ids))
+            self.assertIsNotNone(fresh)
+            bad = scenes.stack().objects[2]
+            bad.header.frame_id = 'map'
+            spoil(bad)
+
+            def publish_bad():
+                bad.header.stamp = rospy.Time.now()
+                self.object_pubs[2].publish(bad)
+
+            rejected = publish_until(publish_bad, self.results, lambda r: r.status == ConfigurationResult.INVALID_INPUT
+                                     and 'rejected' in r.message and all(w in r.message for w in words))
+            self.assertIsNotNone(rejected, words)
+            # Only cube_0 and cube_1 are published now: cube_2's last good array must stay.
+            after = rejected.header.stamp
+            result = publish_until(publish([0, 1]), self.results,
+                                   lambda r: r.header.stamp > after and has_ids(ids)(r))
+            self.assertIsNotNone(result, 'no search succeeded after the rejected %s' % words)
+            self.assertNotIn('ground', result.object_ids)
+            self.assertNotIn('cube_2_frame', result.object_ids)
+            index = {object_id: k for k, object_id in enumerate(result.object_ids)}
+            self.assertAlmostEqual(result.poses[index['cube_2']].position.z, 0.5, places=6)
+
+    def test_8_a_new_pose_at_a_repeated_stamp_reaches_tf(self):
+        # Two searches of the same stamp: tf2 drops a repeated stamp, so the second pose goes out
+        # 1 us later (this Python listener sees stamps through a double) and the frame does not
+        # stay at the first one.
+        rospy.wait_for_service(NODE + '/validate_configuration', timeout=WAIT_SEC)
+        proxy = rospy.ServiceProxy(NODE + '/validate_configuration', ValidateConfiguration)
+        stamp = rospy.Time.now()
+        for y in (0.0, 0.5):
+            cube = scenes.obj('tf_repeat_cube', 'cube_20cm', [((-6.0, y, 0.1), 1.0)], frame='map')
+            request = ValidateConfigurationRequest(scene=scenes.scene([cube]))
+            request.scene.header.stamp = stamp
+            result = proxy(request).result
+            self.assertEqual(result.status, ConfigurationResult.SUCCESS, result.message)
+            self.assertEqual(result.header.stamp, stamp)
+        deadline = rospy.get_time() + WAIT_SEC
+        y = None
+        while rospy.get_time() < deadline:
+            try:
+                transform = self.tf_buffer.lookup_transform('map', 'tf_repeat_cube', rospy.Time(0))
+                y = transform.transform.translation.y
+                if abs(y - 0.5) < 1e-9:
+                    break
+            except tf2_ros.TransformException:
+                pass
+            rospy.sleep(0.1)
+        self.assertIsNotNone(y, 'no tf frame tf_repeat_cube')
+        self.assertAlmostEqual(y, 0.5, places=9)
+        self.assertGreater(transform.header.stamp, stamp)  # 1 us, as far as a double shows it
 
 
 if __name__ == '__main__':

@@ -8,7 +8,9 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
 #include <dynamic_reconfigure/server.h>
+#include <geometry_msgs/Pose.h>
 #include <ros/ros.h>
+#include <std_msgs/Header.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
@@ -44,6 +46,24 @@ constexpr char kMapMarkers[] = "map_markers";
 constexpr char kHypothesisMarkers[] = "hypothesis_markers";
 constexpr char kValidateConfiguration[] = "validate_configuration";
 }  // namespace names
+
+/** @brief Queue of ~scene_hypotheses: a whole scene supersedes the previous one. */
+constexpr uint32_t kSceneQueueSize = 1;
+/** @brief Queue of each object topic: a few arrays per estimator between two callbacks. */
+constexpr uint32_t kObjectQueueSize = 5;
+/** @brief Queue of the latched outputs (~result, the marker arrays): only the latest counts. */
+constexpr uint32_t kOutputQueueSize = 1;
+/** @brief Period of the diagnostics poll (s). Updater::update() publishes once per
+ *  ~diagnostic_period (1 s); polling at that same period would skip every other publication. */
+constexpr double kDiagnosticsPollSec = 0.1;
+/** @brief How much later than the last stamp sent a changed pose of a frame goes out on tf when
+ *  its result's stamp was sent already (ns). Not 1 ns: tf2's Python binding converts stamps
+ *  through a double (to_sec()), which resolves about 0.24 us at today's epoch, so its listeners
+ *  would still see a repeated stamp. */
+constexpr int32_t kRepeatedStampStepNsec = 1000;
+/** @brief Throttle of the per-search warning on NO_VALID_CONFIGURATION (s): a scene that has
+ *  none gives one per search, several a second. */
+constexpr double kNoValidWarningPeriodSec = 10.0;
 
 /**
  * @brief Applies the per-call overrides of a ValidateConfiguration request (a number <= 0 or an
@@ -86,9 +106,17 @@ class MapperNode
 
   void onSceneHypotheses(const SceneHypotheses::ConstPtr& msg);
   void onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg);
-  /** @brief Checks the values of a topic input (not its frames) before it is stored; a bad one
-   *  is reported as INVALID_INPUT on ~result and dropped. */
-  bool acceptInput(const SceneHypotheses& msg, const std::string& what);
+  /**
+   * @brief Checks a topic input before it is stored: `trial` is a copy of the assembler with the
+   * input added, and its assembled scene must pass the same checks as a search (SceneConverter,
+   * which ends with core::InputCheck::sanitise), with frames taken as world_frame (they are
+   * looked up when the stored scene is searched). A bad input is reported as INVALID_INPUT on
+   * ~result, stamped with `input` (the input's header), and dropped: one bad array must not
+   * replace an object's last good one and block every later search.
+   */
+  bool acceptInput(SceneAssembler* trial, const std_msgs::Header& input, const std::string& what);
+  /** @brief After the assembler cleared itself on a clock jump back: forgets the tf stamps. */
+  void onTimeJump(const std::string& what);
   /** @brief Latest-wins rate limiting (RateLimiter): search now, or once the period since the
    *  last search has passed. */
   void scheduleSearch();
@@ -123,8 +151,16 @@ class MapperNode
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
-  /** Last stamp sent per child frame: tf2 drops (and complains about) repeated stamps. */
-  std::map<std::string, ros::Time> last_tf_stamp_;
+  /** @brief What was last broadcast for one child frame. */
+  struct SentTransform
+  {
+    ros::Time input_stamp;  ///< the result's stamp that started this run of sends
+    ros::Time sent_stamp;   ///< the stamp last sent (input_stamp, or later by kRepeatedStampStepNsec steps)
+    geometry_msgs::Pose pose;
+  };
+  /** Per child frame. tf2 drops a repeated stamp (TF_REPEATED_DATA), so a changed pose with a
+   *  stamp already sent goes out kRepeatedStampStepNsec after the last one sent. */
+  std::map<std::string, SentTransform> last_tf_;
 
   SceneAssembler assembler_;
   RateLimiter rate_limiter_;
@@ -141,8 +177,10 @@ class MapperNode
   std::unique_ptr<dynamic_reconfigure::Server<PhysicsMapperConfig>> reconfigure_server_;
 
   diagnostic_updater::Updater diagnostics_;
+  /** Bounds of input_frequency_ (FrequencyStatus keeps pointers to them). */
   double min_input_hz_ = 0.0;
-  double max_input_hz_ = 1e9;
+  double max_input_hz_ = 0.0;
+  /** Only when expected_input_rate_hz > 0. */
   std::unique_ptr<diagnostic_updater::FrequencyStatus> input_frequency_;
   ros::Timer diagnostics_timer_;
 

@@ -29,6 +29,9 @@ namespace physics_mapper
  *  may take it. */
 constexpr char kGroundId[] = "ground";
 
+/** @brief Upper bound of the expected_input_rate_hz parameter (Hz). */
+constexpr double kMaxExpectedInputRateHz = 1e6;
+
 /** @brief The object_models parameter: model name -> model. */
 using ModelLibrary = std::map<std::string, core::ObjectModel>;
 
@@ -73,6 +76,9 @@ struct NodeParameters
   double max_rate_hz = 2.0;
   /** How long a tf2 lookup may wait for a transform at the input stamp (s), >= 0. */
   double transform_timeout_sec = 0.1;
+  /** Rate at which topic input should arrive (Hz), in [0, kMaxExpectedInputRateHz]: the
+   *  "input rate" diagnostic warns below 90 % of it. 0: no rate check (and no such task). */
+  double expected_input_rate_hz = 0.0;
   ModelLibrary object_models;
   /** The configured static objects, in world_frame. */
   std::vector<core::StaticObject> static_world;
