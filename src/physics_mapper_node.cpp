@@ -2,11 +2,15 @@
 
 #include <exception>
 
+#include "physics_mapper/core/ode_log.h"
 #include "physics_mapper/ros/mapper_node.h"
 
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "physics_mapper");
+  // ODE's own warnings (e.g. "LCP internal error") into the node's log instead of raw stderr.
+  physics_mapper::core::OdeLog::setSink(
+      [](int code, const std::string& message) { ROS_WARN_STREAM_THROTTLE(10.0, "ODE message " << code << ": " << message); });
   try
   {
     physics_mapper::MapperNode node{ros::NodeHandle(), ros::NodeHandle("~")};
