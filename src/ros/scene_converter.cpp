@@ -45,6 +45,33 @@ std::string knownModels(const ModelLibrary& models)
   }
   return list.empty() ? "none configured" : "known: " + list;
 }
+
+/**
+ * The geometry of a message: a model of the library (returned), or inline shapes (nullptr).
+ * Exactly one of them must be given; `what` names the kind of object in the message.
+ */
+const core::ObjectModel* modelOrShapes(const ModelLibrary& models, const std::string& model, bool has_shapes,
+                                       const std::string& name, const std::string& what)
+{
+  if (model.empty())
+  {
+    if (!has_shapes)
+    {
+      throw InputError(name, -1, "model", "is empty and no shapes are given: the " + what + " has no geometry");
+    }
+    return nullptr;
+  }
+  if (has_shapes)
+  {
+    throw InputError(name, -1, "shapes", "is given together with model '" + model + "': give one of them");
+  }
+  const auto found = models.find(model);
+  if (found == models.end())
+  {
+    throw InputError(name, -1, "model", "'" + model + "' is unknown (" + knownModels(models) + ")");
+  }
+  return &found->second;
+}
 }  // namespace
 
 SceneConverter::SceneConverter(const ModelLibrary& models, const core::StaticWorld& configured_world,
@@ -194,25 +221,12 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
   }
 
   // Geometry: a model of the library, or inline shapes.
-  if (!msg.model.empty())
+  if (const core::ObjectModel* model = modelOrShapes(models_, msg.model, !msg.shapes.empty(), name, "object"))
   {
-    if (!msg.shapes.empty())
-    {
-      throw InputError(name, -1, "shapes", "is given together with model '" + msg.model + "': give one of them");
-    }
-    const auto found = models_.find(msg.model);
-    if (found == models_.end())
-    {
-      throw InputError(name, -1, "model", "'" + msg.model + "' is unknown (" + knownModels(models_) + ")");
-    }
-    object.model = found->second;
+    object.model = *model;
   }
   else
   {
-    if (msg.shapes.empty())
-    {
-      throw InputError(name, -1, "model", "is empty and no shapes are given: the object has no geometry");
-    }
     object.model.name = name;
     object.model.primitives = primitivesFromMsg(msg.shapes, msg.shape_poses, name);
     object.model.mass = 1.0;
@@ -288,26 +302,14 @@ core::StaticObject SceneConverter::convertStatic(const StaticObject& msg, std::s
   }
   core::StaticObject object;
   object.id = msg.object_id;
-  if (!msg.model.empty())
+  if (const core::ObjectModel* model =
+          modelOrShapes(models_, msg.model, !msg.shapes.empty(), name, "static object"))
   {
-    if (!msg.shapes.empty())
-    {
-      throw InputError(name, -1, "shapes", "is given together with model '" + msg.model + "': give one of them");
-    }
-    const auto found = models_.find(msg.model);
-    if (found == models_.end())
-    {
-      throw InputError(name, -1, "model", "'" + msg.model + "' is unknown (" + knownModels(models_) + ")");
-    }
-    object.primitives = found->second.primitives;
-    object.friction = found->second.friction;
+    object.primitives = model->primitives;
+    object.friction = model->friction;
   }
   else
   {
-    if (msg.shapes.empty())
-    {
-      throw InputError(name, -1, "model", "is empty and no shapes are given: the static object has no geometry");
-    }
     object.primitives = primitivesFromMsg(msg.shapes, msg.shape_poses, name);
   }
   object.pose = world_from_scene * poseFromMsgChecked(msg.pose, name, -1, "pose");
