@@ -36,8 +36,7 @@ if [ "${#missing[@]}" -gt 0 ]; then
   fi
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -qq >&2
-  # Install one by one what the archive does not know is an error worth seeing, so ask for all.
-  apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+  apt-get install -y -qq "${missing[@]}" >&2
 fi
 
 if [ -z "${PHYSICS_MAPPER_WS:-}" ]; then
