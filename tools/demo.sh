@@ -7,6 +7,9 @@ set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 ws="$(bash "${repo}/tools/setup.sh" | tail -n 1)"
 export PATH="/usr/bin:${PATH}"
+# Nodes talk over loopback, whatever the machine's hostname resolves to (a fresh machine or a
+# chroot may not list it in /etc/hosts).
+export ROS_HOSTNAME="${ROS_HOSTNAME:-localhost}"
 set +u
 # shellcheck disable=SC1091
 source "${ws}/devel/setup.bash"

@@ -8,6 +8,9 @@ ws="$(bash "${repo}/tools/setup.sh" | tail -n 1)"
 cd "${ws}"
 # Make /usr/bin first so that rostest's Python nodes and tools use the ROS interpreter.
 export PATH="/usr/bin:${PATH}"
+# Nodes talk over loopback, whatever the machine's hostname resolves to (a fresh machine or a
+# chroot may not list it in /etc/hosts).
+export ROS_HOSTNAME="${ROS_HOSTNAME:-localhost}"
 set +u
 # shellcheck disable=SC1091
 source devel/setup.bash
