@@ -7,9 +7,11 @@ set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 ws="$(bash "${repo}/tools/setup.sh" | tail -n 1)"
 export PATH="/usr/bin:${PATH}"
-# Nodes talk over loopback, whatever the machine's hostname resolves to (a fresh machine or a
-# chroot may not list it in /etc/hosts).
-export ROS_HOSTNAME="${ROS_HOSTNAME:-localhost}"
+# Nodes talk over loopback (127.0.0.1), whatever the machine's hostname resolves to (a fresh
+# machine or a chroot may not list it in /etc/hosts, and "localhost" may resolve to ::1 first).
+if [ -z "${ROS_HOSTNAME:-}" ] && [ -z "${ROS_IP:-}" ]; then
+  export ROS_IP=127.0.0.1
+fi
 set +u
 # shellcheck disable=SC1091
 source "${ws}/devel/setup.bash"
