@@ -14,18 +14,11 @@ namespace
 using core::InputCheck;
 using core::InputError;
 
-std::string describe(double value)
-{
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 void checkFinite(double value, const std::string& object, int hypothesis, const std::string& field)
 {
   if (!std::isfinite(value))
   {
-    throw InputError(object, hypothesis, field, "is " + describe(value) + ", must be finite");
+    throw InputError(object, hypothesis, field, "is " + formatNumber(value) + ", must be finite");
   }
 }
 
@@ -56,6 +49,13 @@ std::string describeRanks(const std::vector<int>& ranks)
   return out.str();
 }
 }  // namespace
+
+std::string formatNumber(double value)
+{
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
 
 core::Pose fromMsg(const geometry_msgs::Pose& msg)
 {
@@ -89,7 +89,7 @@ core::Pose poseFromMsgChecked(const geometry_msgs::Pose& msg, const std::string&
     {
       throw InputError(
           object, hypothesis, name,
-          "is " + describe(position[k]) + " m, |value| must be <= " + describe(InputCheck::kMaxCoordinate));
+          "is " + formatNumber(position[k]) + " m, |value| must be <= " + formatNumber(InputCheck::kMaxCoordinate));
     }
   }
   const double q[4] = {msg.orientation.x, msg.orientation.y, msg.orientation.z, msg.orientation.w};
@@ -102,8 +102,8 @@ core::Pose poseFromMsgChecked(const geometry_msgs::Pose& msg, const std::string&
   if (std::abs(squared_norm - 1.0) > kQuaternionSquaredNormTolerance)
   {
     throw InputError(object, hypothesis, field + ".orientation",
-                     "quaternion squared norm is " + describe(squared_norm) + ", must be within " +
-                         describe(kQuaternionSquaredNormTolerance) + " of 1 (tf2's rule)");
+                     "quaternion squared norm is " + formatNumber(squared_norm) + ", must be within " +
+                         formatNumber(kQuaternionSquaredNormTolerance) + " of 1 (tf2's rule)");
   }
   core::Pose pose = fromMsg(msg);
   pose.orientation.normalize();

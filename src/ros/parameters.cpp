@@ -8,6 +8,7 @@
 
 #include "physics_mapper/core/input_check.h"
 #include "physics_mapper/core/input_error.h"
+#include "physics_mapper/ros/conversions.h"
 
 namespace physics_mapper
 {
@@ -37,13 +38,6 @@ std::string typeName(const XmlRpcValue& value)
   }
 }
 
-std::string number(double value)
-{
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 double toNumber(const XmlRpcValue& value, const std::string& key)
 {
   double result = 0.0;
@@ -61,7 +55,7 @@ double toNumber(const XmlRpcValue& value, const std::string& key)
   }
   if (!std::isfinite(result))
   {
-    throw ParameterError(key, "must be finite, got " + number(result));
+    throw ParameterError(key, "must be finite, got " + formatNumber(result));
   }
   return result;
 }
@@ -150,7 +144,7 @@ void checkRange(double value, double min, double max, const std::string& key, co
 {
   if (!(value >= min && value <= max))
   {
-    throw ParameterError(key, "is " + number(value) + unit + ", must be in [" + number(min) + ", " + number(max) + "]");
+    throw ParameterError(key, "is " + formatNumber(value) + unit + ", must be in [" + formatNumber(min) + ", " + formatNumber(max) + "]");
   }
 }
 
@@ -158,7 +152,7 @@ void checkPositive(double value, double max, const std::string& key, const std::
 {
   if (!(value > 0.0 && value <= max))
   {
-    throw ParameterError(key, "is " + number(value) + unit + ", must be in (0, " + number(max) + "]");
+    throw ParameterError(key, "is " + formatNumber(value) + unit + ", must be in (0, " + formatNumber(max) + "]");
   }
 }
 
@@ -197,7 +191,7 @@ core::ObjectModel parseGenerator(const std::string& name, const XmlRpcValue& val
     if (hole + 2.0 * InputCheck::kMinSize > outer)
     {
       throw ParameterError(key + "/hole_size",
-                           "is " + number(hole) + " m, must be smaller than outer_size " + number(outer) + " m");
+                           "is " + formatNumber(hole) + " m, must be smaller than outer_size " + formatNumber(outer) + " m");
     }
     model.primitives = core::StaticObject::squareHoleBlock(name, outer, hole, height).primitives;
   }
@@ -211,7 +205,7 @@ core::ObjectModel parseGenerator(const std::string& name, const XmlRpcValue& val
     const double thickness = requiredNumber(value, "thickness", key);
     if (!(slope > 0.0 && slope < M_PI / 2.0))
     {
-      throw ParameterError(key + "/slope_rad", "is " + number(slope) + " rad, must be in (0, pi/2)");
+      throw ParameterError(key + "/slope_rad", "is " + formatNumber(slope) + " rad, must be in (0, pi/2)");
     }
     checkSize(face_length, key + "/face_length");
     checkSize(width, key + "/width");
@@ -253,7 +247,7 @@ core::Pose parsePose(const XmlRpcValue& value, const std::string& key)
     if (std::abs(squared_norm - 1.0) > 0.01)
     {
       throw ParameterError(key + "/orientation",
-                           "quaternion [x, y, z, w] has squared norm " + number(squared_norm) + ", must be 1 +- 0.01");
+                           "quaternion [x, y, z, w] has squared norm " + formatNumber(squared_norm) + ", must be 1 +- 0.01");
     }
     pose.orientation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
   }

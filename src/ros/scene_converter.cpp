@@ -16,13 +16,6 @@ namespace
 using core::InputCheck;
 using core::InputError;
 
-std::string number(double value)
-{
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 /** @brief tf2's frame id rules (REP 105): non-empty, no leading '/'. */
 void checkFrameId(const std::string& frame, const std::string& object, const std::string& field)
 {
@@ -236,8 +229,8 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
     if (!std::isfinite(msg.mass) || msg.mass < InputCheck::kMinMass || msg.mass > InputCheck::kMaxMass)
     {
       throw InputError(name, -1, "mass",
-                       "is " + number(msg.mass) + " kg, must be 0 (the model's) or in [" +
-                           number(InputCheck::kMinMass) + ", " + number(InputCheck::kMaxMass) + "]");
+                       "is " + formatNumber(msg.mass) + " kg, must be 0 (the model's) or in [" +
+                           formatNumber(InputCheck::kMinMass) + ", " + formatNumber(InputCheck::kMaxMass) + "]");
     }
     object.model.mass = msg.mass;
   }
@@ -264,7 +257,7 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
     const double p = msg.hypotheses[k].probability;
     if (!std::isfinite(p) || p < 0.0)
     {
-      throw InputError(name, h, "probability", "is " + number(p) + ", must be finite and >= 0");
+      throw InputError(name, h, "probability", "is " + formatNumber(p) + ", must be finite and >= 0");
     }
     total += p;
     local.push_back(poseFromMsgChecked(msg.hypotheses[k].pose, name, h, "pose"));

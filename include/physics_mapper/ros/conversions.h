@@ -24,6 +24,9 @@
 
 namespace physics_mapper
 {
+/** @brief A number as it reads in an error message ("0.005", "1e-06", "nan"). */
+std::string formatNumber(double value);
+
 /** @brief tf2's rule: a quaternion whose squared norm differs from 1 by more than this is
  *  rejected; any other is normalised. */
 constexpr double kQuaternionSquaredNormTolerance = 0.01;
