@@ -9,6 +9,10 @@ Parameters (private):
   ~max_object_error_m (double, default 0.15): largest error of a chosen pose against the truth;
       the noise is 3 cm per axis, so more means a frame, unit or ordering bug.
   ~check_hypothesis_markers (bool, default true).
+  ~first_input_margin_sec (double, default 2.0): the identity check of chosen poses only uses
+      results stamped at least this long after the first message of every object was received:
+      the node assembles the latest message of each object, and under load an object's latest
+      message at the node can still be one sent before this test subscribed.
 """
 
 import math
@@ -46,6 +50,7 @@ class DemoResultTest(unittest.TestCase):
         cls.count = rospy.get_param("~results", 3)
         cls.num_hypotheses = rospy.get_param("~num_hypotheses", 5)
         cls.max_error = rospy.get_param("~max_object_error_m", 0.15)
+        cls.first_margin = rospy.Duration(rospy.get_param("~first_input_margin_sec", 2.0))
         cls.inputs = {}
         cls.subscribers = []
         for obj in cls.scene.objects:
@@ -69,7 +74,7 @@ class DemoResultTest(unittest.TestCase):
             firsts = [c.snapshot()[:1] for c in cls.inputs.values()]
             if not all(firsts):
                 return False
-            first = max(f[0].header.stamp for f in firsts)
+            first = max(f[0].header.stamp for f in firsts) + cls.first_margin
             return any(is_complete(r) and r.header.stamp > first for r in results)
 
         cls.results.wait_for(newer_than_first_inputs, WAIT_SEC)
@@ -86,10 +91,10 @@ class DemoResultTest(unittest.TestCase):
     def test_chosen_poses_are_the_selected_hypotheses_near_the_truth(self):
         truth = {o.object_id: o.position for o in self.scene.objects}
         # A result may use messages sent before this test subscribed: compare only results newer
-        # than the first message received of every object.
+        # than the first message received of every object, by a margin (~first_input_margin_sec).
         firsts = [c.snapshot()[0].header.stamp for c in self.inputs.values() if c.snapshot()]
         self.assertEqual(len(firsts), len(self.inputs), "every object's hypotheses arrive")
-        first = max(firsts)
+        first = max(firsts) + self.first_margin
         matched = 0
         for r in self.complete_results():
             for k, object_id in enumerate(r.object_ids):
