@@ -205,6 +205,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/bad_inputs.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/report_scenes.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/topics.test DEPENDENCIES ${PROJECT_NAME}_node)
+  # physics_mapper.launch keeps an overlay's world_frame unless its argument is given.
+  add_rostest(test/ros/world_frame_overlay.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/world_frame_argument.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests (issue 4)
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).

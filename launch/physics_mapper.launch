@@ -4,8 +4,9 @@
 <launch>
   <!-- A YAML file loaded after config/default.yaml (same keys, private); empty: none. -->
   <arg name="params" default="" doc="overlay parameter file loaded after config/default.yaml"/>
-  <!-- Frame in which physics runs (gravity along its -z). -->
-  <arg name="world_frame" default="map" doc="world frame (gravity along -z)"/>
+  <!-- Frame in which physics runs (gravity along its -z); empty: the overlay's world_frame, else
+       config/default.yaml's (map). Set only when given, so that an overlay's value stays. -->
+  <arg name="world_frame" default="" doc="world frame (gravity along -z); empty: the overlay's, else map"/>
   <!-- true: debug-level logging of the node. -->
   <arg name="debug" default="false" doc="true: DEBUG log level for the node"/>
   <!-- Prefix of the node's command, e.g. "xterm -e gdb -ex run (double-dash)args" or "valgrind". -->
@@ -18,6 +19,6 @@
         launch-prefix="$(arg launch_prefix)" required="true">
     <rosparam command="load" file="$(find physics_mapper)/config/default.yaml"/>
     <rosparam if="$(eval arg('params') != '')" command="load" file="$(arg params)"/>
-    <param name="world_frame" value="$(arg world_frame)"/>
+    <param if="$(eval arg('world_frame') != '')" name="world_frame" value="$(arg world_frame)"/>
   </node>
 </launch>

@@ -1,7 +1,9 @@
 #include "physics_mapper/ros/parameters.h"
 
+#include <ros/console.h>
 #include <ros/names.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -219,7 +221,73 @@ core::ObjectModel parseGenerator(const std::string& name, const XmlRpcValue& val
   }
   return model;
 }
+
+/** @brief Levenshtein distance, for "did you mean" suggestions of misspelt keys. */
+std::size_t editDistance(const std::string& a, const std::string& b)
+{
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j)
+  {
+    row[j] = j;
+  }
+  for (std::size_t i = 1; i <= a.size(); ++i)
+  {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+    {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
 }  // namespace
+
+const std::set<std::string>& acceptedForeignParameterKeys()
+{
+  static const std::set<std::string> keys{"diagnostic_period", "ground_truth"};
+  return keys;
+}
+
+std::vector<std::string> unknownParameterKeys(const ros::NodeHandle& private_nh, const std::set<std::string>& known)
+{
+  constexpr std::size_t kMaxSuggestionEdits = 3;
+  std::vector<std::string> unknown;
+  XmlRpcValue all;
+  if (!private_nh.getParam(private_nh.getNamespace(), all) || all.getType() != XmlRpcValue::TypeStruct)
+  {
+    return unknown;  // nothing set, or the namespace holds a single value
+  }
+  for (auto it = all.begin(); it != all.end(); ++it)
+  {
+    const std::string& key = it->first;
+    if (known.count(key) != 0 || acceptedForeignParameterKeys().count(key) != 0)
+    {
+      continue;
+    }
+    std::string entry = private_nh.getNamespace() + "/" + key;
+    std::size_t best = kMaxSuggestionEdits + 1;
+    std::string suggestion;
+    for (const std::string& candidate : known)
+    {
+      const std::size_t distance = editDistance(key, candidate);
+      if (distance < best)
+      {
+        best = distance;
+        suggestion = candidate;
+      }
+    }
+    if (!suggestion.empty())
+    {
+      entry += " (did you mean " + suggestion + "?)";
+    }
+    unknown.push_back(entry);
+  }
+  std::sort(unknown.begin(), unknown.end());
+  return unknown;
+}
 
 core::Pose parsePose(const XmlRpcValue& value, const std::string& key)
 {
@@ -539,7 +607,12 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
   NodeParameters p;
   const std::string ns = private_nh.getNamespace() + "/";
   XmlRpcValue value;
-  auto get = [&](const std::string& name) { return private_nh.getParam(name, value); };
+  // Every key asked for is known, so a key added here is never reported as unknown.
+  std::set<std::string> known;
+  auto get = [&](const std::string& name) {
+    known.insert(name);
+    return private_nh.getParam(name, value);
+  };
 
   if (get("world_frame"))
     p.world_frame = toString(value, ns + "world_frame");
@@ -614,6 +687,11 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
   if (!error.empty())
   {
     throw ParameterError(error);
+  }
+  p.unknown_keys = unknownParameterKeys(private_nh, known);
+  for (const std::string& key : p.unknown_keys)
+  {
+    ROS_WARN_STREAM("parameter " << key << ": unknown key, ignored (config/default.yaml lists the node's parameters)");
   }
   return p;
 }

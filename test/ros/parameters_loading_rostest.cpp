@@ -37,6 +37,7 @@ TEST(ParametersLoading, EveryShippedConfigurationLoadsAndValidates)
     NodeParameters p;
     EXPECT_NO_THROW(p = loadParameters(ros::NodeHandle("~" + ns))) << ns << ": " << loadError(ns);
     EXPECT_EQ(p.validate(), "") << ns;
+    EXPECT_TRUE(p.unknown_keys.empty()) << ns << ": " << ::testing::PrintToString(p.unknown_keys);
   }
 }
 
@@ -84,6 +85,8 @@ TEST(ParametersLoading, EveryShippedSceneOverlayLoadsAndValidates)
     EXPECT_NO_THROW(p = loadParameters(ros::NodeHandle("~" + ns))) << file << ": " << loadError(ns);
     EXPECT_EQ(p.validate(), "") << file;
     EXPECT_FALSE(p.object_topics.empty()) << file << ": a demo scene names its hypothesis topics";
+    // A scene's keys are the node's, or ground_truth (read by the simulated perception).
+    EXPECT_TRUE(p.unknown_keys.empty()) << file << ": " << ::testing::PrintToString(p.unknown_keys);
   }
 }
 
@@ -121,6 +124,32 @@ TEST(ParametersLoading, ConfiguredStaticWorld)
   EXPECT_EQ(p.static_world[0].id, "hole_block");
   EXPECT_DOUBLE_EQ(p.static_world[0].pose.position.x(), 1.0);
   EXPECT_EQ(p.staticWorld().objects.size(), 1U);
+}
+
+TEST(ParametersLoading, UnknownTopLevelKeysAreReportedWithASuggestion)
+{
+  // A misspelt key used to be ignored silently: the node ran with the default threshold.
+  const NodeParameters p = loadParameters(ros::NodeHandle("~typo"));
+  const NodeParameters defaults;
+  EXPECT_DOUBLE_EQ(p.physics.penetration_threshold_m, defaults.physics.penetration_threshold_m);
+  EXPECT_DOUBLE_EQ(p.physics.jitter_threshold, 0.03);
+  const std::string ns = ros::this_node::getName() + "/typo/";
+  const std::vector<std::string> expected{ns + "frobnicate",
+                                          ns + "penetration_treshold_m (did you mean penetration_threshold_m?)"};
+  EXPECT_EQ(p.unknown_keys, expected);
+}
+
+TEST(ParametersLoading, UnknownKeysIgnoreKnownAndForeignKeys)
+{
+  ros::param::set("~foreign/max_rate_hz", 1.0);
+  ros::param::set("~foreign/ground_truth/description", "demo");
+  ros::param::set("~foreign/diagnostic_period", 1.0);
+  EXPECT_TRUE(unknownParameterKeys(ros::NodeHandle("~foreign"), {"max_rate_hz"}).empty());
+  const std::vector<std::string> unknown = unknownParameterKeys(ros::NodeHandle("~foreign"), {});
+  ASSERT_EQ(unknown.size(), 1U);
+  EXPECT_EQ(unknown[0], ros::this_node::getName() + "/foreign/max_rate_hz");
+  // An empty namespace has no unknown keys.
+  EXPECT_TRUE(unknownParameterKeys(ros::NodeHandle("~nothing_here"), {"max_rate_hz"}).empty());
 }
 
 TEST(ParametersLoading, BadValuesNameTheirFullKey)

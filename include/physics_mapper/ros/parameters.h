@@ -13,6 +13,7 @@
 #include <xmlrpcpp/XmlRpcValue.h>
 
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -82,6 +83,9 @@ struct NodeParameters
   ModelLibrary object_models;
   /** The configured static objects, in world_frame. */
   std::vector<core::StaticObject> static_world;
+  /** Keys of the private namespace that loadParameters() did not read (see
+   *  unknownParameterKeys()), each with a suggestion when one is close; warned, not fatal. */
+  std::vector<std::string> unknown_keys;
 
   /**
    * @brief Empty when every value is in range, else a message naming the parameter (prefixed
@@ -95,10 +99,26 @@ struct NodeParameters
 
 /**
  * @brief Reads every parameter of NodeParameters from the private node handle; absent keys
- * keep their defaults. Validates the result.
+ * keep their defaults. Validates the result. Top-level keys of the namespace that it does not
+ * read (a typo such as `penetration_treshold_m`) are listed in NodeParameters::unknown_keys and
+ * each logged as a warning: the node runs with the default, and says so.
  * @throws ParameterError naming the full key of the first bad value
  */
 NodeParameters loadParameters(const ros::NodeHandle& private_nh);
+
+/**
+ * @brief Top-level keys that the node accepts in its private namespace without reading them:
+ * `diagnostic_period` (read by diagnostic_updater) and `ground_truth` (the demo's scene files,
+ * config/scenes/\*.yaml, are one file for the node and the simulated perception).
+ */
+const std::set<std::string>& acceptedForeignParameterKeys();
+
+/**
+ * @brief The top-level keys of `private_nh`'s namespace on the parameter server that are
+ * neither in `known` nor in acceptedForeignParameterKeys(), sorted, each as its full key
+ * followed by " (did you mean <key>?)" when a known key is at most 3 edits away.
+ */
+std::vector<std::string> unknownParameterKeys(const ros::NodeHandle& private_nh, const std::set<std::string>& known);
 
 /**
  * @brief Parses one entry of object_models: {mass, friction, color, primitives: [...]} or a
