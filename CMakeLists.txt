@@ -175,6 +175,8 @@ install(TARGETS ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_t
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The demo bag, replay.launch's default (data/pyramid_hypotheses.bag).
+install(DIRECTORY data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 # Tests
@@ -221,6 +223,10 @@ if(CATKIN_ENABLE_TESTING)
   # The Quick start: roslaunch demo.launch duration:=8 ends by itself and prints the summaries.
   catkin_run_tests_target(python_unittest demo_quick_start rosunit-demo_quick_start.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/quick_start_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_quick_start.xml"
+    DEPENDENCIES ${PROJECT_NAME}_node)
+  # demo.launch on a master left on simulated time by a replay (/use_sim_time true) still runs.
+  catkin_run_tests_target(python_unittest demo_after_replay rosunit-demo_after_replay.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_after_replay_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_after_replay.xml"
     DEPENDENCIES ${PROJECT_NAME}_node)
   # Evaluation tests (issue 5)
   # A few seeded runs of the pyramid and the sphere through physics_mapper_solve (rosunit XML).

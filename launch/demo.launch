@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- The physics_mapper demo (issue 4): simulated perception (one particle filter per object of a
+<!-- The physics_mapper demo: simulated perception (one particle filter per object of a
      ground-truth scene) feeds physics_mapper_node; a console view prints every search, rviz shows
      it. Headless and bounded:
        roslaunch physics_mapper demo.launch scene:=pyramid duration:=20
@@ -24,6 +24,10 @@
   <arg name="cycles" default="0" doc="perception cycles before the hypotheses stop (the last map stays); 0: no limit"/>
   <arg name="debug" default="false" doc="true: DEBUG log level of the node"/>
   <arg name="node_output" default="log" doc="output of the node: log (the console view is the screen) or screen"/>
+
+  <!-- Wall time: a replay.launch run before on the same master leaves /use_sim_time true, and
+       without a /clock the perception would then wait forever. -->
+  <param name="/use_sim_time" value="false"/>
 
   <include if="$(arg mapper)" file="$(find physics_mapper)/launch/physics_mapper.launch">
     <arg name="params" value="$(arg scene_file)"/>

@@ -1,11 +1,11 @@
 <?xml version="1.0"?>
-<!-- Replays recorded hypothesis topics into physics_mapper_node on simulated time (issue 4):
+<!-- Replays recorded hypothesis topics into physics_mapper_node on simulated time:
      rosbag play with clock publishing and /use_sim_time, the node with an overlay parameter file
      (static_world, object_topics of the recorded scene), a console view and optional rviz.
        roslaunch physics_mapper replay.launch bag:=/path/to/hypotheses.bag params:=/path/to/overlay.yaml
      Default: the committed pyramid bag with the pyramid scene's overlay. -->
 <launch>
-  <arg name="bag" default="$(find physics_mapper)/test/data/pyramid_hypotheses.bag" doc="bag to play"/>
+  <arg name="bag" default="$(find physics_mapper)/data/pyramid_hypotheses.bag" doc="bag to play"/>
   <arg name="params" default="$(find physics_mapper)/config/scenes/pyramid.yaml"
        doc="overlay parameter file of the node; must list the bag's hypothesis topics in object_topics"/>
   <arg name="rate" default="1.0" doc="playback speed factor"/>
