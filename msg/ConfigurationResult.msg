@@ -37,3 +37,5 @@ float64 elapsed_sec
 bool timed_out
 # Sum of p(C) over the configurations left in the queue.
 float64 unexplored_probability
+# The search stopped at max_configurations before the queue was empty.
+bool node_limit_reached

@@ -3,7 +3,10 @@ uint8 VALID=1
 uint8 COLLISION=2
 uint8 UNSTABLE=3
 # 0-based rank of each object's hypothesis by decreasing probability (the report's code ijk
-# minus one per digit), in the order of ConfigurationResult.object_ids.
+# minus one per digit), in the order of ConfigurationResult.object_ids. With the `fast`
+# strategy the scene is split into independent clusters and each node is a configuration of
+# one cluster only (see `cluster`): the ranks of objects outside that cluster are -1, and
+# `probability` is that of the cluster's objects.
 int32[] ranks
 # p(C): product of the hypotheses' probabilities.
 float64 probability
@@ -17,3 +20,6 @@ bool expanded
 bool simulated
 # Human-readable reason, for example the colliding pair and its depth.
 string detail
+# Index of the independent cluster this configuration belongs to (0 when the scene is one
+# cluster, always with the `paper` strategy).
+int32 cluster

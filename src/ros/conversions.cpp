@@ -219,6 +219,7 @@ SearchNode toMsg(const core::TraceEntry& entry)
   msg.expanded = entry.expanded;
   msg.simulated = entry.simulated;
   msg.detail = entry.detail;
+  msg.cluster = entry.cluster;
   return msg;
 }
 
@@ -256,6 +257,7 @@ ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<st
   msg.elapsed_sec = result.elapsed_sec;
   msg.timed_out = result.timed_out;
   msg.unexplored_probability = result.unexplored_probability;
+  msg.node_limit_reached = result.node_limit_reached;
 
   std::ostringstream text;
   if (result.valid)
