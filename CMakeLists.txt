@@ -25,6 +25,8 @@ find_package(catkin REQUIRED COMPONENTS
   visualization_msgs
 )
 find_package(Eigen3 REQUIRED)
+# Python packages physics_mapper_demo and physics_mapper_eval (src/, setup.py).
+catkin_python_setup()
 # ODE: Debian's libode-dev (double precision). Found as a plain library so that catkin can export it.
 find_path(ODE_INCLUDE_DIR ode/ode.h)
 find_library(ODE_LIBRARY ode)
@@ -161,12 +163,10 @@ install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_ros
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# Demo scripts (issue 4): simulated perception, console view and their ROS-free package
-# physics_mapper_demo, installed beside them (the scripts import it from their own directory).
+# Demo scripts: simulated perception and console view; their ROS-free package
+# physics_mapper_demo is installed by catkin_python_setup() above.
 catkin_install_python(PROGRAMS scripts/demo_console.py scripts/simulated_perception.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY scripts/${PROJECT_NAME}_demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
-  FILES_MATCHING PATTERN "*.py")
 install(PROGRAMS scripts/record_demo_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_tree
@@ -228,6 +228,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python_unittest demo_after_replay rosunit-demo_after_replay.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_after_replay_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_after_replay.xml"
     DEPENDENCIES ${PROJECT_NAME}_node)
+  # tools/setup.sh builds one workspace per clone, linked to that clone (a stub catkin_make).
+  catkin_run_tests_target(python_unittest setup_workspace rosunit-setup_workspace.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/setup_workspace_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-setup_workspace.xml")
   # Evaluation tests (issue 5)
   # A few seeded runs of the pyramid and the sphere through physics_mapper_solve (rosunit XML).
   catkin_run_tests_target(python_unittest evaluation_regression rosunit-evaluation_regression.xml

@@ -12,14 +12,20 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <!-- catkin_python_setup() installs the Python packages under src/ with setup.py. -->
+  <buildtool_depend condition="$ROS_PYTHON_VERSION == 2">python-setuptools</buildtool_depend>
+  <buildtool_depend condition="$ROS_PYTHON_VERSION == 3">python3-setuptools</buildtool_depend>
 
   <build_depend>message_generation</build_depend>
   <build_depend>eigen</build_depend>
   <build_export_depend>eigen</build_export_depend>
   <build_export_depend>message_runtime</build_export_depend>
+  <!-- Header-only JSON of the batch solver physics_mapper_solve (src/tools). -->
+  <build_depend>nlohmann-json-dev</build_depend>
   <exec_depend>message_runtime</exec_depend>
 
-  <depend>libode-dev</depend>
+  <!-- Open Dynamics Engine; rosdep resolves opende to libode-dev on Debian and Ubuntu. -->
+  <depend>opende</depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
@@ -34,12 +40,20 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rviz</exec_depend>
-  <!-- The demo's simulated perception and console (scripts/physics_mapper_demo). -->
+  <!-- The demo's simulated perception and console (src/physics_mapper_demo). -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
+  <!-- tf2_tools' view_frames, to check the tf tree the node needs (README, tf frames). -->
+  <exec_depend>tf2_tools</exec_depend>
+  <!-- The evaluation (scripts/evaluate.py, physics_mapper_eval) and scripts/plot_benchmark.py. -->
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>roslaunch</test_depend>
+  <!-- What the rostests and Python tests import or run besides the above. -->
+  <test_depend>diagnostic_msgs</test_depend>
 </package>

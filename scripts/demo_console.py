@@ -19,12 +19,9 @@ Parameters (private)
   ~max_searches (int, default 0 = no limit): exit after printing this many searches.
 """
 
-import os
 import sys
 import threading
 import time
-
-sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
 
 import numpy as np  # noqa: E402
 import rospy  # noqa: E402

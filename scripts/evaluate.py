@@ -21,7 +21,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# physics_mapper_eval and physics_mapper_demo are the package's Python modules (src/, setup.py):
+# importable once the workspace's devel/setup.bash (or install/setup.bash) is sourced.
 
 from physics_mapper_eval import (peg_experiment, pyramid_experiment, results_page, scaling_experiment,  # noqa: E402
                                  sphere_experiment, tree_experiment)
@@ -99,8 +100,8 @@ def source_version():
         commit = subprocess.run(["git", "-C", PACKAGE_DIR, "rev-parse", "--short", "HEAD"], stdout=subprocess.PIPE,
                                 stderr=subprocess.DEVNULL, universal_newlines=True, timeout=30).stdout.strip()
         dirty = subprocess.run(["git", "-C", PACKAGE_DIR, "status", "--porcelain", "--", "src/core",
-                                "include/physics_mapper/core", "src/tools", "scripts/physics_mapper_eval",
-                                "scripts/physics_mapper_demo", "config"], stdout=subprocess.PIPE,
+                                "include/physics_mapper/core", "src/tools", "src/physics_mapper_eval",
+                                "src/physics_mapper_demo", "config"], stdout=subprocess.PIPE,
                                stderr=subprocess.DEVNULL, universal_newlines=True, timeout=30).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return "unknown"

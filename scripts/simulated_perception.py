@@ -33,8 +33,6 @@ import math
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
-
 import rospkg  # noqa: E402
 import rospy  # noqa: E402
 from geometry_msgs.msg import Point, Pose  # noqa: E402

@@ -4,11 +4,30 @@
 # line when run directly.
 #
 # Environment:
-#   PHYSICS_MAPPER_WS  workspace to use (default: ~/.cache/physics_mapper_ws; a fresh temporary
-#                      one when CI=true)
+#   PHYSICS_MAPPER_WS  workspace to use (default: one per clone,
+#                      ~/.cache/physics_mapper_workspaces/<clone dir name>-<hash of its path>, whose
+#                      src/physics_mapper links to this clone only; a fresh temporary one when
+#                      CI=true)
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+
+if [ -z "${PHYSICS_MAPPER_WS:-}" ]; then
+  if [ "${CI:-}" = "true" ]; then
+    PHYSICS_MAPPER_WS="$(mktemp -d /tmp/physics_mapper_ws.XXXXXX)"
+  else
+    # One workspace per clone path: a workspace never links to another clone, which may have
+    # been deleted or be on another branch.
+    clone_hash="$(printf '%s' "${repo}" | md5sum | cut -c1-8)"
+    PHYSICS_MAPPER_WS="${HOME}/.cache/physics_mapper_workspaces/$(basename "${repo}")-${clone_hash}"
+  fi
+fi
+export PHYSICS_MAPPER_WS
+# --print-workspace: print the workspace this clone uses, and stop (no install, no build).
+if [ "${1:-}" = "--print-workspace" ]; then
+  echo "${PHYSICS_MAPPER_WS}"
+  exit 0
+fi
 
 packages=(
   build-essential cmake pkg-config
@@ -20,7 +39,7 @@ packages=(
   libdiagnostic-updater-dev libdiagnostic-msgs-dev
   python3-rostest python3-rosunit librosbag-dev python3-rosbag
   python3-rospy python3-roslaunch python3-numpy python3-yaml python3-scipy python3-matplotlib
-  xvfb imagemagick rviz
+  python3-setuptools python3-rospkg xvfb imagemagick rviz tf2-tools
   nlohmann-json3-dev graphviz
 )
 
@@ -39,14 +58,6 @@ if [ "${#missing[@]}" -gt 0 ]; then
   apt-get install -y -qq "${missing[@]}" >&2
 fi
 
-if [ -z "${PHYSICS_MAPPER_WS:-}" ]; then
-  if [ "${CI:-}" = "true" ]; then
-    PHYSICS_MAPPER_WS="$(mktemp -d /tmp/physics_mapper_ws.XXXXXX)"
-  else
-    PHYSICS_MAPPER_WS="${HOME}/.cache/physics_mapper_ws"
-  fi
-fi
-export PHYSICS_MAPPER_WS
 mkdir -p "${PHYSICS_MAPPER_WS}/src"
 # catkin writes the environment of `catkin_make run_tests` (build/catkin_generated/setup_cached.sh)
 # at the first configure and only lists directories that exist then: without this one the

@@ -1,6 +1,6 @@
 # Scene "peg_in_hole": the report's peg in a square hole (Sec. IV-A, Figs. 3 and 9).
 #
-# One file, two readers (scripts/physics_mapper_demo/scene.py):
+# One file, two readers (src/physics_mapper_demo/scene.py):
 # - demo.launch loads it into physics_mapper_node's private namespace as its overlay parameter
 #   file: every top-level key below except `ground_truth` is a node parameter (config/default.yaml
 #   documents them);

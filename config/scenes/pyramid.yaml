@@ -1,7 +1,7 @@
 # Scene "pyramid": the report's pyramid of three 20 cm cubes (Sec. IV-B, Figs. 5-6): two on the
 # ground 1 mm apart, the third centred on top of both.
 #
-# One file, two readers (scripts/physics_mapper_demo/scene.py):
+# One file, two readers (src/physics_mapper_demo/scene.py):
 # - demo.launch loads it into physics_mapper_node's private namespace as its overlay parameter
 #   file: every top-level key below except `ground_truth` is a node parameter (config/default.yaml
 #   documents them);

@@ -1,7 +1,7 @@
 # Scene "sphere_groove": the report's sphere at the minimum of a V-shaped groove (Sec. IV-C,
 # Figs. 7-8).
 #
-# One file, two readers (scripts/physics_mapper_demo/scene.py):
+# One file, two readers (src/physics_mapper_demo/scene.py):
 # - demo.launch loads it into physics_mapper_node's private namespace as its overlay parameter
 #   file: every top-level key below except `ground_truth` is a node parameter (config/default.yaml
 #   documents them);

@@ -1,6 +1,6 @@
 # Scene "stack": the report's three 20 cm cubes stacked vertically (Sec. IV-B, Fig. 4).
 #
-# One file, two readers (scripts/physics_mapper_demo/scene.py):
+# One file, two readers (src/physics_mapper_demo/scene.py):
 # - demo.launch loads it into physics_mapper_node's private namespace as its overlay parameter
 #   file: every top-level key below except `ground_truth` is a node parameter (config/default.yaml
 #   documents them);

@@ -1,7 +1,7 @@
 # Scene "table": a cluttered table of ten mixed objects (boxes, cans, spheres), some stacked,
 # seven on a static table top and three on the ground beside it.
 #
-# One file, two readers (scripts/physics_mapper_demo/scene.py):
+# One file, two readers (src/physics_mapper_demo/scene.py):
 # - demo.launch loads it into physics_mapper_node's private namespace as its overlay parameter
 #   file: every top-level key below except `ground_truth` is a node parameter (config/default.yaml
 #   documents them);

@@ -1,12 +1,8 @@
 """Shared checks of the demo's rostests (issue 4): well-formed results and hypotheses."""
 
 import math
-import os
-import sys
 import threading
 
-HERE = os.path.dirname(os.path.realpath(__file__))
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(HERE)), "scripts"))
 
 from physics_mapper.msg import ConfigurationResult  # noqa: E402
 

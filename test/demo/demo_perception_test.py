@@ -13,11 +13,6 @@ import unittest
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.realpath(__file__))
-PACKAGE_DIR = os.path.dirname(os.path.dirname(HERE))
-sys.path.insert(0, os.path.join(PACKAGE_DIR, "scripts"))
-sys.path.insert(0, HERE)
-
 from physics_mapper_demo import geometry  # noqa: E402
 from physics_mapper_demo.errors import configuration_error  # noqa: E402
 from physics_mapper_demo.particle_filter import (DEFAULT_POSITION_SIGMA_M, DEFAULT_ROTATION_SIGMA_RAD,  # noqa: E402

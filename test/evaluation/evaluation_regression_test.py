@@ -10,16 +10,12 @@ C_1's. JUnit XML through rosunit (``--gtest_output=xml:PATH``).
 Usage: evaluation_regression_test.py [--solver PATH] [--gtest_output=xml:PATH] [--text]
 """
 
-import os
 import sys
 import unittest
 
 import matplotlib
 
 matplotlib.use("Agg")
-
-PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(PACKAGE_DIR, "scripts"))
 
 from physics_mapper_eval import pyramid_experiment, sphere_experiment  # noqa: E402
 from physics_mapper_eval.problem import default_models  # noqa: E402

@@ -12,6 +12,6 @@
   :mod:`.scaling_experiment` (beyond the report);
 - :mod:`.results_page`: ``docs/results.md``.
 
-It reuses the demo's particle filter and scenes (``scripts/physics_mapper_demo``) unchanged.
+It reuses the demo's particle filter and scenes (``src/physics_mapper_demo``) unchanged.
 ROS-free: numpy, scipy, matplotlib (Agg) and PyYAML for /usr/bin/python3.
 """

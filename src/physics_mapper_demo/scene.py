@@ -21,7 +21,7 @@ import yaml
 from .geometry import normalise_quaternion, quaternion_from_rpy
 
 #: The package root when this module runs from the source tree or devel space
-#: (``scripts/physics_mapper_demo/`` is two levels below it).
+#: (``src/physics_mapper_demo/`` is two levels below it).
 SOURCE_PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 #: Scene names shipped in ``config/scenes``.
