@@ -231,6 +231,12 @@ if(CATKIN_ENABLE_TESTING)
   # tools/setup.sh builds one workspace per clone, linked to that clone (a stub catkin_make).
   catkin_run_tests_target(python_unittest setup_workspace rosunit-setup_workspace.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/setup_workspace_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-setup_workspace.xml")
+  # The install space alone (catkin_make install's install step into a temporary DESTDIR) runs
+  # demo.launch and replay.launch; depends on every installed target.
+  catkin_run_tests_target(python_unittest install_space rosunit-install_space.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/install/install_space_test.py --build-dir ${CMAKE_BINARY_DIR} --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-install_space.xml"
+    DEPENDENCIES ${PROJECT_NAME}_node ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${PROJECT_NAME}_solve
+                 ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_tree)
   # Evaluation tests (issue 5)
   # A few seeded runs of the pyramid and the sphere through physics_mapper_solve (rosunit XML).
   catkin_run_tests_target(python_unittest evaluation_regression rosunit-evaluation_regression.xml

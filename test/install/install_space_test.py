@@ -1,0 +1,150 @@
+#!/usr/bin/python3
+"""The install space works on its own: the demo and a replay run from it.
+
+Installs the workspace's build tree (`catkin_make install`'s install step, the build's
+cmake_install.cmake, with DESTDIR set to a fresh temporary directory so nothing outside it is
+written), then, in a clean environment with only that install space's setup.bash sourced (and
+/opt/ros/<distro>/setup.bash first, where ROS lives there, as on Ubuntu), runs
+
+    roslaunch physics_mapper demo.launch duration:=10
+    roslaunch physics_mapper replay.launch exit_at_end:=true
+
+each with its own master on a free port, and checks that they end by themselves and print
+searches. It also checks that the package, its Python modules and the demo bag resolve into the
+install space, not into the source tree or the devel space.
+
+Usage: install_space_test.py --build-dir WORKSPACE/build [--gtest_output=xml:PATH] [--text]
+"""
+
+import os
+import re
+import shutil
+import socket
+import subprocess
+import sys
+import tempfile
+import unittest
+
+BUILD_DIR = None  # set from --build-dir
+#: Generous bounds for each step; hitting one is a failure.
+INSTALL_WITHIN_SEC = 300
+LAUNCH_WITHIN_SEC = 150
+
+
+def free_port():
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def install_prefix(build_dir):
+    with open(os.path.join(build_dir, "CMakeCache.txt")) as f:
+        for line in f:
+            if line.startswith("CMAKE_INSTALL_PREFIX:"):
+                return line.split("=", 1)[1].strip()
+    raise RuntimeError("no CMAKE_INSTALL_PREFIX in %s/CMakeCache.txt" % build_dir)
+
+
+def system_ros_setup():
+    """/opt/ros/<distro>/setup.bash where ROS is installed there (Ubuntu), else None (Debian)."""
+    distro = os.environ.get("ROS_DISTRO", "")
+    candidates = ["/opt/ros/%s/setup.bash" % distro] if distro else []
+    if os.path.isdir("/opt/ros"):
+        candidates += sorted(os.path.join("/opt/ros", d, "setup.bash") for d in os.listdir("/opt/ros"))
+    for path in candidates:
+        if os.path.isfile(path):
+            return path
+    return None
+
+
+class InstallSpaceTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="physics_mapper_install_test.")
+        env = dict(os.environ, DESTDIR=cls.tmp)
+        done = subprocess.run(["cmake", "-P", os.path.join(BUILD_DIR, "cmake_install.cmake")], cwd=BUILD_DIR, env=env,
+                              stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                              universal_newlines=True, timeout=INSTALL_WITHIN_SEC)
+        cls.install_output = done.stdout
+        cls.install_ok = done.returncode == 0
+        cls.install = cls.tmp + install_prefix(BUILD_DIR)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def run_in_install_space(self, command, timeout):
+        """Runs a bash command with only the install space sourced; returns (code, output, ended)."""
+        self.assertTrue(self.install_ok, self.install_output[-3000:])
+        port = free_port()
+        # A clean environment: nothing of the caller's ROS workspaces (devel space, source tree).
+        env = {"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/local/bin:/usr/bin:/bin",
+               "LANG": os.environ.get("LANG", "C.UTF-8"), "ROS_MASTER_URI": "http://127.0.0.1:%d" % port,
+               "ROS_IP": "127.0.0.1", "ROS_LOG_DIR": os.path.join(self.tmp, "log")}
+        system = system_ros_setup()
+        # --extend keeps the system ROS; --local: this install space alone, none of the
+        # workspaces that were sourced when the build was configured.
+        script = "set -e\n%ssource '%s/setup.bash' --extend --local\n%s\n" % (
+            "source '%s'\n" % system if system else "", self.install, command.replace("PORT", str(port)))
+        try:
+            done = subprocess.run(["bash", "-c", script], env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                  stderr=subprocess.STDOUT, universal_newlines=True, timeout=timeout)
+            return done.returncode, done.stdout, True
+        except subprocess.TimeoutExpired as e:
+            out = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
+            return None, out, False
+
+    def test_package_resolves_into_the_install_space(self):
+        code, out, _ = self.run_in_install_space(
+            "rospack find physics_mapper\n"
+            "python3 -c 'import physics_mapper_demo, physics_mapper_eval, physics_mapper.msg as m; "
+            "print(physics_mapper_demo.__file__); print(physics_mapper_eval.__file__); print(m.__file__)'\n"
+            "ls \"$(rospack find physics_mapper)/data/pyramid_hypotheses.bag\"", 60)
+        self.assertEqual(code, 0, out)
+        lines = [line for line in out.splitlines() if line.startswith("/")]
+        self.assertEqual(len(lines), 5, out)
+        for line in lines:
+            self.assertTrue(line.startswith(self.install + "/"), "%s is not in the install space %s" % (line, self.install))
+
+    def test_demo_runs_from_the_install_space(self):
+        code, out, ended = self.run_in_install_space(
+            "exec roslaunch -p PORT physics_mapper demo.launch duration:=10", LAUNCH_WITHIN_SEC)
+        self.assertTrue(ended, "the demo did not end within %d s:\n%s" % (LAUNCH_WITHIN_SEC, out[-3000:]))
+        self.assertEqual(code, 0, out[-3000:])
+        searches = re.findall(r"^\[search (\d+)\] (SUCCESS|NO_VALID_CONFIGURATION)", out, re.M)
+        self.assertGreaterEqual(len(searches), 3, out[-3000:])
+
+    def test_replay_of_the_installed_bag_runs_from_the_install_space(self):
+        code, out, ended = self.run_in_install_space(
+            "exec roslaunch -p PORT physics_mapper replay.launch exit_at_end:=true", LAUNCH_WITHIN_SEC)
+        self.assertTrue(ended, "the replay did not end within %d s:\n%s" % (LAUNCH_WITHIN_SEC, out[-3000:]))
+        self.assertEqual(code, 0, out[-3000:])
+        searches = re.findall(r"^\[search (\d+)\] (SUCCESS|NO_VALID_CONFIGURATION)", out, re.M)
+        self.assertGreaterEqual(len(searches), 3, out[-3000:])
+        self.assertNotIn("TF_REPEATED_DATA", out)
+
+
+def main():
+    global BUILD_DIR
+    argv = list(sys.argv)
+    for arg in list(argv):
+        if arg.startswith("--build-dir="):
+            BUILD_DIR = arg.split("=", 1)[1]
+            argv.remove(arg)
+    if "--build-dir" in argv:
+        k = argv.index("--build-dir")
+        BUILD_DIR = argv[k + 1]
+        del argv[k:k + 2]
+    if BUILD_DIR is None:
+        sys.exit("usage: install_space_test.py --build-dir WORKSPACE/build [--text]")
+    BUILD_DIR = os.path.abspath(BUILD_DIR)
+    if "--text" in argv:
+        unittest.main(argv=[argv[0]], verbosity=2)
+    else:
+        sys.argv = argv
+        import rosunit
+        rosunit.unitrun("physics_mapper", "install_space", InstallSpaceTest)
+
+
+if __name__ == "__main__":
+    main()
