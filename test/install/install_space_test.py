@@ -13,6 +13,11 @@ each with its own master on a free port, and checks that they end by themselves 
 searches. It also checks that the package, its Python modules and the demo bag resolve into the
 install space, not into the source tree or the devel space.
 
+With PHYSICS_MAPPER_INSTALL_TEST_FRESH=1 it instead copies the source tree (without .git) into a
+fresh temporary workspace and runs `catkin_make install` there from a clean environment, as a
+fresh clone would; that builds everything again (several minutes on 2 cores), so CI uses the
+default.
+
 Usage: install_space_test.py --build-dir WORKSPACE/build [--gtest_output=xml:PATH] [--text]
 """
 
@@ -26,6 +31,8 @@ import tempfile
 import unittest
 
 BUILD_DIR = None  # set from --build-dir
+SOURCE_DIR = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
+FRESH = os.environ.get("PHYSICS_MAPPER_INSTALL_TEST_FRESH", "") == "1"
 #: Generous bounds for each step; hitting one is a failure.
 INSTALL_WITHIN_SEC = 300
 LAUNCH_WITHIN_SEC = 150
@@ -61,6 +68,9 @@ class InstallSpaceTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="physics_mapper_install_test.")
+        if FRESH:
+            cls.fresh_workspace()
+            return
         env = dict(os.environ, DESTDIR=cls.tmp)
         done = subprocess.run(["cmake", "-P", os.path.join(BUILD_DIR, "cmake_install.cmake")], cwd=BUILD_DIR, env=env,
                               stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
@@ -68,6 +78,23 @@ class InstallSpaceTest(unittest.TestCase):
         cls.install_output = done.stdout
         cls.install_ok = done.returncode == 0
         cls.install = cls.tmp + install_prefix(BUILD_DIR)
+
+    @classmethod
+    def fresh_workspace(cls):
+        ws = os.path.join(cls.tmp, "ws")
+        shutil.copytree(SOURCE_DIR, os.path.join(ws, "src", "physics_mapper"), symlinks=True,
+                        ignore=shutil.ignore_patterns(".git"))
+        env = {"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/local/bin:/usr/bin:/bin",
+               "LANG": os.environ.get("LANG", "C.UTF-8")}
+        system = system_ros_setup()
+        script = "set -e\n%scd '%s'\ncatkin_make install -DPYTHON_EXECUTABLE=/usr/bin/python3 " \
+                 "-DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=OFF -j2\n" % (
+                     "source '%s'\n" % system if system else "", ws)
+        done = subprocess.run(["bash", "-c", script], env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, universal_newlines=True, timeout=3600)
+        cls.install_output = done.stdout
+        cls.install_ok = done.returncode == 0
+        cls.install = os.path.join(ws, "install")
 
     @classmethod
     def tearDownClass(cls):
