@@ -25,6 +25,8 @@ find_package(catkin REQUIRED COMPONENTS
   visualization_msgs
 )
 find_package(Eigen3 REQUIRED)
+# Python packages physics_mapper_demo and physics_mapper_eval (src/, setup.py).
+catkin_python_setup()
 # ODE: Debian's libode-dev (double precision). Found as a plain library so that catkin can export it.
 find_path(ODE_INCLUDE_DIR ode/ode.h)
 find_library(ODE_LIBRARY ode)
@@ -161,12 +163,10 @@ install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_ros
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# Demo scripts (issue 4): simulated perception, console view and their ROS-free package
-# physics_mapper_demo, installed beside them (the scripts import it from their own directory).
+# Demo scripts: simulated perception and console view; their ROS-free package
+# physics_mapper_demo is installed by catkin_python_setup() above.
 catkin_install_python(PROGRAMS scripts/demo_console.py scripts/simulated_perception.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY scripts/${PROJECT_NAME}_demo DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
-  FILES_MATCHING PATTERN "*.py")
 install(PROGRAMS scripts/record_demo_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_tree
@@ -175,6 +175,8 @@ install(TARGETS ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_t
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The demo bag, replay.launch's default (data/pyramid_hypotheses.bag).
+install(DIRECTORY data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 # Tests
@@ -205,6 +207,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/bad_inputs.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/report_scenes.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/topics.test DEPENDENCIES ${PROJECT_NAME}_node)
+  # physics_mapper.launch keeps an overlay's world_frame unless its argument is given.
+  add_rostest(test/ros/world_frame_overlay.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/world_frame_argument.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests (issue 4)
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).
@@ -219,6 +224,19 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python_unittest demo_quick_start rosunit-demo_quick_start.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/quick_start_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_quick_start.xml"
     DEPENDENCIES ${PROJECT_NAME}_node)
+  # demo.launch on a master left on simulated time by a replay (/use_sim_time true) still runs.
+  catkin_run_tests_target(python_unittest demo_after_replay rosunit-demo_after_replay.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_after_replay_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_after_replay.xml"
+    DEPENDENCIES ${PROJECT_NAME}_node)
+  # tools/setup.sh builds one workspace per clone, linked to that clone (a stub catkin_make).
+  catkin_run_tests_target(python_unittest setup_workspace rosunit-setup_workspace.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/setup_workspace_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-setup_workspace.xml")
+  # The install space alone (catkin_make install's install step into a temporary DESTDIR) runs
+  # demo.launch and replay.launch; depends on every installed target.
+  catkin_run_tests_target(python_unittest install_space rosunit-install_space.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/install/install_space_test.py --build-dir ${CMAKE_BINARY_DIR} --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-install_space.xml"
+    DEPENDENCIES ${PROJECT_NAME}_node ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${PROJECT_NAME}_solve
+                 ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_tree)
   # Evaluation tests (issue 5)
   # A few seeded runs of the pyramid and the sphere through physics_mapper_solve (rosunit XML).
   catkin_run_tests_target(python_unittest evaluation_regression rosunit-evaluation_regression.xml
