@@ -275,7 +275,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
         result.node_limit_reached = true;
         break;
       }
-      if (elapsed() > limits.time_budget_sec)
+      if (elapsed() > limits.time_budget_sec || (search_.should_stop && search_.should_stop()))
       {
         result.timed_out = true;
         break;

@@ -35,6 +35,16 @@ void initialiseOde()
   }
 }
 
+/** ODE's random generator (reseeded by prepare()) and its default stepping threading
+ *  implementation are process-wide and not thread-safe, so one settle runs at a time per
+ *  process: concurrent searches (the node's topic worker and a service call) stay safe and
+ *  bit-identical to searches run alone (docs/design.md, "The node's threads"). */
+std::mutex& settleMutex()
+{
+  static std::mutex mutex;
+  return mutex;
+}
+
 void toOde(const Eigen::Quaterniond& q, dQuaternion out)
 {
   out[0] = q.w();
@@ -328,6 +338,7 @@ void OdeWorld::finish(const std::vector<Pose>& start, const std::vector<bool>& a
 int OdeWorld::settle(const std::vector<Pose>& start, const std::vector<bool>& active, int steps,
                      std::vector<Pose>* settled, bool* diverged, const StepObserver& observer)
 {
+  const std::lock_guard<std::mutex> lock(settleMutex());
   *diverged = false;
   prepare(start, active);
   int run = 0;
@@ -352,6 +363,7 @@ int OdeWorld::settleToRest(const std::vector<Pose>& start, int max_steps, int wi
   // Without rolling resistance a sphere in a groove would oscillate for ever: damp velocities
   // (about 1% per 2 ms step) while looking for the rest pose, then restore the undamped world.
   constexpr double kDamping = 0.01;
+  const std::lock_guard<std::mutex> lock(settleMutex());
   const std::vector<bool> active(objectCount(), true);
   *diverged = false;
   prepare(start, active);

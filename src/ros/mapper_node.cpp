@@ -1,9 +1,11 @@
 #include "physics_mapper/ros/mapper_node.h"
 
 #include <geometry_msgs/TransformStamped.h>
+#include <ros/advertise_service_options.h>
 #include <tf2/exceptions.h>
 #include <tf2_eigen/tf2_eigen.h>
 
+#include <boost/bind/bind.hpp>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -157,20 +159,55 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
   diagnostics_.add("input", this, &MapperNode::diagnoseInput);
   diagnostics_.add("search", this, &MapperNode::diagnoseSearch);
   diagnostics_timer_ = private_nh_.createTimer(ros::Duration(kDiagnosticsPollSec),
-                                               [this](const ros::TimerEvent&) { diagnostics_.update(); });
+                                               [this](const ros::TimerEvent&)
+                                               {
+                                                 if (force_diagnostics_.exchange(false))
+                                                 {
+                                                   diagnostics_.force_update();
+                                                 }
+                                                 else
+                                                 {
+                                                   diagnostics_.update();
+                                                 }
+                                               });
 
   scene_sub_ = private_nh_.subscribe(names::kSceneHypotheses, kSceneQueueSize, &MapperNode::onSceneHypotheses, this);
   for (const std::string& topic : p.object_topics)
   {
     object_subs_.push_back(nh_.subscribe(topic, kObjectQueueSize, &MapperNode::onObjectHypotheses, this));
   }
-  validate_service_ =
-      private_nh_.advertiseService(names::kValidateConfiguration, &MapperNode::onValidateConfiguration, this);
+  // The service on a queue and threads of its own: its searches block neither the topic
+  // callbacks nor dynamic_reconfigure, and a second call is answered during a first one.
+  ros::AdvertiseServiceOptions service_options = ros::AdvertiseServiceOptions::create<ValidateConfiguration>(
+      names::kValidateConfiguration,
+      boost::bind(&MapperNode::onValidateConfiguration, this, boost::placeholders::_1, boost::placeholders::_2),
+      ros::VoidConstPtr(), &service_queue_);
+  validate_service_ = private_nh_.advertiseService(service_options);
+  service_spinner_.reset(new ros::AsyncSpinner(kServiceThreads, &service_queue_));
+  service_spinner_->start();
   deferred_timer_ = private_nh_.createTimer(ros::Duration(1.0), &MapperNode::onDeferredSearch, this, true, false);
 
   ROS_INFO_STREAM("physics_mapper: world frame '" << p.world_frame << "', " << p.object_models.size()
                                                   << " object models, " << p.static_world.size() << " static objects, "
                                                   << p.object_topics.size() << " object topics");
+}
+
+MapperNode::~MapperNode()
+{
+  stopping_ = true;
+  worker_.shutdown();
+  validate_service_.shutdown();
+  if (service_spinner_)
+  {
+    service_spinner_->stop();  // joins; a call still searching stops at its next configuration
+  }
+  deferred_timer_.stop();
+  diagnostics_timer_.stop();
+}
+
+bool MapperNode::shuttingDown() const
+{
+  return stopping_ || ros::isShuttingDown();
 }
 
 NodeParameters MapperNode::parameters() const
@@ -193,6 +230,11 @@ void MapperNode::onReconfigure(PhysicsMapperConfig& config, uint32_t /*level*/)
     return;
   }
   parameters_ = candidate;
+  if (worker_.busy())
+  {
+    // The running topic search uses the old values: stop it and search the same input again.
+    postSearch(SearchWorker::StopReason::kReconfigured);
+  }
 }
 
 void MapperNode::onSceneHypotheses(const SceneHypotheses::ConstPtr& msg)
@@ -203,15 +245,24 @@ void MapperNode::onSceneHypotheses(const SceneHypotheses::ConstPtr& msg)
     {
       input_frequency_->tick();
     }
-    ++counters_.inputs;
     const ros::Time receipt = ros::Time::now();
-    SceneAssembler trial = assembler_;
+    SceneAssembler trial;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      ++counters_.inputs;
+      trial = assembler_;
+    }
     trial.addScene(*msg, receipt);
     if (!acceptInput(&trial, msg->header, "scene_hypotheses"))
     {
       return;
     }
-    if (assembler_.addScene(*msg, receipt))
+    bool jumped = false;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      jumped = assembler_.addScene(*msg, receipt);
+    }
+    if (jumped)
     {
       onTimeJump("scene_hypotheses");
     }
@@ -232,16 +283,25 @@ void MapperNode::onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg)
     {
       input_frequency_->tick();
     }
-    ++counters_.inputs;
     const ros::Time receipt = ros::Time::now();
     const std::string what = "hypotheses of '" + msg->object_id + "'";
-    SceneAssembler trial = assembler_;
+    SceneAssembler trial;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      ++counters_.inputs;
+      trial = assembler_;
+    }
     trial.addObject(*msg, receipt);
     if (!acceptInput(&trial, msg->header, what))
     {
       return;
     }
-    if (assembler_.addObject(*msg, receipt))
+    bool jumped = false;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      jumped = assembler_.addObject(*msg, receipt);
+    }
+    if (jumped)
     {
       onTimeJump(what);
     }
@@ -273,7 +333,10 @@ bool MapperNode::acceptInput(SceneAssembler* trial, const std_msgs::Header& inpu
   }
   catch (const core::InputError& error)
   {
-    ++counters_.rejected_inputs;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      ++counters_.rejected_inputs;
+    }
     const std::string message = "rejected " + what + " (the previous input is kept): " + error.what();
     ROS_WARN_STREAM_THROTTLE(2.0, "physics_mapper: " << message);
     std_msgs::Header header;
@@ -286,7 +349,10 @@ bool MapperNode::acceptInput(SceneAssembler* trial, const std_msgs::Header& inpu
 
 void MapperNode::onTimeJump(const std::string& what)
 {
-  last_tf_.clear();
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    last_tf_.clear();
+  }
   ROS_WARN_STREAM("physics_mapper: the clock jumped back by more than "
                   << SceneAssembler::kTimeJumpSec << " s at the " << what
                   << " (rosbag play --loop, a restarted simulation?): forgot every stored hypothesis array and "
@@ -295,12 +361,18 @@ void MapperNode::onTimeJump(const std::string& what)
 
 void MapperNode::scheduleSearch()
 {
-  rate_limiter_.setRate(parameters().max_rate_hz);
+  const double rate_hz = parameters().max_rate_hz;
   ros::Duration delay;
-  switch (rate_limiter_.onInput(ros::Time::now(), &delay))
+  RateLimiter::Action action;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    rate_limiter_.setRate(rate_hz);
+    action = rate_limiter_.onInput(ros::Time::now(), &delay);
+  }
+  switch (action)
   {
     case RateLimiter::Action::kSearchNow:
-      searchAssembled();
+      postSearch(SearchWorker::StopReason::kNewerInput);
       break;
     case RateLimiter::Action::kDefer:
       deferred_timer_.stop();
@@ -316,9 +388,14 @@ void MapperNode::onDeferredSearch(const ros::TimerEvent& /*event*/)
 {
   try
   {
-    if (rate_limiter_.onTimer(ros::Time::now()))
+    bool search = false;
     {
-      searchAssembled();
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      search = rate_limiter_.onTimer(ros::Time::now());
+    }
+    if (search)
+    {
+      postSearch(SearchWorker::StopReason::kNewerInput);
     }
   }
   catch (const std::exception& error)
@@ -327,20 +404,34 @@ void MapperNode::onDeferredSearch(const ros::TimerEvent& /*event*/)
   }
 }
 
-void MapperNode::searchAssembled()
+void MapperNode::postSearch(SearchWorker::StopReason reason)
+{
+  worker_.post([this](const SearchWorker::StopFlag& stop) { searchAssembled(stop); }, reason);
+}
+
+void MapperNode::searchAssembled(const SearchWorker::StopFlag& stop)
 {
   std::vector<std::string> dropped;
   const NodeParameters p = parameters();
-  assembler_.setMaxAge(p.max_hypothesis_age_sec);
-  const SceneHypotheses scene = assembler_.assemble(&dropped);
-  counters_.dropped_stale += dropped.size();
+  SceneHypotheses scene;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    assembler_.setMaxAge(p.max_hypothesis_age_sec);
+    scene = assembler_.assemble(&dropped);
+    counters_.dropped_stale += dropped.size();
+  }
   for (const std::string& id : dropped)
   {
     ROS_WARN_STREAM_THROTTLE(5.0, "physics_mapper: dropped the hypotheses of '"
                                       << id << "', older than max_hypothesis_age_sec " << p.max_hypothesis_age_sec
                                       << " s against the newest input");
   }
-  const ConfigurationResult result = process(scene, p);
+  bool discarded = false;
+  const ConfigurationResult result = process(scene, p, &stop, &discarded);
+  if (discarded)
+  {
+    return;
+  }
   // Separate call sites, hence separate throttles: frequent NO_VALID_CONFIGURATION warnings
   // must not hide a rarer failure.
   if (result.status == ConfigurationResult::NO_VALID_CONFIGURATION)
@@ -357,7 +448,22 @@ void MapperNode::searchAssembled()
 bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request,
                                          ValidateConfiguration::Response& response)
 {
-  ++counters_.service_calls;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    ++counters_.service_calls;
+  }
+  struct Running
+  {
+    std::atomic<int>& count;
+    explicit Running(std::atomic<int>& c) : count(c)
+    {
+      ++count;
+    }
+    ~Running()
+    {
+      --count;
+    }
+  } running(service_searches_running_);
   NodeParameters p = parameters();
   std_msgs::Header header;
   header.frame_id = p.world_frame;
@@ -376,7 +482,11 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
       return true;
     }
     // No objects: the latest scene assembled from the topics, plus the request's statics.
-    SceneHypotheses scene = assembler_.assemble();
+    SceneHypotheses scene;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      scene = assembler_.assemble();
+    }
     if (scene.objects.empty())
     {
       response.result = report(failureResult(ConfigurationResult::INVALID_INPUT,
@@ -413,13 +523,16 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
 
 ConfigurationResult MapperNode::report(const ConfigurationResult& result)
 {
-  ++counters_.by_status[result.status];
-  last_result_ = result;
-  have_result_ = true;
-  result_pub_.publish(result);
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    ++counters_.by_status[result.status];
+    last_result_ = result;
+    have_result_ = true;
+    result_pub_.publish(result);
+  }
   if (result.status != ConfigurationResult::SUCCESS && result.status != ConfigurationResult::NO_VALID_CONFIGURATION)
   {
-    diagnostics_.force_update();
+    force_diagnostics_ = true;
   }
   return result;
 }
@@ -445,8 +558,12 @@ core::Pose MapperNode::lookupTransform(const std::string& target, const std::str
   }
 }
 
-ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodeParameters& p)
+ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodeParameters& parameters,
+                                        const SearchWorker::StopFlag* stop, bool* discarded)
 {
+  NodeParameters p = parameters;
+  // Checked at each configuration boundary of the search (the core's cancellation hook).
+  p.search.should_stop = [this, stop] { return shuttingDown() || (stop != nullptr && stop->requested()); };
   std_msgs::Header header;
   header.frame_id = p.world_frame;
   header.stamp = msg.header.stamp.isZero() ? ros::Time::now() : msg.header.stamp;
@@ -460,8 +577,37 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     const core::Scene scene = converter.convert(msg, lookup);
     core::ConfigurationSearch search(scene, p.physics, p.search);
     const core::SearchResult found = search.run();
-    ++counters_.searches;
+    const SearchWorker::StopReason reason = stop != nullptr ? stop->reason() : SearchWorker::StopReason::kNone;
+    if (shuttingDown() || reason == SearchWorker::StopReason::kReconfigured ||
+        reason == SearchWorker::StopReason::kShutdown)
+    {
+      // Out of date (other parameters) or nobody left to read it: neither published nor counted.
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      ++counters_.searches_discarded;
+      if (discarded != nullptr)
+      {
+        *discarded = true;
+      }
+      return failureResult(ConfigurationResult::INTERNAL_ERROR,
+                           shuttingDown() ? "search stopped: the node is shutting down"
+                                          : "search stopped: the parameters changed (dynamic_reconfigure)",
+                           header);
+    }
     result = toMsg(found, SceneConverter::objectIds(msg), header);
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      ++counters_.searches;
+      if (reason == SearchWorker::StopReason::kNewerInput)
+      {
+        ++counters_.searches_stopped_newer;
+      }
+    }
+    if (reason == SearchWorker::StopReason::kNewerInput)
+    {
+      // Anytime: what it found so far is still the best answer for its input.
+      result.message += " (stopped early after " + formatNumber(found.elapsed_sec) +
+                        " s: a newer input arrived, which is searched next)";
+    }
     publishMap(scene, found, result);
   }
   catch (const TransformError& error)
@@ -486,6 +632,7 @@ void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& 
   hypothesis_markers_pub_.publish(markers.hypothesisMarkers(scene, found, msg.header.stamp));
 
   std::vector<geometry_msgs::TransformStamped> transforms;
+  std::lock_guard<std::mutex> lock(state_mutex_);
   for (std::size_t i = 0; i < msg.object_ids.size() && i < msg.poses.size(); ++i)
   {
     const geometry_msgs::Pose& pose = msg.poses[i];
@@ -526,6 +673,7 @@ void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& 
 
 void MapperNode::diagnoseInput(diagnostic_updater::DiagnosticStatusWrapper& status)
 {
+  std::lock_guard<std::mutex> lock(state_mutex_);
   status.summary(diagnostic_msgs::DiagnosticStatus::OK, "receiving");
   status.add("inputs received", counters_.inputs);
   status.add("inputs skipped (superseded, latest wins)", rate_limiter_.skipped());
@@ -538,9 +686,16 @@ void MapperNode::diagnoseInput(diagnostic_updater::DiagnosticStatusWrapper& stat
 
 void MapperNode::diagnoseSearch(diagnostic_updater::DiagnosticStatusWrapper& status)
 {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  const bool running = worker_.busy();
+  status.add("topic search running", running ? "true" : "false");
+  status.add("topic search running for (s)", worker_.runningSec());
+  status.add("service searches running", service_searches_running_.load());
+  status.add("topic searches stopped early by a newer input", counters_.searches_stopped_newer);
+  status.add("searches discarded (reconfiguration, shutdown)", counters_.searches_discarded);
   if (!have_result_)
   {
-    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "no search yet");
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, running ? "first search running" : "no search yet");
     return;
   }
   const ConfigurationResult& r = last_result_;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 
 namespace physics_mapper
@@ -45,6 +46,11 @@ struct SearchParameters
   bool memoise_stability = true;
   /** Divide each object's probabilities by their sum before the search (off: as given). */
   bool normalise_probabilities = false;
+  /** Cancellation: when set and it returns true, the search ends at its next configuration
+   *  boundary as if the time budget had run out (timed_out is set). The ROS node uses it to stop
+   *  a search for a newer input, a reconfiguration or a shutdown. Called from the search's
+   *  thread; empty: never stops early. */
+  std::function<bool()> should_stop;
 
   /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
   std::string validate() const;

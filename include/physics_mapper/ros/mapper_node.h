@@ -9,12 +9,14 @@
 #include <diagnostic_updater/update_functions.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/Pose.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/Header.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <atomic>
 #include <boost/thread/recursive_mutex.hpp>
 #include <cstdint>
 #include <map>
@@ -34,6 +36,7 @@
 #include "physics_mapper/ros/parameters.h"
 #include "physics_mapper/ros/rate_limiter.h"
 #include "physics_mapper/ros/scene_assembler.h"
+#include "physics_mapper/ros/search_worker.h"
 
 namespace physics_mapper
 {
@@ -64,6 +67,9 @@ constexpr int32_t kRepeatedStampStepNsec = 1000;
 /** @brief Throttle of the per-search warning on NO_VALID_CONFIGURATION (s): a scene that has
  *  none gives one per search, several a second. */
 constexpr double kNoValidWarningPeriodSec = 10.0;
+/** @brief Threads serving ~validate_configuration (each runs its call's search): a second call
+ *  is answered while a first one searches. */
+constexpr uint32_t kServiceThreads = 2;
 
 /**
  * @brief Applies the per-call overrides of a ValidateConfiguration request (a number <= 0 or an
@@ -81,6 +87,13 @@ std::string applyOverrides(const ValidateConfiguration::Request& request, NodePa
  * as skipped in the diagnostics. Every failure, on topics or the service, becomes a
  * ConfigurationResult with a status and a message naming the object, hypothesis and field; no
  * exception leaves a callback.
+ *
+ * Threads (docs/design.md, "The node's threads"): topic callbacks, timers, diagnostics and
+ * dynamic_reconfigure run on the node handles' callback queue and never search; topic searches
+ * run on a SearchWorker thread, where a newer input, a reconfiguration or a shutdown stops the
+ * running one at its next configuration boundary; each service call searches in one of
+ * kServiceThreads threads of a callback queue of its own. The state shared between them is
+ * behind state_mutex_ and parameters_mutex_.
  */
 class MapperNode
 {
@@ -91,6 +104,11 @@ class MapperNode
    * @throws ParameterError on a bad parameter (naming its full key)
    */
   MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh);
+  /** @brief Stops the running searches (at their next configuration boundary) and joins the
+   *  search and service threads. */
+  ~MapperNode();
+  MapperNode(const MapperNode&) = delete;
+  MapperNode& operator=(const MapperNode&) = delete;
 
  private:
   /** @brief Statistics shown in the diagnostics. */
@@ -101,6 +119,8 @@ class MapperNode
     std::uint64_t dropped_stale = 0;
     std::uint64_t searches = 0;
     std::uint64_t service_calls = 0;
+    std::uint64_t searches_stopped_newer = 0;  ///< topic searches ended early by a newer input
+    std::uint64_t searches_discarded = 0;      ///< stopped for a reconfiguration or shutdown
     std::map<std::uint8_t, std::uint64_t> by_status;
   };
 
@@ -121,15 +141,26 @@ class MapperNode
    *  last search has passed. */
   void scheduleSearch();
   void onDeferredSearch(const ros::TimerEvent& event);
-  void searchAssembled();
+  /** @brief Hands a search of the assembled scene to the worker; `reason` is given to the
+   *  running one. */
+  void postSearch(SearchWorker::StopReason reason);
+  /** @brief The worker's job: searches the scene assembled when it starts. */
+  void searchAssembled(const SearchWorker::StopFlag& stop);
 
   bool onValidateConfiguration(ValidateConfiguration::Request& request, ValidateConfiguration::Response& response);
 
   /**
    * @brief Converts, searches and publishes. Never throws: every failure is in the returned
    * result's status and message (which is also published on ~result).
+   * @param stop the worker's flag for topic searches, nullptr for a service call (which only a
+   *        shutdown stops)
+   * @param discarded set when the search was stopped for a reconfiguration or a shutdown: the
+   *        result is then neither published nor counted
    */
-  ConfigurationResult process(const SceneHypotheses& msg, const NodeParameters& parameters);
+  ConfigurationResult process(const SceneHypotheses& msg, const NodeParameters& parameters,
+                              const SearchWorker::StopFlag* stop = nullptr, bool* discarded = nullptr);
+  /** @brief The node ends: every search stops. */
+  bool shuttingDown() const;
   /** @brief Counts, keeps for the diagnostics and publishes on ~result; returns `result`. */
   ConfigurationResult report(const ConfigurationResult& result);
   void publishMap(const core::Scene& scene, const core::SearchResult& result, const ConfigurationResult& msg);
@@ -144,6 +175,18 @@ class MapperNode
 
   ros::NodeHandle nh_;
   ros::NodeHandle private_nh_;
+  /** Queue of ~validate_configuration, served by service_spinner_. */
+  ros::CallbackQueue service_queue_;
+  std::unique_ptr<ros::AsyncSpinner> service_spinner_;
+  std::atomic<bool> stopping_{false};
+  std::atomic<int> service_searches_running_{0};
+  /** Set by threads that want diagnostics now; the diagnostics timer calls force_update()
+   *  (diagnostic_updater::Updater is not thread-safe). */
+  std::atomic<bool> force_diagnostics_{false};
+
+  /** Guards the assembler, rate limiter, counters, last result and last_tf_. Never held
+   *  during a search or a tf lookup. */
+  mutable std::mutex state_mutex_;
 
   mutable std::mutex parameters_mutex_;
   NodeParameters parameters_;
@@ -187,6 +230,10 @@ class MapperNode
   Counters counters_;
   ConfigurationResult last_result_;
   bool have_result_ = false;
+
+  /** Topic searches. Declared last: destroyed (joined) first, while everything its job uses
+   *  still exists. */
+  SearchWorker worker_;
 };
 
 }  // namespace physics_mapper

@@ -1,0 +1,67 @@
+/**
+ * @file concurrent_search_test.cpp
+ * @brief Two searches at once in two threads (the node's topic worker and a service call) give
+ * the same results as one after the other: every ODE world steps with its own threading
+ * implementation (ODE's default one is shared by all worlds of a process and not thread-safe).
+ */
+#include <gtest/gtest.h>
+
+#include <thread>
+#include <vector>
+
+#include "physics_mapper/core/configuration_search.h"
+#include "test_scenes.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+namespace
+{
+/** One cube with `n` falling hypotheses: every configuration is simulated, none is valid. */
+Scene fallingCube(int n)
+{
+  std::vector<Hypothesis> hypotheses;
+  for (int k = 0; k < n; ++k)
+    hypotheses.emplace_back(test::at(0.01 * k, 0.0, 0.6), 1.0 / (k + 1));
+  Scene scene;
+  scene.objects.push_back(test::cubeObject("cube", hypotheses));
+  return scene;
+}
+
+SearchResult search(const Scene& scene)
+{
+  SearchParameters parameters;
+  parameters.strategy = Strategy::kPaper;
+  parameters.time_budget_sec = 600.0;
+  parameters.max_configurations = 0;
+  return ConfigurationSearch(scene, PhysicsParameters(), parameters).run();
+}
+
+TEST(ConcurrentSearchTest, TwoThreadsGiveTheResultsOfOne)
+{
+  const Scene falling = fallingCube(150);
+  const Scene pyramid = test::pyramidScene();
+  const SearchResult falling_alone = search(falling);
+  const SearchResult pyramid_alone = search(pyramid);
+
+  SearchResult falling_together;
+  std::vector<SearchResult> pyramids(20);
+  std::thread worker([&] { falling_together = search(falling); });
+  for (SearchResult& r : pyramids)
+    r = search(pyramid);
+  worker.join();
+
+  ASSERT_EQ(falling_together.trace.size(), falling_alone.trace.size());
+  for (std::size_t k = 0; k < falling_alone.trace.size(); ++k)
+    EXPECT_EQ(falling_together.trace[k].jitter, falling_alone.trace[k].jitter) << k;
+  for (const SearchResult& r : pyramids)
+  {
+    EXPECT_EQ(r.selected, pyramid_alone.selected);
+    EXPECT_EQ(r.jitter, pyramid_alone.jitter);
+  }
+}
+
+}  // namespace
+}  // namespace core
+}  // namespace physics_mapper

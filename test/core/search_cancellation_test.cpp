@@ -1,0 +1,66 @@
+/**
+ * @file search_cancellation_test.cpp
+ * @brief SearchParameters::should_stop: a search ends at the configuration boundary after the
+ * hook says stop, with the anytime result so far, in both strategies.
+ */
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "physics_mapper/core/configuration_search.h"
+#include "test_scenes.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+namespace
+{
+/** One cube with `n` hypotheses, all hovering 0.5 m up: every configuration is unstable. */
+Scene fallingCube(int n)
+{
+  std::vector<Hypothesis> hypotheses;
+  for (int k = 0; k < n; ++k)
+    hypotheses.emplace_back(test::at(0.01 * k, 0.0, 0.6), 1.0 / (k + 1));
+  Scene scene;
+  scene.objects.push_back(test::cubeObject("cube", hypotheses));
+  return scene;
+}
+
+class SearchCancellationTest : public ::testing::TestWithParam<Strategy>
+{
+};
+
+TEST_P(SearchCancellationTest, StopsAtTheNextConfigurationBoundary)
+{
+  SearchParameters search;
+  search.strategy = GetParam();
+  search.time_budget_sec = 600.0;
+  search.max_configurations = 0;
+  int calls = 0;
+  // Says stop from its 5th call on: the search tests the root, asks once per later configuration.
+  search.should_stop = [&calls] { return ++calls >= 5; };
+  const SearchResult result = ConfigurationSearch(fallingCube(50), PhysicsParameters(), search).run();
+  EXPECT_EQ(result.configurations_tested, 5u);
+  EXPECT_EQ(calls, 5);
+  EXPECT_TRUE(result.timed_out);
+  EXPECT_FALSE(result.valid);
+  EXPECT_EQ(result.trace.size(), 5u);
+}
+
+TEST_P(SearchCancellationTest, AnEmptyHookNeverStops)
+{
+  SearchParameters search;
+  search.strategy = GetParam();
+  search.time_budget_sec = 600.0;
+  search.max_configurations = 0;
+  const SearchResult result = ConfigurationSearch(fallingCube(20), PhysicsParameters(), search).run();
+  EXPECT_EQ(result.configurations_tested, 20u);
+  EXPECT_FALSE(result.timed_out);
+}
+
+INSTANTIATE_TEST_CASE_P(BothStrategies, SearchCancellationTest, ::testing::Values(Strategy::kPaper, Strategy::kFast));
+
+}  // namespace
+}  // namespace core
+}  // namespace physics_mapper
