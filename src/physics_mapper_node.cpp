@@ -9,11 +9,15 @@ int main(int argc, char** argv)
 {
   ros::init(argc, argv, "physics_mapper");
   // ODE's own warnings (e.g. "LCP internal error") into the node's log instead of raw stderr.
-  physics_mapper::core::OdeLog::setSink(
-      [](int code, const std::string& message) { ROS_WARN_STREAM_THROTTLE(10.0, "ODE message " << code << ": " << message); });
+  physics_mapper::core::OdeLog::setSink([](int code, const std::string& message)
+                                        { ROS_WARN_STREAM_THROTTLE(10.0, "ODE message " << code << ": " << message); });
+  // Outside the try: the last NodeHandle's destruction shuts roscpp (and its logging) down, so
+  // handles destroyed before the catch would swallow the ROS_FATAL below.
+  ros::NodeHandle nh;
+  ros::NodeHandle private_nh("~");
   try
   {
-    physics_mapper::MapperNode node{ros::NodeHandle(), ros::NodeHandle("~")};
+    physics_mapper::MapperNode node(nh, private_nh);
     ros::spin();
   }
   catch (const physics_mapper::ParameterError& error)
