@@ -208,6 +208,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/topics.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/node_threads.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/node_startup.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/reconfigure.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests (issue 4)
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).

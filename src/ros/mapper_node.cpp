@@ -55,6 +55,79 @@ void toConfig(const NodeParameters& p, PhysicsMapperConfig* config)
   config->strategy = core::toString(p.search.strategy);
 }
 
+/** @brief One numeric field of PhysicsMapperConfig, for naming what a client changed. */
+struct ConfigField
+{
+  const char* name;
+  double (*get)(const PhysicsMapperConfig&);
+};
+
+const std::vector<ConfigField>& numericFields()
+{
+  static const std::vector<ConfigField> fields = {
+      {"probability_threshold", [](const PhysicsMapperConfig& c) { return c.probability_threshold; }},
+      {"time_budget_sec", [](const PhysicsMapperConfig& c) { return c.time_budget_sec; }},
+      {"max_configurations", [](const PhysicsMapperConfig& c) { return static_cast<double>(c.max_configurations); }},
+      {"penetration_threshold_m", [](const PhysicsMapperConfig& c) { return c.penetration_threshold_m; }},
+      {"jitter_threshold", [](const PhysicsMapperConfig& c) { return c.jitter_threshold; }},
+      {"settle_time_sec", [](const PhysicsMapperConfig& c) { return c.settle_time_sec; }},
+  };
+  return fields;
+}
+
+/** @return "name = value" of every field that differs between `before` and `after` */
+std::vector<std::string> changedFields(const PhysicsMapperConfig& before, const PhysicsMapperConfig& after)
+{
+  std::vector<std::string> changed;
+  for (const ConfigField& field : numericFields())
+  {
+    if (field.get(before) != field.get(after))
+    {
+      changed.push_back(std::string(field.name) + " = " + formatNumber(field.get(after)));
+    }
+  }
+  if (before.selection != after.selection)
+  {
+    changed.push_back("selection = '" + after.selection + "'");
+  }
+  if (before.strategy != after.strategy)
+  {
+    changed.push_back("strategy = '" + after.strategy + "'");
+  }
+  return changed;
+}
+
+std::string joined(const std::vector<std::string>& items)
+{
+  std::string out;
+  for (const std::string& item : items)
+  {
+    out += (out.empty() ? "" : ", ") + item;
+  }
+  return out;
+}
+
+/** @brief dynamic_reconfigure clamps a value outside the .cfg range to the range's bound before
+ *  the callback sees it: a changed value sitting on a bound may have been clamped.
+ *  @return one warning per such field */
+std::vector<std::string> possiblyClamped(const PhysicsMapperConfig& before, const PhysicsMapperConfig& after)
+{
+  std::vector<std::string> warnings;
+  for (const ConfigField& field : numericFields())
+  {
+    const double value = field.get(after);
+    const double lo = field.get(PhysicsMapperConfig::__getMin__());
+    const double hi = field.get(PhysicsMapperConfig::__getMax__());
+    if (value != field.get(before) && (value == lo || value == hi))
+    {
+      warnings.push_back(std::string(field.name) + " = " + formatNumber(value) + " is a bound of its range [" +
+                         formatNumber(lo) + ", " + formatNumber(hi) +
+                         "]: dynamic_reconfigure clamps a value beyond it to the bound");
+    }
+  }
+  return warnings;
+}
+
 /** @return empty when the configuration is valid, else what is wrong */
 std::string fromConfig(const PhysicsMapperConfig& config, NodeParameters* p)
 {
@@ -221,13 +294,26 @@ void MapperNode::onReconfigure(PhysicsMapperConfig& config, uint32_t /*level*/)
   // Exceptions here would only be logged by dynamic_reconfigure: validate, and on a bad value
   // hand the current configuration back so the server shows what is in force.
   std::lock_guard<std::mutex> lock(parameters_mutex_);
+  PhysicsMapperConfig current;
+  toConfig(parameters_, &current);
+  const std::vector<std::string> changed = changedFields(current, config);
   NodeParameters candidate = parameters_;
   const std::string error = fromConfig(config, &candidate);
   if (!error.empty())
   {
-    ROS_WARN_STREAM("physics_mapper: rejected reconfiguration: " << error);
+    // The server publishes and returns `config` after this callback: the values in force.
+    ROS_WARN_STREAM("physics_mapper: refused the reconfiguration " << joined(changed) << ": " << error << "; kept "
+                                                                   << joined(changedFields(config, current)));
     toConfig(parameters_, &config);
     return;
+  }
+  for (const std::string& warning : possiblyClamped(current, config))
+  {
+    ROS_WARN_STREAM("physics_mapper: reconfiguration: " << warning);
+  }
+  if (!changed.empty())
+  {
+    ROS_INFO_STREAM("physics_mapper: reconfigured " << joined(changed));
   }
   parameters_ = candidate;
   if (worker_.busy())
