@@ -144,6 +144,7 @@ add_library(${PROJECT_NAME}_ros SHARED
   src/ros/parameters.cpp
   src/ros/rate_limiter.cpp
   src/ros/search_worker.cpp
+  src/ros/stamp_synchroniser.cpp
   src/ros/scene_assembler.cpp
   src/ros/scene_converter.cpp
 )
@@ -209,6 +210,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/node_threads.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/node_startup.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/reconfigure.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/sync_stamp.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests (issue 4)
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).

@@ -53,6 +53,31 @@ transform_timeout_sec: 0.1
 # rate" diagnostic warns below 90 % of it and errors when nothing arrived; 0 means no rate
 # check (and no such diagnostic). Default: 0.0.
 expected_input_rate_hz: 0.0
+# When topic input is searched: latest (every input, at most max_rate_hz, the latest wins) or
+# stamp (once every topic of object_topics has delivered for one perception stamp, within
+# sync_slop_sec: one search per perception cycle; the choice for multi-topic perception).
+# Default: latest.
+sync: latest
+# sync: stamp only: how far apart the stamps of one cycle may be (s), in [0, 10]. Default: 0.05.
+sync_slop_sec: 0.05
+
+# --- Output ---
+# Hysteresis: when a valid configuration the search tested puts every object within
+# prefer_previous_distance_m of its previous selected pose (m, position plus 0.1 m per radian of
+# rotation), with jitter at most prefer_previous_jitter_margin_m (m) above and p(C) at least
+# prefer_previous_probability_ratio times that of the policy's choice, keep the closest such
+# configuration instead. Defaults: false, 0.02, 0.01, 0.1.
+prefer_previous: false
+prefer_previous_distance_m: 0.02
+prefer_previous_jitter_margin_m: 0.01
+prefer_previous_probability_ratio: 0.1
+# The selected object frames are republished on tf at this rate (Hz), so that listeners
+# started later (rviz) see them; 0 sends them once per search. In [0, 1000]. Default: 10.0.
+tf_rate_hz: 10.0
+# Topic results on ~result carry the search trace (one entry per configuration tested; 10000
+# make a result of about 0.9 MB). Service replies carry it when the request asks
+# (return_trace). Default: false.
+publish_trace: false
 
 # --- Object models ---
 # name -> {mass (kg, > 0), friction (>= 0), color [r, g, b, a] in [0, 1], primitives: list of

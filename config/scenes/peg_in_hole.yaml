@@ -14,6 +14,9 @@
 # Per-object hypothesis topics (physics_mapper/ObjectHypotheses).
 object_topics:
   - /perception/peg
+# One search per perception cycle: the simulated perception stamps every object of a cycle
+# alike (README, "Synchronised input").
+sync: stamp
 # The block with the hole is static (it never moves).
 static_world:
   - {id: hole_block, model: square_hole_block, pose: {position: [0.0, 0.0, 0.0]}}

@@ -19,6 +19,9 @@ object_topics:
   - /perception/cube_left
   - /perception/cube_right
   - /perception/cube_top
+# One search per perception cycle: the simulated perception stamps every object of a cycle
+# alike (README, "Synchronised input").
+sync: stamp
 # No static objects besides the ground plane of default.yaml.
 static_world: []
 

@@ -16,6 +16,9 @@
 # Per-object hypothesis topics (physics_mapper/ObjectHypotheses).
 object_topics:
   - /perception/sphere
+# One search per perception cycle: the simulated perception stamps every object of a cycle
+# alike (README, "Synchronised input").
+sync: stamp
 # The groove is static.
 static_world:
   - {id: groove, model: v_groove, pose: {position: [0.0, 0.0, 0.047767]}}

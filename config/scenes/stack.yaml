@@ -18,6 +18,9 @@ object_topics:
   - /perception/cube_bottom
   - /perception/cube_middle
   - /perception/cube_top
+# One search per perception cycle: the simulated perception stamps every object of a cycle
+# alike (README, "Synchronised input").
+sync: stamp
 # No static objects besides the ground plane of default.yaml.
 static_world: []
 

@@ -24,6 +24,9 @@ object_topics:
   - /perception/crate
   - /perception/box_on_crate
   - /perception/ball_floor
+# One search per perception cycle: the simulated perception stamps every object of a cycle
+# alike (README, "Synchronised input").
+sync: stamp
 # The table is static: inline primitives in its frame (at the floor under its centre).
 static_world:
   - id: table

@@ -245,9 +245,15 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
                                                });
 
   scene_sub_ = private_nh_.subscribe(names::kSceneHypotheses, kSceneQueueSize, &MapperNode::onSceneHypotheses, this);
+  if (p.sync == "stamp")
+  {
+    synchroniser_.reset(new StampSynchroniser(p.object_topics, p.sync_slop_sec));
+  }
   for (const std::string& topic : p.object_topics)
   {
-    object_subs_.push_back(nh_.subscribe(topic, kObjectQueueSize, &MapperNode::onObjectHypotheses, this));
+    object_subs_.push_back(nh_.subscribe<ObjectHypotheses>(topic, kObjectQueueSize,
+                                                           [this, topic](const ObjectHypotheses::ConstPtr& msg)
+                                                           { onObjectHypotheses(msg, topic); }));
   }
   // The service on a queue and threads of its own: its searches block neither the topic
   // callbacks nor dynamic_reconfigure, and a second call is answered during a first one.
@@ -361,7 +367,7 @@ void MapperNode::onSceneHypotheses(const SceneHypotheses::ConstPtr& msg)
   }
 }
 
-void MapperNode::onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg)
+void MapperNode::onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg, const std::string& topic)
 {
   try
   {
@@ -378,18 +384,36 @@ void MapperNode::onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg)
       trial = assembler_;
     }
     trial.addObject(*msg, receipt);
-    if (!acceptInput(&trial, msg->header, what))
+    const bool accepted = acceptInput(&trial, msg->header, what);
+    if (accepted)
+    {
+      bool jumped = false;
+      {
+        std::lock_guard<std::mutex> lock(state_mutex_);
+        jumped = assembler_.addObject(*msg, receipt);
+      }
+      if (jumped)
+      {
+        onTimeJump(what);
+      }
+    }
+    if (synchroniser_)
+    {
+      // A rejected array still counts as its topic's delivery for the cycle (the object's
+      // previous array stays): one faulty estimator must not stop every search.
+      bool complete = false;
+      {
+        std::lock_guard<std::mutex> lock(state_mutex_);
+        complete = synchroniser_->add(topic, msg->header.stamp.isZero() ? receipt : msg->header.stamp);
+      }
+      if (!complete)
+      {
+        return;
+      }
+    }
+    else if (!accepted)
     {
       return;
-    }
-    bool jumped = false;
-    {
-      std::lock_guard<std::mutex> lock(state_mutex_);
-      jumped = assembler_.addObject(*msg, receipt);
-    }
-    if (jumped)
-    {
-      onTimeJump(what);
     }
     scheduleSearch();
   }
@@ -438,6 +462,10 @@ void MapperNode::onTimeJump(const std::string& what)
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     last_tf_.clear();
+    if (synchroniser_)
+    {
+      synchroniser_->reset();
+    }
   }
   ROS_WARN_STREAM("physics_mapper: the clock jumped back by more than "
                   << SceneAssembler::kTimeJumpSec << " s at the " << what
@@ -768,6 +796,22 @@ void MapperNode::diagnoseInput(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.add("clock jumps back (stored input cleared)", assembler_.timeJumps());
   status.add("objects assembled", assembler_.size());
   status.add("service calls", counters_.service_calls);
+  if (synchroniser_)
+  {
+    std::string waiting;
+    for (const std::string& topic : synchroniser_->waitingFor())
+    {
+      waiting += (waiting.empty() ? "" : ", ") + topic;
+    }
+    status.add("sync", "stamp");
+    status.add("perception cycles complete", synchroniser_->cycles());
+    status.add("messages given up (their cycle was overtaken)", synchroniser_->givenUp());
+    status.add("waiting for topics", waiting);
+  }
+  else
+  {
+    status.add("sync", "latest");
+  }
 }
 
 void MapperNode::diagnoseSearch(diagnostic_updater::DiagnosticStatusWrapper& status)

@@ -487,6 +487,31 @@ std::string NodeParameters::validate(const std::string& ns) const
     error << ns << "expected_input_rate_hz is " << expected_input_rate_hz << ": must be in [0, "
           << kMaxExpectedInputRateHz << "] (0: no rate check)";
   }
+  else if (sync != "latest" && sync != "stamp")
+  {
+    error << ns << "sync is '" << sync << "': must be latest or stamp";
+  }
+  else if (!(sync_slop_sec >= 0.0 && sync_slop_sec <= 10.0))
+  {
+    error << ns << "sync_slop_sec is " << sync_slop_sec << ": must be in [0, 10] s";
+  }
+  else if (!(prefer_previous_distance_m >= 0.0 && prefer_previous_distance_m <= 10.0))
+  {
+    error << ns << "prefer_previous_distance_m is " << prefer_previous_distance_m << ": must be in [0, 10] m";
+  }
+  else if (!(prefer_previous_jitter_margin_m >= 0.0 && std::isfinite(prefer_previous_jitter_margin_m)))
+  {
+    error << ns << "prefer_previous_jitter_margin_m is " << prefer_previous_jitter_margin_m << ": must be >= 0 m";
+  }
+  else if (!(prefer_previous_probability_ratio >= 0.0 && prefer_previous_probability_ratio <= 1.0))
+  {
+    error << ns << "prefer_previous_probability_ratio is " << prefer_previous_probability_ratio
+          << ": must be in [0, 1]";
+  }
+  else if (!(tf_rate_hz >= 0.0 && tf_rate_hz <= 1000.0))
+  {
+    error << ns << "tf_rate_hz is " << tf_rate_hz << ": must be in [0, 1000] Hz (0: once per search)";
+  }
   if (!error.str().empty())
   {
     return error.str();
@@ -594,6 +619,22 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
     p.transform_timeout_sec = toNumber(value, ns + "transform_timeout_sec");
   if (get("expected_input_rate_hz"))
     p.expected_input_rate_hz = toNumber(value, ns + "expected_input_rate_hz");
+  if (get("sync"))
+    p.sync = toString(value, ns + "sync");
+  if (get("sync_slop_sec"))
+    p.sync_slop_sec = toNumber(value, ns + "sync_slop_sec");
+  if (get("prefer_previous"))
+    p.prefer_previous = toBool(value, ns + "prefer_previous");
+  if (get("prefer_previous_distance_m"))
+    p.prefer_previous_distance_m = toNumber(value, ns + "prefer_previous_distance_m");
+  if (get("prefer_previous_jitter_margin_m"))
+    p.prefer_previous_jitter_margin_m = toNumber(value, ns + "prefer_previous_jitter_margin_m");
+  if (get("prefer_previous_probability_ratio"))
+    p.prefer_previous_probability_ratio = toNumber(value, ns + "prefer_previous_probability_ratio");
+  if (get("tf_rate_hz"))
+    p.tf_rate_hz = toNumber(value, ns + "tf_rate_hz");
+  if (get("publish_trace"))
+    p.publish_trace = toBool(value, ns + "publish_trace");
   if (get("object_topics"))
   {
     if (value.getType() != XmlRpcValue::TypeArray)

@@ -37,6 +37,7 @@
 #include "physics_mapper/ros/rate_limiter.h"
 #include "physics_mapper/ros/scene_assembler.h"
 #include "physics_mapper/ros/search_worker.h"
+#include "physics_mapper/ros/stamp_synchroniser.h"
 
 namespace physics_mapper
 {
@@ -125,7 +126,8 @@ class MapperNode
   };
 
   void onSceneHypotheses(const SceneHypotheses::ConstPtr& msg);
-  void onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg);
+  /** @param topic the object_topics entry it came on (for `sync: stamp`) */
+  void onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg, const std::string& topic);
   /**
    * @brief Checks a topic input before it is stored: `trial` is a copy of the assembler with the
    * input added, and its assembled scene must pass the same checks as a search (SceneConverter,
@@ -206,6 +208,8 @@ class MapperNode
   std::map<std::string, SentTransform> last_tf_;
 
   SceneAssembler assembler_;
+  /** `sync: stamp` only: when the object topics have delivered one perception cycle. */
+  std::unique_ptr<StampSynchroniser> synchroniser_;
   RateLimiter rate_limiter_;
   ros::Timer deferred_timer_;
 

@@ -79,6 +79,27 @@ struct NodeParameters
   /** Rate at which topic input should arrive (Hz), in [0, kMaxExpectedInputRateHz]: the
    *  "input rate" diagnostic warns below 90 % of it. 0: no rate check (and no such task). */
   double expected_input_rate_hz = 0.0;
+  /** When topic input is searched: "latest" (every input, rate-limited, the latest wins) or
+   *  "stamp" (once every object_topics topic has delivered for one perception stamp). */
+  std::string sync = "latest";
+  /** `sync: stamp`: stamps of one cycle may differ by this much (s), in [0, 10]. */
+  double sync_slop_sec = 0.05;
+  /** Hysteresis (SelectionHysteresis): keep the previous selection's poses when a valid
+   *  configuration tested has them, within the margins below. */
+  bool prefer_previous = false;
+  /** Largest pose distance of an object from its previous selected pose (m, position plus
+   *  0.1 m per radian), in [0, 10]. */
+  double prefer_previous_distance_m = 0.02;
+  /** The kept configuration's jitter may exceed the policy's choice by this much (m), >= 0. */
+  double prefer_previous_jitter_margin_m = 0.01;
+  /** The kept configuration's p(C) must be at least this fraction of the choice's, in [0, 1]. */
+  double prefer_previous_probability_ratio = 0.1;
+  /** The selected frames are republished at this rate (Hz) with their stamp moved on, so that
+   *  late listeners see them; 0: sent once per search. In [0, 1000]. */
+  double tf_rate_hz = 10.0;
+  /** Topic results carry the search trace on ~result (it can be large); service replies carry
+   *  it when the request asks. */
+  bool publish_trace = false;
   ModelLibrary object_models;
   /** The configured static objects, in world_frame. */
   std::vector<core::StaticObject> static_world;
