@@ -145,6 +145,8 @@ add_library(${PROJECT_NAME}_ros SHARED
   src/ros/marker_builder.cpp
   src/ros/parameters.cpp
   src/ros/rate_limiter.cpp
+  src/ros/search_worker.cpp
+  src/ros/stamp_synchroniser.cpp
   src/ros/scene_assembler.cpp
   src/ros/scene_converter.cpp
 )
@@ -210,6 +212,10 @@ if(CATKIN_ENABLE_TESTING)
   # physics_mapper.launch keeps an overlay's world_frame unless its argument is given.
   add_rostest(test/ros/world_frame_overlay.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/world_frame_argument.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node_threads.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node_startup.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/reconfigure.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/sync_stamp.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests (issue 4)
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).
