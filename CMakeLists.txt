@@ -21,6 +21,7 @@ find_package(catkin REQUIRED COMPONENTS
   std_msgs
   tf2
   tf2_eigen
+  tf2_msgs
   tf2_ros
   visualization_msgs
 )
@@ -50,7 +51,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime roscpp shape_msgs
-                 std_msgs tf2 tf2_eigen tf2_ros visualization_msgs
+                 std_msgs tf2 tf2_eigen tf2_msgs tf2_ros visualization_msgs
   DEPENDS EIGEN3 ODE
 )
 
@@ -139,12 +140,16 @@ target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core)
 # ---------------------------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_ros SHARED
   src/ros/conversions.cpp
+  src/ros/drop_counter.cpp
+  src/ros/input_gate.cpp
+  src/ros/input_transform_listener.cpp
   src/ros/mapper_node.cpp
   src/ros/marker_builder.cpp
   src/ros/parameters.cpp
   src/ros/rate_limiter.cpp
   src/ros/scene_assembler.cpp
   src/ros/scene_converter.cpp
+  src/ros/sent_transforms.cpp
 )
 target_include_directories(${PROJECT_NAME}_ros PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -205,6 +210,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/bad_inputs.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/report_scenes.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/topics.test DEPENDENCIES ${PROJECT_NAME}_node)
+  # Reliability: inputs that crashed the node or poisoned later searches, memory per new id,
+  # looped fast replay, and a short seeded fuzzer run.
+  add_rostest(test/ros/bad_inputs_topics.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/memory_fresh_ids.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/replay_loop.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests (issue 4)
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).

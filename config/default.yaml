@@ -53,6 +53,16 @@ transform_timeout_sec: 0.1
 # rate" diagnostic warns below 90 % of it and errors when nothing arrived; 0 means no rate
 # check (and no such diagnostic). Default: 0.0.
 expected_input_rate_hz: 0.0
+# A topic input stamped more than this ahead of the node's clock (s) is rejected when it
+# arrives (counted and reported): as the newest input it would make every real object stale.
+# In [0, 3600]. Default: 1.0.
+max_stamp_lead_sec: 1.0
+# The node forgets its tf bookkeeping of an object frame absent from every result for this long
+# (s), so that memory does not grow with each new object id. In [10, 1e9]. Default: 60.0.
+forget_frames_after_sec: 60.0
+# Subscriber queue length of each object topic, in [1, 10000]; messages lost before the node
+# read them are counted in the diagnostics (header.seq gaps). Default: 5.
+object_queue_size: 5
 
 # --- Object models ---
 # name -> {mass (kg, > 0), friction (>= 0), color [r, g, b, a] in [0, 1], primitives: list of

@@ -19,6 +19,9 @@ int32[] selected
 int32[] selected_ranks
 # p(C) of the selection.
 float64 probability
+# Natural log of p(C), finite where p(C) over- or underflows a double (probabilities of 1e300
+# give probability = inf, of 1e-300 give 0); -inf when nothing is selected.
+float64 log_probability
 # Total jitter (m) of the selection, and per object.
 float64 jitter
 float64[] object_jitter

@@ -7,6 +7,8 @@ uint8 UNSTABLE=3
 int32[] ranks
 # p(C): product of the hypotheses' probabilities.
 float64 probability
+# Natural log of p(C), finite where p(C) over- or underflows a double.
+float64 log_probability
 uint8 outcome
 # Total jitter (m) when the stability test ran, else 0.
 float64 jitter

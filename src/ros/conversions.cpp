@@ -1,6 +1,8 @@
 #include "physics_mapper/ros/conversions.h"
 
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -55,6 +57,97 @@ std::string formatNumber(double value)
   std::ostringstream out;
   out << value;
   return out.str();
+}
+
+bool stampIsValid(const ros::Time& stamp)
+{
+  return stamp.sec <= kMaxStampSec && stamp.nsec < 1000000000U;
+}
+
+void checkStamp(const ros::Time& stamp, const std::string& object, const std::string& field)
+{
+  if (stampIsValid(stamp))
+  {
+    return;
+  }
+  std::ostringstream out;
+  out << "is " << stamp.sec << " s " << stamp.nsec << " ns: must have sec <= " << kMaxStampSec
+      << " (tf2 cannot hold stamps near the end of ROS time, 2^32 s) and nsec < 1000000000";
+  throw InputError(object, -1, field, out.str());
+}
+
+ros::Time resultStamp(const ros::Time& input)
+{
+  return input.isZero() || !stampIsValid(input) ? ros::Time::now() : input;
+}
+
+std::string printable(const std::string& text)
+{
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text)
+  {
+    const unsigned char byte = static_cast<unsigned char>(c);
+    if (byte < 0x20 || byte == 0x7f)
+    {
+      char escaped[5];
+      std::snprintf(escaped, sizeof(escaped), "\\x%02x", byte);
+      out += escaped;
+    }
+    else
+    {
+      out += c;
+    }
+  }
+  return out;
+}
+
+void checkPrintable(const std::string& id, const std::string& object, const std::string& field)
+{
+  for (std::size_t k = 0; k < id.size(); ++k)
+  {
+    const unsigned char byte = static_cast<unsigned char>(id[k]);
+    if (byte < 0x20 || byte == 0x7f)
+    {
+      throw InputError(object, -1, field,
+                       "is '" + printable(id) + "': it contains a control character (byte " + std::to_string(k) +
+                           "); ids and frame ids name tf frames and must be printable");
+    }
+  }
+}
+
+double logProbability(const core::Scene& scene, const std::vector<int>& selected, bool normalise)
+{
+  if (selected.empty() || selected.size() != scene.objects.size())
+  {
+    return -std::numeric_limits<double>::infinity();
+  }
+  double log_p = 0.0;
+  for (std::size_t i = 0; i < selected.size(); ++i)
+  {
+    const std::vector<core::Hypothesis>& h = scene.objects[i].hypotheses;
+    if (selected[i] < 0 || static_cast<std::size_t>(selected[i]) >= h.size())
+    {
+      return -std::numeric_limits<double>::infinity();
+    }
+    log_p += std::log(h[selected[i]].probability);
+    if (normalise)
+    {
+      // log(sum) without overflow: factor out the largest probability.
+      double largest = 0.0;
+      for (const core::Hypothesis& x : h)
+      {
+        largest = std::max(largest, x.probability);
+      }
+      double scaled_sum = 0.0;
+      for (const core::Hypothesis& x : h)
+      {
+        scaled_sum += x.probability / largest;
+      }
+      log_p -= std::log(largest) + std::log(scaled_sum);
+    }
+  }
+  return log_p;
 }
 
 core::Pose fromMsg(const geometry_msgs::Pose& msg)
@@ -214,6 +307,7 @@ SearchNode toMsg(const core::TraceEntry& entry)
   SearchNode msg;
   msg.ranks.assign(entry.ranks.begin(), entry.ranks.end());
   msg.probability = entry.probability;
+  msg.log_probability = entry.log_probability;
   msg.outcome = static_cast<uint8_t>(entry.outcome);
   msg.jitter = entry.jitter;
   msg.expanded = entry.expanded;
@@ -308,6 +402,7 @@ ConfigurationResult failureResult(uint8_t status, const std::string& message, co
   msg.status = status;
   msg.message = message;
   msg.valid = false;
+  msg.log_probability = -std::numeric_limits<double>::infinity();  // p = 0: nothing selected
   return msg;
 }
 

@@ -34,13 +34,6 @@ std::string overridePositive(double value, const char* field, double* target)
   return "";
 }
 
-bool samePose(const geometry_msgs::Pose& a, const geometry_msgs::Pose& b)
-{
-  return a.position.x == b.position.x && a.position.y == b.position.y && a.position.z == b.position.z &&
-         a.orientation.x == b.orientation.x && a.orientation.y == b.orientation.y &&
-         a.orientation.z == b.orientation.z && a.orientation.w == b.orientation.w;
-}
-
 void toConfig(const NodeParameters& p, PhysicsMapperConfig* config)
 {
   config->probability_threshold = p.search.probability_threshold;
@@ -157,12 +150,26 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
   diagnostics_.add("input", this, &MapperNode::diagnoseInput);
   diagnostics_.add("search", this, &MapperNode::diagnoseSearch);
   diagnostics_timer_ = private_nh_.createTimer(ros::Duration(kDiagnosticsPollSec),
-                                               [this](const ros::TimerEvent&) { diagnostics_.update(); });
+                                               [this](const ros::TimerEvent&)
+                                               {
+                                                 // update() waits for a time set before a clock
+                                                 // jump back (looped replay): publish now instead.
+                                                 const ros::Time now = ros::Time::now();
+                                                 if (now < last_diagnostics_poll_)
+                                                   diagnostics_.force_update();
+                                                 else
+                                                   diagnostics_.update();
+                                                 last_diagnostics_poll_ = now;
+                                               });
 
-  scene_sub_ = private_nh_.subscribe(names::kSceneHypotheses, kSceneQueueSize, &MapperNode::onSceneHypotheses, this);
+  scene_sub_ = subscribeCountingDrops<SceneHypotheses>(
+      private_nh_, names::kSceneHypotheses, kSceneQueueSize,
+      [this](const SceneHypotheses::ConstPtr& msg) { onSceneHypotheses(msg); }, &drops_);
   for (const std::string& topic : p.object_topics)
   {
-    object_subs_.push_back(nh_.subscribe(topic, kObjectQueueSize, &MapperNode::onObjectHypotheses, this));
+    object_subs_.push_back(subscribeCountingDrops<ObjectHypotheses>(
+        nh_, topic, p.object_queue_size, [this](const ObjectHypotheses::ConstPtr& msg) { onObjectHypotheses(msg); },
+        &drops_));
   }
   validate_service_ =
       private_nh_.advertiseService(names::kValidateConfiguration, &MapperNode::onValidateConfiguration, this);
@@ -205,13 +212,24 @@ void MapperNode::onSceneHypotheses(const SceneHypotheses::ConstPtr& msg)
     }
     ++counters_.inputs;
     const ros::Time receipt = ros::Time::now();
+    SceneHypotheses scene = *msg;
+    std::vector<InputGate::Rejection> rejections;
+    const bool admitted = inputGate(parameters()).checkScene(&scene, receipt, &rejections);
+    for (const InputGate::Rejection& rejection : rejections)
+    {
+      reportRejection(rejection, msg->header);
+    }
+    if (!admitted)
+    {
+      return;
+    }
     SceneAssembler trial = assembler_;
-    trial.addScene(*msg, receipt);
+    trial.addScene(scene, receipt);
     if (!acceptInput(&trial, msg->header, "scene_hypotheses"))
     {
       return;
     }
-    if (assembler_.addScene(*msg, receipt))
+    if (assembler_.addScene(scene, receipt))
     {
       onTimeJump("scene_hypotheses");
     }
@@ -234,7 +252,13 @@ void MapperNode::onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg)
     }
     ++counters_.inputs;
     const ros::Time receipt = ros::Time::now();
-    const std::string what = "hypotheses of '" + msg->object_id + "'";
+    const std::string what = "hypotheses of '" + printable(msg->object_id) + "'";
+    InputGate::Rejection rejection;
+    if (!inputGate(parameters()).checkObject(*msg, receipt, &rejection))
+    {
+      reportRejection(rejection, msg->header);
+      return;
+    }
     SceneAssembler trial = assembler_;
     trial.addObject(*msg, receipt);
     if (!acceptInput(&trial, msg->header, what))
@@ -251,6 +275,33 @@ void MapperNode::onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg)
   {
     ROS_ERROR_STREAM_THROTTLE(2.0, "physics_mapper: object hypotheses input: " << error.what());
   }
+}
+
+InputGate MapperNode::inputGate(const NodeParameters& p) const
+{
+  const std::string world_frame = p.world_frame;
+  return InputGate(p,
+                   [this, world_frame](const std::string& frame)
+                   {
+                     std::string error;
+                     // Without waiting: is a path to world_frame known at all?
+                     if (tf_buffer_.tf2::BufferCore::canTransform(world_frame, frame, ros::Time(0), &error))
+                     {
+                       return std::string();
+                     }
+                     return error.empty() ? std::string("unknown frame") : error;
+                   });
+}
+
+void MapperNode::reportRejection(const InputGate::Rejection& rejection, const std_msgs::Header& input)
+{
+  ++counters_.rejected_on_arrival;
+  const std::string message = "rejected on arrival (not stored; the previous input is kept): " + rejection.message;
+  ROS_WARN_STREAM_THROTTLE(2.0, "physics_mapper: " << message);
+  std_msgs::Header header;
+  header.frame_id = parameters().world_frame;
+  header.stamp = resultStamp(input.stamp);
+  report(failureResult(rejection.status, message, header));
 }
 
 bool MapperNode::acceptInput(SceneAssembler* trial, const std_msgs::Header& input, const std::string& what)
@@ -278,7 +329,7 @@ bool MapperNode::acceptInput(SceneAssembler* trial, const std_msgs::Header& inpu
     ROS_WARN_STREAM_THROTTLE(2.0, "physics_mapper: " << message);
     std_msgs::Header header;
     header.frame_id = p.world_frame;
-    header.stamp = input.stamp.isZero() ? ros::Time::now() : input.stamp;
+    header.stamp = resultStamp(input.stamp);
     report(failureResult(ConfigurationResult::INVALID_INPUT, message, header));
     return false;
   }
@@ -287,6 +338,7 @@ bool MapperNode::acceptInput(SceneAssembler* trial, const std_msgs::Header& inpu
 void MapperNode::onTimeJump(const std::string& what)
 {
   last_tf_.clear();
+  diagnostics_.force_update();
   ROS_WARN_STREAM("physics_mapper: the clock jumped back by more than "
                   << SceneAssembler::kTimeJumpSec << " s at the " << what
                   << " (rosbag play --loop, a restarted simulation?): forgot every stored hypothesis array and "
@@ -361,7 +413,7 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
   NodeParameters p = parameters();
   std_msgs::Header header;
   header.frame_id = p.world_frame;
-  header.stamp = request.scene.header.stamp.isZero() ? ros::Time::now() : request.scene.header.stamp;
+  header.stamp = resultStamp(request.scene.header.stamp);
   try
   {
     const std::string error = applyOverrides(request, &p);
@@ -449,7 +501,7 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
 {
   std_msgs::Header header;
   header.frame_id = p.world_frame;
-  header.stamp = msg.header.stamp.isZero() ? ros::Time::now() : msg.header.stamp;
+  header.stamp = resultStamp(msg.header.stamp);
   ConfigurationResult result;
   try
   {
@@ -462,6 +514,7 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     const core::SearchResult found = search.run();
     ++counters_.searches;
     result = toMsg(found, SceneConverter::objectIds(msg), header);
+    result.log_probability = logProbability(scene, found.selected, p.search.normalise_probabilities);
     publishMap(scene, found, result);
   }
   catch (const TransformError& error)
@@ -486,28 +539,15 @@ void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& 
   hypothesis_markers_pub_.publish(markers.hypothesisMarkers(scene, found, msg.header.stamp));
 
   std::vector<geometry_msgs::TransformStamped> transforms;
+  const ros::Time now = ros::Time::now();
+  last_tf_.forget(now, parameters().forget_frames_after_sec);
   for (std::size_t i = 0; i < msg.object_ids.size() && i < msg.poses.size(); ++i)
   {
-    const geometry_msgs::Pose& pose = msg.poses[i];
-    ros::Time stamp = msg.header.stamp;
-    SentTransform& last = last_tf_[msg.object_ids[i]];
-    // A stamp already sent (a second search of the same input stamp, e.g. the assembled scene
-    // when only an older object changed) would be dropped by tf2 as TF_REPEATED_DATA, leaving
-    // the frame at the old pose: the same pose needs nothing, a new one goes out a step later.
-    if (!last.sent_stamp.isZero() && stamp >= last.input_stamp && stamp <= last.sent_stamp)
+    ros::Time stamp;
+    if (!last_tf_.next(msg.object_ids[i], msg.header.stamp, msg.poses[i], now, &stamp))
     {
-      if (samePose(pose, last.pose))
-      {
-        continue;
-      }
-      stamp = last.sent_stamp + ros::Duration(0, kRepeatedStampStepNsec);
+      continue;
     }
-    else
-    {
-      last.input_stamp = stamp;
-    }
-    last.sent_stamp = stamp;
-    last.pose = pose;
     geometry_msgs::TransformStamped transform;
     transform.header = msg.header;
     transform.header.stamp = stamp;
@@ -530,6 +570,11 @@ void MapperNode::diagnoseInput(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.add("inputs received", counters_.inputs);
   status.add("inputs skipped (superseded, latest wins)", rate_limiter_.skipped());
   status.add("inputs rejected (bad values)", counters_.rejected_inputs);
+  status.add("objects rejected on arrival (unknown frame, stamp ahead)", counters_.rejected_on_arrival);
+  status.add("messages lost before read (header.seq gaps)", drops_.dropped());
+  status.add("transforms dropped (stamps tf2 cannot hold)", tf_listener_.dropped());
+  status.add("object frames remembered", last_tf_.size());
+  status.add("clock resets of the rate limiter", rate_limiter_.clockResets());
   status.add("hypothesis arrays dropped as stale", counters_.dropped_stale);
   status.add("clock jumps back (stored input cleared)", assembler_.timeJumps());
   status.add("objects assembled", assembler_.size());

@@ -487,6 +487,19 @@ std::string NodeParameters::validate(const std::string& ns) const
     error << ns << "expected_input_rate_hz is " << expected_input_rate_hz << ": must be in [0, "
           << kMaxExpectedInputRateHz << "] (0: no rate check)";
   }
+  else if (!(max_stamp_lead_sec >= 0.0 && max_stamp_lead_sec <= kMaxStampLeadSec))
+  {
+    error << ns << "max_stamp_lead_sec is " << max_stamp_lead_sec << ": must be in [0, " << kMaxStampLeadSec << "]";
+  }
+  else if (!(forget_frames_after_sec >= kMinForgetFramesAfterSec && forget_frames_after_sec <= 1e9))
+  {
+    error << ns << "forget_frames_after_sec is " << forget_frames_after_sec << ": must be in ["
+          << kMinForgetFramesAfterSec << ", 1e9]";
+  }
+  else if (!(object_queue_size >= 1 && object_queue_size <= kMaxObjectQueueSize))
+  {
+    error << ns << "object_queue_size is " << object_queue_size << ": must be in [1, " << kMaxObjectQueueSize << "]";
+  }
   if (!error.str().empty())
   {
     return error.str();
@@ -594,6 +607,12 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
     p.transform_timeout_sec = toNumber(value, ns + "transform_timeout_sec");
   if (get("expected_input_rate_hz"))
     p.expected_input_rate_hz = toNumber(value, ns + "expected_input_rate_hz");
+  if (get("max_stamp_lead_sec"))
+    p.max_stamp_lead_sec = toNumber(value, ns + "max_stamp_lead_sec");
+  if (get("forget_frames_after_sec"))
+    p.forget_frames_after_sec = toNumber(value, ns + "forget_frames_after_sec");
+  if (get("object_queue_size"))
+    p.object_queue_size = toInt(value, ns + "object_queue_size");
   if (get("object_topics"))
   {
     if (value.getType() != XmlRpcValue::TypeArray)

@@ -23,6 +23,7 @@ void checkFrameId(const std::string& frame, const std::string& object, const std
   {
     throw InputError(object, -1, field, "is empty: the frame of the poses is needed");
   }
+  checkPrintable(frame, object, field);
   if (frame[0] == '/')
   {
     throw InputError(object, -1, field, "is '" + frame + "': tf2 frame ids must not start with '/'");
@@ -34,7 +35,7 @@ std::string knownModels(const ModelLibrary& models)
   std::string list;
   for (const auto& entry : models)
   {
-    list += (list.empty() ? "" : ", ") + entry.first;
+    list += (list.empty() ? "" : ", ") + printable(entry.first);
   }
   return list.empty() ? "none configured" : "known: " + list;
 }
@@ -56,16 +57,21 @@ const core::ObjectModel* modelOrShapes(const ModelLibrary& models, const std::st
   }
   if (has_shapes)
   {
-    throw InputError(name, -1, "shapes", "is given together with model '" + model + "': give one of them");
+    throw InputError(name, -1, "shapes", "is given together with model '" + printable(model) + "': give one of them");
   }
   const auto found = models.find(model);
   if (found == models.end())
   {
-    throw InputError(name, -1, "model", "'" + model + "' is unknown (" + knownModels(models) + ")");
+    throw InputError(name, -1, "model", "'" + printable(model) + "' is unknown (" + knownModels(models) + ")");
   }
   return &found->second;
 }
 }  // namespace
+
+std::string SceneConverter::objectName(const ObjectHypotheses& msg, std::size_t index)
+{
+  return msg.object_id.empty() ? "objects[" + std::to_string(index) + "]" : printable(msg.object_id);
+}
 
 SceneConverter::SceneConverter(const ModelLibrary& models, const core::StaticWorld& configured_world,
                                const std::string& world_frame)
@@ -109,6 +115,12 @@ core::Scene SceneConverter::convert(const SceneHypotheses& msg, const TransformL
                      "has " + std::to_string(msg.objects.size()) + " objects, at most " +
                          std::to_string(InputCheck::kMaxObjects) + " allowed");
   }
+  // Stamps first: one tf2 cannot hold would abort every tf2 listener of the published result.
+  checkStamp(msg.header.stamp, "", "scene.header.stamp");
+  for (std::size_t i = 0; i < msg.objects.size(); ++i)
+  {
+    checkStamp(msg.objects[i].header.stamp, objectName(msg.objects[i], i), "header.stamp");
+  }
   core::Scene scene;
   scene.static_world = configured_world_;
 
@@ -119,7 +131,7 @@ core::Scene SceneConverter::convert(const SceneHypotheses& msg, const TransformL
     const auto inserted = first_index.emplace(id, i);
     if (!id.empty() && !inserted.second)
     {
-      throw InputError(id, -1, "object_id",
+      throw InputError(printable(id), -1, "object_id",
                        "is duplicated: objects[" + std::to_string(inserted.first->second) + "] and objects[" +
                            std::to_string(i) + "] have it");
     }
@@ -136,7 +148,10 @@ core::Scene SceneConverter::convert(const SceneHypotheses& msg, const TransformL
     const std::string& frame = msg.objects[i].header.frame_id;
     if (!frame.empty())
     {
-      frames.emplace(frame, "objects[" + std::to_string(i) + "].header.frame_id");
+      // With the id: on topics the scene is assembled from several inputs, whose own order
+      // this index does not show.
+      frames.emplace(frame, "objects[" + std::to_string(i) + "].header.frame_id (object '" +
+                                printable(msg.objects[i].object_id) + "')");
     }
   }
   for (std::size_t i = 0; i < msg.objects.size(); ++i)
@@ -180,11 +195,12 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
 {
   core::SceneObject object;
   object.id = msg.object_id;
-  const std::string name = msg.object_id.empty() ? "objects[" + std::to_string(index) + "]" : msg.object_id;
+  const std::string name = objectName(msg, index);
   if (msg.object_id.empty())
   {
     throw InputError(name, -1, "object_id", "is empty: every object needs a unique id (also its tf frame)");
   }
+  checkPrintable(msg.object_id, name, "object_id");
   if (msg.object_id[0] == '/' || msg.object_id == world_frame_)
   {
     throw InputError(name, -1, "object_id",
@@ -284,11 +300,12 @@ core::StaticObject SceneConverter::convertStatic(const StaticObject& msg, std::s
                                                  const core::Pose& world_from_scene) const
 {
   const std::string field = "static_objects[" + std::to_string(index) + "]";
-  const std::string name = msg.object_id.empty() ? field : msg.object_id;
+  const std::string name = msg.object_id.empty() ? field : printable(msg.object_id);
   if (msg.object_id.empty())
   {
     throw InputError(name, -1, "object_id", "is empty: every static object needs a unique id");
   }
+  checkPrintable(msg.object_id, name, field + ".object_id");
   if (msg.object_id == kGroundId)
   {
     throw InputError(name, -1, field + ".object_id", "is 'ground', which is reserved for the ground plane");

@@ -258,5 +258,62 @@ TEST(Conversions, FailureResult)
   EXPECT_EQ(statusName(ConfigurationResult::NO_VALID_CONFIGURATION), "NO_VALID_CONFIGURATION");
 }
 
+TEST(Conversions, PrintableEscapesControlBytes)
+{
+  EXPECT_EQ(printable("cube_0"), "cube_0");
+  EXPECT_EQ(printable(std::string("a\0b\n\x7f", 5)), "a\\x00b\\x0a\\x7f");
+  EXPECT_EQ(printable("w\xc3\xbcrfel"), "w\xc3\xbcrfel");  // UTF-8 is kept
+  const core::InputError error = inputErrorOf([] { checkPrintable(std::string("x\0y", 3), "x", "object_id"); });
+  EXPECT_EQ(error.field(), "object_id");
+  EXPECT_NE(std::string(error.what()).find("x\\x00y"), std::string::npos) << error.what();
+  EXPECT_NO_THROW(checkPrintable("cube_0", "cube_0", "object_id"));
+}
+
+TEST(Conversions, StampsTf2CanHold)
+{
+  EXPECT_TRUE(stampIsValid(ros::Time(kMaxStampSec, 999999999U)));
+  EXPECT_FALSE(stampIsValid(ros::Time(4294967295U, 0)));
+  ros::Time bad_nsec;
+  bad_nsec.sec = 10;
+  bad_nsec.nsec = 1000000000U;  // as deserialised, not normalised
+  EXPECT_FALSE(stampIsValid(bad_nsec));
+  EXPECT_EQ(inputErrorOf([] { checkStamp(ros::Time(4294967295U, 0), "", "scene.header.stamp"); }).field(),
+            "scene.header.stamp");
+}
+
+TEST(Conversions, LogProbabilityWherePOverflowsOrUnderflows)
+{
+  // Probabilities of 1e300 gave probability = inf and 1e-300 gave 0: the log stays finite.
+  core::Scene scene;
+  for (const double p : {1e300, 1e300})
+  {
+    core::SceneObject object;
+    object.hypotheses.emplace_back(core::Pose(), p);
+    object.hypotheses.emplace_back(core::Pose(), 1.0);
+    scene.objects.push_back(object);
+  }
+  EXPECT_NEAR(logProbability(scene, {0, 0}, false), 2 * 300 * std::log(10.0), 1e-9);
+  EXPECT_NEAR(logProbability(scene, {1, 0}, false), 300 * std::log(10.0), 1e-9);
+  // Normalised: 1e300 / (1e300 + 1) = 1 in doubles, so log p = 0; the other one is log(1e-300).
+  EXPECT_NEAR(logProbability(scene, {0, 0}, true), 0.0, 1e-9);
+  EXPECT_NEAR(logProbability(scene, {1, 0}, true), -300 * std::log(10.0), 1e-9);
+  for (core::SceneObject& object : scene.objects)
+  {
+    object.hypotheses[0].probability = 1e-300;
+  }
+  EXPECT_NEAR(logProbability(scene, {0, 0}, false), -600 * std::log(10.0), 1e-9);
+  EXPECT_EQ(logProbability(scene, {}, false), -std::numeric_limits<double>::infinity());
+}
+
+TEST(Conversions, TraceEntriesCarryTheLogProbability)
+{
+  core::TraceEntry entry;
+  entry.probability = 0.0;  // underflowed
+  entry.log_probability = -1381.55;
+  EXPECT_DOUBLE_EQ(toMsg(entry).log_probability, -1381.55);
+  EXPECT_EQ(failureResult(ConfigurationResult::INVALID_INPUT, "x", std_msgs::Header()).log_probability,
+            -std::numeric_limits<double>::infinity());
+}
+
 }  // namespace
 }  // namespace physics_mapper

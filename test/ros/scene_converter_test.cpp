@@ -9,6 +9,7 @@
 
 #include "physics_mapper/core/input_check.h"
 #include "physics_mapper/core/input_error.h"
+#include "physics_mapper/ros/conversions.h"
 
 namespace physics_mapper
 {
@@ -284,6 +285,72 @@ TEST_F(SceneConverterTest, RejectsAStaticObjectNamedGround)
   EXPECT_EQ(e.object(), "ground");
   EXPECT_EQ(e.field(), "static_objects[0].object_id");
   EXPECT_NE(std::string(e.what()).find("reserved"), std::string::npos) << e.what();
+}
+
+TEST_F(SceneConverterTest, RejectsStampsTf2CannotHold)
+{
+  // tf2 throws past 2^32 - 1 s once it adds its cache length; 4294967295 was answered SUCCESS
+  // and then aborted the node's own tf listener.
+  for (const uint32_t sec : {4294967295U, 4294967286U, kMaxStampSec + 1})
+  {
+    SceneHypotheses scene = scene_;
+    scene.header.stamp.sec = sec;
+    const core::InputError error = errorOf(scene);
+    EXPECT_EQ(error.field(), "scene.header.stamp") << sec;
+    EXPECT_NE(std::string(error.what()).find(std::to_string(sec)), std::string::npos) << error.what();
+  }
+  SceneHypotheses scene = scene_;
+  scene.objects[1].header.stamp.sec = 4294967295U;
+  core::InputError error = errorOf(scene);
+  EXPECT_EQ(error.object(), "b");
+  EXPECT_EQ(error.field(), "header.stamp");
+  scene = scene_;
+  scene.objects[0].header.stamp.sec = 100;
+  scene.objects[0].header.stamp.nsec = 4000000000U;  // not normalised by deserialisation
+  error = errorOf(scene);
+  EXPECT_EQ(error.object(), "a");
+  EXPECT_EQ(error.field(), "header.stamp");
+  scene = scene_;
+  scene.header.stamp.sec = kMaxStampSec;  // the last stamp accepted
+  EXPECT_NO_THROW(SceneConverter(models_, world_, "map").convert(scene, cameraLookup()));
+}
+
+TEST_F(SceneConverterTest, IdsWithControlCharactersAreRejectedAndEscaped)
+{
+  // A NUL byte truncated the message at what() (a C string).
+  SceneHypotheses scene = scene_;
+  scene.objects[1].object_id = std::string("cube\0_b", 7);
+  core::InputError error = errorOf(scene);
+  EXPECT_EQ(error.field(), "object_id");
+  std::string message = error.what();
+  EXPECT_EQ(message.find('\0'), std::string::npos);
+  EXPECT_NE(message.find("cube\\x00_b"), std::string::npos) << message;
+  EXPECT_NE(message.find("control character"), std::string::npos) << message;
+
+  scene = scene_;
+  scene.objects[0].header.frame_id = std::string("cam\0era", 7);
+  error = errorOf(scene);
+  EXPECT_EQ(error.field(), "header.frame_id");
+  EXPECT_NE(std::string(error.what()).find("cam\\x00era"), std::string::npos) << error.what();
+
+  scene = scene_;
+  scene.objects[0].model = std::string("cu\0be", 5);
+  message = errorOf(scene).what();
+  EXPECT_NE(message.find("cu\\x00be"), std::string::npos) << message;
+  EXPECT_NE(message.find("is unknown"), std::string::npos) << message;
+
+  scene = scene_;
+  scene.objects[0].object_id = scene.objects[1].object_id = std::string("d\0up", 4);
+  message = errorOf(scene).what();
+  EXPECT_NE(message.find("d\\x00up"), std::string::npos) << message;
+}
+
+TEST_F(SceneConverterTest, FrameOwnersAreNamedByIdAsWellAsIndex)
+{
+  // On topics the assembled order is not the order sent, so the index alone would mislead.
+  scene_.objects[1].header.frame_id = "a";
+  const std::string message = errorOf(scene_).what();
+  EXPECT_NE(message.find("objects[1].header.frame_id (object 'b')"), std::string::npos) << message;
 }
 
 }  // namespace

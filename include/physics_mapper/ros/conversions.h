@@ -10,6 +10,7 @@
 #pragma once
 
 #include <geometry_msgs/Pose.h>
+#include <ros/time.h>
 #include <shape_msgs/SolidPrimitive.h>
 #include <std_msgs/Header.h>
 
@@ -20,12 +21,57 @@
 #include "physics_mapper/SearchNode.h"
 #include "physics_mapper/core/pose.h"
 #include "physics_mapper/core/primitive.h"
+#include "physics_mapper/core/scene.h"
 #include "physics_mapper/core/search_result.h"
 
 namespace physics_mapper
 {
 /** @brief A number as it reads in an error message ("0.005", "1e-06", "nan"). */
 std::string formatNumber(double value);
+
+/**
+ * @brief Latest stamp (s since the epoch) accepted in any input header: 4e9 s (October 2096).
+ * tf2 adds its cache duration (10 s by default, any length in another node) to the stamps it
+ * holds and throws "Time is out of dual 32-bit range" past 2^32 - 1 s (February 2106), in its
+ * listener threads, which aborts the process; the margin of about 9 years covers any cache.
+ */
+constexpr uint32_t kMaxStampSec = 4000000000U;
+
+/**
+ * @brief Checks a header stamp: sec <= kMaxStampSec and nsec < 1e9 (a larger nsec, which
+ * deserialisation does not normalise, overflows ros::Time arithmetic the same way).
+ * @throws core::InputError naming `object` and `field`
+ */
+void checkStamp(const ros::Time& stamp, const std::string& object, const std::string& field);
+
+/** @brief The stamp checkStamp() accepts, as it is; else the zero stamp. */
+bool stampIsValid(const ros::Time& stamp);
+
+/** @brief The stamp a result for an input stamped `input` carries: the input's stamp, or now
+ *  when it is zero or one that checkStamp() rejects (so that no output echoes it). */
+ros::Time resultStamp(const ros::Time& input);
+
+/**
+ * @brief `text` with every control byte (below 0x20, and 0x7f) written as \xNN, so that an id
+ * with a NUL byte neither truncates an error message (std::exception::what() is a C string)
+ * nor breaks a log line.
+ */
+std::string printable(const std::string& text);
+
+/**
+ * @brief Rejects an id or frame id with a control byte: it names a tf frame, and C-string
+ * consumers would truncate it at a NUL (two ids would then collide).
+ * @throws core::InputError naming `object` and `field`, with the id escaped (printable())
+ */
+void checkPrintable(const std::string& id, const std::string& object, const std::string& field);
+
+/**
+ * @brief Natural log of p(C) of the configuration `selected` (hypothesis index as given per
+ * object) of `scene`: the sum of the logs of its hypotheses' probabilities (each divided by its
+ * object's sum when `normalise`), finite where the product p(C) over- or underflows a double
+ * (1e300 x 1e300, or fifty 1e-7). -inf when a factor is 0 or nothing is selected.
+ */
+double logProbability(const core::Scene& scene, const std::vector<int>& selected, bool normalise);
 
 /** @brief tf2's rule: a quaternion whose squared norm differs from 1 by more than this is
  *  rejected; any other is normalised. */

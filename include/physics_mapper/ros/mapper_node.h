@@ -13,7 +13,6 @@
 #include <std_msgs/Header.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
-#include <tf2_ros/transform_listener.h>
 
 #include <boost/thread/recursive_mutex.hpp>
 #include <cstdint>
@@ -30,10 +29,14 @@
 #include "physics_mapper/ValidateConfiguration.h"
 #include "physics_mapper/core/scene.h"
 #include "physics_mapper/core/search_result.h"
+#include "physics_mapper/ros/drop_counter.h"
+#include "physics_mapper/ros/input_gate.h"
+#include "physics_mapper/ros/input_transform_listener.h"
 #include "physics_mapper/ros/marker_builder.h"
 #include "physics_mapper/ros/parameters.h"
 #include "physics_mapper/ros/rate_limiter.h"
 #include "physics_mapper/ros/scene_assembler.h"
+#include "physics_mapper/ros/sent_transforms.h"
 
 namespace physics_mapper
 {
@@ -49,18 +52,11 @@ constexpr char kValidateConfiguration[] = "validate_configuration";
 
 /** @brief Queue of ~scene_hypotheses: a whole scene supersedes the previous one. */
 constexpr uint32_t kSceneQueueSize = 1;
-/** @brief Queue of each object topic: a few arrays per estimator between two callbacks. */
-constexpr uint32_t kObjectQueueSize = 5;
 /** @brief Queue of the latched outputs (~result, the marker arrays): only the latest counts. */
 constexpr uint32_t kOutputQueueSize = 1;
 /** @brief Period of the diagnostics poll (s). Updater::update() publishes once per
  *  ~diagnostic_period (1 s); polling at that same period would skip every other publication. */
 constexpr double kDiagnosticsPollSec = 0.1;
-/** @brief How much later than the last stamp sent a changed pose of a frame goes out on tf when
- *  its result's stamp was sent already (ns). Not 1 ns: tf2's Python binding converts stamps
- *  through a double (to_sec()), which resolves about 0.24 us at today's epoch, so its listeners
- *  would still see a repeated stamp. */
-constexpr int32_t kRepeatedStampStepNsec = 1000;
 /** @brief Throttle of the per-search warning on NO_VALID_CONFIGURATION (s): a scene that has
  *  none gives one per search, several a second. */
 constexpr double kNoValidWarningPeriodSec = 10.0;
@@ -98,6 +94,7 @@ class MapperNode
   {
     std::uint64_t inputs = 0;
     std::uint64_t rejected_inputs = 0;
+    std::uint64_t rejected_on_arrival = 0;  ///< objects (InputGate: unknown frame, stamp ahead)
     std::uint64_t dropped_stale = 0;
     std::uint64_t searches = 0;
     std::uint64_t service_calls = 0;
@@ -115,6 +112,10 @@ class MapperNode
    * replace an object's last good one and block every later search.
    */
   bool acceptInput(SceneAssembler* trial, const std_msgs::Header& input, const std::string& what);
+  /** @brief InputGate for this node's parameters and tf buffer. */
+  InputGate inputGate(const NodeParameters& p) const;
+  /** @brief Counts and publishes a rejected topic input (or object of one) on ~result. */
+  void reportRejection(const InputGate::Rejection& rejection, const std_msgs::Header& input);
   /** @brief After the assembler cleared itself on a clock jump back: forgets the tf stamps. */
   void onTimeJump(const std::string& what);
   /** @brief Latest-wins rate limiting (RateLimiter): search now, or once the period since the
@@ -149,18 +150,11 @@ class MapperNode
   NodeParameters parameters_;
 
   tf2_ros::Buffer tf_buffer_;
-  tf2_ros::TransformListener tf_listener_;
+  InputTransformListener tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
-  /** @brief What was last broadcast for one child frame. */
-  struct SentTransform
-  {
-    ros::Time input_stamp;  ///< the result's stamp that started this run of sends
-    ros::Time sent_stamp;   ///< the stamp last sent (input_stamp, or later by kRepeatedStampStepNsec steps)
-    geometry_msgs::Pose pose;
-  };
-  /** Per child frame. tf2 drops a repeated stamp (TF_REPEATED_DATA), so a changed pose with a
-   *  stamp already sent goes out kRepeatedStampStepNsec after the last one sent. */
-  std::map<std::string, SentTransform> last_tf_;
+  SentTransforms last_tf_;
+  DropCounter drops_;
+  ros::Time last_diagnostics_poll_;
 
   SceneAssembler assembler_;
   RateLimiter rate_limiter_;

@@ -32,6 +32,14 @@ constexpr char kGroundId[] = "ground";
 /** @brief Upper bound of the expected_input_rate_hz parameter (Hz). */
 constexpr double kMaxExpectedInputRateHz = 1e6;
 
+/** @brief Upper bound of max_stamp_lead_sec (s). */
+constexpr double kMaxStampLeadSec = 3600.0;
+/** @brief Lower bound of forget_frames_after_sec (s): tf2's default cache length, so that a
+ *  listener no longer holds a forgotten frame's last stamp when it may be sent again. */
+constexpr double kMinForgetFramesAfterSec = 10.0;
+/** @brief Upper bound of object_queue_size. */
+constexpr int kMaxObjectQueueSize = 10000;
+
 /** @brief The object_models parameter: model name -> model. */
 using ModelLibrary = std::map<std::string, core::ObjectModel>;
 
@@ -79,6 +87,15 @@ struct NodeParameters
   /** Rate at which topic input should arrive (Hz), in [0, kMaxExpectedInputRateHz]: the
    *  "input rate" diagnostic warns below 90 % of it. 0: no rate check (and no such task). */
   double expected_input_rate_hz = 0.0;
+  /** A topic input stamped further than this ahead of the node's clock is rejected on
+   *  arrival (s), in [0, kMaxStampLeadSec]. */
+  double max_stamp_lead_sec = 1.0;
+  /** An object's frame not in a result for this long is forgotten by the node's tf
+   *  bookkeeping (s), in [kMinForgetFramesAfterSec, 1e9]. */
+  double forget_frames_after_sec = 60.0;
+  /** Subscriber queue of each object topic, in [1, kMaxObjectQueueSize]; messages it drops
+   *  are counted in the diagnostics. */
+  int object_queue_size = 5;
   ModelLibrary object_models;
   /** The configured static objects, in world_frame. */
   std::vector<core::StaticObject> static_world;

@@ -18,6 +18,11 @@ namespace physics_mapper
  * waits until the period has passed (the caller arms a timer). An input arriving while another
  * waits supersedes it: the waiting one never gets a search of its own and is counted as
  * skipped (its data is not lost: the scene assembler keeps the latest array per object).
+ *
+ * The clock may jump back (rosbag play --loop with --clock, a restarted simulation): an input
+ * stamped before the last search's start resets the limiter and searches at once, so that no
+ * delay is ever longer than one period. A waiting search whose timer is late (a simulated clock
+ * that jumps or stalls) is run by the next input once its period has passed.
  */
 class RateLimiter
 {
@@ -55,6 +60,12 @@ class RateLimiter
     return pending_;
   }
 
+  /** @brief Clock jumps back seen (each reset the limiter). */
+  std::uint64_t clockResets() const
+  {
+    return clock_resets_;
+  }
+
   /** @brief Inputs superseded before their search ran. */
   std::uint64_t skipped() const
   {
@@ -67,6 +78,7 @@ class RateLimiter
   bool started_ = false;
   bool pending_ = false;
   std::uint64_t skipped_ = 0;
+  std::uint64_t clock_resets_ = 0;
 };
 
 }  // namespace physics_mapper

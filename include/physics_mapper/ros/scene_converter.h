@@ -46,7 +46,9 @@ using TransformLookup =
  * core::InputCheck::kMaxMass]), a non-empty hypothesis list of at most
  * core::InputCheck::kMaxHypothesesPerObject, finite non-negative probabilities not all zero,
  * finite poses with tf2-valid quaternions, non-empty frames without a leading '/', and static
- * objects with unique ids other than "ground". Last, core::InputCheck::sanitise(): whatever the
+ * objects with unique ids other than "ground"; header stamps tf2 can hold (checkStamp()) and
+ * ids and frame ids without control characters (checkPrintable()); every id quoted in a
+ * message is escaped (printable()). Last, core::InputCheck::sanitise(): whatever the
  * search would reject is rejected by convert().
  */
 class SceneConverter
@@ -62,6 +64,10 @@ class SceneConverter
 
   /** @brief Ids of the message's objects in order (for the result's object_ids). */
   static std::vector<std::string> objectIds(const SceneHypotheses& msg);
+
+  /** @brief How messages name objects[index]: its id (escaped, printable()), or
+   *  "objects[index]" when the id is empty. */
+  static std::string objectName(const ObjectHypotheses& msg, std::size_t index);
 
  private:
   core::SceneObject convertObject(const ObjectHypotheses& msg, std::size_t index, const std::string& scene_frame,
