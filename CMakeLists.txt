@@ -215,6 +215,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/bad_inputs_topics.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/memory_fresh_ids.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/replay_loop.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/fuzz/fuzz.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests (issue 4)
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).

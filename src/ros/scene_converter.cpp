@@ -98,7 +98,15 @@ core::Pose SceneConverter::lookupChecked(const std::string& frame, const std::st
   {
     return core::Pose();
   }
-  return lookup(world_frame_, frame, stamp);
+  try
+  {
+    return lookup(world_frame_, frame, stamp);
+  }
+  catch (const TransformError& error)
+  {
+    // Name the object and field too, as every other bad input does.
+    throw TransformError((object.empty() ? "" : "object '" + object + "' ") + "field '" + field + "': " + error.what());
+  }
 }
 
 core::Scene SceneConverter::convert(const SceneHypotheses& msg, const TransformLookup& lookup) const
@@ -312,8 +320,7 @@ core::StaticObject SceneConverter::convertStatic(const StaticObject& msg, std::s
   }
   core::StaticObject object;
   object.id = msg.object_id;
-  if (const core::ObjectModel* model =
-          modelOrShapes(models_, msg.model, !msg.shapes.empty(), name, "static object"))
+  if (const core::ObjectModel* model = modelOrShapes(models_, msg.model, !msg.shapes.empty(), name, "static object"))
   {
     object.primitives = model->primitives;
     object.friction = model->friction;

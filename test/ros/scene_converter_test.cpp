@@ -139,6 +139,16 @@ TEST_F(SceneConverterTest, FailedLookupIsATransformError)
 {
   scene_.objects[1].header.frame_id = "nowhere";
   EXPECT_THROW(SceneConverter(models_, world_, "map").convert(scene_, cameraLookup()), TransformError);
+  try
+  {
+    SceneConverter(models_, world_, "map").convert(scene_, cameraLookup());
+  }
+  catch (const TransformError& error)
+  {
+    // The object and field, as for every other bad input, and the frames.
+    EXPECT_NE(std::string(error.what()).find("object 'b' field 'header.frame_id'"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("nowhere"), std::string::npos) << error.what();
+  }
 }
 
 TEST_F(SceneConverterTest, InlineShapesAndMass)
