@@ -580,6 +580,19 @@ std::string NodeParameters::validate(const std::string& ns) const
   {
     error << ns << "tf_rate_hz is " << tf_rate_hz << ": must be in [0, 1000] Hz (0: once per search)";
   }
+  else if (!(max_stamp_lead_sec >= 0.0 && max_stamp_lead_sec <= kMaxStampLeadSec))
+  {
+    error << ns << "max_stamp_lead_sec is " << max_stamp_lead_sec << ": must be in [0, " << kMaxStampLeadSec << "]";
+  }
+  else if (!(forget_frames_after_sec >= kMinForgetFramesAfterSec && forget_frames_after_sec <= 1e9))
+  {
+    error << ns << "forget_frames_after_sec is " << forget_frames_after_sec << ": must be in ["
+          << kMinForgetFramesAfterSec << ", 1e9]";
+  }
+  else if (!(object_queue_size >= 1 && object_queue_size <= kMaxObjectQueueSize))
+  {
+    error << ns << "object_queue_size is " << object_queue_size << ": must be in [1, " << kMaxObjectQueueSize << "]";
+  }
   if (!error.str().empty())
   {
     return error.str();
@@ -708,6 +721,12 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
     p.tf_rate_hz = toNumber(value, ns + "tf_rate_hz");
   if (get("publish_trace"))
     p.publish_trace = toBool(value, ns + "publish_trace");
+  if (get("max_stamp_lead_sec"))
+    p.max_stamp_lead_sec = toNumber(value, ns + "max_stamp_lead_sec");
+  if (get("forget_frames_after_sec"))
+    p.forget_frames_after_sec = toNumber(value, ns + "forget_frames_after_sec");
+  if (get("object_queue_size"))
+    p.object_queue_size = toInt(value, ns + "object_queue_size");
   if (get("object_topics"))
   {
     if (value.getType() != XmlRpcValue::TypeArray)

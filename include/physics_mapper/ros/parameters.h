@@ -33,6 +33,14 @@ constexpr char kGroundId[] = "ground";
 /** @brief Upper bound of the expected_input_rate_hz parameter (Hz). */
 constexpr double kMaxExpectedInputRateHz = 1e6;
 
+/** @brief Upper bound of max_stamp_lead_sec (s). */
+constexpr double kMaxStampLeadSec = 3600.0;
+/** @brief Lower bound of forget_frames_after_sec (s): tf2's default cache length, so that a
+ *  listener no longer holds a forgotten frame's last stamp when it may be sent again. */
+constexpr double kMinForgetFramesAfterSec = 10.0;
+/** @brief Upper bound of object_queue_size. */
+constexpr int kMaxObjectQueueSize = 10000;
+
 /** @brief The object_models parameter: model name -> model. */
 using ModelLibrary = std::map<std::string, core::ObjectModel>;
 
@@ -101,6 +109,15 @@ struct NodeParameters
   /** Topic results carry the search trace on ~result (it can be large); service replies carry
    *  it when the request asks. */
   bool publish_trace = false;
+  /** A topic input stamped further than this ahead of the node's clock is rejected on
+   *  arrival (s), in [0, kMaxStampLeadSec]. */
+  double max_stamp_lead_sec = 1.0;
+  /** An object's frame not in a result for this long is forgotten by the node's tf
+   *  bookkeeping (s), in [kMinForgetFramesAfterSec, 1e9]. */
+  double forget_frames_after_sec = 60.0;
+  /** Subscriber queue of each object topic, in [1, kMaxObjectQueueSize]; messages it drops
+   *  are counted in the diagnostics. */
+  int object_queue_size = 5;
   ModelLibrary object_models;
   /** The configured static objects, in world_frame. */
   std::vector<core::StaticObject> static_world;
