@@ -12,7 +12,7 @@
     <rosparam command="load" file="$(find physics_mapper)/tools/soak.yaml"/>
   </node>
   <node pkg="rosbag" type="play" name="rosbag_play" output="log"
-        args="--clock -l -r 10 -q $(find physics_mapper)/test/data/pyramid_hypotheses.bag"/>
+        args="--clock -l -r 10 -q $(find physics_mapper)/data/pyramid_hypotheses.bag"/>
   <node pkg="physics_mapper" type="soak.py" name="soak" output="screen" required="true">
     <param name="duration_sec" value="$(arg duration_sec)"/>
     <param name="report_file" value="$(arg report_file)"/>
