@@ -14,7 +14,8 @@ Published topics
       object at its true pose (objects in scene order) and the scene's static objects.
       Republished every cycle with the cycle's stamp.
   ~ground_truth_markers (visualization_msgs/MarkerArray, latched): wireframes and labels of
-      the true poses, ns "ground_truth" / "ground_truth_labels", id = object index.
+      the true poses in magenta (a colour no model nor outcome uses), ns "ground_truth" /
+      "ground_truth_labels", id = object index.
 
 Parameters (private)
   ~scene_file (string, required): path of the scene yaml.
@@ -178,7 +179,7 @@ class SimulatedPerceptionNode(object):
             lines = Marker(header=header, ns="ground_truth", id=index, type=Marker.LINE_LIST, action=Marker.ADD)
             lines.pose.orientation.w = 1.0
             lines.scale.x = 0.004
-            lines.color = ColorRGBA(0.1, 0.85, 0.1, 1.0)
+            lines.color = ColorRGBA(1.0, 0.0, 1.0, 1.0)
             for primitive in model.get("primitives", []):
                 p_local, q_local = primitive_pose(primitive)
                 position, orientation = compose(obj.position, obj.orientation, p_local, q_local)
@@ -191,7 +192,7 @@ class SimulatedPerceptionNode(object):
             _, upper = model_bounds(model.get("primitives", []), obj.position, obj.orientation)
             label.pose = to_pose([obj.position[0], obj.position[1], upper[2] + 0.03], [0.0, 0.0, 0.0, 1.0])
             label.scale.z = 0.03
-            label.color = ColorRGBA(0.1, 0.85, 0.1, 1.0)
+            label.color = ColorRGBA(1.0, 0.0, 1.0, 1.0)
             array.markers.append(label)
         self.marker_pub.publish(array)
 

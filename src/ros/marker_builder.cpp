@@ -1,6 +1,7 @@
 #include "physics_mapper/ros/marker_builder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -16,6 +17,10 @@ constexpr float MarkerBuilder::kHypothesisAlpha;
 constexpr float MarkerBuilder::kGhostAlpha;
 constexpr double MarkerBuilder::kLabelClearance;
 constexpr double MarkerBuilder::kLabelTextHeight;
+constexpr double MarkerBuilder::kLabelCharWidth;
+constexpr double MarkerBuilder::kLabelLineSpacing;
+constexpr double MarkerBuilder::kLabelDepthSlope;
+constexpr double MarkerBuilder::kLabelSettleMinDistance;
 
 namespace
 {
@@ -158,14 +163,100 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
     {
       text << " h" << result.selected[i];
     }
-    if (moved)
+    if (moved && distance > kLabelSettleMinDistance)
     {
       text << std::fixed << std::setprecision(3) << " (settles " << distance << " m away)";
     }
     label.text = text.str();
     array.markers.push_back(label);
   }
+  spreadLabels(scene, result, &array);
   return array;
+}
+
+std::vector<double> MarkerBuilder::labelHeights(const std::vector<Eigen::Vector3d>& anchors,
+                                                const std::vector<double>& radii,
+                                                const std::vector<std::size_t>& text_lengths)
+{
+  const std::size_t n = anchors.size();
+  std::vector<double> heights(n, 0.0);
+  std::vector<double> half_widths(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    // Above the highest bounding sphere of the objects around this one (itself included).
+    double top = anchors[i].z() + radii[i];
+    for (std::size_t j = 0; j < n; ++j)
+    {
+      if ((anchors[i] - anchors[j]).head<2>().norm() < radii[i] + radii[j])
+      {
+        top = std::max(top, anchors[j].z() + radii[j]);
+      }
+    }
+    heights[i] = top + kLabelClearance;
+    half_widths[i] = 0.5 * static_cast<double>(text_lengths[i]) * kLabelCharWidth * kLabelTextHeight;
+  }
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    order[i] = i;
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return heights[a] < heights[b]; });
+  const double line = kLabelLineSpacing * kLabelTextHeight;
+  // A label moved above another is (h + line) - h apart, which rounding can make a hair below
+  // `line`: compare with a margin, or it would move above the same label forever.
+  constexpr double kMargin = 1e-9;
+  std::vector<std::size_t> placed;
+  for (const std::size_t i : order)
+  {
+    // Each move goes strictly higher, above a placed label: at most placed.size() moves.
+    for (bool moved = true; moved;)
+    {
+      moved = false;
+      for (const std::size_t k : placed)
+      {
+        const double distance = (anchors[i] - anchors[k]).head<2>().norm();
+        const double apart = line + kLabelDepthSlope * distance;
+        if (distance < half_widths[i] + half_widths[k] && std::abs(heights[i] - heights[k]) < apart - kMargin)
+        {
+          heights[i] = heights[k] + apart;
+          moved = true;
+        }
+      }
+    }
+    placed.push_back(i);
+  }
+  return heights;
+}
+
+void MarkerBuilder::spreadLabels(const core::Scene& scene, const core::SearchResult& result,
+                                 visualization_msgs::MarkerArray* array)
+{
+  // The labels, in object order (one per object, ns "<object_id>/label").
+  std::vector<visualization_msgs::Marker*> labels;
+  const std::string suffix = "/label";
+  for (visualization_msgs::Marker& marker : array->markers)
+  {
+    if (marker.type == visualization_msgs::Marker::TEXT_VIEW_FACING && marker.ns.size() > suffix.size() &&
+        marker.ns.compare(marker.ns.size() - suffix.size(), suffix.size(), suffix) == 0)
+    {
+      labels.push_back(&marker);
+    }
+  }
+  const std::size_t count = std::min({scene.objects.size(), result.poses.size(), labels.size()});
+  std::vector<Eigen::Vector3d> anchors;
+  std::vector<double> radii;
+  std::vector<std::size_t> lengths;
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    anchors.push_back(result.poses[i].position);
+    radii.push_back(scene.objects[i].model.boundingRadius());
+    lengths.push_back(labels[i]->text.size());
+  }
+  const std::vector<double> heights = labelHeights(anchors, radii, lengths);
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    labels[i]->pose.position.z = heights[i];
+  }
 }
 
 std::vector<std::vector<MarkerBuilder::HypothesisOutcome>> MarkerBuilder::hypothesisOutcomes(

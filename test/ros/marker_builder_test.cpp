@@ -145,3 +145,127 @@ TEST_F(MarkerBuilderTest, EveryHypothesisIsDrawnTranslucent)
 
 }  // namespace
 }  // namespace physics_mapper
+
+namespace physics_mapper
+{
+namespace
+{
+/** Four objects of the table scene (config/scenes/table.yaml): a can on a small box, and a crate
+ *  with a ball on the floor beside it, with their real ids. */
+class MarkerLabelsTest : public ::testing::Test
+{
+ protected:
+  MarkerLabelsTest()
+  {
+    add("box_small", core::ObjectModel::cube("cube_10cm", 0.1, 0.5), 0.25, -0.13, 0.45);
+    core::ObjectModel can;
+    can.name = "can";
+    can.mass = 0.3;
+    can.primitives = {core::Primitive::cylinder(0.033, 0.12)};
+    add("can_on_box", can, 0.25, -0.13, 0.56);
+    add("crate", core::ObjectModel::cube("cube_20cm", 0.2, 1.0), 0.62, 0.0, 0.1);
+    core::ObjectModel ball;
+    ball.name = "sphere_5cm";
+    ball.mass = 0.5;
+    ball.primitives = {core::Primitive::sphere(0.05)};
+    add("ball_floor", ball, 0.6, 0.3, 0.05);
+    add("box_on_crate", core::ObjectModel::cube("cube_10cm", 0.1, 0.5), 0.62, 0.0, 0.25);
+    result_.valid = true;
+  }
+
+  void add(const std::string& id, const core::ObjectModel& model, double x, double y, double z)
+  {
+    core::SceneObject object;
+    object.id = id;
+    object.model = model;
+    object.hypotheses = {core::Hypothesis(core::Pose::fromXyzRpy(x, y, z, 0, 0, 0), 1.0)};
+    scene_.objects.push_back(object);
+    ids_.push_back(id);
+    result_.selected.push_back(0);
+    result_.poses.push_back(object.hypotheses[0].pose);
+    // Each one settles 2 cm lower: the labels carry the long "(settles ... m away)".
+    result_.settled_poses.push_back(core::Pose::fromXyzRpy(x, y, z - 0.02, 0, 0, 0));
+  }
+
+  core::Scene scene_;
+  core::SearchResult result_;
+  std::vector<std::string> ids_;
+};
+
+TEST_F(MarkerLabelsTest, LabelsAreAboveTheirStackAndDoNotOverlap)
+{
+  const visualization_msgs::MarkerArray map = MarkerBuilder("map").mapMarkers(scene_, result_, ids_, ros::Time(1.0));
+  std::vector<const Marker*> labels;
+  for (const std::string& id : ids_)
+  {
+    labels.push_back(find(map, id + "/label", 0));
+    ASSERT_NE(labels.back(), nullptr) << id;
+    EXPECT_NE(labels.back()->text.find("settles"), std::string::npos) << labels.back()->text;
+  }
+  const double h = MarkerBuilder::kLabelTextHeight;
+  for (std::size_t i = 0; i < labels.size(); ++i)
+  {
+    const Eigen::Vector3d p = scene_.objects[i].hypotheses[0].pose.position;
+    EXPECT_DOUBLE_EQ(labels[i]->pose.position.x, p.x());
+    EXPECT_DOUBLE_EQ(labels[i]->pose.position.y, p.y());
+    // Above every object stacked on or under this one (bounding spheres overlapping in x-y).
+    const double r = scene_.objects[i].model.boundingRadius();
+    for (std::size_t j = 0; j < labels.size(); ++j)
+    {
+      const Eigen::Vector3d q = scene_.objects[j].hypotheses[0].pose.position;
+      const double rj = scene_.objects[j].model.boundingRadius();
+      if ((p - q).head<2>().norm() < r + rj)
+      {
+        EXPECT_GT(labels[i]->pose.position.z, q.z() + rj) << ids_[i] << " label inside " << ids_[j];
+      }
+    }
+    // No two labels overlap: horizontally apart by their half widths, or a text line apart.
+    for (std::size_t k = 0; k < i; ++k)
+    {
+      const double half_widths = 0.5 * MarkerBuilder::kLabelCharWidth * h *
+                                 static_cast<double>(labels[i]->text.size() + labels[k]->text.size());
+      const double dxy = std::hypot(labels[i]->pose.position.x - labels[k]->pose.position.x,
+                                    labels[i]->pose.position.y - labels[k]->pose.position.y);
+      const double dz = std::abs(labels[i]->pose.position.z - labels[k]->pose.position.z);
+      EXPECT_TRUE(dxy >= half_widths || dz >= h) << ids_[i] << " and " << ids_[k] << " overlap: " << dxy << " m apart, "
+                                                 << dz << " m in height";
+    }
+  }
+}
+
+TEST_F(MarkerLabelsTest, ASmallSettleIsShownByTheGhostOnly)
+{
+  result_.settled_poses[0].position.z() += 0.015;  // box_small settles 5 mm instead of 2 cm
+  const visualization_msgs::MarkerArray map = MarkerBuilder("map").mapMarkers(scene_, result_, ids_, ros::Time(1.0));
+  EXPECT_EQ(find(map, "box_small/label", 0)->text, "box_small h0");
+  EXPECT_NE(find(map, "box_small/settled", 0), nullptr);
+  EXPECT_NE(find(map, "crate/label", 0)->text.find("settles 0.020 m away"), std::string::npos);
+}
+
+TEST(MarkerLabelHeights, AloneALabelFloatsAboveItsObject)
+{
+  const std::vector<double> z =
+      MarkerBuilder::labelHeights({Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(5, 0, 0.3)}, {0.17, 0.1}, {10, 10});
+  ASSERT_EQ(z.size(), 2U);
+  EXPECT_DOUBLE_EQ(z[0], 0.1 + 0.17 + MarkerBuilder::kLabelClearance);
+  EXPECT_DOUBLE_EQ(z[1], 0.3 + 0.1 + MarkerBuilder::kLabelClearance);
+}
+
+TEST(MarkerLabelHeights, NeighboursAtTheSameHeightAreStacked)
+{
+  // Two cubes side by side (1 cm apart) with long labels: the second label goes one line up,
+  // plus the depth allowance for their 21 cm horizontal distance.
+  const std::vector<double> z = MarkerBuilder::labelHeights(
+      {Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0.21, 0, 0.1)}, {0.17, 0.17}, {30, 30});
+  EXPECT_DOUBLE_EQ(z[0], 0.1 + 0.17 + MarkerBuilder::kLabelClearance);
+  EXPECT_NEAR(z[1] - z[0],
+              MarkerBuilder::kLabelLineSpacing * MarkerBuilder::kLabelTextHeight + MarkerBuilder::kLabelDepthSlope * 0.21,
+              1e-12);
+  // Far apart (more than their half widths), both stay where they are.
+  const std::vector<double> apart = MarkerBuilder::labelHeights(
+      {Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(2.0, 0, 0.1)}, {0.17, 0.17}, {30, 30});
+  EXPECT_DOUBLE_EQ(apart[0], apart[1]);
+}
+
+}  // namespace
+}  // namespace physics_mapper

@@ -5,6 +5,7 @@
  */
 #pragma once
 
+#include <Eigen/Core>
 #include <ros/time.h>
 #include <std_msgs/ColorRGBA.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -34,12 +35,26 @@ class MarkerBuilder
   static constexpr int kIdsPerHypothesis = 256 * kPartsPerPrimitive;
   /** The settled ghost is shown when the settled pose is farther than this (m, or rad). */
   static constexpr double kGhostMinDistance = 0.002;
-  static constexpr float kHypothesisAlpha = 0.25F;
+  /** Faint, so that the solid map stays readable through the M hypotheses of every object. */
+  static constexpr float kHypothesisAlpha = 0.12F;
   static constexpr float kGhostAlpha = 0.35F;
   /** The label floats this far above the object's bounding sphere (m). */
   static constexpr double kLabelClearance = 0.03;
   /** Height of the label's capital letters (m; a TEXT marker's scale.z). */
-  static constexpr double kLabelTextHeight = 0.04;
+  static constexpr double kLabelTextHeight = 0.035;
+  /** Estimated width of one character of a label, as a fraction of kLabelTextHeight (rviz's
+   *  default font); used to keep labels apart. */
+  static constexpr double kLabelCharWidth = 0.6;
+  /** Vertical distance between labels pushed apart, as a multiple of kLabelTextHeight. */
+  static constexpr double kLabelLineSpacing = 1.3;
+  /** Extra height between two labels pushed apart per metre of their horizontal distance: seen
+   *  from above (the shipped rviz views look down 0.5 rad), a label farther away appears higher
+   *  on the screen; 0.25 covers neighbours in line with the view up to about 15 degrees and
+   *  keeps the label stack of the report's pyramid within the shipped view. */
+  static constexpr double kLabelDepthSlope = 0.25;
+  /** The label says how far the object settles when that is more than this (m); the ghost
+   *  shows smaller moves (kGhostMinDistance). */
+  static constexpr double kLabelSettleMinDistance = 0.01;
 
   /** @brief Outcome of a hypothesis in the last search (see hypothesisOutcomes()). */
   enum class HypothesisOutcome
@@ -73,6 +88,20 @@ class MarkerBuilder
   static std::vector<std::vector<HypothesisOutcome>> hypothesisOutcomes(const core::Scene& scene,
                                                                         const core::SearchResult& result);
 
+  /**
+   * @brief Places the map's labels so that they do not overlap: each label starts above the
+   * highest bounding sphere of the objects around its object (those whose bounding spheres
+   * overlap it horizontally: a stack, a can on a box), then, taken from the lowest, a label that
+   * would overlap one already placed (horizontal distance d of their anchors below the sum of
+   * their estimated half widths, and less than kLabelLineSpacing lines + kLabelDepthSlope * d
+   * apart in height) moves up above it by that much. The x and y of a label stay those of its object.
+   * @param anchors each object's selected position; @param radii its bounding radius;
+   * @param text_lengths its label's length in characters; all of the same size
+   * @return the height of each label's anchor (m)
+   */
+  static std::vector<double> labelHeights(const std::vector<Eigen::Vector3d>& anchors, const std::vector<double>& radii,
+                                          const std::vector<std::size_t>& text_lengths);
+
   /** @brief Colour of an outcome: selected green, valid cyan, unstable orange, collision red,
    *  untested grey; alpha kHypothesisAlpha. */
   static std_msgs::ColorRGBA outcomeColor(HypothesisOutcome outcome);
@@ -83,6 +112,10 @@ class MarkerBuilder
                  int first_id, const std_msgs::ColorRGBA& color, const ros::Time& stamp,
                  visualization_msgs::MarkerArray* array) const;
   visualization_msgs::Marker base(const std::string& ns, int id, const ros::Time& stamp) const;
+  /** @brief Moves the labels of `array` (ns "<object_id>/label", in object order) to
+   *  labelHeights(). */
+  static void spreadLabels(const core::Scene& scene, const core::SearchResult& result,
+                           visualization_msgs::MarkerArray* array);
 
   std::string world_frame_;
 };
