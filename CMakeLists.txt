@@ -123,7 +123,7 @@ add_executable(${PROJECT_NAME}_tree src/tools/physics_mapper_tree.cpp)
 target_include_directories(${PROJECT_NAME}_tree BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_link_libraries(${PROJECT_NAME}_tree ${PROJECT_NAME}_core)
 
-# Evaluation tools (issue 5): the batch solver of scripts/evaluate.py, one JSON problem per line
+# Evaluation tools: the batch solver of scripts/evaluate.py, one JSON problem per line
 # on stdin, one JSON result per line on stdout. Core + header-only nlohmann JSON, no ROS.
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(${PROJECT_NAME}_solve src/tools/physics_mapper_solve.cpp src/tools/scene_json.cpp)
@@ -131,7 +131,7 @@ target_include_directories(${PROJECT_NAME}_solve BEFORE PRIVATE ${CORE_ROS_GUARD
 target_link_libraries(${PROJECT_NAME}_solve ${PROJECT_NAME}_core nlohmann_json::nlohmann_json)
 install(TARGETS ${PROJECT_NAME}_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# Benchmark (issue 6): paper vs fast strategies side by side; core only.
+# Benchmark: paper vs fast strategies side by side; core only.
 add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/physics_mapper_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core)
@@ -211,7 +211,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/world_frame_overlay.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/world_frame_argument.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
-  # Demo tests (issue 4)
+  # Demo tests
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).
   catkin_run_tests_target(python_unittest demo_perception rosunit-demo_perception.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_perception_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_perception.xml")
@@ -237,7 +237,7 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/install/install_space_test.py --build-dir ${CMAKE_BINARY_DIR} --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-install_space.xml"
     DEPENDENCIES ${PROJECT_NAME}_node ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${PROJECT_NAME}_solve
                  ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_tree)
-  # Evaluation tests (issue 5)
+  # Evaluation tests
   # A few seeded runs of the pyramid and the sphere through physics_mapper_solve (rosunit XML).
   catkin_run_tests_target(python_unittest evaluation_regression rosunit-evaluation_regression.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evaluation/evaluation_regression_test.py --solver $<TARGET_FILE:${PROJECT_NAME}_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-evaluation_regression.xml"

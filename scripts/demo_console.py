@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Console view of the physics_mapper demo (issue 4): one short summary per search.
+"""Console view of the physics_mapper demo: one short summary per search.
 
 For every ConfigurationResult it prints the hypothesis chosen for each object (rank, and the
 report's configuration code such as C_544), the jitter, the search time and the error against

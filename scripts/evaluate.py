@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Reproduces the report's experiments (Wagle and Correll, Sec. IV: Figs. 3-9) and one step
-beyond, and writes docs/results.md and its PNG plots (issue 5).
+beyond, and writes docs/results.md and its PNG plots.
 
 Usage (from anywhere, after catkin_make; the solver is found with catkin_find, or give it):
     /usr/bin/python3 scripts/evaluate.py [--profile full|quick] [--output-dir DIR]

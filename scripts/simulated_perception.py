@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Simulated perception for the physics_mapper demo (issue 4).
+"""Simulated perception for the physics_mapper demo.
 
 Loads a ground-truth scene (config/scenes/<name>.yaml), observes every object with Gaussian
 noise, runs one particle filter per object and publishes each object's best M particles as

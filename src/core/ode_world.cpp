@@ -13,7 +13,7 @@ namespace core
 namespace
 {
 constexpr int kMaxContacts = 8;
-// Contact model that behaved well on this ODE build (ODE_NOTES): soft, no bounce, and a 1 mm
+// Contact model that behaved well on this ODE build (docs/ode.md): soft, no bounce, and a 1 mm
 // surface layer so resting contacts do not chatter.
 constexpr double kSoftErp = 0.2;
 constexpr double kSoftCfm = 1e-5;
@@ -94,7 +94,7 @@ OdeWorld::OdeWorld(const Scene& scene, const PhysicsParameters& parameters) : pa
   dWorldSetGravity(world_, 0, 0, -parameters_.gravity);
   dWorldSetContactSurfaceLayer(world_, PhysicsParameters::kContactSurfaceLayer);
   dWorldSetContactMaxCorrectingVel(world_, kMaxCorrectingVelocity);
-  // Auto-disable means "stopped", not "stable" (ODE_NOTES): never let ODE freeze a body.
+  // Auto-disable means "stopped", not "stable" (docs/ode.md): never let ODE freeze a body.
   dWorldSetAutoDisableFlag(world_, 0);
 
   std::size_t geom_count = scene.static_world.ground_plane ? 1 : 0;
@@ -283,7 +283,7 @@ void OdeWorld::nearCallback(void* data, dGeomID o1, dGeomID o2)
 
 void OdeWorld::prepare(const std::vector<Pose>& start, const std::vector<bool>& active)
 {
-  // Determinism recipe (ODE_NOTES): clean the space first so that the geom order no longer
+  // Determinism recipe (docs/ode.md): clean the space first so that the geom order no longer
   // depends on which poses were set before, then set every pose in a fixed order and reseed.
   dSpaceClean(space_);
   dJointGroupEmpty(contacts_);

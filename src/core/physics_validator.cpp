@@ -166,7 +166,7 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
     // Early verdicts (docs/performance.md), off for the report's full settle: reject as soon
     // as an object has moved too far; accept once everything has been still for a window,
     // after a minimum time. Rest is judged on displacement over the window, never on velocity
-    // or ODE's auto-disable, which freeze slowly creeping objects (ODE_NOTES).
+    // or ODE's auto-disable, which freeze slowly creeping objects (docs/ode.md).
     const bool check_rest = early_verdicts && step % window == 0;
     bool at_rest = step >= min_steps;
     for (int i = 0; i < n; ++i)

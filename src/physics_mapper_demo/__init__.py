@@ -1,4 +1,4 @@
-"""ROS-free maths of the physics_mapper demo (issue 4), reusable without a ROS graph.
+"""ROS-free maths of the physics_mapper demo, reusable without a ROS graph.
 
 - :mod:`.geometry`: quaternions (x, y, z, w, as geometry_msgs), poses, primitive bounds.
 - :mod:`.scene`: ground-truth scenes (``config/scenes/*.yaml``) and object models.

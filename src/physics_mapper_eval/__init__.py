@@ -1,4 +1,4 @@
-"""The evaluation of issue 5: the report's experiments (Sec. IV, Figs. 3-9) and one step beyond.
+"""The evaluation: the report's experiments (Sec. IV, Figs. 3-9) and one step beyond.
 
 ``scripts/evaluate.py`` is the one command; this package holds its parts:
 

@@ -1,6 +1,6 @@
 /**
  * @file physics_mapper_solve.cpp
- * @brief Batch solver of the evaluation (issue 5): reads one scene problem per line of JSON on
+ * @brief Batch solver of the evaluation: reads one scene problem per line of JSON on
  * stdin, runs Algorithm 1 (Sec. III-C) on it and writes one JSON result per line on stdout, in
  * input order, flushed after each line so that a harness can stream problems through one
  * process. Formats: docs/evaluation_protocol.md.

@@ -1,6 +1,6 @@
 /**
  * @file scene_json.h
- * @brief JSON <-> core conversions of the batch solver (issue 5): one scene problem in, one
+ * @brief JSON <-> core conversions of the batch solver: one scene problem in, one
  * search result out. The formats are documented in docs/evaluation_protocol.md.
  *
  * Private to src/tools/: links only physics_mapper_core and the header-only nlohmann JSON.

@@ -1,5 +1,5 @@
 // Tests of the `fast` strategy's exact decomposition, memoised stability and early verdicts
-// against the reference (issue 6): exactness, not speed.
+// against the reference: exactness, not speed.
 #include <gtest/gtest.h>
 
 #include <random>

@@ -38,7 +38,7 @@ SearchParameters unlimited(Strategy strategy = Strategy::kFast, Selection select
   p.max_configurations = 0;
   p.strategy = strategy;
   p.selection = selection;
-  // Issue 2's `fast`: the pair cache only, whose trace must equal `paper`'s bit for bit. The
+  // The first `fast`: the pair cache only, whose trace must equal `paper`'s bit for bit. The
   // later additions (cluster decomposition, which searches clusters apart and so lists their
   // configurations differently; memoised components and early verdicts, which agree with the
   // full settle on verdicts but not on jitter's last digits) are tested against brute force and
@@ -50,7 +50,7 @@ SearchParameters unlimited(Strategy strategy = Strategy::kFast, Selection select
 }
 
 /** Algorithm 1 literally: the reference for the order tests. `fast` must give the same trace
- *  (issue 2); that is tested against `paper` directly further down. */
+ *  (docs/performance.md, "Pair cache"); that is tested against `paper` directly further down. */
 const std::vector<Strategy> kReference{ Strategy::kPaper };
 
 SearchResult runSearch(const Scene& scene, const SearchParameters& search,
@@ -760,7 +760,7 @@ void expectSameSearch(const SearchResult& a, const SearchResult& b, const std::s
 
 TEST(ConfigurationSearchTest, FastEqualsPaperOnRandomScenes)
 {
-  // Same choice, verdicts and trace order (issue 2) on 30 seeded random stacks of 3 cubes.
+  // Same choice, verdicts and trace order (the pair cache alone) on 30 seeded random stacks of 3 cubes.
   for (unsigned seed = 100; seed < 130; ++seed)
   {
     const Scene scene = test::randomColumnScene(seed, 3, 4);

@@ -1,6 +1,6 @@
 /**
  * @file core_library_test.cpp
- * @brief The core library as a whole: it links no ROS library (issue 2, "Done when"). Also the
+ * @brief The core library as a whole: it links no ROS library (README, Architecture). Also the
  * gtest entry point of physics_mapper_core_test (catkin_add_gtest does not link gtest_main).
  */
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-"""Shared checks of the demo's rostests (issue 4): well-formed results and hypotheses."""
+"""Shared checks of the demo's rostests: well-formed results and hypotheses."""
 
 import math
 import threading

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Unit tests of the ROS-free demo package physics_mapper_demo (issue 4): noise model, particle
+"""Unit tests of the ROS-free demo package physics_mapper_demo: noise model, particle
 filter, simulated perception, errors, and the geometry of every shipped scene.
 
 No ROS graph is needed. Run alone:   /usr/bin/python3 test/demo/demo_perception_test.py --text

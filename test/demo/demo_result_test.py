@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """rostest: the demo (simulated perception -> physics_mapper_node), live or replayed from a bag,
-produces well-formed results and markers (issue 4).
+produces well-formed results and markers.
 
 Parameters (private):
   ~scene_file: the scene (ground truth and object topics).

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The Quick start demo ends by itself and prints a summary per search (issue 4, "Done when").
+"""The Quick start demo ends by itself and prints a summary per search, as the README's Quick start says.
 
 Runs `roslaunch physics_mapper demo.launch scene:=pyramid duration:=8` with its own master on a
 free port, as a user would, and checks its exit status and output. No ROS graph is needed

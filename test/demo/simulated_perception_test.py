@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """rostest: the simulated perception's hypotheses have the configured count, frame and stamps;
-the ground truth matches the scene file (issue 4). Parameters (private):
+the ground truth matches the scene file. Parameters (private):
   ~scene_file, ~expected_frame, ~expected_count (M), ~messages_per_topic (how many to check).
 """
 

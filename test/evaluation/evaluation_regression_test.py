@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Regression test of the evaluation (issue 5): a few seeded runs of the report's pyramid
+"""Regression test of the evaluation: a few seeded runs of the report's pyramid
 (Figs. 5-6) and sphere (Figs. 7-8) through the real batch solver, with the settings of
 ``scripts/evaluate.py --profile quick``.
 

@@ -16,7 +16,7 @@ namespace core
  * @brief Routes ODE's message handler to a callable, so that a ROS node can log ODE's warnings
  * with its own logger while the core stays free of ROS. Without a sink they go to stderr with
  * a "physics_mapper: ODE" prefix. ODE's error and debug handlers are left alone: they must not
- * return (ODE_NOTES), and every value is checked before it reaches ODE so they do not fire.
+ * return (docs/ode.md), and every value is checked before it reaches ODE so they do not fire.
  */
 class OdeLog
 {

@@ -51,7 +51,7 @@ public:
   /**
    * @brief Simulates the objects flagged in `active` from the given start poses for `steps`
    * fixed steps; the others do not take part. Starts from a cleaned space and reseeded
-   * generator (determinism, see ODE_NOTES). Stops early if a body leaves the finite range.
+   * generator (determinism, see docs/ode.md). Stops early if a body leaves the finite range.
    * @param settled receives the final pose of every object (the start pose for inactive ones,
    *   and for all when the run diverged; the bodies are then put back at their start poses)
    * @return steps actually run; `diverged` is set if non-finite values appeared.
