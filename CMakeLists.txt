@@ -107,6 +107,7 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/scaled_probability.cpp
   src/core/scene.cpp
   src/core/search_parameters.cpp
+  src/core/selection_hysteresis.cpp
   src/core/static_world.cpp
 )
 target_include_directories(${PROJECT_NAME}_core BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
@@ -211,6 +212,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/node_startup.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/reconfigure.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/sync_stamp.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/hysteresis.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests (issue 4)
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).

@@ -66,9 +66,11 @@ sync_slop_sec: 0.05
 # prefer_previous_distance_m of its previous selected pose (m, position plus 0.1 m per radian of
 # rotation), with jitter at most prefer_previous_jitter_margin_m (m) above and p(C) at least
 # prefer_previous_probability_ratio times that of the policy's choice, keep the closest such
-# configuration instead. Defaults: false, 0.02, 0.01, 0.1.
+# configuration instead. Defaults: false, 0.05, 0.01, 0.1. Recommended for a static scene:
+# the pyramid demo at 2 Hz changed its selection (an object moving > 5 cm) 4 times in 60 s
+# without, 0 times with it (docs/design.md).
 prefer_previous: false
-prefer_previous_distance_m: 0.02
+prefer_previous_distance_m: 0.05
 prefer_previous_jitter_margin_m: 0.01
 prefer_previous_probability_ratio: 0.1
 # The selected object frames are republished on tf at this rate (Hz), so that listeners

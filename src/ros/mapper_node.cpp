@@ -541,7 +541,10 @@ void MapperNode::searchAssembled(const SearchWorker::StopFlag& stop)
                                       << " s against the newest input");
   }
   bool discarded = false;
-  const ConfigurationResult result = process(scene, p, &stop, &discarded);
+  RunOptions options;
+  options.stop = &stop;
+  options.keep_trace = p.publish_trace;
+  const ConfigurationResult result = process(scene, p, options, &discarded);
   if (discarded)
   {
     return;
@@ -592,7 +595,7 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
     }
     if (!request.scene.objects.empty())
     {
-      response.result = process(request.scene, p);
+      response.result = process(request.scene, p, RunOptions());
       return true;
     }
     // No objects: the latest scene assembled from the topics, plus the request's statics.
@@ -624,7 +627,7 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
       scene.static_objects.insert(scene.static_objects.end(), request.scene.static_objects.begin(),
                                   request.scene.static_objects.end());
     }
-    response.result = process(scene, p);
+    response.result = process(scene, p, RunOptions());
   }
   catch (const std::exception& error)
   {
@@ -635,14 +638,17 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
   return true;
 }
 
-ConfigurationResult MapperNode::report(const ConfigurationResult& result)
+ConfigurationResult MapperNode::report(const ConfigurationResult& result, bool live)
 {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     ++counters_.by_status[result.status];
-    last_result_ = result;
-    have_result_ = true;
-    result_pub_.publish(result);
+    if (live)
+    {
+      last_result_ = result;
+      have_result_ = true;
+      result_pub_.publish(result);
+    }
   }
   if (result.status != ConfigurationResult::SUCCESS && result.status != ConfigurationResult::NO_VALID_CONFIGURATION)
   {
@@ -673,9 +679,10 @@ core::Pose MapperNode::lookupTransform(const std::string& target, const std::str
 }
 
 ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodeParameters& parameters,
-                                        const SearchWorker::StopFlag* stop, bool* discarded)
+                                        const RunOptions& options, bool* discarded)
 {
   NodeParameters p = parameters;
+  const SearchWorker::StopFlag* stop = options.stop;
   // Checked at each configuration boundary of the search (the core's cancellation hook).
   p.search.should_stop = [this, stop] { return shuttingDown() || (stop != nullptr && stop->requested()); };
   std_msgs::Header header;
@@ -690,7 +697,7 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     { return lookupTransform(target, source, stamp, p.transform_timeout_sec); };
     const core::Scene scene = converter.convert(msg, lookup);
     core::ConfigurationSearch search(scene, p.physics, p.search);
-    const core::SearchResult found = search.run();
+    core::SearchResult found = search.run();
     const SearchWorker::StopReason reason = stop != nullptr ? stop->reason() : SearchWorker::StopReason::kNone;
     if (shuttingDown() || reason == SearchWorker::StopReason::kReconfigured ||
         reason == SearchWorker::StopReason::kShutdown)
@@ -707,6 +714,21 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
                                           : "search stopped: the parameters changed (dynamic_reconfigure)",
                            header);
     }
+    core::SelectionHysteresis::Parameters margins;
+    margins.distance_m = p.prefer_previous_distance_m;
+    margins.jitter_margin_m = p.prefer_previous_jitter_margin_m;
+    margins.probability_ratio = p.prefer_previous_probability_ratio;
+    const core::SelectionHysteresis hysteresis(margins);
+    bool kept_previous = false;
+    if (options.live && p.prefer_previous)
+    {
+      core::SelectionHysteresis::Poses previous;
+      {
+        std::lock_guard<std::mutex> lock(state_mutex_);
+        previous = previous_selection_;
+      }
+      kept_previous = hysteresis.apply(scene, p.physics, p.search.normalise_probabilities, previous, &found);
+    }
     result = toMsg(found, SceneConverter::objectIds(msg), header);
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
@@ -715,6 +737,26 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
       {
         ++counters_.searches_stopped_newer;
       }
+      if (options.live && found.valid)
+      {
+        core::SelectionHysteresis::Poses current;
+        for (std::size_t i = 0; i < scene.objects.size() && i < found.poses.size(); ++i)
+        {
+          current[scene.objects[i].id] = found.poses[i];
+        }
+        ++counters_.live_maps;
+        if (!previous_selection_.empty() && hysteresis.changed(previous_selection_, current))
+        {
+          ++counters_.selection_changes;
+        }
+        counters_.kept_previous += kept_previous ? 1 : 0;
+        previous_selection_ = current;
+      }
+    }
+    if (kept_previous)
+    {
+      result.message += " (prefer_previous: kept the previous map's poses, a valid configuration within " +
+                        formatNumber(p.prefer_previous_distance_m) + " m of them)";
     }
     if (reason == SearchWorker::StopReason::kNewerInput)
     {
@@ -722,7 +764,10 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
       result.message += " (stopped early after " + formatNumber(found.elapsed_sec) +
                         " s: a newer input arrived, which is searched next)";
     }
-    publishMap(scene, found, result);
+    if (options.live)
+    {
+      publishMap(scene, found, result);
+    }
   }
   catch (const TransformError& error)
   {
@@ -736,7 +781,11 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
   {
     result = failureResult(ConfigurationResult::INTERNAL_ERROR, std::string("internal error: ") + error.what(), header);
   }
-  return report(result);
+  if (!options.keep_trace)
+  {
+    result.trace.clear();
+  }
+  return report(result, options.live);
 }
 
 void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& found, const ConfigurationResult& msg)
@@ -850,6 +899,9 @@ void MapperNode::diagnoseSearch(diagnostic_updater::DiagnosticStatusWrapper& sta
   status.add("rejected as unstable", r.rejected_unstable);
   status.add("timed out", r.timed_out ? "true" : "false");
   status.add("searches run", counters_.searches);
+  status.add("live valid maps", counters_.live_maps);
+  status.add("selection changes (an object moved more than prefer_previous_distance_m)", counters_.selection_changes);
+  status.add("previous selection kept (prefer_previous)", counters_.kept_previous);
   for (const auto& entry : counters_.by_status)
   {
     status.add("results " + statusName(entry.first), entry.second);

@@ -32,6 +32,7 @@
 #include "physics_mapper/ValidateConfiguration.h"
 #include "physics_mapper/core/scene.h"
 #include "physics_mapper/core/search_result.h"
+#include "physics_mapper/core/selection_hysteresis.h"
 #include "physics_mapper/ros/marker_builder.h"
 #include "physics_mapper/ros/parameters.h"
 #include "physics_mapper/ros/rate_limiter.h"
@@ -122,6 +123,9 @@ class MapperNode
     std::uint64_t service_calls = 0;
     std::uint64_t searches_stopped_newer = 0;  ///< topic searches ended early by a newer input
     std::uint64_t searches_discarded = 0;      ///< stopped for a reconfiguration or shutdown
+    std::uint64_t live_maps = 0;               ///< valid maps published as the live map
+    std::uint64_t selection_changes = 0;       ///< live maps whose selection differs from the previous one
+    std::uint64_t kept_previous = 0;           ///< live maps where prefer_previous kept the previous poses
     std::map<std::uint8_t, std::uint64_t> by_status;
   };
 
@@ -151,20 +155,31 @@ class MapperNode
 
   bool onValidateConfiguration(ValidateConfiguration::Request& request, ValidateConfiguration::Response& response);
 
+  /** @brief How process() runs one search. */
+  struct RunOptions
+  {
+    /** The worker's flag for topic searches, nullptr for a service call (which only a shutdown
+     *  stops). */
+    const SearchWorker::StopFlag* stop = nullptr;
+    /** The result becomes the live map: ~result, markers, tf, and the prefer_previous history.
+     *  False for a what-if service call (only answered). */
+    bool live = true;
+    /** The returned (and published) result keeps the search trace. */
+    bool keep_trace = true;
+  };
   /**
    * @brief Converts, searches and publishes. Never throws: every failure is in the returned
-   * result's status and message (which is also published on ~result).
-   * @param stop the worker's flag for topic searches, nullptr for a service call (which only a
-   *        shutdown stops)
+   * result's status and message (which is also published on ~result when live).
    * @param discarded set when the search was stopped for a reconfiguration or a shutdown: the
    *        result is then neither published nor counted
    */
-  ConfigurationResult process(const SceneHypotheses& msg, const NodeParameters& parameters,
-                              const SearchWorker::StopFlag* stop = nullptr, bool* discarded = nullptr);
+  ConfigurationResult process(const SceneHypotheses& msg, const NodeParameters& parameters, const RunOptions& options,
+                              bool* discarded = nullptr);
   /** @brief The node ends: every search stops. */
   bool shuttingDown() const;
-  /** @brief Counts, keeps for the diagnostics and publishes on ~result; returns `result`. */
-  ConfigurationResult report(const ConfigurationResult& result);
+  /** @brief Counts; when `live`, keeps for the diagnostics and publishes on ~result; returns
+   *  `result`. */
+  ConfigurationResult report(const ConfigurationResult& result, bool live = true);
   void publishMap(const core::Scene& scene, const core::SearchResult& result, const ConfigurationResult& msg);
   core::Pose lookupTransform(const std::string& target, const std::string& source, const ros::Time& stamp,
                              double timeout_sec);
@@ -232,6 +247,8 @@ class MapperNode
   ros::Timer diagnostics_timer_;
 
   Counters counters_;
+  /** Poses of the last live valid map, by object id (prefer_previous, selection changes). */
+  core::SelectionHysteresis::Poses previous_selection_;
   ConfigurationResult last_result_;
   bool have_result_ = false;
 

@@ -89,7 +89,7 @@ struct NodeParameters
   bool prefer_previous = false;
   /** Largest pose distance of an object from its previous selected pose (m, position plus
    *  0.1 m per radian), in [0, 10]. */
-  double prefer_previous_distance_m = 0.02;
+  double prefer_previous_distance_m = 0.05;
   /** The kept configuration's jitter may exceed the policy's choice by this much (m), >= 0. */
   double prefer_previous_jitter_margin_m = 0.01;
   /** The kept configuration's p(C) must be at least this fraction of the choice's, in [0, 1]. */
