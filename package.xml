@@ -37,6 +37,9 @@
   <depend>tf2_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>dynamic_reconfigure</depend>
+  <!-- physics_mapper/PhysicsMapperNodelet (Debian: libnodeletlib-dev, pluginlib-dev). -->
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
 
   <exec_depend>rospy</exec_depend>
   <exec_depend>rosbag</exec_depend>
@@ -57,4 +60,8 @@
   <test_depend>roslaunch</test_depend>
   <!-- What the rostests and Python tests import or run besides the above. -->
   <test_depend>diagnostic_msgs</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -42,3 +42,6 @@ bool timed_out
 float64 unexplored_probability
 # The search stopped at max_configurations before the queue was empty.
 bool node_limit_reached
+# The model of each object, in the order of object_ids (its object_models key; "" for an object
+# given by inline shapes).
+string[] models

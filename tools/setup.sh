@@ -41,6 +41,7 @@ packages=(
   python3-rospy python3-roslaunch python3-numpy python3-yaml python3-scipy python3-matplotlib
   python3-setuptools python3-rospkg xvfb imagemagick rviz tf2-tools
   nlohmann-json3-dev graphviz
+  libnodeletlib-dev libnodeletlib-tools pluginlib-dev
 )
 
 missing=()

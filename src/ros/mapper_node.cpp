@@ -264,6 +264,12 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
   service_spinner_.reset(new ros::AsyncSpinner(kServiceThreads, &service_queue_));
   service_spinner_->start();
   deferred_timer_ = private_nh_.createTimer(ros::Duration(1.0), &MapperNode::onDeferredSearch, this, true, false);
+  if (p.tf_rate_hz > 0.0)
+  {
+    republish_tf_ = true;
+    tf_timer_ =
+        private_nh_.createTimer(ros::Duration(1.0 / p.tf_rate_hz), [this](const ros::TimerEvent&) { republishTf(); });
+  }
 
   ROS_INFO_STREAM("physics_mapper: world frame '" << p.world_frame << "', " << p.object_models.size()
                                                   << " object models, " << p.static_world.size() << " static objects, "
@@ -281,6 +287,7 @@ MapperNode::~MapperNode()
   }
   deferred_timer_.stop();
   diagnostics_timer_.stop();
+  tf_timer_.stop();
 }
 
 bool MapperNode::shuttingDown() const
@@ -514,6 +521,7 @@ void MapperNode::onTimeJump(const std::string& what)
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     last_tf_.clear();
+    live_frames_.clear();
     if (synchroniser_)
     {
       synchroniser_->reset();
@@ -594,7 +602,10 @@ void MapperNode::searchAssembled(const SearchWorker::StopFlag& stop)
                                       << " s against the newest input");
   }
   bool discarded = false;
-  const ConfigurationResult result = process(scene, p, &stop, &discarded);
+  RunOptions options;
+  options.stop = &stop;
+  options.keep_trace = p.publish_trace;
+  const ConfigurationResult result = process(scene, p, options, &discarded);
   if (discarded)
   {
     return;
@@ -637,15 +648,18 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
   header.stamp = resultStamp(request.scene.header.stamp);
   try
   {
+    RunOptions options;
+    options.live = request.publish;
+    options.keep_trace = request.return_trace;
     const std::string error = applyOverrides(request, &p);
     if (!error.empty())
     {
-      response.result = report(failureResult(ConfigurationResult::INVALID_INPUT, error, header));
+      response.result = report(failureResult(ConfigurationResult::INVALID_INPUT, error, header), options.live);
       return true;
     }
     if (!request.scene.objects.empty())
     {
-      response.result = process(request.scene, p);
+      response.result = process(request.scene, p, options);
       return true;
     }
     // No objects: the latest scene assembled from the topics, plus the request's statics.
@@ -659,25 +673,28 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
       response.result = report(failureResult(ConfigurationResult::INVALID_INPUT,
                                              "field 'scene.objects' is empty and no hypotheses have arrived on the "
                                              "topics (~scene_hypotheses, object_topics)",
-                                             header));
+                                             header),
+                               options.live);
       return true;
     }
     if (!request.scene.static_objects.empty())
     {
       if (!scene.static_objects.empty() && scene.header.frame_id != request.scene.header.frame_id)
       {
-        response.result = report(failureResult(
-            ConfigurationResult::INVALID_INPUT,
-            "field 'scene.static_objects': the request's frame '" + request.scene.header.frame_id +
-                "' differs from that of the assembled scene's static objects '" + scene.header.frame_id + "'",
-            header));
+        response.result =
+            report(failureResult(ConfigurationResult::INVALID_INPUT,
+                                 "field 'scene.static_objects': the request's frame '" + request.scene.header.frame_id +
+                                     "' differs from that of the assembled scene's static objects '" +
+                                     scene.header.frame_id + "'",
+                                 header),
+                   options.live);
         return true;
       }
       scene.header.frame_id = request.scene.header.frame_id;
       scene.static_objects.insert(scene.static_objects.end(), request.scene.static_objects.begin(),
                                   request.scene.static_objects.end());
     }
-    response.result = process(scene, p);
+    response.result = process(scene, p, options);
   }
   catch (const std::exception& error)
   {
@@ -688,14 +705,17 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
   return true;
 }
 
-ConfigurationResult MapperNode::report(const ConfigurationResult& result)
+ConfigurationResult MapperNode::report(const ConfigurationResult& result, bool live)
 {
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     ++counters_.by_status[result.status];
-    last_result_ = result;
-    have_result_ = true;
-    result_pub_.publish(result);
+    if (live)
+    {
+      last_result_ = result;
+      have_result_ = true;
+      result_pub_.publish(result);
+    }
   }
   if (result.status != ConfigurationResult::SUCCESS && result.status != ConfigurationResult::NO_VALID_CONFIGURATION)
   {
@@ -726,9 +746,10 @@ core::Pose MapperNode::lookupTransform(const std::string& target, const std::str
 }
 
 ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodeParameters& parameters,
-                                        const SearchWorker::StopFlag* stop, bool* discarded)
+                                        const RunOptions& options, bool* discarded)
 {
   NodeParameters p = parameters;
+  const SearchWorker::StopFlag* stop = options.stop;
   // Checked at each configuration boundary of the search (the core's cancellation hook).
   p.search.should_stop = [this, stop] { return shuttingDown() || (stop != nullptr && stop->requested()); };
   std_msgs::Header header;
@@ -743,7 +764,7 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     { return lookupTransform(target, source, stamp, p.transform_timeout_sec); };
     const core::Scene scene = converter.convert(msg, lookup);
     core::ConfigurationSearch search(scene, p.physics, p.search);
-    const core::SearchResult found = search.run();
+    core::SearchResult found = search.run();
     const SearchWorker::StopReason reason = stop != nullptr ? stop->reason() : SearchWorker::StopReason::kNone;
     if (shuttingDown() || reason == SearchWorker::StopReason::kReconfigured ||
         reason == SearchWorker::StopReason::kShutdown)
@@ -760,7 +781,31 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
                                           : "search stopped: the parameters changed (dynamic_reconfigure)",
                            header);
     }
+    core::SelectionHysteresis::Parameters margins;
+    margins.distance_m = p.prefer_previous_distance_m;
+    margins.jitter_margin_m = p.prefer_previous_jitter_margin_m;
+    margins.probability_ratio = p.prefer_previous_probability_ratio;
+    const core::SelectionHysteresis hysteresis(margins);
+    bool kept_previous = false;
+    if (options.live && p.prefer_previous)
+    {
+      core::SelectionHysteresis::Poses previous;
+      {
+        std::lock_guard<std::mutex> lock(state_mutex_);
+        previous = previous_selection_;
+      }
+      kept_previous = hysteresis.apply(scene, p.physics, p.search.normalise_probabilities, previous, &found);
+    }
     result = toMsg(found, SceneConverter::objectIds(msg), header);
+    std::map<std::string, std::string> models;
+    for (const ObjectHypotheses& object : msg.objects)
+    {
+      models[object.object_id] = object.model;
+    }
+    for (const std::string& id : result.object_ids)
+    {
+      result.models.push_back(models[id]);
+    }
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
       ++counters_.searches;
@@ -768,6 +813,26 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
       {
         ++counters_.searches_stopped_newer;
       }
+      if (options.live && found.valid)
+      {
+        core::SelectionHysteresis::Poses current;
+        for (std::size_t i = 0; i < scene.objects.size() && i < found.poses.size(); ++i)
+        {
+          current[scene.objects[i].id] = found.poses[i];
+        }
+        ++counters_.live_maps;
+        if (!previous_selection_.empty() && hysteresis.changed(previous_selection_, current))
+        {
+          ++counters_.selection_changes;
+        }
+        counters_.kept_previous += kept_previous ? 1 : 0;
+        previous_selection_ = current;
+      }
+    }
+    if (kept_previous)
+    {
+      result.message += " (prefer_previous: kept the previous map's poses, a valid configuration within " +
+                        formatNumber(p.prefer_previous_distance_m) + " m of them)";
     }
     if (reason == SearchWorker::StopReason::kNewerInput)
     {
@@ -776,7 +841,10 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
                         " s: a newer input arrived, which is searched next)";
     }
     result.log_probability = logProbability(scene, found.selected, p.search.normalise_probabilities);
-    publishMap(scene, found, result);
+    if (options.live)
+    {
+      publishMap(scene, found, result);
+    }
   }
   catch (const TransformError& error)
   {
@@ -790,7 +858,11 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
   {
     result = failureResult(ConfigurationResult::INTERNAL_ERROR, std::string("internal error: ") + error.what(), header);
   }
-  return report(result);
+  if (!options.keep_trace)
+  {
+    result.trace.clear();
+  }
+  return report(result, options.live);
 }
 
 void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& found, const ConfigurationResult& msg)
@@ -802,8 +874,11 @@ void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& 
   std::vector<geometry_msgs::TransformStamped> transforms;
   const ros::Time now = ros::Time::now();
   const double forget_after_sec = parameters().forget_frames_after_sec;
+  const bool republishing = republish_tf_;
   std::lock_guard<std::mutex> lock(state_mutex_);
   last_tf_.forget(now, forget_after_sec);
+  live_frames_ = msg.object_ids;
+  live_parent_ = msg.header.frame_id;
   for (std::size_t i = 0; i < msg.object_ids.size() && i < msg.poses.size(); ++i)
   {
     ros::Time stamp;
@@ -820,6 +895,44 @@ void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& 
     transform.transform.translation.z = msg.poses[i].position.z;
     transform.transform.rotation = msg.poses[i].orientation;
     transforms.push_back(transform);
+    // The republisher already sent the old pose at later stamps: the new one also goes out
+    // now, so that the latest transform is the new map (lookups at the result's stamp get it
+    // from the send above).
+    if (republishing && last_tf_.resendAfterRepublished(msg.object_ids[i], stamp, now, &transform.header.stamp))
+    {
+      transforms.push_back(transform);
+    }
+  }
+  if (!transforms.empty())
+  {
+    tf_broadcaster_.sendTransform(transforms);
+  }
+}
+
+void MapperNode::republishTf()
+{
+  std::vector<geometry_msgs::TransformStamped> transforms;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    const ros::Time now = ros::Time::now();
+    for (const std::string& id : live_frames_)
+    {
+      geometry_msgs::Pose pose;
+      ros::Time stamp;
+      if (!last_tf_.republish(id, now, &pose, &stamp))
+      {
+        continue;
+      }
+      geometry_msgs::TransformStamped transform;
+      transform.header.frame_id = live_parent_;
+      transform.header.stamp = stamp;
+      transform.child_frame_id = id;
+      transform.transform.translation.x = pose.position.x;
+      transform.transform.translation.y = pose.position.y;
+      transform.transform.translation.z = pose.position.z;
+      transform.transform.rotation = pose.orientation;
+      transforms.push_back(transform);
+    }
   }
   if (!transforms.empty())
   {
@@ -870,6 +983,7 @@ void MapperNode::diagnoseSearch(diagnostic_updater::DiagnosticStatusWrapper& sta
   status.add("service searches running", service_searches_running_.load());
   status.add("topic searches stopped early by a newer input", counters_.searches_stopped_newer);
   status.add("searches discarded (reconfiguration, shutdown)", counters_.searches_discarded);
+  status.add("topic searches superseded before they ran", worker_.superseded());
   if (!have_result_)
   {
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, running ? "first search running" : "no search yet");
@@ -897,6 +1011,9 @@ void MapperNode::diagnoseSearch(diagnostic_updater::DiagnosticStatusWrapper& sta
   status.add("rejected as unstable", r.rejected_unstable);
   status.add("timed out", r.timed_out ? "true" : "false");
   status.add("searches run", counters_.searches);
+  status.add("live valid maps", counters_.live_maps);
+  status.add("selection changes (an object moved more than prefer_previous_distance_m)", counters_.selection_changes);
+  status.add("previous selection kept (prefer_previous)", counters_.kept_previous);
   for (const auto& entry : counters_.by_status)
   {
     status.add("results " + statusName(entry.first), entry.second);

@@ -1,5 +1,7 @@
 #include "physics_mapper/ros/sent_transforms.h"
 
+#include <algorithm>
+
 namespace physics_mapper
 {
 constexpr int32_t SentTransforms::kRepeatedStampStepNsec;
@@ -62,6 +64,37 @@ std::size_t SentTransforms::forget(const ros::Time& now, double max_idle_sec)
     }
   }
   return forgotten;
+}
+
+bool SentTransforms::resendAfterRepublished(const std::string& frame, const ros::Time& stamp, const ros::Time& now,
+                                            ros::Time* resend_stamp)
+{
+  const auto found = frames_.find(frame);
+  if (found == frames_.end() || found->second.republished_stamp.isZero() || found->second.republished_stamp < stamp)
+  {
+    return false;
+  }
+  Sent& last = found->second;
+  last.republished_stamp = std::max(now, last.republished_stamp + ros::Duration(0, kRepeatedStampStepNsec));
+  *resend_stamp = last.republished_stamp;
+  return true;
+}
+
+bool SentTransforms::republish(const std::string& frame, const ros::Time& now, geometry_msgs::Pose* pose,
+                               ros::Time* stamp)
+{
+  const auto found = frames_.find(frame);
+  if (found == frames_.end() || found->second.sent_stamp.isZero())
+  {
+    return false;
+  }
+  Sent& last = found->second;
+  last.republished_stamp = std::max(
+      now, std::max(last.sent_stamp, last.republished_stamp) + ros::Duration(0, kRepeatedStampStepNsec));
+  last.seen = now;
+  *pose = last.pose;
+  *stamp = last.republished_stamp;
+  return true;
 }
 
 }  // namespace physics_mapper

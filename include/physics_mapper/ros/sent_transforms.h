@@ -44,6 +44,24 @@ class SentTransforms
    */
   std::size_t forget(const ros::Time& now, double max_idle_sec);
 
+  /**
+   * @brief After next() sent `frame` at `stamp`: when the tf_rate_hz republisher already sent the
+   * frame's previous pose at `stamp` or later, the new pose must also go out after that, or the
+   * latest transform would still be the old map.
+   * @param resend_stamp receives that later stamp (at least `now`)
+   * @return false when no resend is needed
+   */
+  bool resendAfterRepublished(const std::string& frame, const ros::Time& stamp, const ros::Time& now,
+                              ros::Time* resend_stamp);
+
+  /**
+   * @brief The tf_rate_hz republisher: the last pose of `frame` at a stamp strictly later than
+   * anything sent for it (tf2 drops a repeated stamp), at least `now`. A republished frame counts
+   * as seen: a frame of the live map is not forgotten.
+   * @return false when nothing was sent for `frame` (or it was forgotten)
+   */
+  bool republish(const std::string& frame, const ros::Time& now, geometry_msgs::Pose* pose, ros::Time* stamp);
+
   /** @brief Forgets every frame (the clock jumped back). */
   void clear()
   {
@@ -60,7 +78,8 @@ class SentTransforms
   {
     ros::Time input_stamp;  ///< the result's stamp that started this run of sends
     ros::Time sent_stamp;   ///< the stamp last sent (input_stamp, or later by steps)
-    ros::Time seen;         ///< when the frame was last in a result (the node's clock)
+    ros::Time seen;         ///< when the frame was last in a result or republished (the node's clock)
+    ros::Time republished_stamp;  ///< the stamp last sent by the tf_rate_hz republisher
     geometry_msgs::Pose pose;
   };
   std::map<std::string, Sent> frames_;
