@@ -48,7 +48,15 @@ def pick_object(request, rng):
     return k, request.scene.objects[k]
 
 
+def ensure_hypothesis(obj):
+    """A second mutation may find the list a first one emptied."""
+    if not obj.hypotheses:
+        hyp = PoseHypothesis(pose=pose_msg(0.0, 0.0, 0.1), probability=1.0)
+        obj.hypotheses.append(hyp)
+
+
 def pick_hypothesis(obj, rng):
+    ensure_hypothesis(obj)
     h = rng.randrange(len(obj.hypotheses))
     return h, obj.hypotheses[h]
 
@@ -126,6 +134,7 @@ def hypothesis_count(request, rng, limits):
     if kind == 'empty':
         obj.hypotheses = []
         return Spoiled('objects[%d] no hypotheses' % k, True, [obj.object_id, 'hypotheses'])
+    ensure_hypothesis(obj)
     template = obj.hypotheses[0]
     count = limits.max_hypotheses + 1 if kind == 'too_many' else rng.randint(2, limits.allowed_hypotheses)
     obj.hypotheses = [copy.deepcopy(template) for _ in range(count)]
