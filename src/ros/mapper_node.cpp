@@ -570,7 +570,8 @@ void MapperNode::diagnoseInput(diagnostic_updater::DiagnosticStatusWrapper& stat
   status.add("inputs received", counters_.inputs);
   status.add("inputs skipped (superseded, latest wins)", rate_limiter_.skipped());
   status.add("inputs rejected (bad values)", counters_.rejected_inputs);
-  status.add("objects rejected on arrival (unknown frame, stamp ahead)", counters_.rejected_on_arrival);
+  status.add("rejected on arrival (bad values, duplicate ids, unknown frame, stamp ahead)",
+             counters_.rejected_on_arrival);
   status.add("messages lost before read (header.seq gaps)", drops_.dropped());
   status.add("transforms dropped (stamps tf2 cannot hold)", tf_listener_.dropped());
   status.add("object frames remembered", last_tf_.size());

@@ -94,7 +94,7 @@ class MapperNode
   {
     std::uint64_t inputs = 0;
     std::uint64_t rejected_inputs = 0;
-    std::uint64_t rejected_on_arrival = 0;  ///< objects (InputGate: unknown frame, stamp ahead)
+    std::uint64_t rejected_on_arrival = 0;  ///< inputs or objects of one refused by InputGate
     std::uint64_t dropped_stale = 0;
     std::uint64_t searches = 0;
     std::uint64_t service_calls = 0;
