@@ -133,7 +133,7 @@ TEST(SelectionHysteresisTest, ChangedComparesPosesWithinTheDistance)
   const SelectionHysteresis hysteresis{SelectionHysteresis::Parameters()};
   const Poses a = {{"cube", test::at(0, 0, 0)}};
   EXPECT_FALSE(hysteresis.changed(a, {{"cube", test::at(0.01, 0, 0)}}));
-  EXPECT_TRUE(hysteresis.changed(a, {{"cube", test::at(0.05, 0, 0)}}));
+  EXPECT_TRUE(hysteresis.changed(a, {{"cube", test::at(0.06, 0, 0)}}));
   EXPECT_TRUE(hysteresis.changed(a, {{"cube", test::at(0, 0, 0)}, {"other", test::at(0, 0, 0)}}));
   EXPECT_TRUE(hysteresis.changed(a, {{"other", test::at(0, 0, 0)}}));
 }

@@ -35,7 +35,7 @@ class SelectionHysteresis
  public:
   struct Parameters
   {
-    double distance_m = 0.02;        ///< largest poseDistance() from the previous pose
+    double distance_m = 0.05;        ///< largest poseDistance() from the previous pose
     double jitter_margin_m = 0.01;   ///< allowed extra total jitter over the policy's choice
     double probability_ratio = 0.1;  ///< least p(C) as a fraction of the choice's
   };
