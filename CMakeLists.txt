@@ -213,6 +213,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/reconfigure.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/sync_stamp.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/hysteresis.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/output.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests (issue 4)
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).

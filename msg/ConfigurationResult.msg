@@ -37,3 +37,6 @@ float64 elapsed_sec
 bool timed_out
 # Sum of p(C) over the configurations left in the queue.
 float64 unexplored_probability
+# The model of each object, in the order of object_ids (its object_models key; "" for an object
+# given by inline shapes).
+string[] models

@@ -265,6 +265,12 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
   service_spinner_.reset(new ros::AsyncSpinner(kServiceThreads, &service_queue_));
   service_spinner_->start();
   deferred_timer_ = private_nh_.createTimer(ros::Duration(1.0), &MapperNode::onDeferredSearch, this, true, false);
+  if (p.tf_rate_hz > 0.0)
+  {
+    republish_tf_ = true;
+    tf_timer_ =
+        private_nh_.createTimer(ros::Duration(1.0 / p.tf_rate_hz), [this](const ros::TimerEvent&) { republishTf(); });
+  }
 
   ROS_INFO_STREAM("physics_mapper: world frame '" << p.world_frame << "', " << p.object_models.size()
                                                   << " object models, " << p.static_world.size() << " static objects, "
@@ -282,6 +288,7 @@ MapperNode::~MapperNode()
   }
   deferred_timer_.stop();
   diagnostics_timer_.stop();
+  tf_timer_.stop();
 }
 
 bool MapperNode::shuttingDown() const
@@ -462,6 +469,7 @@ void MapperNode::onTimeJump(const std::string& what)
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
     last_tf_.clear();
+    live_frames_.clear();
     if (synchroniser_)
     {
       synchroniser_->reset();
@@ -587,15 +595,18 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
   header.stamp = request.scene.header.stamp.isZero() ? ros::Time::now() : request.scene.header.stamp;
   try
   {
+    RunOptions options;
+    options.live = request.publish;
+    options.keep_trace = request.return_trace;
     const std::string error = applyOverrides(request, &p);
     if (!error.empty())
     {
-      response.result = report(failureResult(ConfigurationResult::INVALID_INPUT, error, header));
+      response.result = report(failureResult(ConfigurationResult::INVALID_INPUT, error, header), options.live);
       return true;
     }
     if (!request.scene.objects.empty())
     {
-      response.result = process(request.scene, p, RunOptions());
+      response.result = process(request.scene, p, options);
       return true;
     }
     // No objects: the latest scene assembled from the topics, plus the request's statics.
@@ -609,25 +620,28 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
       response.result = report(failureResult(ConfigurationResult::INVALID_INPUT,
                                              "field 'scene.objects' is empty and no hypotheses have arrived on the "
                                              "topics (~scene_hypotheses, object_topics)",
-                                             header));
+                                             header),
+                               options.live);
       return true;
     }
     if (!request.scene.static_objects.empty())
     {
       if (!scene.static_objects.empty() && scene.header.frame_id != request.scene.header.frame_id)
       {
-        response.result = report(failureResult(
-            ConfigurationResult::INVALID_INPUT,
-            "field 'scene.static_objects': the request's frame '" + request.scene.header.frame_id +
-                "' differs from that of the assembled scene's static objects '" + scene.header.frame_id + "'",
-            header));
+        response.result =
+            report(failureResult(ConfigurationResult::INVALID_INPUT,
+                                 "field 'scene.static_objects': the request's frame '" + request.scene.header.frame_id +
+                                     "' differs from that of the assembled scene's static objects '" +
+                                     scene.header.frame_id + "'",
+                                 header),
+                   options.live);
         return true;
       }
       scene.header.frame_id = request.scene.header.frame_id;
       scene.static_objects.insert(scene.static_objects.end(), request.scene.static_objects.begin(),
                                   request.scene.static_objects.end());
     }
-    response.result = process(scene, p, RunOptions());
+    response.result = process(scene, p, options);
   }
   catch (const std::exception& error)
   {
@@ -730,6 +744,15 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
       kept_previous = hysteresis.apply(scene, p.physics, p.search.normalise_probabilities, previous, &found);
     }
     result = toMsg(found, SceneConverter::objectIds(msg), header);
+    std::map<std::string, std::string> models;
+    for (const ObjectHypotheses& object : msg.objects)
+    {
+      models[object.object_id] = object.model;
+    }
+    for (const std::string& id : result.object_ids)
+    {
+      result.models.push_back(models[id]);
+    }
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
       ++counters_.searches;
@@ -795,7 +818,10 @@ void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& 
   hypothesis_markers_pub_.publish(markers.hypothesisMarkers(scene, found, msg.header.stamp));
 
   std::vector<geometry_msgs::TransformStamped> transforms;
+  const bool republishing = republish_tf_;
   std::lock_guard<std::mutex> lock(state_mutex_);
+  live_frames_ = msg.object_ids;
+  live_parent_ = msg.header.frame_id;
   for (std::size_t i = 0; i < msg.object_ids.size() && i < msg.poses.size(); ++i)
   {
     const geometry_msgs::Pose& pose = msg.poses[i];
@@ -827,6 +853,51 @@ void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& 
     transform.transform.translation.z = msg.poses[i].position.z;
     transform.transform.rotation = msg.poses[i].orientation;
     transforms.push_back(transform);
+    if (republishing && last.republished_stamp >= stamp)
+    {
+      // The republisher already sent the old pose at later stamps: the new one also goes out
+      // now, so that the latest transform is the new map (lookups at the result's stamp get it
+      // from the send above).
+      transform.header.stamp =
+          std::max(ros::Time::now(), last.republished_stamp + ros::Duration(0, kRepeatedStampStepNsec));
+      last.republished_stamp = transform.header.stamp;
+      transforms.push_back(transform);
+    }
+  }
+  if (!transforms.empty())
+  {
+    tf_broadcaster_.sendTransform(transforms);
+  }
+}
+
+void MapperNode::republishTf()
+{
+  std::vector<geometry_msgs::TransformStamped> transforms;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    const ros::Time now = ros::Time::now();
+    for (const std::string& id : live_frames_)
+    {
+      const auto found = last_tf_.find(id);
+      if (found == last_tf_.end() || found->second.sent_stamp.isZero())
+      {
+        continue;
+      }
+      SentTransform& last = found->second;
+      // Strictly later than anything sent for the frame: tf2 drops a repeated stamp.
+      const ros::Time stamp =
+          std::max(now, std::max(last.sent_stamp, last.republished_stamp) + ros::Duration(0, kRepeatedStampStepNsec));
+      last.republished_stamp = stamp;
+      geometry_msgs::TransformStamped transform;
+      transform.header.frame_id = live_parent_;
+      transform.header.stamp = stamp;
+      transform.child_frame_id = id;
+      transform.transform.translation.x = last.pose.position.x;
+      transform.transform.translation.y = last.pose.position.y;
+      transform.transform.translation.z = last.pose.position.z;
+      transform.transform.rotation = last.pose.orientation;
+      transforms.push_back(transform);
+    }
   }
   if (!transforms.empty())
   {

@@ -1,6 +1,7 @@
 #include "physics_mapper/ros/marker_builder.h"
 
 #include <algorithm>
+#include <limits>
 #include <iomanip>
 #include <sstream>
 
@@ -127,7 +128,9 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
     const core::SceneObject& object = scene.objects[i];
     const std::string& id = i < object_ids.size() ? object_ids[i] : object.id;
     const core::Pose& pose = result.poses[i];
-    addShapes(object.model.primitives, pose, id, 0, modelColor(object.model, 1.0F), stamp, &array);
+    // A fallback (no valid configuration) is drawn in one warning colour, not the model's.
+    const std_msgs::ColorRGBA color = result.valid ? modelColor(object.model, 1.0F) : rgba(1.0F, 0.2F, 0.8F, 0.8F);
+    addShapes(object.model.primitives, pose, id, 0, color, stamp, &array);
 
     bool moved = false;
     double distance = 0.0;
@@ -162,8 +165,30 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
     {
       text << std::fixed << std::setprecision(3) << " (settles " << distance << " m away)";
     }
+    if (!result.valid)
+    {
+      text << " FALLBACK";
+    }
     label.text = text.str();
     array.markers.push_back(label);
+  }
+  if (!result.valid && count > 0)
+  {
+    // Status text above the scene: the map shown is not a valid configuration.
+    visualization_msgs::Marker status = base("status", 0, stamp);
+    status.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+    double top = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      status.pose.position.x += result.poses[i].position.x() / static_cast<double>(count);
+      status.pose.position.y += result.poses[i].position.y() / static_cast<double>(count);
+      top = std::max(top, result.poses[i].position.z() + scene.objects[i].model.boundingRadius());
+    }
+    status.pose.position.z = top + kLabelClearance + 3.0 * kLabelTextHeight;
+    status.scale.z = 1.5 * kLabelTextHeight;
+    status.color = rgba(1.0F, 0.2F, 0.8F, 1.0F);
+    status.text = "NO VALID CONFIGURATION: fallback shown (most probable collision-free one tested)";
+    array.markers.push_back(status);
   }
   return array;
 }

@@ -22,7 +22,8 @@ SERVICE = '/physics_mapper/validate_configuration'
 def call(scene, **overrides):
     rospy.wait_for_service(SERVICE, timeout=30.0)
     proxy = rospy.ServiceProxy(SERVICE, ValidateConfiguration)
-    return proxy(ValidateConfigurationRequest(scene=scene, **overrides)).result
+    # publish: these tests read tf and markers too; return_trace: and the trace.
+    return proxy(ValidateConfigurationRequest(scene=scene, publish=True, return_trace=True, **overrides)).result
 
 
 class ReportScenesTest(unittest.TestCase):

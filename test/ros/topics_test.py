@@ -210,7 +210,7 @@ class TopicsTest(unittest.TestCase):
         # request's static objects.
         rospy.wait_for_service(NODE + '/validate_configuration', timeout=WAIT_SEC)
         proxy = rospy.ServiceProxy(NODE + '/validate_configuration', ValidateConfiguration)
-        request = ValidateConfigurationRequest()
+        request = ValidateConfigurationRequest(publish=True)
         request.scene.header.frame_id = 'map'
         request.scene.static_objects = [scenes.static('far_block', 'cube_20cm', (10.0, 0.0, 0.1))]
         result = proxy(request).result
@@ -318,7 +318,7 @@ class TopicsTest(unittest.TestCase):
         stamp = rospy.Time.now()
         for y in (0.0, 0.5):
             cube = scenes.obj('tf_repeat_cube', 'cube_20cm', [((-6.0, y, 0.1), 1.0)], frame='map')
-            request = ValidateConfigurationRequest(scene=scenes.scene([cube]))
+            request = ValidateConfigurationRequest(scene=scenes.scene([cube]), publish=True)
             request.scene.header.stamp = stamp
             result = proxy(request).result
             self.assertEqual(result.status, ConfigurationResult.SUCCESS, result.message)

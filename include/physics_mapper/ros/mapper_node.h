@@ -181,6 +181,8 @@ class MapperNode
    *  `result`. */
   ConfigurationResult report(const ConfigurationResult& result, bool live = true);
   void publishMap(const core::Scene& scene, const core::SearchResult& result, const ConfigurationResult& msg);
+  /** @brief Republishes the live map's frames with the stamp moved on (tf_rate_hz). */
+  void republishTf();
   core::Pose lookupTransform(const std::string& target, const std::string& source, const ros::Time& stamp,
                              double timeout_sec);
 
@@ -217,10 +219,16 @@ class MapperNode
     ros::Time input_stamp;  ///< the result's stamp that started this run of sends
     ros::Time sent_stamp;   ///< the stamp last sent (input_stamp, or later by kRepeatedStampStepNsec steps)
     geometry_msgs::Pose pose;
+    ros::Time republished_stamp;  ///< the stamp last sent by the tf_rate_hz republisher
   };
   /** Per child frame. tf2 drops a repeated stamp (TF_REPEATED_DATA), so a changed pose with a
    *  stamp already sent goes out kRepeatedStampStepNsec after the last one sent. */
   std::map<std::string, SentTransform> last_tf_;
+  /** Frames of the last live map, republished at tf_rate_hz, and their parent. */
+  std::vector<std::string> live_frames_;
+  std::string live_parent_;
+  ros::Timer tf_timer_;
+  bool republish_tf_ = false;  ///< tf_rate_hz > 0; set before any callback runs
 
   SceneAssembler assembler_;
   /** `sync: stamp` only: when the object topics have delivered one perception cycle. */

@@ -1,0 +1,80 @@
+// A fallback map (no valid configuration) is drawn apart from a valid one: a warning colour
+// instead of the model's, "FALLBACK" in each label and a status text (no roscore needed).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "physics_mapper/ros/marker_builder.h"
+
+namespace physics_mapper
+{
+namespace
+{
+using visualization_msgs::Marker;
+
+struct Maps
+{
+  visualization_msgs::MarkerArray valid;
+  visualization_msgs::MarkerArray fallback;
+};
+
+Maps build()
+{
+  core::SceneObject cube;
+  cube.id = "cube";
+  cube.model = core::ObjectModel::cube("cube", 0.2, 1.0);
+  cube.model.color = {{0.1F, 0.2F, 0.3F, 1.0F}};
+  cube.hypotheses = {core::Hypothesis(core::Pose::fromXyzRpy(1.0, 2.0, 0.1, 0, 0, 0), 1.0)};
+  core::Scene scene;
+  scene.objects = {cube};
+  core::SearchResult result;
+  result.valid = true;
+  result.selected = {0};
+  result.selected_ranks = {0};
+  result.poses = {cube.hypotheses[0].pose};
+  result.settled_poses = result.poses;
+  const MarkerBuilder builder("map");
+  Maps maps;
+  maps.valid = builder.mapMarkers(scene, result, {"cube"}, ros::Time(1.0));
+  result.valid = false;
+  result.fallback = true;
+  maps.fallback = builder.mapMarkers(scene, result, {"cube"}, ros::Time(1.0));
+  return maps;
+}
+
+const Marker* find(const visualization_msgs::MarkerArray& array, const std::string& ns)
+{
+  for (const Marker& m : array.markers)
+    if (m.ns == ns && m.action != Marker::DELETEALL)
+      return &m;
+  return nullptr;
+}
+
+TEST(MarkerFallbackTest, AValidMapHasModelColoursAndNoStatus)
+{
+  const Maps maps = build();
+  ASSERT_NE(find(maps.valid, "cube"), nullptr);
+  EXPECT_FLOAT_EQ(find(maps.valid, "cube")->color.b, 0.3F);
+  EXPECT_EQ(find(maps.valid, "status"), nullptr);
+  EXPECT_EQ(find(maps.valid, "cube/label")->text.find("FALLBACK"), std::string::npos);
+}
+
+TEST(MarkerFallbackTest, AFallbackIsDrawnApartAndSaidInTheLabelAndAStatusText)
+{
+  const Maps maps = build();
+  const Marker* cube = find(maps.fallback, "cube");
+  ASSERT_NE(cube, nullptr);
+  EXPECT_NE(cube->color.b, 0.3F);  // not the model's colour
+  EXPECT_NE(find(maps.fallback, "cube/label")->text.find("FALLBACK"), std::string::npos);
+  const Marker* status = find(maps.fallback, "status");
+  ASSERT_NE(status, nullptr);
+  EXPECT_EQ(status->type, Marker::TEXT_VIEW_FACING);
+  EXPECT_NE(status->text.find("NO VALID CONFIGURATION"), std::string::npos);
+  EXPECT_NEAR(status->pose.position.x, 1.0, 1e-9);
+  EXPECT_NEAR(status->pose.position.y, 2.0, 1e-9);
+  EXPECT_GT(status->pose.position.z, 0.2 + 0.1);
+  EXPECT_DOUBLE_EQ(status->pose.orientation.w, 1.0);
+}
+
+}  // namespace
+}  // namespace physics_mapper
