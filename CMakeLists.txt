@@ -16,6 +16,8 @@ find_package(catkin REQUIRED COMPONENTS
   dynamic_reconfigure
   geometry_msgs
   message_generation
+  nodelet
+  pluginlib
   roscpp
   shape_msgs
   std_msgs
@@ -48,8 +50,8 @@ generate_dynamic_reconfigure_options(cfg/PhysicsMapper.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime roscpp shape_msgs
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_nodelet
+  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime nodelet pluginlib roscpp shape_msgs
                  std_msgs tf2 tf2_eigen tf2_ros visualization_msgs
   DEPENDS EIGEN3 ODE
 )
@@ -159,7 +161,13 @@ add_executable(${PROJECT_NAME}_node src/physics_mapper_node.cpp)
 target_include_directories(${PROJECT_NAME}_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_ros)
 
-install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_ros
+# The same node as a nodelet (physics_mapper/PhysicsMapperNodelet, nodelet_plugins.xml).
+add_library(${PROJECT_NAME}_nodelet SHARED src/ros/mapper_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_ros ${PROJECT_NAME}_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -214,6 +222,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/sync_stamp.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/hysteresis.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/output.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/nodelet.test DEPENDENCIES ${PROJECT_NAME}_nodelet)
   roslaunch_add_file_check(launch)
   # Demo tests (issue 4)
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).

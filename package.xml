@@ -30,6 +30,9 @@
   <depend>tf2_eigen</depend>
   <depend>diagnostic_updater</depend>
   <depend>dynamic_reconfigure</depend>
+  <!-- physics_mapper/PhysicsMapperNodelet (Debian: libnodeletlib-dev, pluginlib-dev). -->
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
 
   <exec_depend>rospy</exec_depend>
   <exec_depend>rosbag</exec_depend>
@@ -42,4 +45,8 @@
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>roslaunch</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>
