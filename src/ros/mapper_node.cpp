@@ -943,6 +943,7 @@ void MapperNode::diagnoseSearch(diagnostic_updater::DiagnosticStatusWrapper& sta
   status.add("service searches running", service_searches_running_.load());
   status.add("topic searches stopped early by a newer input", counters_.searches_stopped_newer);
   status.add("searches discarded (reconfiguration, shutdown)", counters_.searches_discarded);
+  status.add("topic searches superseded before they ran", worker_.superseded());
   if (!have_result_)
   {
     status.summary(diagnostic_msgs::DiagnosticStatus::OK, running ? "first search running" : "no search yet");
