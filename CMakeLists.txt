@@ -146,10 +146,10 @@ add_library(${PROJECT_NAME}_ros SHARED
   src/ros/marker_builder.cpp
   src/ros/parameters.cpp
   src/ros/rate_limiter.cpp
-  src/ros/search_worker.cpp
-  src/ros/stamp_synchroniser.cpp
   src/ros/scene_assembler.cpp
   src/ros/scene_converter.cpp
+  src/ros/search_worker.cpp
+  src/ros/stamp_synchroniser.cpp
 )
 target_include_directories(${PROJECT_NAME}_ros PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -167,7 +167,7 @@ target_include_directories(${PROJECT_NAME}_nodelet SYSTEM PRIVATE ${catkin_INCLU
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_ros ${PROJECT_NAME}_nodelet
+install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
