@@ -4,9 +4,9 @@
 One cube with 5000 hypotheses, each falling 0.9 m (never valid), searched with the `paper`
 strategy and a 30 s budget, keeps the node's search thread busy for 30 s. During it:
 dynamic_reconfigure, /diagnostics and ~validate_configuration answer within 2 s; a newer topic
-input stops the search (its anytime result is published, then the new input's); and SIGINT ends
+input stops the search (its anytime result is published, then the new input's); SIGINT ends
 a node of its own (started by this test) within 2 s (the node's promise is 1 s; the margin is
-for a loaded CI machine).
+for a loaded CI machine); and a second service call is answered during a long one.
 """
 import os
 import signal
@@ -170,6 +170,26 @@ class NodeThreadsTest(unittest.TestCase):
             if process.poll() is None:
                 process.kill()
                 process.wait()
+
+    def test_4_a_second_service_call_answers_during_a_long_one(self):
+        def long_call():
+            try:
+                self.validate(ValidateConfigurationRequest(scene=long_scene()))
+            except rospy.ServiceException:
+                pass  # the node ends before this call's 30 s search does
+
+        since = time.time()
+        threading.Thread(target=long_call, daemon=True).start()
+        self.assertIsNotNone(
+            self.diagnostics.wait(lambda a: any(v.key == 'service searches running' and v.value != '0'
+                                                for s in a.status for v in s.values), 30.0, since=since),
+            'the long service search did not start')
+        start = time.time()
+        request = ValidateConfigurationRequest(scene=scenes.stack(), strategy='fast', settle_time_sec=0.5)
+        result = self.validate(request).result
+        elapsed = time.time() - start
+        self.assertEqual(result.status, ConfigurationResult.SUCCESS, result.message)
+        self.assertLess(elapsed, ANSWER_SEC, 'the second call answered after %.1f s' % elapsed)
 
 
 if __name__ == '__main__':
