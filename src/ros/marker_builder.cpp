@@ -1,8 +1,8 @@
 #include "physics_mapper/ros/marker_builder.h"
 
 #include <algorithm>
-#include <limits>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include "physics_mapper/core/hypothesis_order.h"
