@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "physics_mapper/core/hypothesis_order.h"
+#include "physics_mapper/core/input_check.h"
 #include "physics_mapper/core/physics_validator.h"
 
 namespace physics_mapper
@@ -37,8 +38,7 @@ bool SelectionHysteresis::apply(const Scene& scene, const PhysicsParameters& phy
 {
   if (!result->valid || previous.empty() || result->selected_ranks.empty())
     return false;
-  PhysicsValidator validator(scene, physics);
-  const Scene& sane = validator.scene();
+  const Scene sane = InputCheck::sanitise(scene);
   const HypothesisOrder order(sane, normalise);
   const int n = order.objectCount();
   if (static_cast<int>(result->selected_ranks.size()) != n)
@@ -122,6 +122,7 @@ bool SelectionHysteresis::apply(const Scene& scene, const PhysicsParameters& phy
 
   // Confirm with the full settle, as the search confirms its own choice.
   const std::vector<int> indices = order.indices(ranks);
+  PhysicsValidator validator(sane, physics);
   const StabilityReport settle = validator.checkStability(indices);
   if (!settle.stable || settle.diverged)
     return false;
