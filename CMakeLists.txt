@@ -92,7 +92,9 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/bounding_box.cpp
   src/core/cluster_search.cpp
   src/core/collision_cache.cpp
+  src/core/configuration_queue.cpp
   src/core/configuration_search.cpp
+  src/core/deadline.cpp
   src/core/hypothesis_order.cpp
   src/core/input_check.cpp
   src/core/input_error.cpp

@@ -11,6 +11,11 @@ probability_threshold: 0.0
 time_budget_sec: 1.0
 # Most configurations tested per search; 0 means no limit. Default: 10000.
 max_configurations: 10000
+# Bound on the memory one search holds (MB): its queue, the configurations ever queued, the
+# trace, the pair cache and the stability memo; the search stops when the next configuration
+# could exceed it and says so (memory_limit_reached). In [0, 1e7]; 0 means no bound.
+# Default: 256.
+max_search_memory_mb: 256
 # Which valid configuration is returned: min_jitter (the report's) | max_probability.
 # Default: min_jitter.
 selection: min_jitter

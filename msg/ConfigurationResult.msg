@@ -37,3 +37,5 @@ float64 elapsed_sec
 bool timed_out
 # Sum of p(C) over the configurations left in the queue.
 float64 unexplored_probability
+# The search's memory bound (max_search_memory_mb) stopped it before the queue was empty.
+bool memory_limit_reached

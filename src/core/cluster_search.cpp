@@ -6,12 +6,12 @@
 #include <iomanip>
 #include <limits>
 #include <map>
-#include <queue>
-#include <set>
 #include <sstream>
 
 #include "physics_mapper/core/bounding_box.h"
 #include "physics_mapper/core/collision_cache.h"
+#include "physics_mapper/core/configuration_queue.h"
+#include "physics_mapper/core/deadline.h"
 #include "physics_mapper/core/hypothesis_order.h"
 #include "physics_mapper/core/interaction_graph.h"
 #include "physics_mapper/core/physics_validator.h"
@@ -22,36 +22,31 @@ namespace core
 {
 namespace
 {
-using Clock = std::chrono::steady_clock;
-
 /** Valid configurations within this much total jitter (m) of the best early verdict are
  *  re-simulated in full before min_jitter chooses (docs/performance.md). */
 constexpr double kRefineMargin = 0.001;
 constexpr std::size_t kMaxRefined = 4;
-
-/** A queued configuration. Priority: p(C) descending, ties by ranks ascending, so that a parent
- *  always comes before its children even when probabilities are equal. */
-struct Node
-{
-  ScaledProbability probability;
-  std::vector<int> ranks;
-};
-
-struct LowerPriority
-{
-  bool operator()(const Node& a, const Node& b) const
-  {
-    if (a.probability != b.probability)
-      return a.probability < b.probability;
-    return a.ranks > b.ranks;
-  }
-};
+/** Bounding boxes used to skip pairs that cannot touch are grown by this much (m), so that
+ *  they always contain ODE's own boxes despite rounding. */
+constexpr double kBoxSlack = 1e-4;
+/** Allocator overhead counted per heap block (bytes). */
+constexpr std::size_t kBlockOverhead = 16;
 
 std::string metres(double v)
 {
   std::ostringstream out;
   out << std::fixed << std::setprecision(4) << v << " m";
   return out.str();
+}
+
+std::size_t stringBytes(const std::string& s)
+{
+  return s.capacity() > 15 ? s.capacity() + 1 + kBlockOverhead : 0;
+}
+
+std::size_t traceEntryBytes(const TraceEntry& e)
+{
+  return sizeof(TraceEntry) + e.ranks.capacity() * sizeof(int) + kBlockOverhead + stringBytes(e.detail);
 }
 
 /** Outcome of the volume-separation test of one configuration, whichever strategy ran it. */
@@ -61,74 +56,125 @@ struct SeparationVerdict
   PairDepth first;  ///< first colliding pair in canonical order
 };
 
-/** Tests volume separation pair by pair through the cache (`fast`): a child shares all but
- *  N of its pairs with its parent, so almost every verdict is a lookup, and a configuration
- *  with a known colliding pair is rejected without calling ODE. */
-SeparationVerdict separationCached(PhysicsValidator& validator, CollisionCache& cache, const std::vector<int>& c,
-                                   double threshold, SearchResult& result)
+/**
+ * Volume separation through the pair cache (`fast`): a child shares all but N of its pairs with
+ * its parent, so almost every verdict is a lookup, and a configuration with a known colliding
+ * pair is rejected without calling ODE. Pairs whose bounding boxes at the chosen hypotheses are
+ * apart cannot overlap (depth 0) and are skipped; only objects whose hulls over all hypotheses
+ * meet (`neighbours`) are looked at, so the cost grows with the pairs that can touch, not N^2.
+ */
+class Separation
 {
-  SeparationVerdict v;
-  const int n = static_cast<int>(c.size());
-  for (int i = 0; i < n; ++i)
+public:
+  Separation(PhysicsValidator& validator, CollisionCache& cache) : validator_(validator), cache_(cache)
   {
-    const CollisionCache::Entry* s = cache.findStatic(i, c[i]);
-    if (s)
-      ++result.cache_hits;
-    else
-    {
-      std::string owner;
-      const double depth = validator.staticDepth(i, c[i], &owner);
-      cache.storeStatic(i, c[i], depth, owner);
-      s = cache.findStatic(i, c[i]);
-      ++result.collision_tests;
-    }
-    if (s->depth > threshold)
-    {
-      v.separated = false;
-      v.first.first = i;
-      v.first.second = -1;
-      v.first.static_id = s->static_id;
-      v.first.depth = s->depth;
-      return v;
-    }
-    for (int j = i + 1; j < n; ++j)
-    {
-      const CollisionCache::Entry* p = cache.findPair(i, c[i], j, c[j]);
-      double depth;
-      if (p)
+    const Scene& scene = validator.scene();
+    const int n = static_cast<int>(scene.objects.size());
+    boxes_.resize(n);
+    std::vector<BoundingBox> hulls(n);
+    for (int i = 0; i < n; ++i)
+      for (const Hypothesis& h : scene.objects[i].hypotheses)
       {
-        ++result.cache_hits;
-        depth = p->depth;
+        boxes_[i].push_back(BoundingBox::of(scene.objects[i].model, h.pose).inflated(kBoxSlack));
+        hulls[i].extend(boxes_[i].back());
       }
+    neighbours_ = InteractionGraph::neighbours(hulls);
+    for (const std::vector<int>& list : neighbours_)
+      pairs_ += list.size();
+  }
+
+  /** @brief Most cache entries one configuration can add: every pair that can touch, and
+   *  every object against the static world. */
+  std::size_t maxNewEntries() const
+  {
+    return pairs_ + boxes_.size();
+  }
+  std::size_t bytes() const
+  {
+    std::size_t b = 0;
+    for (const auto& list : boxes_)
+      b += list.capacity() * sizeof(BoundingBox) + kBlockOverhead;
+    for (const auto& list : neighbours_)
+      b += list.capacity() * sizeof(int) + kBlockOverhead;
+    return b;
+  }
+
+  SeparationVerdict check(const std::vector<int>& c, double threshold, SearchResult& result)
+  {
+    SeparationVerdict v;
+    const int n = static_cast<int>(c.size());
+    for (int i = 0; i < n; ++i)
+    {
+      const CollisionCache::Entry* s = cache_.findStatic(i, c[i]);
+      if (s)
+        ++result.cache_hits;
       else
       {
-        depth = validator.pairDepth(i, c[i], j, c[j]);
-        cache.storePair(i, c[i], j, c[j], depth);
+        std::string owner;
+        const double depth = validator_.staticDepth(i, c[i], &owner);
+        cache_.storeStatic(i, c[i], depth, owner);
+        s = cache_.findStatic(i, c[i]);
         ++result.collision_tests;
       }
-      if (depth > threshold)
+      if (s->depth > threshold)
       {
         v.separated = false;
         v.first.first = i;
-        v.first.second = j;
-        v.first.depth = depth;
+        v.first.second = -1;
+        v.first.static_id = s->static_id;
+        v.first.depth = s->depth;
         return v;
       }
+      const BoundingBox& box = boxes_[i][c[i]];
+      for (int j : neighbours_[i])  // j > i ascending: the canonical order
+      {
+        if (!box.overlaps(boxes_[j][c[j]]))
+          continue;
+        const CollisionCache::Entry* p = cache_.findPair(i, c[i], j, c[j]);
+        double depth;
+        if (p)
+        {
+          ++result.cache_hits;
+          depth = p->depth;
+        }
+        else
+        {
+          depth = validator_.pairDepth(i, c[i], j, c[j]);
+          cache_.storePair(i, c[i], j, c[j], depth);
+          ++result.collision_tests;
+        }
+        if (depth > threshold)
+        {
+          v.separated = false;
+          v.first.first = i;
+          v.first.second = j;
+          v.first.depth = depth;
+          return v;
+        }
+      }
     }
+    return v;
   }
-  return v;
-}
+
+private:
+  PhysicsValidator& validator_;
+  CollisionCache& cache_;
+  std::vector<std::vector<BoundingBox>> boxes_;
+  std::vector<std::vector<int>> neighbours_;
+  std::size_t pairs_ = 0;
+};
 
 /**
  * Memoised stability (`fast`): a collision-free configuration is split into contact
  * components (objects whose boxes come within reach of each other) and each component's
  * verdict is remembered by (objects, hypotheses), so an unchanged stack is simulated once.
+ * Only the component's own jitters and poses are kept.
  */
 class StabilityMemo
 {
 public:
   StabilityMemo(PhysicsValidator& validator, const PhysicsParameters& physics, bool early, bool memoise)
-    : validator_(validator), margin_(physics.interactionMargin()), early_(early), memoise_(memoise)
+      : validator_(validator), margin_(physics.interactionMargin()), early_(early), memoise_(memoise)
   {
     const Scene& scene = validator.scene();
     boxes_.resize(scene.objects.size());
@@ -137,8 +183,20 @@ public:
         boxes_[i].push_back(BoundingBox::of(scene.objects[i].model, h.pose));
   }
 
-  /** @return the combined report; `simulated` says whether any component was simulated. */
-  StabilityReport check(const std::vector<int>& configuration, bool* simulated, SearchResult& result)
+  std::size_t bytes() const
+  {
+    return bytes_;
+  }
+  /** @brief Most bytes one configuration of n objects can add. */
+  static std::size_t growthBytes(std::size_t n)
+  {
+    return n * (2 * sizeof(int) + sizeof(double) + sizeof(Pose)) + n * (kNodeBytes + 4 * kBlockOverhead);
+  }
+
+  /** @return the combined report; `simulated` says whether any component was simulated. A cut
+   *  settle (limits.stop) is returned at once and not remembered. */
+  StabilityReport check(const std::vector<int>& configuration, const SettleLimits& limits, bool* simulated,
+                        SearchResult& result)
   {
     const int n = static_cast<int>(configuration.size());
     *simulated = false;
@@ -146,13 +204,14 @@ public:
     {
       *simulated = true;
       ++result.component_simulations;
-      return validator_.checkStability(configuration, {}, early_);
+      return validator_.checkStability(configuration, {}, early_, limits);
     }
     std::vector<BoundingBox> boxes(n);
     for (int i = 0; i < n; ++i)
       boxes[i] = boxes_[i][configuration[i]];
     StabilityReport total;
     total.jitter.assign(n, 0.0);
+    total.peak_jitter.assign(n, 0.0);
     total.settled_poses.resize(n);
     for (int i = 0; i < n; ++i)
       total.settled_poses[i] = validator_.scene().objects[i].hypotheses[configuration[i]].pose;
@@ -160,6 +219,7 @@ public:
     for (const std::vector<int>& component : InteractionGraph::components(boxes, margin_))
     {
       std::vector<int> key;
+      key.reserve(2 * component.size());
       for (int i : component)
       {
         key.push_back(i);
@@ -170,19 +230,37 @@ public:
       {
         *simulated = true;
         ++result.component_simulations;
-        it = memo_.emplace(key, validator_.checkStability(configuration, component, early_)).first;
+        const StabilityReport full = validator_.checkStability(configuration, component, early_, limits);
+        if (full.cut)
+          return full;
+        Part part;
+        part.stable = full.stable;
+        part.diverged = full.diverged;
+        part.early_stop = full.early_stop;
+        for (int i : component)
+        {
+          part.jitter.push_back(full.jitter[i]);
+          part.peak.push_back(full.peak_jitter[i]);
+          part.settled.push_back(full.settled_poses[i]);
+        }
+        bytes_ += kNodeBytes + key.capacity() * sizeof(int) + 4 * kBlockOverhead +
+                  part.jitter.capacity() * sizeof(double) * 2 + part.settled.capacity() * sizeof(Pose);
+        it = memo_.emplace(key, std::move(part)).first;
       }
       else
         ++result.stability_cache_hits;
-      const StabilityReport& part = it->second;
-      for (int i : component)
+      const Part& part = it->second;
+      for (std::size_t m = 0; m < component.size(); ++m)
       {
-        total.jitter[i] = part.jitter[i];
-        total.settled_poses[i] = part.settled_poses[i];
-        total.total_jitter += part.jitter[i];
-        if (part.jitter[i] > worst)
+        const int i = component[m];
+        total.jitter[i] = part.jitter[m];
+        total.peak_jitter[i] = part.peak[m];
+        total.settled_poses[i] = part.settled[m];
+        total.total_jitter += part.jitter[m];
+        total.total_peak_jitter += part.peak[m];
+        if (part.jitter[m] > worst)
         {
-          worst = part.jitter[i];
+          worst = part.jitter[m];
           total.worst_object = i;
         }
       }
@@ -198,24 +276,56 @@ public:
   }
 
 private:
+  struct Part
+  {
+    bool stable = true;
+    bool diverged = false;
+    bool early_stop = false;
+    std::vector<double> jitter;  ///< per object of the component, in its order
+    std::vector<double> peak;
+    std::vector<Pose> settled;
+  };
+  /** A std::map node: three pointers, colour, key and value, and the allocator's header. */
+  static constexpr std::size_t kNodeBytes = 32 + sizeof(std::vector<int>) + sizeof(Part) + kBlockOverhead;
+
   PhysicsValidator& validator_;
   double margin_;
   bool early_;
   bool memoise_;
   std::vector<std::vector<BoundingBox>> boxes_;
-  std::map<std::vector<int>, StabilityReport> memo_;
+  std::map<std::vector<int>, Part> memo_;
+  std::size_t bytes_ = 0;
 };
+
+std::string describe(const std::vector<int>& ranks, double probability)
+{
+  std::ostringstream out;
+  out << "configuration (";
+  const std::size_t shown = std::min<std::size_t>(ranks.size(), 12);
+  for (std::size_t k = 0; k < shown; ++k)
+    out << (k ? " " : "") << ranks[k];
+  if (shown < ranks.size())
+    out << " ... " << ranks.size() - shown << " more";
+  out << ") of p " << probability;
+  return out.str();
+}
+
+void note(SearchResult& result, const std::string& what)
+{
+  result.unchecked += (result.unchecked.empty() ? "" : "; ") + what;
+}
 }  // namespace
 
 ClusterSearch::ClusterSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search)
-  : scene_(scene), physics_(physics), search_(search)
+    : scene_(scene), physics_(physics), search_(search)
 {
 }
 
 SearchResult ClusterSearch::run(const Limits& limits)
 {
-  const Clock::time_point start = Clock::now();
-  const auto elapsed = [&start] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  const Deadline deadline(Deadline::Clock::now(), limits.time_budget_sec, search_.should_stop);
+  SettleLimits settle_limits;
+  settle_limits.stop = [&deadline] { return deadline.expired(); };
 
   SearchResult result;
   PhysicsValidator validator(scene_, physics_);
@@ -224,94 +334,147 @@ SearchResult ClusterSearch::run(const Limits& limits)
   const bool fast = search_.strategy == Strategy::kFast;
   const bool early = fast && search_.early_verdicts;
   CollisionCache cache;
+  std::unique_ptr<Separation> separation_test;
+  if (fast)
+    separation_test.reset(new Separation(validator, cache));
   StabilityMemo memo(validator, physics_, early, fast && search_.memoise_stability);
 
   // Algorithm 1: V, the max-priority queue, starts with the root C_1 = (h_11, ..., h_N1). Every
   // configuration ever queued is remembered, so none is queued or tested twice (the role of E).
-  std::priority_queue<Node, std::vector<Node>, LowerPriority> queue;
-  std::set<std::vector<int>> seen;
+  std::vector<int> counts(n);
+  for (int i = 0; i < n; ++i)
+    counts[i] = order.hypothesisCount(i);
+  ConfigurationQueue queue(counts);
   const std::vector<int> root(n, 0);
-  queue.push(Node{order.configurationProbability(root), root});
-  seen.insert(root);
+  queue.push(order.configurationProbability(root), root);
 
+  // Valid configurations tested, in order: ranks, the jitter that ranks them and the trace
+  // entry. Only the incumbent's (least jitter, earliest) stability report is kept.
   struct Candidate
   {
     std::vector<int> ranks;
-    StabilityReport stability;
+    double jitter;
     std::size_t trace_index;
   };
-  std::vector<Candidate> valid;  // every valid configuration tested, in order
+  std::vector<Candidate> valid;
+  StabilityReport incumbent;
+  bool have_incumbent = false;
+  std::size_t incumbent_index = 0;
   bool have_fallback = false;
   std::vector<int> fallback_ranks = root;
+
+  // Memory the search holds beyond the queue, the cache and the memo (bytes).
+  std::size_t trace_bytes = 0;
+  std::size_t candidate_bytes = 0;
+  const std::size_t fixed_bytes =
+      (separation_test ? separation_test->bytes() : 0) + static_cast<std::size_t>(n) * (sizeof(BoundingBox) + 64);
+  const auto heldBytes = [&]
+  {
+    return fixed_bytes + queue.bytes() + cache.bytes() + memo.bytes() + trace_bytes +
+           result.trace.capacity() * sizeof(TraceEntry) + candidate_bytes + valid.capacity() * sizeof(Candidate) +
+           static_cast<std::size_t>(n) * (2 * sizeof(double) + sizeof(Pose));
+  };
+  // What one more configuration can add: its children, its cache entries and memo parts, its
+  // trace entry and candidate, each container's regrowth included.
+  const std::size_t entry_bytes = sizeof(TraceEntry) + n * sizeof(int) + kBlockOverhead + 256;
+  const auto nextBytes = [&]
+  {
+    std::size_t extra = queue.growthBytes(static_cast<std::size_t>(n)) +
+                        cache.growthBytes(separation_test ? separation_test->maxNewEntries() : 0) +
+                        StabilityMemo::growthBytes(static_cast<std::size_t>(n)) + 2 * entry_bytes;
+    if (result.trace.size() == result.trace.capacity())
+      extra += 2 * std::max<std::size_t>(result.trace.capacity(), 1) * sizeof(TraceEntry);
+    if (valid.size() == valid.capacity())
+      extra += 2 * std::max<std::size_t>(valid.capacity(), 1) * sizeof(Candidate);
+    return extra;
+  };
+  const auto stopFor = [&](const std::string& reason)
+  {
+    if (deadline.cancelled())
+      result.cancelled = true;
+    else
+      result.timed_out = true;
+    note(result, reason);
+  };
 
   // Re-simulates an early-accepted configuration for the full settle_time_sec. The full settle
   // has the last word: its jitter and settled poses replace the early ones, and if it disagrees
   // (about 1 in 1000, docs/performance.md) the trace entry is corrected to unstable.
-  const auto confirm = [&](Candidate& c) {
-    StabilityReport full = validator.checkStability(order.indices(c.ranks));
+  // Returns 1 confirmed, 0 refuted, -1 cut by the budget (the early verdict stands).
+  const auto confirm = [&](Candidate& c, StabilityReport* full_out)
+  {
+    StabilityReport full = validator.checkStability(order.indices(c.ranks), {}, false, settle_limits);
     ++result.component_simulations;
+    if (full.cut)
+      return -1;
     TraceEntry& e = result.trace[c.trace_index];
     e.jitter = full.total_jitter;
+    c.jitter = full.total_jitter;
     if (!full.stable)
     {
       e.outcome = Outcome::kUnstable;
       e.detail = "unstable: " + validator.scene().objects[full.worst_object].id + " moved " +
                  metres(full.peak_jitter[full.worst_object]) + " (full settle)";
-      c.stability = full;
-      return false;
+      return 0;
     }
     e.detail = "valid, jitter " + metres(full.total_jitter);
-    c.stability = full;
-    return true;
+    *full_out = std::move(full);
+    return 1;
   };
 
+  std::vector<int> ranks;
   while (!queue.empty())
   {
-    // Anytime: stop when the budget is spent, but always test at least the root.
-    if (result.configurations_tested > 0)
+    // Anytime: stop when the node limit, the memory bound or the time budget says so. The
+    // budget is also checked at every step of a settle, so it is hard.
+    if (limits.max_configurations > 0 && result.configurations_tested >= limits.max_configurations)
     {
-      if (limits.max_configurations > 0 && result.configurations_tested >= limits.max_configurations)
-      {
-        result.node_limit_reached = true;
-        break;
-      }
-      if (elapsed() > limits.time_budget_sec)
-      {
-        result.timed_out = true;
-        break;
-      }
+      result.node_limit_reached = true;
+      break;
     }
-    const Node node = queue.top();
-    queue.pop();
+    const std::size_t held = heldBytes();
+    result.peak_memory_bytes = std::max(result.peak_memory_bytes, held);
+    if ((limits.max_memory_bytes > 0 && held + nextBytes() > limits.max_memory_bytes) ||
+        queue.full(static_cast<std::size_t>(n)))
+    {
+      result.memory_limit_reached = true;
+      break;
+    }
+    if (deadline.expired())
+    {
+      stopFor("the time budget ran out before the queue was empty");
+      break;
+    }
+    ScaledProbability probability;
+    queue.pop(&probability, &ranks);
 
     TraceEntry entry;
-    entry.ranks = node.ranks;
-    entry.log_probability = node.probability.log();
-    entry.probability = node.probability.value();
+    entry.ranks = ranks;
+    entry.log_probability = probability.log();
+    entry.probability = probability.value();
 
     // Branch (Algorithm 1, "if p(v) >= T then Add(V, Children(v))"): one child per object,
     // that object's hypothesis replaced by its next. Below T the node is tested, not expanded.
-    if (node.probability >= limits.threshold)
+    if (probability >= limits.threshold)
     {
       entry.expanded = true;
+      std::vector<int> child = ranks;
       for (int i = 0; i < n; ++i)
       {
-        if (node.ranks[i] + 1 >= order.hypothesisCount(i))
+        if (ranks[i] + 1 >= order.hypothesisCount(i))
           continue;
-        std::vector<int> child = node.ranks;
         ++child[i];
-        if (seen.insert(child).second)
-          queue.push(Node{order.configurationProbability(child), child});
+        const ScaledProbability p = order.configurationProbability(child);
+        queue.push(p, child);
+        --child[i];
       }
     }
 
     // Test: volume separation first, then stability (Sec. III-C, "a two step process").
-    const std::vector<int> configuration = order.indices(node.ranks);
+    const std::vector<int> configuration = order.indices(ranks);
     SeparationVerdict separation;
     if (fast)
-    {
-      separation = separationCached(validator, cache, configuration, physics_.penetration_threshold_m, result);
-    }
+      separation = separation_test->check(configuration, physics_.penetration_threshold_m, result);
     else
     {
       const CollisionReport report = validator.checkVolumeSeparation(configuration, false);
@@ -320,29 +483,39 @@ SearchResult ClusterSearch::run(const Limits& limits)
       if (!report.separated)
         separation.first = report.colliding.front();
     }
-    ++result.configurations_tested;
 
     if (!separation.separated)
     {
+      ++result.configurations_tested;
       const PairDepth& p = separation.first;
       entry.outcome = Outcome::kCollision;
       entry.detail = "collision " + validator.scene().objects[p.first].id + "/" +
                      (p.second >= 0 ? validator.scene().objects[p.second].id : p.static_id) + " depth " +
                      metres(p.depth);
       ++result.rejected_collision;
-      result.trace.push_back(entry);
+      trace_bytes += traceEntryBytes(entry);
+      result.trace.push_back(std::move(entry));
       continue;
     }
 
     StabilityReport stability;
     if (fast)
-      stability = memo.check(configuration, &entry.simulated, result);
+      stability = memo.check(configuration, settle_limits, &entry.simulated, result);
     else
     {
-      stability = validator.checkStability(configuration);
+      stability = validator.checkStability(configuration, {}, false, settle_limits);
       entry.simulated = true;
       ++result.component_simulations;
     }
+    if (stability.cut)
+    {
+      // No verdict: the configuration is left out of the trace and counted as unexplored.
+      result.unexplored_probability += entry.probability;
+      stopFor("the time budget ran out during the settle of " + describe(ranks, entry.probability) +
+              ", which is not in the trace");
+      break;
+    }
+    ++result.configurations_tested;
     if (entry.simulated)
       ++result.configurations_simulated;
     entry.jitter = stability.total_jitter;
@@ -350,70 +523,111 @@ SearchResult ClusterSearch::run(const Limits& limits)
     {
       entry.outcome = Outcome::kUnstable;
       const int w = stability.worst_object;
-      entry.detail = stability.diverged ? std::string("unstable: simulation diverged")
-                                        : "unstable: " + validator.scene().objects[w].id + " moved " +
-                                              metres(stability.jitter[w]);
+      entry.detail = stability.diverged
+                         ? std::string("unstable: simulation diverged")
+                         : "unstable: " + validator.scene().objects[w].id + " moved " + metres(stability.jitter[w]);
       ++result.rejected_unstable;
-      result.trace.push_back(entry);
+      trace_bytes += traceEntryBytes(entry);
+      result.trace.push_back(std::move(entry));
       continue;
     }
 
     entry.outcome = Outcome::kValid;
     entry.detail = "valid, jitter " + metres(stability.total_jitter);
-    result.trace.push_back(entry);
-    valid.push_back(Candidate{node.ranks, stability, result.trace.size() - 1});
+    trace_bytes += traceEntryBytes(entry);
+    result.trace.push_back(std::move(entry));
+    valid.push_back(Candidate{ranks, stability.total_jitter, result.trace.size() - 1});
+    candidate_bytes += ranks.capacity() * sizeof(int) + kBlockOverhead;
+    if (!have_incumbent || stability.total_jitter < valid[incumbent_index].jitter)
+    {
+      incumbent = std::move(stability);
+      incumbent_index = valid.size() - 1;
+      have_incumbent = true;
+    }
     if (search_.selection == Selection::kMaxProbability)
     {
       // The first valid configuration taken from the queue is the most probable valid one; an
       // early acceptance is confirmed by the full settle first, so the choice is the report's.
-      if (!early || confirm(valid.back()))
+      if (!early)
         break;
+      StabilityReport full;
+      const int confirmed = confirm(valid.back(), &full);
+      if (confirmed > 0)
+      {
+        incumbent = std::move(full);
+        break;
+      }
+      if (confirmed < 0)
+      {
+        stopFor(
+            "the full settle confirming the selection was cut by the time budget: its verdict and jitter "
+            "are the early ones");
+        break;
+      }
       valid.pop_back();
+      have_incumbent = false;
     }
   }
 
-  while (!queue.empty())
-  {
-    result.unexplored_probability += queue.top().probability.value();
-    queue.pop();
-  }
+  result.unexplored_probability += queue.remainingProbability();
+  result.peak_memory_bytes = std::max(result.peak_memory_bytes, heldBytes());
 
   // Bound (Algorithm 1, "if Jitter(S) > Jitter(v) then S = v"): least total jitter; ties keep
   // the earlier, more probable configuration. Early verdicts stop at rest, a little before
   // settle_time_sec, so candidates are confirmed by the full settle in order of their early
   // jitter: the best and every one within kRefineMargin of it (near ties, at most kMaxRefined),
   // then further ones only while none has been confirmed. The choice is then made on the
-  // report's own full-settle jitter.
+  // report's own full-settle jitter. A confirmation cut by the budget leaves the best early
+  // candidate selected if none was confirmed.
   const Candidate* best = nullptr;
+  StabilityReport best_full;
   if (early && search_.selection == Selection::kMinJitter && !valid.empty())
   {
     std::vector<std::size_t> by_jitter(valid.size());
     for (std::size_t k = 0; k < valid.size(); ++k)
       by_jitter[k] = k;
-    std::stable_sort(by_jitter.begin(), by_jitter.end(), [&valid](std::size_t a, std::size_t b) {
-      return valid[a].stability.total_jitter < valid[b].stability.total_jitter;
-    });
-    const double limit = valid[by_jitter.front()].stability.total_jitter + kRefineMargin;
+    std::stable_sort(by_jitter.begin(), by_jitter.end(),
+                     [&valid](std::size_t a, std::size_t b) { return valid[a].jitter < valid[b].jitter; });
+    const double limit = valid[by_jitter.front()].jitter + kRefineMargin;
     std::size_t confirmed = 0;
-    std::vector<bool> ok(valid.size(), false);
     for (std::size_t k : by_jitter)
     {
-      const bool near = valid[k].stability.total_jitter <= limit && confirmed < kMaxRefined;
+      const bool near = valid[k].jitter <= limit && confirmed < kMaxRefined;
       if (!near && best)
         break;
-      ok[k] = confirm(valid[k]);
+      StabilityReport full;
+      const int verdict = confirm(valid[k], &full);
+      if (verdict < 0)
+      {
+        if (!best)
+        {
+          best = &valid[by_jitter.front()];
+          best_full = incumbent;
+          note(result,
+               "the full settle confirming the selection was cut by the time budget: its verdict and "
+               "jitter are the early ones");
+        }
+        else
+          note(result, "near ties of the selection were not all re-simulated in full (time budget)");
+        if (deadline.cancelled())
+          result.cancelled = true;
+        else
+          result.timed_out = true;
+        break;
+      }
       ++confirmed;
-      if (ok[k] && (!best || valid[k].stability.total_jitter < best->stability.total_jitter ||
-                    (valid[k].stability.total_jitter == best->stability.total_jitter &&
-                     valid[k].trace_index < best->trace_index)))
+      if (verdict > 0 && (!best || valid[k].jitter < best->jitter ||
+                          (valid[k].jitter == best->jitter && valid[k].trace_index < best->trace_index)))
+      {
         best = &valid[k];
+        best_full = std::move(full);
+      }
     }
   }
-  else
+  else if (!valid.empty())
   {
-    for (const Candidate& c : valid)
-      if (!best || c.stability.total_jitter < best->stability.total_jitter)
-        best = &c;
+    best = &valid[incumbent_index];
+    best_full = std::move(incumbent);
   }
   // Counts and fallback from the final trace (a confirmation may have turned valid to unstable).
   result.rejected_unstable = 0;
@@ -428,26 +642,27 @@ SearchResult ClusterSearch::run(const Limits& limits)
       fallback_ranks = e.ranks;
     }
   }
-  StabilityReport best_full;
-  if (best)
-    best_full = best->stability;
 
   // The selection, or when nothing was valid the fallback: the most probable collision-free
   // configuration tested, whose settled poses say where the objects really come to rest (as for
   // the report's sphere, Sec. IV-C), else the root.
   result.valid = best != nullptr;
   result.fallback = !result.valid;
-  const std::vector<int> ranks = best ? best->ranks : fallback_ranks;
-  result.selected_ranks = ranks;
-  result.selected = order.indices(ranks);
-  result.probability = order.configurationProbability(ranks).value();
+  const std::vector<int> chosen_ranks = best ? best->ranks : fallback_ranks;
+  result.selected_ranks = chosen_ranks;
+  result.selected = order.indices(chosen_ranks);
+  result.probability = order.configurationProbability(chosen_ranks).value();
   for (int i = 0; i < n; ++i)
     result.poses.push_back(validator.scene().objects[i].hypotheses[result.selected[i]].pose);
   StabilityReport chosen;
   if (best)
-    chosen = best_full;
+    chosen = std::move(best_full);
   else if (have_fallback)
-    chosen = validator.settleToRest(result.selected);
+  {
+    chosen = validator.settleToRest(result.selected, settle_limits.stop);
+    if (chosen.cut)
+      note(result, "the fallback's rest poses are where its settle was cut by the time budget");
+  }
   if (!chosen.settled_poses.empty())
   {
     result.jitter = chosen.total_jitter;
@@ -459,7 +674,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
     result.object_jitter.assign(n, 0.0);
     result.settled_poses = result.poses;
   }
-  result.elapsed_sec = elapsed();
+  result.elapsed_sec = deadline.elapsedSec();
   return result;
 }
 

@@ -1,5 +1,8 @@
 #include "physics_mapper/core/collision_cache.h"
 
+#include <algorithm>
+#include <utility>
+
 namespace physics_mapper
 {
 namespace core
@@ -43,6 +46,27 @@ void CollisionCache::storePair(int i, int a, int j, int b, double depth)
 void CollisionCache::storeStatic(int i, int a, double depth, const std::string& static_id)
 {
   statics_[staticKey(i, a)] = Entry{depth, static_id};
+}
+
+namespace
+{
+/** A node of std::unordered_map: the value, the next pointer and the allocator's header. */
+constexpr std::size_t kNodeBytes = sizeof(std::pair<const std::uint64_t, CollisionCache::Entry>) + 8 + 16;
+}  // namespace
+
+std::size_t CollisionCache::bytes() const
+{
+  return (pairs_.bucket_count() + statics_.bucket_count()) * sizeof(void*) + size() * kNodeBytes;
+}
+
+std::size_t CollisionCache::growthBytes(std::size_t count) const
+{
+  std::size_t extra = count * kNodeBytes;
+  const std::size_t largest = std::max(pairs_.bucket_count(), statics_.bucket_count());
+  if (static_cast<double>(std::max(pairs_.size(), statics_.size()) + count) >
+      pairs_.max_load_factor() * static_cast<double>(largest))
+    extra += 2 * std::max(largest, count) * sizeof(void*);
+  return extra;
 }
 
 void CollisionCache::clear()

@@ -5,8 +5,12 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "physics_mapper/core/cluster_search.h"
+#include "physics_mapper/core/deadline.h"
 #include "physics_mapper/core/hypothesis_order.h"
 #include "physics_mapper/core/input_check.h"
 #include "physics_mapper/core/input_error.h"
@@ -61,17 +65,37 @@ ConfigurationSearch::ConfigurationSearch(const Scene& scene, const PhysicsParame
 SearchResult ConfigurationSearch::run()
 {
   const Clock::time_point start = Clock::now();
+  // The budget is hard (docs/design.md, "Time budget"): every phase below asks this deadline.
+  const Deadline deadline(start, search_.time_budget_sec, search_.should_stop);
+  const std::size_t memory_bound =
+      static_cast<std::size_t>(std::min(search_.max_search_memory_mb, 1e7) * 1024.0 * 1024.0);
   const ScaledProbability threshold = ScaledProbability::of(search_.probability_threshold);
   std::vector<std::vector<int>> clusters;
+  bool graph_cut = false;
   if (search_.strategy == Strategy::kFast && search_.decompose)
-    clusters = InteractionGraph::clusters(scene_, physics_.interactionMargin());
+    clusters = InteractionGraph::clusters(scene_, physics_.interactionMargin(), &deadline, &graph_cut);
+  const std::string graph_note =
+      graph_cut ? "the interaction graph was cut by the time budget: objects whose hypotheses' extents meet were "
+                  "grouped without the exact test"
+                : "";
+  const auto addNote = [](SearchResult& r, const std::string& what)
+  {
+    if (!what.empty())
+      r.unchecked = r.unchecked.empty() ? what : what + "; " + r.unchecked;
+  };
   if (clusters.size() <= 1)
   {
     ClusterSearch::Limits limits;
     limits.threshold = threshold;
-    limits.time_budget_sec = search_.time_budget_sec;
+    limits.time_budget_sec = deadline.remainingSec();
     limits.max_configurations = search_.max_configurations;
-    return ClusterSearch(scene_, physics_, search_).run(limits);
+    limits.max_memory_bytes = memory_bound;
+    SearchResult result = ClusterSearch(scene_, physics_, search_).run(limits);
+    result.cancelled = result.cancelled || deadline.cancelled();
+    addNote(result, graph_note);
+    result.elapsed_sec = std::chrono::duration<double>(Clock::now() - start).count();
+    release();
+    return result;
   }
 
   // Exact decomposition (docs/performance.md): objects of different clusters can never touch
@@ -99,7 +123,8 @@ SearchResult ConfigurationSearch::run()
   for (std::size_t k = 0; k < clusters.size(); ++k)
     for (int i : clusters[k])
       size[k] += std::log(static_cast<double>(order.hypothesisCount(i)));
-  std::stable_sort(sequence.begin(), sequence.end(), [&size](std::size_t a, std::size_t b) { return size[a] < size[b]; });
+  std::stable_sort(sequence.begin(), sequence.end(),
+                   [&size](std::size_t a, std::size_t b) { return size[a] < size[b]; });
 
   SearchResult result;
   result.clusters = clusters.size();
@@ -111,15 +136,19 @@ SearchResult ConfigurationSearch::run()
   result.object_jitter.assign(n, 0.0);
   ScaledProbability probability = ScaledProbability::of(1.0);
   std::size_t tests_left = search_.max_configurations;
+  std::size_t kept_bytes = 0;  // the traces of the clusters done (their working memory is freed)
   for (std::size_t s = 0; s < sequence.size(); ++s)
   {
     const std::size_t k = sequence[s];
     const std::vector<int>& objects = clusters[k];
     const std::size_t remaining = sequence.size() - s;
-    const double spent = std::chrono::duration<double>(Clock::now() - start).count();
     ClusterSearch::Limits limits;
     limits.threshold = threshold / others[k];
-    limits.time_budget_sec = std::max(0.0, search_.time_budget_sec - spent) / static_cast<double>(remaining);
+    limits.time_budget_sec = deadline.remainingSec() / static_cast<double>(remaining);
+    // Memory is shared like time: what is left of the bound, divided by the clusters left.
+    if (memory_bound > 0)
+      limits.max_memory_bytes =
+          std::max<std::size_t>(1, (memory_bound > kept_bytes ? memory_bound - kept_bytes : 0) / remaining);
     // The node limit is hard: the tests left are shared out (rounded up, so small clusters come
     // first) and a cluster left with none is not tested at all.
     limits.max_configurations = search_.max_configurations > 0 ? (tests_left + remaining - 1) / remaining : 0;
@@ -138,8 +167,15 @@ SearchResult ConfigurationSearch::run()
         ranks[objects[m]] = entry.ranks[m];
       entry.ranks = ranks;
       entry.cluster = static_cast<int>(k);
-      result.trace.push_back(entry);
+      kept_bytes += sizeof(TraceEntry) + entry.ranks.capacity() * sizeof(int) + entry.detail.capacity() + 32;
+      result.trace.push_back(std::move(entry));
     }
+    result.peak_memory_bytes = std::max(result.peak_memory_bytes, kept_bytes + part.peak_memory_bytes);
+    result.memory_limit_reached = result.memory_limit_reached || part.memory_limit_reached;
+    result.cancelled = result.cancelled || part.cancelled;
+    if (!part.unchecked.empty())
+      result.unchecked +=
+          (result.unchecked.empty() ? "" : "; ") + ("cluster " + std::to_string(k) + ": ") + part.unchecked;
     for (std::size_t m = 0; m < objects.size(); ++m)
     {
       const int i = objects[m];
@@ -169,8 +205,20 @@ SearchResult ConfigurationSearch::run()
   }
   result.fallback = !result.valid;
   result.probability = probability.value();
+  addNote(result, graph_note);
   result.elapsed_sec = std::chrono::duration<double>(Clock::now() - start).count();
+  release();
   return result;
+}
+
+void ConfigurationSearch::release()
+{
+  // The search's queue, set and caches are freed when it returns, but glibc keeps freed small
+  // blocks in its heap: hand them back to the system so that a large search does not leave the
+  // process holding its peak (docs/design.md, "Memory").
+#ifdef __GLIBC__
+  malloc_trim(0);
+#endif
 }
 
 }  // namespace core

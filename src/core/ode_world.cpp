@@ -19,6 +19,7 @@ constexpr double kSoftErp = 0.2;
 constexpr double kSoftCfm = 1e-5;
 constexpr double kMaxCorrectingVelocity = 0.1;
 constexpr double kFiniteRange = 1e6;  // m: a body beyond this has left the scene
+constexpr std::size_t kSimpleSpaceMaxGeoms = 32;
 
 void initialiseOde()
 {
@@ -89,7 +90,6 @@ OdeWorld::OdeWorld(const Scene& scene, const PhysicsParameters& parameters) : pa
 {
   initialiseOde();
   world_ = dWorldCreate();
-  space_ = dSimpleSpaceCreate(nullptr);
   contacts_ = dJointGroupCreate(0);
   dWorldSetGravity(world_, 0, 0, -parameters_.gravity);
   dWorldSetContactSurfaceLayer(world_, PhysicsParameters::kContactSurfaceLayer);
@@ -103,6 +103,12 @@ OdeWorld::OdeWorld(const Scene& scene, const PhysicsParameters& parameters) : pa
   for (const SceneObject& o : scene.objects)
     geom_count += o.model.primitives.size();
   geom_info_.reserve(geom_count);
+  // Broad phase: a simple space tests all pairs of geoms at every step, which is quadratic;
+  // above kSimpleSpaceMaxGeoms, a sweep and prune on the geoms' boxes. Small scenes keep the
+  // simple space and so their former contact order. The choice depends on the scene alone, so
+  // results stay deterministic (docs/design.md, "Time budget and memory bound").
+  space_ = geom_count > kSimpleSpaceMaxGeoms ? dSweepAndPruneSpaceCreate(nullptr, dSAP_AXES_XYZ)
+                                             : dSimpleSpaceCreate(nullptr);
 
   if (scene.static_world.ground_plane)
   {
@@ -347,7 +353,8 @@ int OdeWorld::settle(const std::vector<Pose>& start, const std::vector<bool>& ac
 }
 
 int OdeWorld::settleToRest(const std::vector<Pose>& start, int max_steps, int window_steps, double tolerance,
-                           const std::vector<double>& radius, std::vector<Pose>* settled, bool* diverged)
+                           const std::vector<double>& radius, std::vector<Pose>* settled, bool* diverged,
+                           const std::function<bool()>& stop)
 {
   // Without rolling resistance a sphere in a groove would oscillate for ever: damp velocities
   // (about 1% per 2 ms step) while looking for the rest pose, then restore the undamped world.
@@ -373,6 +380,8 @@ int OdeWorld::settleToRest(const std::vector<Pose>& start, int max_steps, int wi
       *diverged = true;
       break;
     }
+    if (stop && stop())
+      break;
     if (run % window_steps == 0)
     {
       bool at_rest = true;

@@ -66,7 +66,8 @@ CollisionReport PhysicsValidator::checkVolumeSeparation(const std::vector<int>& 
   for (int i = 0; i < n; ++i)
     world_->placeObject(i, scene_.objects[i].hypotheses[configuration[i]].pose);
   // Records one pair; true when the test may stop there.
-  const auto record = [&](const PairDepth& pair) {
+  const auto record = [&](const PairDepth& pair)
+  {
     ++report.pair_tests;
     report.max_depth = std::max(report.max_depth, pair.depth);
     if (pair.depth <= parameters_.penetration_threshold_m)
@@ -114,8 +115,8 @@ void PhysicsValidator::measure(const std::vector<Pose>& start, const std::vector
   {
     if (!active[i])
       continue;
-    report->jitter[i] = report->diverged ? std::numeric_limits<double>::infinity()
-                                         : jitter(i, start[i], report->settled_poses[i]);
+    report->jitter[i] =
+        report->diverged ? std::numeric_limits<double>::infinity() : jitter(i, start[i], report->settled_poses[i]);
     report->total_jitter += report->jitter[i];
     if (report->jitter[i] > worst)
     {
@@ -129,12 +130,11 @@ void PhysicsValidator::measure(const std::vector<Pose>& start, const std::vector
   double peak = 0.0;
   for (int i = 0; i < n; ++i)
     peak = std::max(peak, report->peak_jitter[i]);
-  report->stable = !report->diverged && worst <= parameters_.jitter_threshold &&
-                   peak <= parameters_.jitter_threshold;
+  report->stable = !report->diverged && worst <= parameters_.jitter_threshold && peak <= parameters_.jitter_threshold;
 }
 
 StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configuration, const std::vector<int>& objects,
-                                                 bool early_verdicts)
+                                                 bool early_verdicts, const SettleLimits& limits)
 {
   // Sec. III-B.2: advance time under gravity; an object that moves more than the jitter
   // threshold could not have been at rest where it was hypothesised.
@@ -162,13 +162,20 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
   const int window = std::max(1, static_cast<int>(std::lround(parameters_.rest_window_sec / dt)));
   std::vector<double> peak(n, 0.0);
   std::vector<Pose> window_start = start;
-  const OdeWorld::StepObserver observer = [&](int step) {
+  const OdeWorld::StepObserver observer = [&](int step)
+  {
     // Early verdicts (docs/performance.md), off for the report's full settle: reject as soon
     // as an object has moved too far; accept once everything has been still for a window,
     // after a minimum time. Rest is judged on displacement over the window, never on velocity
     // or ODE's auto-disable, which freeze slowly creeping objects (ODE_NOTES).
+    if (limits.stop && limits.stop())
+    {
+      report.cut = true;
+      return false;
+    }
     const bool check_rest = early_verdicts && step % window == 0;
     bool at_rest = step >= min_steps;
+    double peak_sum = 0.0;
     for (int i = 0; i < n; ++i)
     {
       if (!active[i])
@@ -176,6 +183,7 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
       const Pose now = world_->objectPose(i);
       const double moved = jitter(i, start[i], now);
       peak[i] = std::max(peak[i], moved);
+      peak_sum += peak[i];
       if (early_verdicts && moved > threshold)
       {
         report.early_stop = true;
@@ -190,6 +198,11 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
         window_start[i] = now;
       }
     }
+    if (peak_sum > limits.jitter_bound)
+    {
+      report.bound_stop = true;
+      return false;
+    }
     if (check_rest && at_rest)
     {
       report.early_stop = true;
@@ -200,10 +213,14 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
   report.steps = world_->settle(start, active, steps, &report.settled_poses, &report.diverged, observer);
   report.peak_jitter = peak;
   measure(start, active, &report);
+  for (int i = 0; i < n; ++i)
+    report.total_peak_jitter += active[i] ? report.peak_jitter[i] : 0.0;
+  if (report.cut)
+    report.stable = false;
   return report;
 }
 
-StabilityReport PhysicsValidator::settleToRest(const std::vector<int>& configuration)
+StabilityReport PhysicsValidator::settleToRest(const std::vector<int>& configuration, const std::function<bool()>& stop)
 {
   checkConfiguration(configuration);
   const int n = static_cast<int>(configuration.size());
@@ -216,7 +233,8 @@ StabilityReport PhysicsValidator::settleToRest(const std::vector<int>& configura
   const int max_steps = static_cast<int>(std::ceil(parameters_.rest_time_sec / parameters_.time_step_sec - 1e-9));
   StabilityReport report;
   report.steps = world_->settleToRest(start, std::max(max_steps, 1), window, kRestTolerance, bounding_radius_,
-                                      &report.settled_poses, &report.diverged);
+                                      &report.settled_poses, &report.diverged, stop);
+  report.cut = stop && report.steps < std::max(max_steps, 1) && stop();
   measure(start, std::vector<bool>(n, true), &report);
   return report;
 }

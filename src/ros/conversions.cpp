@@ -255,6 +255,7 @@ ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<st
   msg.rejected_unstable = static_cast<uint32_t>(result.rejected_unstable);
   msg.elapsed_sec = result.elapsed_sec;
   msg.timed_out = result.timed_out;
+  msg.memory_limit_reached = result.memory_limit_reached;
   msg.unexplored_probability = result.unexplored_probability;
 
   std::ostringstream text;
@@ -296,6 +297,14 @@ ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<st
   else if (result.node_limit_reached)
   {
     text << "; max_configurations was reached (unexplored p = " << result.unexplored_probability << ")";
+  }
+  else if (result.memory_limit_reached)
+  {
+    text << "; max_search_memory_mb was reached (unexplored p = " << result.unexplored_probability << ")";
+  }
+  if (!result.unchecked.empty())
+  {
+    text << "; left unchecked: " << result.unchecked;
   }
   msg.message = text.str();
   return msg;

@@ -556,6 +556,8 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
     }
     p.search.max_configurations = static_cast<std::size_t>(count);
   }
+  if (get("max_search_memory_mb"))
+    p.search.max_search_memory_mb = toNumber(value, ns + "max_search_memory_mb");
   if (get("selection"))
   {
     const std::string text = toString(value, ns + "selection");

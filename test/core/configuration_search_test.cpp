@@ -566,7 +566,8 @@ TEST(ConfigurationSearchTest, TinyTimeBudgetStopsABigSearchEarly)
   const SearchResult r = runSearch(scene, params);
   EXPECT_TRUE(r.timed_out);
   EXPECT_FALSE(r.node_limit_reached);
-  EXPECT_GE(r.trace.size(), 1u) << "the root is always tested";
+  // The budget is hard: even the root's settle may be cut, and the result then says so.
+  EXPECT_TRUE(r.trace.size() >= 1u || r.unchecked.find("settle") != std::string::npos) << r.unchecked;
   EXPECT_LT(static_cast<double>(r.trace.size()), 0.01 * scene.configurationCount());
   EXPECT_GT(r.unexplored_probability, 0.0);
   expectConsistentCounts(r);

@@ -29,6 +29,7 @@ public:
     ScaledProbability threshold;  ///< T for this cluster: configurations below it are not expanded
     double time_budget_sec = 1.0;
     std::size_t max_configurations = 0;  ///< 0: no limit
+    std::size_t max_memory_bytes = 0;    ///< bound on the memory the search holds; 0: none
   };
 
   /** @param scene a sanitised scene (InputCheck::sanitise) */

@@ -26,10 +26,16 @@ public:
   /** @throws InputError on a bad scene or bad parameters (nothing reaches ODE unchecked) */
   ConfigurationSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search);
 
-  /** @brief Runs the search; anytime under the time budget and node limit. */
+  /** @brief Runs the search; anytime under the time budget, the node limit and the memory
+   *  bound. The budget is hard: the answer comes within it plus about one settle step and one
+   *  configuration's collision tests (docs/design.md, "Time budget"); what it left undone is
+   *  in SearchResult::unchecked. */
   SearchResult run();
 
 private:
+  /** @brief Returns the memory the search freed to the system. */
+  static void release();
+
   Scene scene_;
   PhysicsParameters physics_;
   SearchParameters search_;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "physics_mapper/core/bounding_box.h"
+#include "physics_mapper/core/deadline.h"
 #include "physics_mapper/core/scene.h"
 
 namespace physics_mapper
@@ -25,8 +26,15 @@ public:
    * linked if the bounding box of some hypothesis of i, inflated by `margin`, meets that of
    * some hypothesis of j inflated by `margin`. Clusters are sorted by their smallest object
    * index; objects inside a cluster ascend.
+   *
+   * Candidate pairs come from a sweep and prune over each object's hull of hypotheses; a pair is
+   * then decided by a sweep over the two objects' boxes, so the cost grows with the pairs that
+   * overlap on x, not with N^2 M^2.
+   * @param deadline when it expires, the pairs not yet decided are linked if their hulls meet
+   *   (exact, since merging clusters only makes the search slower), and `cut` is set
    */
-  static std::vector<std::vector<int>> clusters(const Scene& scene, double margin);
+  static std::vector<std::vector<int>> clusters(const Scene& scene, double margin, const Deadline* deadline = nullptr,
+                                                bool* cut = nullptr);
 
   /**
    * @brief Contact components of one configuration: objects linked when their inflated
@@ -34,6 +42,9 @@ public:
    * @param boxes bounding box of each object at its chosen hypothesis
    */
   static std::vector<std::vector<int>> components(const std::vector<BoundingBox>& boxes, double margin);
+
+  /** @brief For each box i, the boxes j > i that meet it, ascending (a sweep and prune). */
+  static std::vector<std::vector<int>> neighbours(const std::vector<BoundingBox>& boxes);
 
 private:
   static std::vector<std::vector<int>> groups(int n, std::vector<int>& parent);

@@ -63,10 +63,12 @@ public:
    * @brief Simulates all objects with velocity damping until none moved more than `tolerance`
    * (m, per object, by the jitter length) over the last `window_steps` steps, or `max_steps`
    * ran. Used to find where objects come to rest, not to judge stability.
+   * @param stop asked after every step; true ends the run where it is (may be empty)
    * @return steps run
    */
   int settleToRest(const std::vector<Pose>& start, int max_steps, int window_steps, double tolerance,
-                   const std::vector<double>& radius, std::vector<Pose>* settled, bool* diverged);
+                   const std::vector<double>& radius, std::vector<Pose>* settled, bool* diverged,
+                   const std::function<bool()>& stop = std::function<bool()>());
 
 private:
   void prepare(const std::vector<Pose>& start, const std::vector<bool>& active);

@@ -4,6 +4,8 @@
  */
 #pragma once
 
+#include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -17,6 +19,16 @@ namespace physics_mapper
 namespace core
 {
 class OdeWorld;
+
+/** @brief Reasons a settle may stop before its verdict. */
+struct SettleLimits
+{
+  /** Asked after every step; true cuts the settle (StabilityReport::cut). May be empty. */
+  std::function<bool()> stop;
+  /** The settle stops once the sum of the simulated objects' peak jitters exceeds this
+   *  (StabilityReport::bound_stop). Infinite: never. */
+  double jitter_bound = std::numeric_limits<double>::infinity();
+};
 
 /**
  * @brief Builds the scene in one ODE world once and tests configurations in it.
@@ -66,14 +78,15 @@ public:
    *   `early_stop` says whether it did. Off: the full settle_time_sec, as in the report.
    */
   StabilityReport checkStability(const std::vector<int>& configuration, const std::vector<int>& objects = {},
-                                 bool early_verdicts = false);
+                                 bool early_verdicts = false, const SettleLimits& limits = SettleLimits());
 
   /**
    * @brief Where the objects of a configuration come to rest: simulates (with damping) until
    * no object moves more than 1 mm in 0.1 s, at most rest_time_sec. The report's sphere
    * example (Sec. IV-C) uses this: the simulator shows where the object really is.
    */
-  StabilityReport settleToRest(const std::vector<int>& configuration);
+  StabilityReport settleToRest(const std::vector<int>& configuration,
+                               const std::function<bool()>& stop = std::function<bool()>());
 
   /** @brief Jitter of one object between two poses (the length defined in docs/design.md). */
   double jitter(int object, const Pose& from, const Pose& to) const;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 
 namespace physics_mapper
@@ -45,6 +46,16 @@ struct SearchParameters
   bool memoise_stability = true;
   /** Divide each object's probabilities by their sum before the search (off: as given). */
   bool normalise_probabilities = false;
+  /** Bound on the memory the search itself holds (MB = 2^20 bytes): its queue, the set of
+   *  configurations ever queued, the trace, the pair cache and the stability memo. Checked
+   *  before each configuration like the node limit, counting what the next configuration may
+   *  add; when it would be exceeded the search stops (SearchResult::memory_limit_reached).
+   *  0: no bound. */
+  double max_search_memory_mb = 256.0;
+  /** Asked wherever the time budget is checked (between configurations, at every step of a
+   *  settle, while building the interaction graph); returning true stops the search as the
+   *  budget would (SearchResult::cancelled). Empty: never. */
+  std::function<bool()> should_stop;
 
   /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
   std::string validate() const;

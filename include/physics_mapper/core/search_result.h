@@ -68,6 +68,16 @@ struct SearchResult
   bool node_limit_reached = false;
   /** Sum of p(C) over configurations still in the queue when the search stopped. */
   double unexplored_probability = 0.0;
+  /** The memory bound (SearchParameters::max_search_memory_mb) stopped the search. */
+  bool memory_limit_reached = false;
+  /** SearchParameters::should_stop asked the search to stop. */
+  bool cancelled = false;
+  /** Largest memory the search accounted for at any time (bytes; see max_search_memory_mb). */
+  std::size_t peak_memory_bytes = 0;
+  /** What the time budget (or should_stop) left undone, in words, "; "-separated: e.g. a
+   *  configuration whose settle was cut (not in the trace, its p counted as unexplored), a
+   *  selection not confirmed by the full settle, a cut interaction graph. Empty: nothing. */
+  std::string unchecked;
 };
 
 }  // namespace core

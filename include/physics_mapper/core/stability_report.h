@@ -27,6 +27,14 @@ struct StabilityReport
   bool diverged = false;  ///< the simulation produced non-finite values
   int steps = 0;          ///< integration steps run
   bool early_stop = false;  ///< an early verdict ended the settle before settle_time_sec
+  /** SettleLimits::stop ended the settle (a time budget): there is no verdict, `stable` is
+   *  false and nothing else in the report is meaningful. */
+  bool cut = false;
+  /** The running sum of peak jitters exceeded SettleLimits::jitter_bound, so the settle
+   *  stopped: `total_peak_jitter` > the bound, the verdict is the one reached so far. */
+  bool bound_stop = false;
+  /** Sum over the simulated objects of their peak jitter. */
+  double total_peak_jitter = 0.0;
 };
 
 }  // namespace core

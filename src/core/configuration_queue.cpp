@@ -1,0 +1,219 @@
+#include "physics_mapper/core/configuration_queue.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+namespace physics_mapper
+{
+namespace core
+{
+namespace
+{
+constexpr std::uint32_t kEmpty = std::numeric_limits<std::uint32_t>::max();
+constexpr std::size_t kMaxKeys = kEmpty - 16;
+constexpr std::size_t kChunkWords = std::size_t(1) << 15;  // 256 KB chunks
+constexpr std::size_t kInitialSlots = 1024;
+
+int widthOf(int count)
+{
+  int bits = 0;
+  for (unsigned v = static_cast<unsigned>(std::max(count, 1) - 1); v > 0; v >>= 1)
+    ++bits;
+  return bits;
+}
+
+std::size_t slotsFor(std::size_t keys)
+{
+  std::size_t slots = kInitialSlots;
+  while (slots < 2 * keys)
+    slots *= 2;
+  return slots;
+}
+}  // namespace
+
+ConfigurationQueue::ConfigurationQueue(const std::vector<int>& hypothesis_counts)
+{
+  std::size_t total = 0;
+  for (int m : hypothesis_counts)
+  {
+    bits_.push_back(widthOf(m));
+    total += static_cast<std::size_t>(bits_.back());
+  }
+  words_ = std::max<std::size_t>(1, (total + 63) / 64);
+  keys_per_chunk_ = std::max<std::size_t>(1, kChunkWords / words_);
+  scratch_.assign(words_, 0);
+  table_.assign(kInitialSlots, kEmpty);
+}
+
+const std::uint64_t* ConfigurationQueue::key(std::uint32_t id) const
+{
+  return chunks_[id / keys_per_chunk_].get() + (id % keys_per_chunk_) * words_;
+}
+
+std::uint64_t* ConfigurationQueue::allocate(std::uint32_t* id)
+{
+  *id = static_cast<std::uint32_t>(keys_);
+  if (keys_ % keys_per_chunk_ == 0)
+    chunks_.emplace_back(new std::uint64_t[keys_per_chunk_ * words_]);
+  ++keys_;
+  return chunks_.back().get() + (*id % keys_per_chunk_) * words_;
+}
+
+void ConfigurationQueue::pack(const std::vector<int>& ranks, std::uint64_t* out) const
+{
+  std::fill(out, out + words_, 0);
+  std::size_t pos = 0;
+  for (std::size_t i = 0; i < bits_.size(); ++i)
+  {
+    const int b = bits_[i];
+    if (b == 0)
+      continue;
+    const std::uint64_t v = static_cast<std::uint64_t>(ranks[i]);
+    const std::size_t word = pos / 64;
+    const int used = static_cast<int>(pos % 64);
+    const int room = 64 - used;
+    if (b <= room)
+      out[word] |= v << (room - b);
+    else
+    {
+      out[word] |= v >> (b - room);
+      out[word + 1] |= v << (64 - (b - room));
+    }
+    pos += static_cast<std::size_t>(b);
+  }
+}
+
+std::uint64_t ConfigurationQueue::hash(const std::uint64_t* words) const
+{
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  for (std::size_t k = 0; k < words_; ++k)
+  {
+    h ^= words[k] + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    h *= 0xff51afd7ed558ccdULL;
+    h ^= h >> 33;
+  }
+  return h;
+}
+
+bool ConfigurationQueue::equal(const std::uint64_t* a, const std::uint64_t* b) const
+{
+  return std::memcmp(a, b, words_ * sizeof(std::uint64_t)) == 0;
+}
+
+void ConfigurationQueue::rehash(std::size_t slots)
+{
+  std::vector<std::uint32_t> table(slots, kEmpty);
+  const std::size_t mask = slots - 1;
+  for (std::uint32_t id : table_)
+  {
+    if (id == kEmpty)
+      continue;
+    std::size_t s = hash(key(id)) & mask;
+    while (table[s] != kEmpty)
+      s = (s + 1) & mask;
+    table[s] = id;
+  }
+  table_.swap(table);
+}
+
+bool ConfigurationQueue::LowerPriority::operator()(const Entry& a, const Entry& b) const
+{
+  if (a.probability != b.probability)
+    return a.probability < b.probability;
+  // Lower priority: the larger ranks (lexicographically), i.e. the larger packed key.
+  const std::uint64_t* ka = queue->key(a.key);
+  const std::uint64_t* kb = queue->key(b.key);
+  for (std::size_t k = 0; k < queue->words_; ++k)
+    if (ka[k] != kb[k])
+      return ka[k] > kb[k];
+  return false;
+}
+
+bool ConfigurationQueue::push(const ScaledProbability& probability, const std::vector<int>& ranks)
+{
+  pack(ranks, scratch_.data());
+  const std::uint64_t h = hash(scratch_.data());
+  if (2 * (keys_ + 1) > table_.size())
+    rehash(slotsFor(keys_ + 1));
+  const std::size_t mask = table_.size() - 1;
+  std::size_t s = h & mask;
+  while (table_[s] != kEmpty)
+  {
+    if (equal(key(table_[s]), scratch_.data()))
+      return false;
+    s = (s + 1) & mask;
+  }
+  std::uint32_t id;
+  std::uint64_t* stored = allocate(&id);
+  std::copy(scratch_.begin(), scratch_.end(), stored);
+  table_[s] = id;
+  heap_.push_back(Entry{probability, id});
+  std::push_heap(heap_.begin(), heap_.end(), LowerPriority{this});
+  return true;
+}
+
+void ConfigurationQueue::pop(ScaledProbability* probability, std::vector<int>* ranks)
+{
+  std::pop_heap(heap_.begin(), heap_.end(), LowerPriority{this});
+  const Entry e = heap_.back();
+  heap_.pop_back();
+  *probability = e.probability;
+  const std::uint64_t* words = key(e.key);
+  ranks->assign(bits_.size(), 0);
+  std::size_t pos = 0;
+  for (std::size_t i = 0; i < bits_.size(); ++i)
+  {
+    const int b = bits_[i];
+    if (b == 0)
+      continue;
+    const std::size_t word = pos / 64;
+    const int used = static_cast<int>(pos % 64);
+    const int room = 64 - used;
+    const std::uint64_t mask = (std::uint64_t(1) << b) - 1;
+    std::uint64_t v;
+    if (b <= room)
+      v = words[word] >> (room - b);
+    else
+      v = (words[word] << (b - room)) | (words[word + 1] >> (64 - (b - room)));
+    (*ranks)[i] = static_cast<int>(v & mask);
+    pos += static_cast<std::size_t>(b);
+  }
+}
+
+double ConfigurationQueue::remainingProbability() const
+{
+  double sum = 0.0;
+  for (const Entry& e : heap_)
+    sum += e.probability.value();
+  return sum;
+}
+
+std::size_t ConfigurationQueue::bytes() const
+{
+  return chunks_.size() * keys_per_chunk_ * words_ * sizeof(std::uint64_t) + chunks_.capacity() * sizeof(chunks_[0]) +
+         heap_.capacity() * sizeof(Entry) + table_.capacity() * sizeof(std::uint32_t);
+}
+
+std::size_t ConfigurationQueue::growthBytes(std::size_t count) const
+{
+  std::size_t extra = 0;
+  const std::size_t chunks = (keys_ + count + keys_per_chunk_ - 1) / keys_per_chunk_;
+  if (chunks > chunks_.size())
+    extra += (chunks - chunks_.size()) * keys_per_chunk_ * words_ * sizeof(std::uint64_t);
+  if (chunks > chunks_.capacity())
+    extra += std::max(2 * chunks_.capacity(), chunks) * sizeof(chunks_[0]);
+  if (heap_.size() + count > heap_.capacity())
+    extra += std::max(2 * heap_.capacity(), heap_.size() + count) * sizeof(Entry);
+  if (2 * (keys_ + count) > table_.size())
+    extra += slotsFor(keys_ + count) * sizeof(std::uint32_t);
+  return extra;
+}
+
+bool ConfigurationQueue::full(std::size_t count) const
+{
+  return keys_ + count > kMaxKeys;
+}
+
+}  // namespace core
+}  // namespace physics_mapper

@@ -1,0 +1,125 @@
+/**
+ * @file configuration_queue_test.cpp
+ * @brief The packed queue and set give exactly the order of a std::priority_queue of rank
+ * vectors (p descending, ranks ascending) and never queue a configuration twice.
+ */
+#include "physics_mapper/core/configuration_queue.h"
+
+#include <gtest/gtest.h>
+
+#include <queue>
+#include <random>
+#include <set>
+#include <vector>
+
+namespace physics_mapper
+{
+namespace core
+{
+namespace
+{
+struct Reference
+{
+  ScaledProbability p;
+  std::vector<int> ranks;
+};
+struct ReferenceLower
+{
+  bool operator()(const Reference& a, const Reference& b) const
+  {
+    if (a.p != b.p)
+      return a.p < b.p;
+    return a.ranks > b.ranks;
+  }
+};
+
+/** Pushes random configurations (with repeats and ties) into both and compares every pop. */
+void compareWithReference(const std::vector<int>& counts, unsigned seed, int pushes)
+{
+  std::mt19937 rng(seed);
+  ConfigurationQueue queue(counts);
+  std::priority_queue<Reference, std::vector<Reference>, ReferenceLower> reference;
+  std::set<std::vector<int>> seen;
+  const double levels[] = {0.5, 0.25, 0.125};  // few distinct values: many ties
+  for (int k = 0; k < pushes; ++k)
+  {
+    std::vector<int> ranks(counts.size());
+    for (std::size_t i = 0; i < counts.size(); ++i)
+      ranks[i] = static_cast<int>(rng() % static_cast<unsigned>(counts[i]));
+    if (rng() % 4 == 0)
+      ranks.back() = counts.back() - 1;  // extremes of the field
+    const ScaledProbability p = ScaledProbability::of(levels[rng() % 3]);
+    const bool fresh = seen.insert(ranks).second;
+    EXPECT_EQ(queue.push(p, ranks), fresh);
+    if (fresh)
+      reference.push(Reference{p, ranks});
+    if (rng() % 3 == 0 && !reference.empty())
+    {
+      ScaledProbability got;
+      std::vector<int> got_ranks;
+      queue.pop(&got, &got_ranks);
+      EXPECT_TRUE(got == reference.top().p);
+      EXPECT_EQ(got_ranks, reference.top().ranks);
+      reference.pop();
+    }
+  }
+  EXPECT_EQ(queue.seen(), seen.size());
+  while (!reference.empty())
+  {
+    ASSERT_FALSE(queue.empty());
+    ScaledProbability got;
+    std::vector<int> got_ranks;
+    queue.pop(&got, &got_ranks);
+    EXPECT_TRUE(got == reference.top().p);
+    EXPECT_EQ(got_ranks, reference.top().ranks);
+    reference.pop();
+  }
+  EXPECT_TRUE(queue.empty());
+}
+}  // namespace
+
+TEST(ConfigurationQueueTest, SameOrderAsAPriorityQueueOfRankVectors)
+{
+  compareWithReference({4, 4, 4}, 1, 2000);
+  compareWithReference({10, 1, 3, 7}, 2, 2000);
+}
+
+TEST(ConfigurationQueueTest, FieldsStraddlingWordsKeepTheOrder)
+{
+  // 17 + 2 + 17 + 3 + 0 + 17 + 17 = 73 bits: fields cross the 64-bit boundary.
+  compareWithReference({100000, 3, 100000, 7, 1, 100000, 100000}, 3, 3000);
+  // 200 objects of 10 hypotheses: 800 bits in 13 words.
+  compareWithReference(std::vector<int>(200, 10), 4, 3000);
+}
+
+TEST(ConfigurationQueueTest, OneHypothesisEachIsOneConfiguration)
+{
+  ConfigurationQueue queue({1, 1, 1});
+  EXPECT_TRUE(queue.push(ScaledProbability::of(1.0), {0, 0, 0}));
+  EXPECT_FALSE(queue.push(ScaledProbability::of(1.0), {0, 0, 0}));
+  EXPECT_EQ(queue.size(), 1u);
+}
+
+TEST(ConfigurationQueueTest, CompactAndAccounted)
+{
+  ConfigurationQueue queue(std::vector<int>(200, 10));
+  std::mt19937 rng(5);
+  std::size_t pushed = 0;
+  while (pushed < 20000)
+  {
+    std::vector<int> ranks(200);
+    for (int& r : ranks)
+      r = static_cast<int>(rng() % 10);
+    const std::size_t before = queue.bytes();
+    const std::size_t growth = queue.growthBytes(1);
+    if (queue.push(ScaledProbability::of(0.5), ranks))
+      ++pushed;
+    EXPECT_LE(queue.bytes(), before + growth) << "growthBytes bounds what one push adds";
+  }
+  // 104 bytes of key, a 24-byte heap entry and two 4-byte slots, with the containers' slack.
+  EXPECT_LT(queue.bytes() / pushed, 320u);
+  EXPECT_NEAR(queue.remainingProbability(), 0.5 * pushed, 1e-6 * pushed);
+}
+
+}  // namespace core
+}  // namespace physics_mapper
