@@ -2,7 +2,9 @@
  * @file physics_mapper_benchmark.cpp
  * @brief Runs the `paper` (Algorithm 1 literally) and `fast` strategies side by side on the
  * report's scenes and on random tabletops, and measures how often early stability verdicts
- * agree with the full settle. Prints a table; `--json FILE` also writes the figures.
+ * agree with the full settle. Prints a table; `--json FILE` also writes the figures. Exits non-zero
+ * when `fast` disagrees with `paper` (where both finish) or with the full-settle search (selection
+ * or any verdict), or when an early verdict disagrees with the full settle on the corpora.
  *
  * Usage: physics_mapper_benchmark [--repeats R] [--paper-budget S] [--corpus K] [--quick]
  *                                 [--json FILE]
@@ -43,10 +45,12 @@ struct Run
   SearchResult result;
 };
 
-Run measure(const Case& c, Strategy strategy, double budget, int repeats)
+Run measure(const Case& c, Strategy strategy, double budget, int repeats, bool early_verdicts = true)
 {
   SearchParameters search;
   search.strategy = strategy;
+  search.early_verdicts = early_verdicts;
+  search.max_search_memory_mb = 0.0;  // the figures are about speed; memory is bounded elsewhere
   search.probability_threshold = c.threshold;
   search.time_budget_sec = budget;
   search.max_configurations = 0;
@@ -63,6 +67,18 @@ Run measure(const Case& c, Strategy strategy, double budget, int repeats)
   std::sort(times.begin(), times.end());
   run.median_ms = times[times.size() / 2];
   return run;
+}
+
+/** Same selection and, entry by entry, the same configurations with the same verdicts. */
+bool sameVerdicts(const SearchResult& a, const SearchResult& b)
+{
+  if (a.selected != b.selected || a.valid != b.valid || a.trace.size() != b.trace.size())
+    return false;
+  for (std::size_t k = 0; k < a.trace.size(); ++k)
+    if (a.trace[k].ranks != b.trace[k].ranks || a.trace[k].cluster != b.trace[k].cluster ||
+        a.trace[k].outcome != b.trace[k].outcome)
+      return false;
+  return true;
 }
 
 bool sameTraceOrder(const SearchResult& a, const SearchResult& b)
@@ -219,12 +235,19 @@ int main(int argc, char** argv)
             << std::setw(8) << "T" << std::setw(7) << "strat" << std::setw(11) << "median ms" << std::setw(10)
             << "tested" << std::setw(8) << "sims" << std::setw(9) << "comp." << std::setw(9) << "coll." << std::setw(5)
             << "done" << std::setw(9) << "J (m)" << std::setw(6) << "valid" << std::setw(9) << "paper/f" << std::setw(7)
-            << "agree" << "\n";
+            << "agree" << std::setw(6) << "=full" << "\n";
   bool all_agree = true;
+  bool all_full = true;
   for (const Case& c : cases)
   {
     const Run fast = measure(c, Strategy::kFast, 60.0, repeats);
     const Run paper = measure(c, Strategy::kPaper, paper_budget, repeats);
+    // The full-settle search: `fast` with every settle run for settle_time_sec (no early
+    // verdict), which finishes where `paper` does not. Every speed-up must keep its selection
+    // and its verdicts.
+    const Run full = measure(c, Strategy::kFast, 600.0, 1, false);
+    const bool full_same = !fast.result.timed_out && !full.result.timed_out && sameVerdicts(fast.result, full.result);
+    all_full = all_full && full_same;
     const bool both = !fast.result.timed_out && !paper.result.timed_out;
     std::string agree = "-";
     if (both)
@@ -249,7 +272,7 @@ int main(int argc, char** argv)
                 << s.collision_tests << std::setw(5) << (s.timed_out ? "no" : "yes") << std::setw(9)
                 << std::setprecision(4) << s.jitter << std::setw(6) << (s.valid ? "yes" : "no") << std::setw(9)
                 << std::setprecision(1) << (is_fast ? ratio : 1.0) << std::setw(7) << (is_fast ? agree : "")
-                << "\n";
+                << std::setw(6) << (is_fast ? (full_same ? "yes" : "NO") : "") << "\n";
       records << (records.tellp() > 0 ? ",\n" : "") << "  {\"scene\": " << json(c.name)
               << ", \"objects\": " << c.scene.objects.size()
               << ", \"hypotheses\": " << c.scene.objects.front().hypotheses.size() << ", \"threshold\": " << c.threshold
@@ -259,7 +282,9 @@ int main(int argc, char** argv)
               << ", \"collision_tests\": " << s.collision_tests << ", \"clusters\": " << s.clusters
               << ", \"finished\": " << (s.timed_out ? "false" : "true") << ", \"jitter\": " << s.jitter
               << ", \"valid\": " << (s.valid ? "true" : "false") << ", \"ratio_paper_over_fast\": " << ratio
-              << ", \"agree\": " << json(agree) << "}";
+              << ", \"agree\": " << json(agree)
+              << ", \"same_as_full_settle\": " << (is_fast ? (full_same ? "true" : "false") : "null")
+              << ", \"full_settle_ms\": " << full.median_ms << "}";
     }
   }
 
@@ -275,7 +300,9 @@ int main(int argc, char** argv)
             << "Stability throughput on one core (3-cube configurations per second): early verdicts "
             << std::setprecision(0) << 1000.0 * random.total / random.early_ms << ", full settle "
             << 1000.0 * random.total / random.full_ms << "\n"
-            << "Both strategies agree wherever both finish: " << (all_agree ? "yes" : "NO") << "\n";
+            << "Both strategies agree wherever both finish: " << (all_agree ? "yes" : "NO") << "\n"
+            << "fast keeps the selection and every verdict of the full-settle search: " << (all_full ? "yes" : "NO")
+            << "\n";
 
   if (!json_path.empty())
   {
@@ -287,5 +314,8 @@ int main(int argc, char** argv)
         << ", \"early_per_sec\": " << 1000.0 * random.total / random.early_ms
         << ", \"full_per_sec\": " << 1000.0 * random.total / random.full_ms << "}\n}\n";
   }
-  return all_agree ? 0 : 1;
+  // Non-zero on any disagreement: with `paper`, with the full-settle search, or of an early
+  // verdict with the full settle on the corpora.
+  const bool corpora = random.agree == random.total && report.agree == report.total;
+  return all_agree && all_full && corpora ? 0 : 1;
 }

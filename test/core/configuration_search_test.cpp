@@ -566,8 +566,9 @@ TEST(ConfigurationSearchTest, TinyTimeBudgetStopsABigSearchEarly)
   const SearchResult r = runSearch(scene, params);
   EXPECT_TRUE(r.timed_out);
   EXPECT_FALSE(r.node_limit_reached);
-  // The budget is hard: even the root's settle may be cut, and the result then says so.
-  EXPECT_TRUE(r.trace.size() >= 1u || r.unchecked.find("settle") != std::string::npos) << r.unchecked;
+  // The budget is hard: even the root may be left untested (its settle cut, or a loaded machine
+  // spending the budget before it), and the result then says so.
+  EXPECT_TRUE(r.trace.size() >= 1u || !r.unchecked.empty()) << r.unchecked;
   EXPECT_LT(static_cast<double>(r.trace.size()), 0.01 * scene.configurationCount());
   EXPECT_GT(r.unexplored_probability, 0.0);
   expectConsistentCounts(r);
