@@ -95,6 +95,7 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/configuration_queue.cpp
   src/core/configuration_search.cpp
   src/core/deadline.cpp
+  src/core/free_fall.cpp
   src/core/hypothesis_order.cpp
   src/core/input_check.cpp
   src/core/input_error.cpp

@@ -238,6 +238,7 @@ int main(int argc, char** argv)
             << "agree" << std::setw(6) << "=full" << "\n";
   bool all_agree = true;
   bool all_full = true;
+  std::size_t free_falls = 0;
   for (const Case& c : cases)
   {
     const Run fast = measure(c, Strategy::kFast, 60.0, repeats);
@@ -248,6 +249,7 @@ int main(int argc, char** argv)
     const Run full = measure(c, Strategy::kFast, 600.0, 1, false);
     const bool full_same = !fast.result.timed_out && !full.result.timed_out && sameVerdicts(fast.result, full.result);
     all_full = all_full && full_same;
+    free_falls += fast.result.free_fall_verdicts;
     const bool both = !fast.result.timed_out && !paper.result.timed_out;
     std::string agree = "-";
     if (both)
@@ -284,7 +286,8 @@ int main(int argc, char** argv)
               << ", \"valid\": " << (s.valid ? "true" : "false") << ", \"ratio_paper_over_fast\": " << ratio
               << ", \"agree\": " << json(agree)
               << ", \"same_as_full_settle\": " << (is_fast ? (full_same ? "true" : "false") : "null")
-              << ", \"full_settle_ms\": " << full.median_ms << "}";
+              << ", \"full_settle_ms\": " << full.median_ms << ", \"free_fall_verdicts\": " << s.free_fall_verdicts
+              << "}";
     }
   }
 
@@ -302,7 +305,7 @@ int main(int argc, char** argv)
             << 1000.0 * random.total / random.full_ms << "\n"
             << "Both strategies agree wherever both finish: " << (all_agree ? "yes" : "NO") << "\n"
             << "fast keeps the selection and every verdict of the full-settle search: " << (all_full ? "yes" : "NO")
-            << "\n";
+            << " (including " << free_falls << " free-fall verdicts taken without simulation)\n";
 
   if (!json_path.empty())
   {

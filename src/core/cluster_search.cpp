@@ -12,6 +12,7 @@
 #include "physics_mapper/core/collision_cache.h"
 #include "physics_mapper/core/configuration_queue.h"
 #include "physics_mapper/core/deadline.h"
+#include "physics_mapper/core/free_fall.h"
 #include "physics_mapper/core/hypothesis_order.h"
 #include "physics_mapper/core/interaction_graph.h"
 #include "physics_mapper/core/physics_validator.h"
@@ -174,7 +175,11 @@ class StabilityMemo
 {
 public:
   StabilityMemo(PhysicsValidator& validator, const PhysicsParameters& physics, bool early, bool memoise)
-      : validator_(validator), margin_(physics.interactionMargin()), early_(early), memoise_(memoise)
+      : validator_(validator)
+      , margin_(physics.interactionMargin())
+      , early_(early)
+      , memoise_(memoise)
+      , free_fall_(validator.scene(), physics)
   {
     const Scene& scene = validator.scene();
     boxes_.resize(scene.objects.size());
@@ -226,7 +231,24 @@ public:
         key.push_back(configuration[i]);
       }
       auto it = memo_.find(key);
-      if (it == memo_.end())
+      double drop = 0.0;
+      if (it == memo_.end() && early_ && component.size() == 1 && free_fall_.falls(boxes[component[0]], &drop))
+      {
+        // Nothing within reach: it falls (FreeFall), the verdict of the settle without stepping.
+        const int i = component[0];
+        Part part;
+        part.stable = false;
+        part.early_stop = true;
+        part.jitter.push_back(drop);
+        part.peak.push_back(drop);
+        Pose fallen = total.settled_poses[i];
+        fallen.position.z() -= drop;
+        part.settled.push_back(fallen);
+        ++result.free_fall_verdicts;
+        bytes_ += kNodeBytes + key.capacity() * sizeof(int) + 4 * kBlockOverhead + 2 * sizeof(double) + sizeof(Pose);
+        it = memo_.emplace(key, std::move(part)).first;
+      }
+      else if (it == memo_.end())
       {
         *simulated = true;
         ++result.component_simulations;
@@ -295,6 +317,7 @@ private:
   std::vector<std::vector<BoundingBox>> boxes_;
   std::map<std::vector<int>, Part> memo_;
   std::size_t bytes_ = 0;
+  FreeFall free_fall_;
 };
 
 std::string describe(const std::vector<int>& ranks, double probability)

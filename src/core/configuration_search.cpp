@@ -196,6 +196,7 @@ SearchResult ConfigurationSearch::run()
     result.cache_hits += part.cache_hits;
     result.component_simulations += part.component_simulations;
     result.stability_cache_hits += part.stability_cache_hits;
+    result.free_fall_verdicts += part.free_fall_verdicts;
     result.timed_out = result.timed_out || part.timed_out;
     result.node_limit_reached = result.node_limit_reached || part.node_limit_reached;
     // Unexplored mass in the global sense: each cluster's leftover times the other clusters'

@@ -175,7 +175,6 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
     }
     const bool check_rest = early_verdicts && step % window == 0;
     bool at_rest = step >= min_steps;
-    double peak_sum = 0.0;
     for (int i = 0; i < n; ++i)
     {
       if (!active[i])
@@ -183,7 +182,6 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
       const Pose now = world_->objectPose(i);
       const double moved = jitter(i, start[i], now);
       peak[i] = std::max(peak[i], moved);
-      peak_sum += peak[i];
       if (early_verdicts && moved > threshold)
       {
         report.early_stop = true;
@@ -197,11 +195,6 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
                   moved <= kEarlyAcceptFraction * threshold;
         window_start[i] = now;
       }
-    }
-    if (peak_sum > limits.jitter_bound)
-    {
-      report.bound_stop = true;
-      return false;
     }
     if (check_rest && at_rest)
     {

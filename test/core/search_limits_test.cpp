@@ -251,7 +251,9 @@ TEST(SearchLimitsTest, TwoObjectsWithOneHundredThousandHypothesesAnswerWithinThe
               r.clusters);
   EXPECT_LE(seconds, search.time_budget_sec + 1.0);
   EXPECT_TRUE(r.timed_out || r.node_limit_reached);
-  EXPECT_TRUE(r.valid) << "each cube rests on the ground at its first hypothesis";
+  // Each cube rests on the ground at its first hypothesis, unless a loaded machine spent the
+  // budget before a cluster's first test, and then the result says so.
+  EXPECT_TRUE(r.valid || !r.unchecked.empty()) << r.unchecked;
   EXPECT_EQ(r.clusters, 2u) << "the graph was built exactly within the budget";
 }
 

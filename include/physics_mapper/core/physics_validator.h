@@ -5,7 +5,6 @@
 #pragma once
 
 #include <functional>
-#include <limits>
 #include <memory>
 #include <vector>
 
@@ -25,9 +24,6 @@ struct SettleLimits
 {
   /** Asked after every step; true cuts the settle (StabilityReport::cut). May be empty. */
   std::function<bool()> stop;
-  /** The settle stops once the sum of the simulated objects' peak jitters exceeds this
-   *  (StabilityReport::bound_stop). Infinite: never. */
-  double jitter_bound = std::numeric_limits<double>::infinity();
 };
 
 /**

@@ -78,6 +78,9 @@ struct SearchResult
    *  configuration whose settle was cut (not in the trace, its p counted as unexplored), a
    *  selection not confirmed by the full settle, a cut interaction graph. Empty: nothing. */
   std::string unchecked;
+  /** Contact components rejected as falling freely, without simulation (`fast` with early
+   *  verdicts; FreeFall). */
+  std::size_t free_fall_verdicts = 0;
 };
 
 }  // namespace core

@@ -30,9 +30,6 @@ struct StabilityReport
   /** SettleLimits::stop ended the settle (a time budget): there is no verdict, `stable` is
    *  false and nothing else in the report is meaningful. */
   bool cut = false;
-  /** The running sum of peak jitters exceeded SettleLimits::jitter_bound, so the settle
-   *  stopped: `total_peak_jitter` > the bound, the verdict is the one reached so far. */
-  bool bound_stop = false;
   /** Sum over the simulated objects of their peak jitter. */
   double total_peak_jitter = 0.0;
 };
