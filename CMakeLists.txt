@@ -91,6 +91,7 @@ endif()
 add_library(${PROJECT_NAME}_core SHARED
   src/core/bounding_box.cpp
   src/core/cluster_search.cpp
+  src/core/cluster_workers.cpp
   src/core/collision_cache.cpp
   src/core/configuration_queue.cpp
   src/core/configuration_search.cpp
@@ -109,6 +110,7 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/primitive.cpp
   src/core/scaled_probability.cpp
   src/core/scene.cpp
+  src/core/search_result_codec.cpp
   src/core/search_parameters.cpp
   src/core/static_world.cpp
 )

@@ -16,6 +16,10 @@ max_configurations: 10000
 # could exceed it and says so (memory_limit_reached). In [0, 1e7]; 0 means no bound.
 # Default: 256.
 max_search_memory_mb: 256
+# Worker processes that search independent clusters at once (results bit-identical to 1);
+# 1: one after the other in the node's process; 0: the machine's cores, at most 4. In [0, 64].
+# Default: 0.
+threads: 0
 # Which valid configuration is returned: min_jitter (the report's) | max_probability.
 # Default: min_jitter.
 selection: min_jitter

@@ -45,9 +45,10 @@ struct Run
   SearchResult result;
 };
 
-Run measure(const Case& c, Strategy strategy, double budget, int repeats, bool early_verdicts = true)
+Run measure(const Case& c, Strategy strategy, double budget, int repeats, bool early_verdicts = true, int threads = 0)
 {
   SearchParameters search;
+  search.threads = threads;
   search.strategy = strategy;
   search.early_verdicts = early_verdicts;
   search.max_search_memory_mb = 0.0;  // the figures are about speed; memory is bounded elsewhere
@@ -235,7 +236,7 @@ int main(int argc, char** argv)
             << std::setw(8) << "T" << std::setw(7) << "strat" << std::setw(11) << "median ms" << std::setw(10)
             << "tested" << std::setw(8) << "sims" << std::setw(9) << "comp." << std::setw(9) << "coll." << std::setw(5)
             << "done" << std::setw(9) << "J (m)" << std::setw(6) << "valid" << std::setw(9) << "paper/f" << std::setw(7)
-            << "agree" << std::setw(6) << "=full" << "\n";
+            << "agree" << std::setw(6) << "=full" << std::setw(10) << "1-core ms" << "\n";
   bool all_agree = true;
   bool all_full = true;
   std::size_t free_falls = 0;
@@ -247,6 +248,11 @@ int main(int argc, char** argv)
     // verdict), which finishes where `paper` does not. Every speed-up must keep its selection
     // and its verdicts.
     const Run full = measure(c, Strategy::kFast, 600.0, 1, false);
+    // One core: the same search in this process alone (threads 1), bit-identical by design.
+    const Run single = measure(c, Strategy::kFast, 60.0, repeats, true, 1);
+    const bool single_same = !single.result.timed_out && sameVerdicts(single.result, fast.result) &&
+                             single.result.jitter == fast.result.jitter;
+    all_full = all_full && single_same;
     const bool full_same = !fast.result.timed_out && !full.result.timed_out && sameVerdicts(fast.result, full.result);
     all_full = all_full && full_same;
     free_falls += fast.result.free_fall_verdicts;
@@ -274,7 +280,8 @@ int main(int argc, char** argv)
                 << s.collision_tests << std::setw(5) << (s.timed_out ? "no" : "yes") << std::setw(9)
                 << std::setprecision(4) << s.jitter << std::setw(6) << (s.valid ? "yes" : "no") << std::setw(9)
                 << std::setprecision(1) << (is_fast ? ratio : 1.0) << std::setw(7) << (is_fast ? agree : "")
-                << std::setw(6) << (is_fast ? (full_same ? "yes" : "NO") : "") << "\n";
+                << std::setw(6) << (is_fast ? (full_same ? "yes" : "NO") : "") << std::setw(10) << std::setprecision(2)
+                << (is_fast ? single.median_ms : 0.0) << "\n";
       records << (records.tellp() > 0 ? ",\n" : "") << "  {\"scene\": " << json(c.name)
               << ", \"objects\": " << c.scene.objects.size()
               << ", \"hypotheses\": " << c.scene.objects.front().hypotheses.size() << ", \"threshold\": " << c.threshold
@@ -286,7 +293,7 @@ int main(int argc, char** argv)
               << ", \"valid\": " << (s.valid ? "true" : "false") << ", \"ratio_paper_over_fast\": " << ratio
               << ", \"agree\": " << json(agree)
               << ", \"same_as_full_settle\": " << (is_fast ? (full_same ? "true" : "false") : "null")
-              << ", \"full_settle_ms\": " << full.median_ms << ", \"free_fall_verdicts\": " << s.free_fall_verdicts
+              << ", \"full_settle_ms\": " << full.median_ms << ", \"one_core_ms\": " << single.median_ms << ", \"free_fall_verdicts\": " << s.free_fall_verdicts
               << "}";
     }
   }

@@ -10,6 +10,7 @@
 #endif
 
 #include "physics_mapper/core/cluster_search.h"
+#include "physics_mapper/core/cluster_workers.h"
 #include "physics_mapper/core/deadline.h"
 #include "physics_mapper/core/hypothesis_order.h"
 #include "physics_mapper/core/input_check.h"
@@ -23,6 +24,9 @@ namespace core
 namespace
 {
 using Clock = std::chrono::steady_clock;
+/** Below this many configurations in all (the sum over clusters of M^N) the clusters are
+ *  searched in this process: starting workers would cost more than it saves. */
+constexpr double kParallelMinConfigurations = 512.0;
 
 Scene subScene(const Scene& scene, const std::vector<int>& objects)
 {
@@ -126,6 +130,40 @@ SearchResult ConfigurationSearch::run()
   std::stable_sort(sequence.begin(), sequence.end(),
                    [&size](std::size_t a, std::size_t b) { return size[a] < size[b]; });
 
+  std::vector<Scene> subs;
+  subs.reserve(clusters.size());
+  for (const std::vector<int>& objects : clusters)
+    subs.push_back(subScene(scene_, objects));
+
+  // Both cores (SearchParameters::threads): the clusters are first searched by worker
+  // processes with the whole node limit and an even share of the memory bound. A worker's
+  // result is then taken below only where it is the one this loop would compute: the cluster
+  // finished below the node limit this loop gives it and well within its memory share (a search
+  // that ends before its limits does not depend on them). Otherwise the cluster is searched
+  // here again. The selection, trace and counts are thus bit-identical to one process.
+  std::vector<std::unique_ptr<SearchResult>> precomputed(clusters.size());
+  double work = 0.0;
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    work += std::exp(std::min(size[k], 40.0));
+  const int workers = search_.workerCount();
+  if (workers > 1 && work >= kParallelMinConfigurations)
+  {
+    std::vector<ClusterWorkers::Job> jobs;
+    for (std::size_t k : sequence)
+    {
+      ClusterWorkers::Job job;
+      job.scene = &subs[k];
+      job.limits.threshold = threshold / others[k];
+      job.limits.max_configurations = search_.max_configurations;
+      job.limits.max_memory_bytes = memory_bound / static_cast<std::size_t>(workers);
+      job.weight = std::exp(std::min(size[k], 40.0));
+      jobs.push_back(job);
+    }
+    std::vector<std::unique_ptr<SearchResult>> done = ClusterWorkers::run(jobs, workers, physics_, search_, deadline);
+    for (std::size_t s = 0; s < sequence.size(); ++s)
+      precomputed[sequence[s]] = std::move(done[s]);
+  }
+
   SearchResult result;
   result.clusters = clusters.size();
   result.valid = true;
@@ -153,12 +191,20 @@ SearchResult ConfigurationSearch::run()
     // first) and a cluster left with none is not tested at all.
     limits.max_configurations = search_.max_configurations > 0 ? (tests_left + remaining - 1) / remaining : 0;
 
-    const Scene sub = subScene(scene_, objects);
+    const Scene& sub = subs[k];
     SearchResult part;
+    const SearchResult* pre = precomputed[k].get();
+    const bool reuse = pre && !pre->memory_limit_reached && !pre->cancelled &&
+                       (limits.max_configurations == 0 ? !pre->node_limit_reached
+                                                       : pre->configurations_tested < limits.max_configurations) &&
+                       (memory_bound == 0 || 2 * pre->peak_memory_bytes <= limits.max_memory_bytes);
     if (search_.max_configurations > 0 && limits.max_configurations == 0)
       part = untested(sub, search_.normalise_probabilities);
+    else if (reuse)
+      part = std::move(*precomputed[k]);
     else
       part = ClusterSearch(sub, physics_, search_).run(limits);
+    precomputed[k].reset();
 
     for (TraceEntry entry : part.trace)
     {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <sstream>
+#include <thread>
+#include <algorithm>
 
 namespace physics_mapper
 {
@@ -16,7 +18,17 @@ std::string SearchParameters::validate() const
     out << "time_budget_sec is " << time_budget_sec << ", must be in (0, 3600] s";
   else if (!std::isfinite(max_search_memory_mb) || max_search_memory_mb < 0.0 || max_search_memory_mb > 1e7)
     out << "max_search_memory_mb is " << max_search_memory_mb << ", must be in [0, 1e7] MB (0: no bound)";
+  else if (threads < 0 || threads > 64)
+    out << "threads is " << threads << ", must be in [0, 64] (0: the machine's cores, at most " << kMaxThreads << ")";
   return out.str();
+}
+
+int SearchParameters::workerCount() const
+{
+  if (threads > 0)
+    return threads;
+  const unsigned cores = std::thread::hardware_concurrency();
+  return std::max(1, std::min(static_cast<int>(cores == 0 ? 1 : cores), kMaxThreads));
 }
 
 std::string toString(Selection selection)

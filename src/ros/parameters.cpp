@@ -558,6 +558,8 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
   }
   if (get("max_search_memory_mb"))
     p.search.max_search_memory_mb = toNumber(value, ns + "max_search_memory_mb");
+  if (get("threads"))
+    p.search.threads = toInt(value, ns + "threads");
   if (get("selection"))
   {
     const std::string text = toString(value, ns + "selection");

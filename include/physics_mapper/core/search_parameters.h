@@ -56,6 +56,14 @@ struct SearchParameters
    *  settle, while building the interaction graph); returning true stops the search as the
    *  budget would (SearchResult::cancelled). Empty: never. */
   std::function<bool()> should_stop;
+  /** `fast` with decomposition: independent clusters are searched by this many worker
+   *  processes at once (each with its own ODE, whose constraint shuffling draws from one
+   *  process-wide generator), with results bit-identical to one. 1: in this process, one after
+   *  the other. 0: the machine's cores, at most kMaxThreads. */
+  int threads = 0;
+  static constexpr int kMaxThreads = 4;
+  /** @brief `threads` with 0 resolved to the machine's cores (at most kMaxThreads). */
+  int workerCount() const;
 
   /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
   std::string validate() const;
