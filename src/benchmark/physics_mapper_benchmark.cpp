@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include <ode/ode.h>
+
 #include "benchmark_scenes.h"
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/physics_validator.h"
@@ -95,6 +97,82 @@ bool sameTraceOrder(const SearchResult& a, const SearchResult& b)
 std::string json(const std::string& s)
 {
   return "\"" + s + "\"";
+}
+
+/**
+ * Where a settle's time goes: ODE's broad and narrow phase (dSpaceCollide and the contact
+ * joints) against dWorldQuickStep, whose constraint shuffling draws from ODE's one process-wide
+ * generator. A lock around what draws would have to cover the whole QuickStep call, so this
+ * share bounds what threads sharing one process could run in parallel (docs/performance.md).
+ * A `count`-box pyramid (3: the report's) resting on the ground, 2 ms steps.
+ */
+struct StepShare
+{
+  double collide_us = 0.0;
+  double quickstep_us = 0.0;
+};
+
+StepShare stepShare(int rows, int steps)
+{
+  dInitODE2(0);
+  dAllocateODEDataForThread(dAllocateMaskAll);
+  dWorldID world = dWorldCreate();
+  dSpaceID space = dSimpleSpaceCreate(nullptr);
+  dJointGroupID contacts = dJointGroupCreate(0);
+  dWorldSetGravity(world, 0, 0, -9.81);
+  dWorldSetContactSurfaceLayer(world, 0.001);
+  dWorldSetContactMaxCorrectingVel(world, 0.1);
+  dCreatePlane(space, 0, 0, 1, 0);
+  for (int r = 0; r < rows; ++r)
+    for (int k = 0; k < rows - r; ++k)
+    {
+      dBodyID b = dBodyCreate(world);
+      dMass m;
+      dMassSetBoxTotal(&m, 1.0, 0.2, 0.2, 0.2);
+      dBodySetMass(b, &m);
+      dBodySetPosition(b, 0.202 * k + 0.101 * r, 0, 0.1 + 0.2 * r);
+      dGeomSetBody(dCreateBox(space, 0.2, 0.2, 0.2), b);
+    }
+  struct Ctx
+  {
+    dWorldID world;
+    dJointGroupID contacts;
+  } ctx{ world, contacts };
+  const auto near = [](void* data, dGeomID a, dGeomID b) {
+    Ctx* c = static_cast<Ctx*>(data);
+    if (dGeomGetBody(a) == dGeomGetBody(b))
+      return;
+    dContactGeom g[8];
+    const int n = dCollide(a, b, 8, g, sizeof(dContactGeom));
+    for (int k = 0; k < n; ++k)
+    {
+      dContact contact;
+      contact.geom = g[k];
+      contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+      contact.surface.mu = 0.8;
+      contact.surface.soft_erp = 0.2;
+      contact.surface.soft_cfm = 1e-5;
+      dJointAttach(dJointCreateContact(c->world, c->contacts, &contact), dGeomGetBody(a), dGeomGetBody(b));
+    }
+  };
+  StepShare share;
+  for (int k = 0; k < steps; ++k)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    dSpaceCollide(space, &ctx, near);
+    const auto t1 = std::chrono::steady_clock::now();
+    dWorldQuickStep(world, 0.002);
+    dJointGroupEmpty(contacts);
+    const auto t2 = std::chrono::steady_clock::now();
+    share.collide_us += std::chrono::duration<double, std::micro>(t1 - t0).count();
+    share.quickstep_us += std::chrono::duration<double, std::micro>(t2 - t1).count();
+  }
+  share.collide_us /= steps;
+  share.quickstep_us /= steps;
+  dJointGroupDestroy(contacts);
+  dSpaceDestroy(space);
+  dWorldDestroy(world);
+  return share;
 }
 
 /** Random collision-free 3-cube configurations near a stack or a pyramid (the corpus of
@@ -298,6 +376,43 @@ int main(int argc, char** argv)
     }
   }
 
+  // The perception-noise pyramid (docs/results.md's protocol, approximated): 10 hypotheses per
+  // cube, 2 cm position noise, a 2 cm penetration threshold, T = 0, every seed checked against
+  // the full-settle search.
+  {
+    core::PhysicsParameters physics;
+    physics.penetration_threshold_m = 0.02;
+    benchmark::HypothesisNoise wide;
+    wide.position_sigma_m = 0.02;
+    wide.yaw_sigma_rad = 0.0175;
+    const int seeds = quick ? 3 : 20;
+    double sum_ms = 0.0, max_ms = 0.0, sims = 0.0;
+    bool pyramid_same = true;
+    for (int seed = 1; seed <= seeds; ++seed)
+    {
+      const core::Scene scene = benchmark::threeCubes("pyramid", 10, 1000 + seed, wide);
+      SearchParameters search;
+      search.max_configurations = 0;
+      search.time_budget_sec = 60.0;
+      const auto t0 = std::chrono::steady_clock::now();
+      const SearchResult fast = core::ConfigurationSearch(scene, physics, search).run();
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      search.early_verdicts = false;
+      const SearchResult full = core::ConfigurationSearch(scene, physics, search).run();
+      pyramid_same = pyramid_same && !fast.timed_out && sameVerdicts(fast, full);
+      sum_ms += ms;
+      max_ms = std::max(max_ms, ms);
+      sims += static_cast<double>(fast.configurations_simulated);
+    }
+    all_full = all_full && pyramid_same;
+    std::cout << std::fixed << std::setprecision(1) << "\nPyramid, 10 hypotheses per cube, 2 cm threshold (" << seeds
+              << " seeds, 1000 configurations each): mean " << sum_ms / seeds << " ms, max " << max_ms << " ms, "
+              << sims / seeds << " simulated on average; same selection and verdicts as the full-settle search: "
+              << (pyramid_same ? "yes" : "NO") << "\n";
+    records << ",\n  {\"scene\": \"pyramid M=10 2cm\", \"seeds\": " << seeds << ", \"mean_ms\": " << sum_ms / seeds
+            << ", \"max_ms\": " << max_ms << ", \"same_as_full_settle\": " << (pyramid_same ? "true" : "false") << "}";
+  }
+
   // Stability throughput on the 3-cube pyramid and agreement of the early verdicts.
   const Agreement random = randomCorpus(corpus, 1);
   const Agreement report = reportScenes(quick ? 3 : 20);
@@ -313,6 +428,16 @@ int main(int argc, char** argv)
             << "Both strategies agree wherever both finish: " << (all_agree ? "yes" : "NO") << "\n"
             << "fast keeps the selection and every verdict of the full-settle search: " << (all_full ? "yes" : "NO")
             << " (including " << free_falls << " free-fall verdicts taken without simulation)\n";
+
+  for (int rows : { 2, 4 })
+  {
+    const StepShare share = stepShare(rows, quick ? 2000 : 20000);
+    const double total = share.collide_us + share.quickstep_us;
+    std::cout << std::setprecision(1) << "Step of a " << rows * (rows + 1) / 2 << "-box pyramid: collision "
+              << share.collide_us << " us, QuickStep " << share.quickstep_us << " us ("
+              << std::setprecision(0) << 100.0 * share.quickstep_us / total
+              << "% in the call that draws from ODE's generator)\n";
+  }
 
   if (!json_path.empty())
   {
