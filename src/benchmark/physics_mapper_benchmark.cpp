@@ -7,7 +7,8 @@
  * or any verdict), or when an early verdict disagrees with the full settle on the corpora.
  *
  * Usage: physics_mapper_benchmark [--repeats R] [--paper-budget S] [--corpus K] [--quick]
- *                                 [--json FILE]
+ *                                 [--json FILE] [--export-peer FILE]
+ * `--export-peer FILE` writes the report's scenes for the MuJoCo peer, mujoco_peer.py.
  */
 #include <algorithm>
 #include <chrono>
@@ -70,6 +71,36 @@ Run measure(const Case& c, Strategy strategy, double budget, int repeats, bool e
   std::sort(times.begin(), times.end());
   run.median_ms = times[times.size() / 2];
   return run;
+}
+
+/** One scene of cubes for mujoco_peer.py: every hypothesis, the thresholds and fast's result. */
+std::string peerScene(const Case& c, const Run& fast)
+{
+  const core::PhysicsParameters physics;
+  std::ostringstream out;
+  out << std::setprecision(17) << "  {\"name\": \"" << c.name << "\", \"cube_size\": 0.2, \"mass\": 1.0"
+      << ", \"friction\": 0.8, \"penetration_threshold_m\": " << physics.penetration_threshold_m
+      << ", \"jitter_threshold\": " << physics.jitter_threshold << ", \"settle_time_sec\": " << physics.settle_time_sec
+      << ", \"time_step_sec\": " << physics.time_step_sec << ", \"fast_ms\": " << fast.median_ms
+      << ", \"fast_selected\": [";
+  for (std::size_t i = 0; i < fast.result.selected.size(); ++i)
+    out << (i ? ", " : "") << fast.result.selected[i];
+  out << "], \"objects\": [";
+  for (std::size_t i = 0; i < c.scene.objects.size(); ++i)
+  {
+    out << (i ? ", " : "") << "[";
+    const auto& hs = c.scene.objects[i].hypotheses;
+    for (std::size_t h = 0; h < hs.size(); ++h)
+    {
+      const core::Pose& p = hs[h].pose;
+      out << (h ? ", " : "") << "{\"position\": [" << p.position.x() << ", " << p.position.y() << ", "
+          << p.position.z() << "], \"orientation_wxyz\": [" << p.orientation.w() << ", " << p.orientation.x()
+          << ", " << p.orientation.y() << ", " << p.orientation.z() << "]}";
+    }
+    out << "]";
+  }
+  out << "]}";
+  return out.str();
 }
 
 /** Same selection and, entry by entry, the same configurations with the same verdicts. */
@@ -268,6 +299,8 @@ int main(int argc, char** argv)
   int corpus = 1000;
   bool quick = false;
   std::string json_path;
+  std::string peer_path;  // scenes and fast's times for the MuJoCo peer (mujoco_peer.py)
+  std::ostringstream peer;
   for (int k = 1; k < argc; ++k)
   {
     const std::string arg = argv[k];
@@ -281,10 +314,12 @@ int main(int argc, char** argv)
       corpus = std::atoi(argv[++k]);
     else if (k + 1 < argc && arg == "--json")
       json_path = argv[++k];
+    else if (k + 1 < argc && arg == "--export-peer")
+      peer_path = argv[++k];
     else
     {
       std::cerr << "usage: " << argv[0]
-                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--json FILE]\n";
+                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--json FILE] [--export-peer FILE]\n";
       return 2;
     }
   }
@@ -321,6 +356,8 @@ int main(int argc, char** argv)
   for (const Case& c : cases)
   {
     const Run fast = measure(c, Strategy::kFast, 60.0, repeats);
+    if (c.name.compare(0, 6, "report") == 0)
+      peer << (peer.tellp() > 0 ? ",\n" : "") << peerScene(c, fast);
     const Run paper = measure(c, Strategy::kPaper, paper_budget, repeats);
     // The full-settle search: `fast` with every settle run for settle_time_sec (no early
     // verdict), which finishes where `paper` does not. Every speed-up must keep its selection
@@ -439,6 +476,11 @@ int main(int argc, char** argv)
               << "% in the call that draws from ODE's generator)\n";
   }
 
+  if (!peer_path.empty())
+  {
+    std::ofstream out(peer_path);
+    out << "{\"scenes\": [\n" << peer.str() << "\n]}\n";
+  }
   if (!json_path.empty())
   {
     std::ofstream out(json_path);
