@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <numeric>
@@ -122,13 +123,20 @@ std::vector<std::unique_ptr<SearchResult>> ClusterWorkers::run(const std::vector
   // Read every worker's pipe as it fills (a worker blocks on a full pipe), asking should_stop.
   std::vector<std::string> buffers(fds.size());
   std::vector<bool> open(fds.size(), true);
-  bool stopped = false;
   std::size_t still_open = fds.size();
+  // A worker ends by its own copy of the deadline; one that has not answered a second later is
+  // stuck (e.g. on a lock some other thread of this process held at the fork) and is killed, so
+  // the budget stays hard.
+  const double remaining = deadline.remainingSec();
+  const bool bounded = remaining < 1e6;
+  const Deadline::Clock::time_point give_up =
+      Deadline::Clock::now() + std::chrono::duration_cast<Deadline::Clock::duration>(
+                                   std::chrono::duration<double>(bounded ? remaining + 1.0 : 0.0));
   while (still_open > 0)
   {
-    if (deadline.cancelled() || (search.should_stop && search.should_stop()))
+    if (deadline.cancelled() || (search.should_stop && search.should_stop()) ||
+        (bounded && Deadline::Clock::now() > give_up))
     {
-      stopped = true;
       for (pid_t pid : pids)
         kill(pid, SIGKILL);
       break;
@@ -168,8 +176,7 @@ std::vector<std::unique_ptr<SearchResult>> ClusterWorkers::run(const std::vector
     {
     }
   }
-  if (stopped)
-    return results;
+  // Complete records only: a killed worker's last one may be cut.
   for (const std::string& buffer : buffers)
   {
     std::size_t at = 0;
