@@ -45,3 +45,8 @@ bool node_limit_reached
 # The model of each object, in the order of object_ids (its object_models key; "" for an object
 # given by inline shapes).
 string[] models
+# The search's memory bound (max_search_memory_mb) stopped it before the queue was empty.
+bool memory_limit_reached
+# The search was stopped before its end by the node (a newer topic input, a reconfiguration or a
+# shutdown), not by the time budget: the result is what it had found so far.
+bool cancelled

@@ -2,10 +2,13 @@
  * @file physics_mapper_benchmark.cpp
  * @brief Runs the `paper` (Algorithm 1 literally) and `fast` strategies side by side on the
  * report's scenes and on random tabletops, and measures how often early stability verdicts
- * agree with the full settle. Prints a table; `--json FILE` also writes the figures.
+ * agree with the full settle. Prints a table; `--json FILE` also writes the figures. Exits non-zero
+ * when `fast` disagrees with `paper` (where both finish) or with the full-settle search (selection
+ * or any verdict), or when an early verdict disagrees with the full settle on the corpora.
  *
  * Usage: physics_mapper_benchmark [--repeats R] [--paper-budget S] [--corpus K] [--quick]
- *                                 [--json FILE]
+ *                                 [--json FILE] [--export-peer FILE]
+ * `--export-peer FILE` writes the report's scenes for the MuJoCo peer, mujoco_peer.py.
  */
 #include <algorithm>
 #include <chrono>
@@ -18,6 +21,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <ode/ode.h>
 
 #include "benchmark_scenes.h"
 #include "physics_mapper/core/configuration_search.h"
@@ -43,10 +48,13 @@ struct Run
   SearchResult result;
 };
 
-Run measure(const Case& c, Strategy strategy, double budget, int repeats)
+Run measure(const Case& c, Strategy strategy, double budget, int repeats, bool early_verdicts = true, int threads = 0)
 {
   SearchParameters search;
+  search.threads = threads;
   search.strategy = strategy;
+  search.early_verdicts = early_verdicts;
+  search.max_search_memory_mb = 0.0;  // the figures are about speed; memory is bounded elsewhere
   search.probability_threshold = c.threshold;
   search.time_budget_sec = budget;
   search.max_configurations = 0;
@@ -65,6 +73,48 @@ Run measure(const Case& c, Strategy strategy, double budget, int repeats)
   return run;
 }
 
+/** One scene of cubes for mujoco_peer.py: every hypothesis, the thresholds and fast's result. */
+std::string peerScene(const Case& c, const Run& fast)
+{
+  const core::PhysicsParameters physics;
+  std::ostringstream out;
+  out << std::setprecision(17) << "  {\"name\": \"" << c.name << "\", \"cube_size\": 0.2, \"mass\": 1.0"
+      << ", \"friction\": 0.8, \"penetration_threshold_m\": " << physics.penetration_threshold_m
+      << ", \"jitter_threshold\": " << physics.jitter_threshold << ", \"settle_time_sec\": " << physics.settle_time_sec
+      << ", \"time_step_sec\": " << physics.time_step_sec << ", \"fast_ms\": " << fast.median_ms
+      << ", \"fast_selected\": [";
+  for (std::size_t i = 0; i < fast.result.selected.size(); ++i)
+    out << (i ? ", " : "") << fast.result.selected[i];
+  out << "], \"objects\": [";
+  for (std::size_t i = 0; i < c.scene.objects.size(); ++i)
+  {
+    out << (i ? ", " : "") << "[";
+    const auto& hs = c.scene.objects[i].hypotheses;
+    for (std::size_t h = 0; h < hs.size(); ++h)
+    {
+      const core::Pose& p = hs[h].pose;
+      out << (h ? ", " : "") << "{\"position\": [" << p.position.x() << ", " << p.position.y() << ", "
+          << p.position.z() << "], \"orientation_wxyz\": [" << p.orientation.w() << ", " << p.orientation.x()
+          << ", " << p.orientation.y() << ", " << p.orientation.z() << "]}";
+    }
+    out << "]";
+  }
+  out << "]}";
+  return out.str();
+}
+
+/** Same selection and, entry by entry, the same configurations with the same verdicts. */
+bool sameVerdicts(const SearchResult& a, const SearchResult& b)
+{
+  if (a.selected != b.selected || a.valid != b.valid || a.trace.size() != b.trace.size())
+    return false;
+  for (std::size_t k = 0; k < a.trace.size(); ++k)
+    if (a.trace[k].ranks != b.trace[k].ranks || a.trace[k].cluster != b.trace[k].cluster ||
+        a.trace[k].outcome != b.trace[k].outcome)
+      return false;
+  return true;
+}
+
 bool sameTraceOrder(const SearchResult& a, const SearchResult& b)
 {
   if (a.trace.size() != b.trace.size())
@@ -78,6 +128,82 @@ bool sameTraceOrder(const SearchResult& a, const SearchResult& b)
 std::string json(const std::string& s)
 {
   return "\"" + s + "\"";
+}
+
+/**
+ * Where a settle's time goes: ODE's broad and narrow phase (dSpaceCollide and the contact
+ * joints) against dWorldQuickStep, whose constraint shuffling draws from ODE's one process-wide
+ * generator. A lock around what draws would have to cover the whole QuickStep call, so this
+ * share bounds what threads sharing one process could run in parallel (docs/performance.md).
+ * A `count`-box pyramid (3: the report's) resting on the ground, 2 ms steps.
+ */
+struct StepShare
+{
+  double collide_us = 0.0;
+  double quickstep_us = 0.0;
+};
+
+StepShare stepShare(int rows, int steps)
+{
+  dInitODE2(0);
+  dAllocateODEDataForThread(dAllocateMaskAll);
+  dWorldID world = dWorldCreate();
+  dSpaceID space = dSimpleSpaceCreate(nullptr);
+  dJointGroupID contacts = dJointGroupCreate(0);
+  dWorldSetGravity(world, 0, 0, -9.81);
+  dWorldSetContactSurfaceLayer(world, 0.001);
+  dWorldSetContactMaxCorrectingVel(world, 0.1);
+  dCreatePlane(space, 0, 0, 1, 0);
+  for (int r = 0; r < rows; ++r)
+    for (int k = 0; k < rows - r; ++k)
+    {
+      dBodyID b = dBodyCreate(world);
+      dMass m;
+      dMassSetBoxTotal(&m, 1.0, 0.2, 0.2, 0.2);
+      dBodySetMass(b, &m);
+      dBodySetPosition(b, 0.202 * k + 0.101 * r, 0, 0.1 + 0.2 * r);
+      dGeomSetBody(dCreateBox(space, 0.2, 0.2, 0.2), b);
+    }
+  struct Ctx
+  {
+    dWorldID world;
+    dJointGroupID contacts;
+  } ctx{ world, contacts };
+  const auto near = [](void* data, dGeomID a, dGeomID b) {
+    Ctx* c = static_cast<Ctx*>(data);
+    if (dGeomGetBody(a) == dGeomGetBody(b))
+      return;
+    dContactGeom g[8];
+    const int n = dCollide(a, b, 8, g, sizeof(dContactGeom));
+    for (int k = 0; k < n; ++k)
+    {
+      dContact contact;
+      contact.geom = g[k];
+      contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+      contact.surface.mu = 0.8;
+      contact.surface.soft_erp = 0.2;
+      contact.surface.soft_cfm = 1e-5;
+      dJointAttach(dJointCreateContact(c->world, c->contacts, &contact), dGeomGetBody(a), dGeomGetBody(b));
+    }
+  };
+  StepShare share;
+  for (int k = 0; k < steps; ++k)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    dSpaceCollide(space, &ctx, near);
+    const auto t1 = std::chrono::steady_clock::now();
+    dWorldQuickStep(world, 0.002);
+    dJointGroupEmpty(contacts);
+    const auto t2 = std::chrono::steady_clock::now();
+    share.collide_us += std::chrono::duration<double, std::micro>(t1 - t0).count();
+    share.quickstep_us += std::chrono::duration<double, std::micro>(t2 - t1).count();
+  }
+  share.collide_us /= steps;
+  share.quickstep_us /= steps;
+  dJointGroupDestroy(contacts);
+  dSpaceDestroy(space);
+  dWorldDestroy(world);
+  return share;
 }
 
 /** Random collision-free 3-cube configurations near a stack or a pyramid (the corpus of
@@ -173,6 +299,8 @@ int main(int argc, char** argv)
   int corpus = 1000;
   bool quick = false;
   std::string json_path;
+  std::string peer_path;  // scenes and fast's times for the MuJoCo peer (mujoco_peer.py)
+  std::ostringstream peer;
   for (int k = 1; k < argc; ++k)
   {
     const std::string arg = argv[k];
@@ -186,10 +314,12 @@ int main(int argc, char** argv)
       corpus = std::atoi(argv[++k]);
     else if (k + 1 < argc && arg == "--json")
       json_path = argv[++k];
+    else if (k + 1 < argc && arg == "--export-peer")
+      peer_path = argv[++k];
     else
     {
       std::cerr << "usage: " << argv[0]
-                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--json FILE]\n";
+                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--json FILE] [--export-peer FILE]\n";
       return 2;
     }
   }
@@ -219,12 +349,28 @@ int main(int argc, char** argv)
             << std::setw(8) << "T" << std::setw(7) << "strat" << std::setw(11) << "median ms" << std::setw(10)
             << "tested" << std::setw(8) << "sims" << std::setw(9) << "comp." << std::setw(9) << "coll." << std::setw(5)
             << "done" << std::setw(9) << "J (m)" << std::setw(6) << "valid" << std::setw(9) << "paper/f" << std::setw(7)
-            << "agree" << "\n";
+            << "agree" << std::setw(6) << "=full" << std::setw(10) << "1-core ms" << "\n";
   bool all_agree = true;
+  bool all_full = true;
+  std::size_t free_falls = 0;
   for (const Case& c : cases)
   {
     const Run fast = measure(c, Strategy::kFast, 60.0, repeats);
+    if (c.name.compare(0, 6, "report") == 0)
+      peer << (peer.tellp() > 0 ? ",\n" : "") << peerScene(c, fast);
     const Run paper = measure(c, Strategy::kPaper, paper_budget, repeats);
+    // The full-settle search: `fast` with every settle run for settle_time_sec (no early
+    // verdict), which finishes where `paper` does not. Every speed-up must keep its selection
+    // and its verdicts.
+    const Run full = measure(c, Strategy::kFast, 600.0, 1, false);
+    // One core: the same search in this process alone (threads 1), bit-identical by design.
+    const Run single = measure(c, Strategy::kFast, 60.0, repeats, true, 1);
+    const bool single_same = !single.result.timed_out && sameVerdicts(single.result, fast.result) &&
+                             single.result.jitter == fast.result.jitter;
+    all_full = all_full && single_same;
+    const bool full_same = !fast.result.timed_out && !full.result.timed_out && sameVerdicts(fast.result, full.result);
+    all_full = all_full && full_same;
+    free_falls += fast.result.free_fall_verdicts;
     const bool both = !fast.result.timed_out && !paper.result.timed_out;
     std::string agree = "-";
     if (both)
@@ -249,7 +395,8 @@ int main(int argc, char** argv)
                 << s.collision_tests << std::setw(5) << (s.timed_out ? "no" : "yes") << std::setw(9)
                 << std::setprecision(4) << s.jitter << std::setw(6) << (s.valid ? "yes" : "no") << std::setw(9)
                 << std::setprecision(1) << (is_fast ? ratio : 1.0) << std::setw(7) << (is_fast ? agree : "")
-                << "\n";
+                << std::setw(6) << (is_fast ? (full_same ? "yes" : "NO") : "") << std::setw(10) << std::setprecision(2)
+                << (is_fast ? single.median_ms : 0.0) << "\n";
       records << (records.tellp() > 0 ? ",\n" : "") << "  {\"scene\": " << json(c.name)
               << ", \"objects\": " << c.scene.objects.size()
               << ", \"hypotheses\": " << c.scene.objects.front().hypotheses.size() << ", \"threshold\": " << c.threshold
@@ -259,8 +406,48 @@ int main(int argc, char** argv)
               << ", \"collision_tests\": " << s.collision_tests << ", \"clusters\": " << s.clusters
               << ", \"finished\": " << (s.timed_out ? "false" : "true") << ", \"jitter\": " << s.jitter
               << ", \"valid\": " << (s.valid ? "true" : "false") << ", \"ratio_paper_over_fast\": " << ratio
-              << ", \"agree\": " << json(agree) << "}";
+              << ", \"agree\": " << json(agree)
+              << ", \"same_as_full_settle\": " << (is_fast ? (full_same ? "true" : "false") : "null")
+              << ", \"full_settle_ms\": " << full.median_ms << ", \"one_core_ms\": " << single.median_ms << ", \"free_fall_verdicts\": " << s.free_fall_verdicts
+              << "}";
     }
+  }
+
+  // The perception-noise pyramid (docs/results.md's protocol, approximated): 10 hypotheses per
+  // cube, 2 cm position noise, a 2 cm penetration threshold, T = 0, every seed checked against
+  // the full-settle search.
+  {
+    core::PhysicsParameters physics;
+    physics.penetration_threshold_m = 0.02;
+    benchmark::HypothesisNoise wide;
+    wide.position_sigma_m = 0.02;
+    wide.yaw_sigma_rad = 0.0175;
+    const int seeds = quick ? 3 : 20;
+    double sum_ms = 0.0, max_ms = 0.0, sims = 0.0;
+    bool pyramid_same = true;
+    for (int seed = 1; seed <= seeds; ++seed)
+    {
+      const core::Scene scene = benchmark::threeCubes("pyramid", 10, 1000 + seed, wide);
+      SearchParameters search;
+      search.max_configurations = 0;
+      search.time_budget_sec = 60.0;
+      const auto t0 = std::chrono::steady_clock::now();
+      const SearchResult fast = core::ConfigurationSearch(scene, physics, search).run();
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      search.early_verdicts = false;
+      const SearchResult full = core::ConfigurationSearch(scene, physics, search).run();
+      pyramid_same = pyramid_same && !fast.timed_out && sameVerdicts(fast, full);
+      sum_ms += ms;
+      max_ms = std::max(max_ms, ms);
+      sims += static_cast<double>(fast.configurations_simulated);
+    }
+    all_full = all_full && pyramid_same;
+    std::cout << std::fixed << std::setprecision(1) << "\nPyramid, 10 hypotheses per cube, 2 cm threshold (" << seeds
+              << " seeds, 1000 configurations each): mean " << sum_ms / seeds << " ms, max " << max_ms << " ms, "
+              << sims / seeds << " simulated on average; same selection and verdicts as the full-settle search: "
+              << (pyramid_same ? "yes" : "NO") << "\n";
+    records << ",\n  {\"scene\": \"pyramid M=10 2cm\", \"seeds\": " << seeds << ", \"mean_ms\": " << sum_ms / seeds
+            << ", \"max_ms\": " << max_ms << ", \"same_as_full_settle\": " << (pyramid_same ? "true" : "false") << "}";
   }
 
   // Stability throughput on the 3-cube pyramid and agreement of the early verdicts.
@@ -275,8 +462,25 @@ int main(int argc, char** argv)
             << "Stability throughput on one core (3-cube configurations per second): early verdicts "
             << std::setprecision(0) << 1000.0 * random.total / random.early_ms << ", full settle "
             << 1000.0 * random.total / random.full_ms << "\n"
-            << "Both strategies agree wherever both finish: " << (all_agree ? "yes" : "NO") << "\n";
+            << "Both strategies agree wherever both finish: " << (all_agree ? "yes" : "NO") << "\n"
+            << "fast keeps the selection and every verdict of the full-settle search: " << (all_full ? "yes" : "NO")
+            << " (including " << free_falls << " free-fall verdicts taken without simulation)\n";
 
+  for (int rows : { 2, 4 })
+  {
+    const StepShare share = stepShare(rows, quick ? 2000 : 20000);
+    const double total = share.collide_us + share.quickstep_us;
+    std::cout << std::setprecision(1) << "Step of a " << rows * (rows + 1) / 2 << "-box pyramid: collision "
+              << share.collide_us << " us, QuickStep " << share.quickstep_us << " us ("
+              << std::setprecision(0) << 100.0 * share.quickstep_us / total
+              << "% in the call that draws from ODE's generator)\n";
+  }
+
+  if (!peer_path.empty())
+  {
+    std::ofstream out(peer_path);
+    out << "{\"scenes\": [\n" << peer.str() << "\n]}\n";
+  }
   if (!json_path.empty())
   {
     std::ofstream out(json_path);
@@ -287,5 +491,8 @@ int main(int argc, char** argv)
         << ", \"early_per_sec\": " << 1000.0 * random.total / random.early_ms
         << ", \"full_per_sec\": " << 1000.0 * random.total / random.full_ms << "}\n}\n";
   }
-  return all_agree ? 0 : 1;
+  // Non-zero on any disagreement: with `paper`, with the full-settle search, or of an early
+  // verdict with the full settle on the corpora.
+  const bool corpora = random.agree == random.total && report.agree == report.total;
+  return all_agree && all_full && corpora ? 0 : 1;
 }

@@ -38,14 +38,18 @@ TEST_P(SearchCancellationTest, StopsAtTheNextConfigurationBoundary)
   search.time_budget_sec = 600.0;
   search.max_configurations = 0;
   int calls = 0;
-  // Says stop from its 5th call on: the search tests the root, asks once per later configuration.
+  // Says stop from its 5th call on. The hook is asked wherever the time budget is checked
+  // (before each configuration and at every step of a settle), so the search ends within the
+  // configuration that asked, after at most 5 configurations, with `cancelled` (not
+  // `timed_out`: the budget of 600 s did not run out).
   search.should_stop = [&calls] { return ++calls >= 5; };
   const SearchResult result = ConfigurationSearch(fallingCube(50), PhysicsParameters(), search).run();
-  EXPECT_EQ(result.configurations_tested, 5u);
-  EXPECT_EQ(calls, 5);
-  EXPECT_TRUE(result.timed_out);
+  EXPECT_GE(calls, 5);
+  EXPECT_LE(result.configurations_tested, 5u);
+  EXPECT_TRUE(result.cancelled);
+  EXPECT_FALSE(result.timed_out);
   EXPECT_FALSE(result.valid);
-  EXPECT_EQ(result.trace.size(), 5u);
+  EXPECT_EQ(result.trace.size(), result.configurations_tested);
 }
 
 TEST_P(SearchCancellationTest, AnEmptyHookNeverStops)
@@ -57,6 +61,7 @@ TEST_P(SearchCancellationTest, AnEmptyHookNeverStops)
   const SearchResult result = ConfigurationSearch(fallingCube(20), PhysicsParameters(), search).run();
   EXPECT_EQ(result.configurations_tested, 20u);
   EXPECT_FALSE(result.timed_out);
+  EXPECT_FALSE(result.cancelled);
 }
 
 INSTANTIATE_TEST_CASE_P(BothStrategies, SearchCancellationTest, ::testing::Values(Strategy::kPaper, Strategy::kFast));

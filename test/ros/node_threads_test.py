@@ -132,7 +132,8 @@ class NodeThreadsTest(unittest.TestCase):
         # The rate limit (max_rate_hz 2) may hold the newer input back for 0.5 s.
         stopped = self.results.wait(lambda r: LONG_ID in r.object_ids, ANSWER_SEC + 0.5, since=start)
         self.assertIsNotNone(stopped, 'the long search was not stopped by the newer input')
-        self.assertTrue(stopped.timed_out)
+        self.assertTrue(stopped.cancelled)
+        self.assertFalse(stopped.timed_out)
         self.assertIn('newer input', stopped.message)
         self.assertLess(stopped.elapsed_sec, 29.0)
         fresh = self.results.wait(lambda r: 'cube_2' in r.object_ids, 10.0, since=start)

@@ -46,11 +46,24 @@ struct SearchParameters
   bool memoise_stability = true;
   /** Divide each object's probabilities by their sum before the search (off: as given). */
   bool normalise_probabilities = false;
-  /** Cancellation: when set and it returns true, the search ends at its next configuration
-   *  boundary as if the time budget had run out (timed_out is set). The ROS node uses it to stop
-   *  a search for a newer input, a reconfiguration or a shutdown. Called from the search's
-   *  thread; empty: never stops early. */
+  /** Bound on the memory the search itself holds (MB = 2^20 bytes): its queue, the set of
+   *  configurations ever queued, the trace, the pair cache and the stability memo. Checked
+   *  before each configuration like the node limit, counting what the next configuration may
+   *  add; when it would be exceeded the search stops (SearchResult::memory_limit_reached).
+   *  0: no bound. */
+  double max_search_memory_mb = 256.0;
+  /** Asked wherever the time budget is checked (between configurations, at every step of a
+   *  settle, while building the interaction graph); returning true stops the search as the
+   *  budget would (SearchResult::cancelled). Empty: never. */
   std::function<bool()> should_stop;
+  /** `fast` with decomposition: independent clusters are searched by this many worker
+   *  processes at once (each with its own ODE, whose constraint shuffling draws from one
+   *  process-wide generator), with results bit-identical to one. 1: in this process, one after
+   *  the other. 0: the machine's cores, at most kMaxThreads. */
+  int threads = 0;
+  static constexpr int kMaxThreads = 4;
+  /** @brief `threads` with 0 resolved to the machine's cores (at most kMaxThreads). */
+  int workerCount() const;
 
   /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
   std::string validate() const;
