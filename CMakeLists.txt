@@ -33,6 +33,9 @@ if(NOT ODE_INCLUDE_DIR OR NOT ODE_LIBRARY)
 endif()
 set(ODE_INCLUDE_DIRS ${ODE_INCLUDE_DIR})
 set(ODE_LIBRARIES ${ODE_LIBRARY})
+# Embree (Debian's libembree-dev 3.13): ray casting of depth images for visual validation.
+# Linked privately: no public core header includes it.
+find_package(embree 3 REQUIRED)
 
 add_message_files(FILES
   ConfigurationResult.msg
@@ -93,6 +96,11 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/cluster_search.cpp
   src/core/collision_cache.cpp
   src/core/configuration_search.cpp
+  src/core/depth_camera.cpp
+  src/core/depth_fit.cpp
+  src/core/depth_image.cpp
+  src/core/depth_layers.cpp
+  src/core/depth_renderer.cpp
   src/core/hypothesis_order.cpp
   src/core/input_check.cpp
   src/core/input_error.cpp
@@ -102,8 +110,10 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/ode_world.cpp
   src/core/physics_parameters.cpp
   src/core/physics_validator.cpp
+  src/core/pixel_grid.cpp
   src/core/pose.cpp
   src/core/primitive.cpp
+  src/core/primitive_tessellation.cpp
   src/core/scaled_probability.cpp
   src/core/scene.cpp
   src/core/search_parameters.cpp
@@ -115,6 +125,7 @@ target_include_directories(${PROJECT_NAME}_core PUBLIC
 #catkin_lint: ignore_once external_interface_path
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${ODE_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_core PRIVATE embree)
 
 # Example: the report's 3-cube scenes from the command line, with a Fig. 4-style tree.
 add_executable(${PROJECT_NAME}_tree src/tools/physics_mapper_tree.cpp)

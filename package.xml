@@ -20,6 +20,7 @@
   <exec_depend>message_runtime</exec_depend>
 
   <depend>libode-dev</depend>
+  <depend>libembree-dev</depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
