@@ -241,6 +241,12 @@ SearchResult ClusterSearch::run(const Limits& limits)
     std::size_t trace_index;
   };
   std::vector<Candidate> valid;  // every valid configuration tested, in order
+  // The optional data term (depth fit, docs/design.md "Depth fit") sees the objects by id.
+  const ConfigurationScorer& scorer = search_.configuration_scorer;
+  std::vector<std::string> ids;
+  for (const SceneObject& o : validator.scene().objects)
+    ids.push_back(o.id);
+  std::vector<double> fits;  // scorer's score per entry of `valid`
   bool have_fallback = false;
   std::vector<int> fallback_ranks = root;
 
@@ -358,10 +364,26 @@ SearchResult ClusterSearch::run(const Limits& limits)
       continue;
     }
 
+    if (scorer)
+    {
+      entry.depth_fit = scorer(ids, configuration);
+      if (entry.depth_fit < search_.min_depth_fit)
+      {
+        entry.outcome = Outcome::kMismatch;
+        std::ostringstream detail;
+        detail << "mismatch: depth fit " << std::fixed << std::setprecision(3) << entry.depth_fit
+               << " below min_depth_fit " << search_.min_depth_fit;
+        entry.detail = detail.str();
+        ++result.rejected_mismatch;
+        result.trace.push_back(entry);
+        continue;
+      }
+    }
     entry.outcome = Outcome::kValid;
     entry.detail = "valid, jitter " + metres(stability.total_jitter);
     result.trace.push_back(entry);
     valid.push_back(Candidate{node.ranks, stability, result.trace.size() - 1});
+    fits.push_back(entry.depth_fit);
     if (search_.selection == Selection::kMaxProbability)
     {
       // The first valid configuration taken from the queue is the most probable valid one; an
@@ -369,6 +391,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
       if (!early || confirm(valid.back()))
         break;
       valid.pop_back();
+      fits.pop_back();
     }
   }
 
@@ -385,7 +408,26 @@ SearchResult ClusterSearch::run(const Limits& limits)
   // then further ones only while none has been confirmed. The choice is then made on the
   // report's own full-settle jitter.
   const Candidate* best = nullptr;
-  if (early && search_.selection == Selection::kMinJitter && !valid.empty())
+  if (search_.selection == Selection::kBestFit && scorer && !valid.empty())
+  {
+    // Best depth fit, ties by jitter, then the earlier; an early acceptance must survive the
+    // full settle, else the next one is taken.
+    std::vector<std::size_t> by_fit(valid.size());
+    for (std::size_t k = 0; k < valid.size(); ++k)
+      by_fit[k] = k;
+    std::stable_sort(by_fit.begin(), by_fit.end(), [&valid, &fits](std::size_t a, std::size_t b) {
+      if (fits[a] != fits[b])
+        return fits[a] > fits[b];
+      return valid[a].stability.total_jitter < valid[b].stability.total_jitter;
+    });
+    for (std::size_t k : by_fit)
+      if (!early || confirm(valid[k]))
+      {
+        best = &valid[k];
+        break;
+      }
+  }
+  else if (early && search_.selection != Selection::kMaxProbability && !valid.empty())
   {
     std::vector<std::size_t> by_jitter(valid.size());
     for (std::size_t k = 0; k < valid.size(); ++k)
@@ -459,6 +501,8 @@ SearchResult ClusterSearch::run(const Limits& limits)
     result.object_jitter.assign(n, 0.0);
     result.settled_poses = result.poses;
   }
+  if (scorer)
+    result.depth_fit = best ? result.trace[best->trace_index].depth_fit : scorer(ids, result.selected);
   result.elapsed_sec = elapsed();
   return result;
 }

@@ -156,6 +156,7 @@ SearchResult ConfigurationSearch::run()
     result.configurations_simulated += part.configurations_simulated;
     result.rejected_collision += part.rejected_collision;
     result.rejected_unstable += part.rejected_unstable;
+    result.rejected_mismatch += part.rejected_mismatch;
     result.collision_tests += part.collision_tests;
     result.cache_hits += part.cache_hits;
     result.component_simulations += part.component_simulations;
@@ -169,6 +170,13 @@ SearchResult ConfigurationSearch::run()
   }
   result.fallback = !result.valid;
   result.probability = probability.value();
+  if (search_.configuration_scorer)  // the whole selection, all clusters together
+  {
+    std::vector<std::string> ids;
+    for (const SceneObject& o : scene_.objects)
+      ids.push_back(o.id);
+    result.depth_fit = search_.configuration_scorer(ids, result.selected);
+  }
   result.elapsed_sec = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }

@@ -14,11 +14,15 @@ std::string SearchParameters::validate() const
     out << "probability_threshold is " << probability_threshold << ", must be finite and >= 0";
   else if (!std::isfinite(time_budget_sec) || time_budget_sec <= 0.0 || time_budget_sec > 3600.0)
     out << "time_budget_sec is " << time_budget_sec << ", must be in (0, 3600] s";
+  else if (!std::isfinite(min_depth_fit) || min_depth_fit < 0.0 || min_depth_fit > 1.0)
+    out << "min_depth_fit is " << min_depth_fit << ", must be in [0, 1]";
   return out.str();
 }
 
 std::string toString(Selection selection)
 {
+  if (selection == Selection::kBestFit)
+    return "best_fit";
   return selection == Selection::kMinJitter ? "min_jitter" : "max_probability";
 }
 
@@ -33,6 +37,8 @@ bool parseSelection(const std::string& text, Selection* selection)
     *selection = Selection::kMinJitter;
   else if (text == "max_probability")
     *selection = Selection::kMaxProbability;
+  else if (text == "best_fit")
+    *selection = Selection::kBestFit;
   else
     return false;
   return true;

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace physics_mapper
 {
@@ -15,8 +17,17 @@ namespace core
 enum class Selection
 {
   kMinJitter,      ///< the report's: least total jitter among the valid configurations tested
-  kMaxProbability  ///< the first valid configuration taken from the queue (most probable valid)
+  kMaxProbability,  ///< the first valid configuration taken from the queue (most probable valid)
+  /** The best configuration_scorer score (depth fit) among the valid configurations tested,
+   *  ties by least jitter, then the earlier; without a scorer exactly kMinJitter. */
+  kBestFit
 };
+
+/** @brief A data term on a configuration (visual validation, docs/design.md "Depth fit"): the
+ *  objects by id (a cluster's when the scene is decomposed, else all) and their hypothesis
+ *  indices as given in the scene; returns a score in [0, 1], higher is better. */
+using ConfigurationScorer =
+    std::function<double(const std::vector<std::string>& object_ids, const std::vector<int>& hypotheses)>;
 
 /** @brief How the tests are run. Both give the same choice, verdicts and trace order. */
 enum class Strategy
@@ -45,6 +56,12 @@ struct SearchParameters
   bool memoise_stability = true;
   /** Divide each object's probabilities by their sum before the search (off: as given). */
   bool normalise_probabilities = false;
+  /** Optional data term, called once for each configuration found valid (empty: none, and
+   *  Algorithm 1 runs exactly as without it). Its score is the trace's `depth_fit`. */
+  ConfigurationScorer configuration_scorer;
+  /** With a scorer: a valid configuration scoring below this is rejected as Outcome::kMismatch
+   *  (contradicts the image). In [0, 1]; 0 rejects nothing. */
+  double min_depth_fit = 0.0;
 
   /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
   std::string validate() const;

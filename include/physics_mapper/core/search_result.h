@@ -19,7 +19,8 @@ enum class Outcome
 {
   kValid = 1,
   kCollision = 2,
-  kUnstable = 3
+  kUnstable = 3,
+  kMismatch = 4  ///< valid, but its depth fit is below SearchParameters::min_depth_fit
 };
 
 /** @brief One configuration taken from the queue, in the order taken (a node of Fig. 4). */
@@ -37,6 +38,9 @@ struct TraceEntry
    *  scene, docs/performance.md). Ranks of objects outside the cluster are -1 and the
    *  probability is that of the cluster's sub-configuration. Always 0 for one cluster. */
   int cluster = 0;
+  /** Score of SearchParameters::configuration_scorer (depth fit) for configurations found valid
+   *  (and mismatches); -1 when not scored. */
+  double depth_fit = -1.0;
 };
 
 struct SearchResult
@@ -68,6 +72,9 @@ struct SearchResult
   bool node_limit_reached = false;
   /** Sum of p(C) over configurations still in the queue when the search stopped. */
   double unexplored_probability = 0.0;
+  /** configuration_scorer's score of the selection (of the whole configuration); -1 without. */
+  double depth_fit = -1.0;
+  std::size_t rejected_mismatch = 0;  ///< valid but below min_depth_fit
 };
 
 }  // namespace core
