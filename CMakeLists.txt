@@ -144,6 +144,10 @@ install(TARGETS ${PROJECT_NAME}_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_D
 add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/physics_mapper_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core)
+# Benchmark of the depth term (visual validation): layer rendering, scoring, search with depth.
+add_executable(${PROJECT_NAME}_depth_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/depth_benchmark.cpp)
+target_include_directories(${PROJECT_NAME}_depth_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+target_link_libraries(${PROJECT_NAME}_depth_benchmark ${PROJECT_NAME}_core)
 
 # ---------------------------------------------------------------------------------------------
 # ROS layer: conversions, parameters, markers and the node. Owns the core, decides nothing.

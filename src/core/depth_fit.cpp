@@ -110,41 +110,63 @@ DepthFit::Sums DepthFit::accumulate(const std::vector<int>& objects, const std::
   const float inv_tau = static_cast<float>(1.0 / parameters_.truncation_m);
   const float tolerance = static_cast<float>(parameters_.explained_tolerance_m);
   const std::vector<float>& background = layers_.background();
-  std::size_t observed_inside = 0;
-  for (int j = rect.j0; j < rect.j0 + rect.rows; ++j)
-    for (int i = rect.i0; i < rect.i0 + rect.columns; ++i)
+  // Compose over the union of the layers' rectangles: background, then each layer's minimum
+  // (a streaming pass per layer), remembering which object is in front.
+  // Per-thread buffers: no allocation per configuration, and scorers may run on several threads.
+  thread_local std::vector<float> r;
+  thread_local std::vector<short> front;
+  r.resize(rect.size());
+  front.assign(rect.size(), -1);
+  for (int j = 0; j < rect.rows; ++j)
+  {
+    const float* b = background.data() + static_cast<std::size_t>(rect.j0 + j) * g.columns + rect.i0;
+    std::copy(b, b + rect.columns, r.data() + static_cast<std::size_t>(j) * rect.columns);
+  }
+  for (std::size_t m = 0; m < n; ++m)
+  {
+    const CellRect& lc = layers[m]->cells;
+    const short tag = static_cast<short>(m);
+    for (int j = 0; j < lc.rows; ++j)
     {
-      const std::size_t c = static_cast<std::size_t>(j) * g.columns + i;
-      const float b = background[c];
-      float r = b;
-      int front = -1;
-      for (std::size_t m = 0; m < n; ++m)
-        if (layers[m]->cells.contains(i, j))
+      const std::size_t offset = static_cast<std::size_t>(lc.j0 - rect.j0 + j) * rect.columns + (lc.i0 - rect.i0);
+      float* row = r.data() + offset;
+      short* tags = front.data() + offset;
+      const float* src = layers[m]->depth.data() + static_cast<std::size_t>(j) * lc.columns;
+      for (int i = 0; i < lc.columns; ++i)
+        if (src[i] < row[i])
         {
-          const float l = layers[m]->at(i, j);
-          if (l < r)
-          {
-            r = l;
-            front = static_cast<int>(m);
-          }
+          row[i] = src[i];
+          tags[i] = tag;
         }
+    }
+  }
+  std::size_t observed_inside = 0;
+  for (int j = 0; j < rect.rows; ++j)
+  {
+    const std::size_t c0 = static_cast<std::size_t>(rect.j0 + j) * g.columns + rect.i0;
+    const std::size_t k0 = static_cast<std::size_t>(j) * rect.columns;
+    for (int i = 0; i < rect.columns; ++i)
+    {
+      const std::size_t c = c0 + i;
       const bool observed_object = object_[c] != 0;
       observed_inside += object_[c];
+      const int f_obj = front[k0 + i];
       const float d = observed_[c];
-      if ((front < 0 && !observed_object) || d <= 0.0F)
+      if ((f_obj < 0 && !observed_object) || d <= 0.0F)
         continue;
-      const float e = std::abs(r - d);
+      const float e = std::abs(r[k0 + i] - d);
       const float f = 1.0F - std::min(1.0F, e * inv_tau);
       sums.fit += f;
       ++sums.pixels;
       if (observed_object && e <= tolerance)
         ++sums.explained;
-      if (per_object && front >= 0)
+      if (per_object && f_obj >= 0)
       {
-        sums.object_fit[front] += f;
-        ++sums.object_pixels[front];
+        sums.object_fit[f_obj] += f;
+        ++sums.object_pixels[f_obj];
       }
     }
+  }
   // Observed object pixels outside every layer see the background in the rendering, which is
   // by definition more than background_margin_m behind them: they count, each with fit 0 when
   // the margin is at least the truncation (otherwise with its own fit, computed here).

@@ -28,6 +28,18 @@ void check(RTCDevice device, const char* what)
     throw std::runtime_error(std::string("Embree failed to ") + what + " (error " + std::to_string(error) + ")");
 }
 
+/** One Embree device for the process: creating one costs milliseconds (measured in the depth
+ *  benchmark), more than rendering every layer of a report scene. Devices are thread-safe. */
+RTCDevice sharedDevice()
+{
+  // One thread: the search is single-threaded and the machine's cores are shared.
+  static RTCDevice device = rtcNewDevice("threads=1");
+  if (!device)
+    throw std::runtime_error("Embree: rtcNewDevice failed");
+  rtcRetainDevice(device);
+  return device;
+}
+
 /** Range of x / z over a disc of radius r about (a, b) with b > r (the tangents' slopes). */
 void slopeRange(double a, double b, double r, double* lo, double* hi)
 {
@@ -65,10 +77,7 @@ DepthRenderer::DepthRenderer(const DepthCamera& camera) : impl_(new Impl)
   impl_->camera = camera;
   impl_->camera.pose.orientation.normalize();
   impl_->camera_rotation = impl_->camera.pose.orientation.toRotationMatrix();
-  // One thread: the search is single-threaded and the machine's cores are shared.
-  impl_->device = rtcNewDevice("threads=1");
-  if (!impl_->device)
-    throw std::runtime_error("Embree: rtcNewDevice failed");
+  impl_->device = sharedDevice();
 }
 
 DepthRenderer::~DepthRenderer() = default;

@@ -49,7 +49,7 @@ struct ConfigurationFit
 /**
  * @brief Scores configurations against one observed depth image. Construction renders the
  * background and every hypothesis's layer once (DepthLayers); scoring a configuration then only
- * composes its layers.
+ * composes its layers. Scoring is const and may run on several threads at once.
  */
 class DepthFit
 {
