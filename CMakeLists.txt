@@ -17,6 +17,7 @@ find_package(catkin REQUIRED COMPONENTS
   geometry_msgs
   message_generation
   roscpp
+  sensor_msgs
   shape_msgs
   std_msgs
   tf2
@@ -46,13 +47,13 @@ add_message_files(FILES
   StaticObject.msg
 )
 add_service_files(FILES ValidateConfiguration.srv)
-generate_messages(DEPENDENCIES geometry_msgs shape_msgs std_msgs)
+generate_messages(DEPENDENCIES geometry_msgs sensor_msgs shape_msgs std_msgs)
 generate_dynamic_reconfigure_options(cfg/PhysicsMapper.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime roscpp shape_msgs
+  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime roscpp sensor_msgs shape_msgs
                  std_msgs tf2 tf2_eigen tf2_ros visualization_msgs
   DEPENDS EIGEN3 ODE
 )
@@ -154,6 +155,7 @@ target_link_libraries(${PROJECT_NAME}_depth_benchmark ${PROJECT_NAME}_core)
 # ---------------------------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_ros SHARED
   src/ros/conversions.cpp
+  src/ros/depth_conversions.cpp
   src/ros/mapper_node.cpp
   src/ros/marker_builder.cpp
   src/ros/parameters.cpp

@@ -37,3 +37,9 @@ float64 elapsed_sec
 bool timed_out
 # Sum of p(C) over the configurations left in the queue.
 float64 unexplored_probability
+# Depth fit of the selection in [0, 1] (docs/design.md, "Depth fit"), and per object (the pixels
+# where it is in front); -1 and empty when there is no depth image.
+float64 depth_fit
+float64[] object_depth_fit
+# Valid configurations rejected because their depth fit was below min_depth_fit.
+uint32 rejected_mismatch

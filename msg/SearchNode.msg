@@ -2,6 +2,8 @@
 uint8 VALID=1
 uint8 COLLISION=2
 uint8 UNSTABLE=3
+# Valid, but its depth fit is below min_depth_fit: contradicted by the depth image.
+uint8 MISMATCH=4
 # 0-based rank of each object's hypothesis by decreasing probability (the report's code ijk
 # minus one per digit), in the order of ConfigurationResult.object_ids.
 int32[] ranks
@@ -17,3 +19,6 @@ bool expanded
 bool simulated
 # Human-readable reason, for example the colliding pair and its depth.
 string detail
+# Depth fit in [0, 1] against the depth image (docs/design.md, "Depth fit") for configurations
+# found valid or mismatching; -1 when not scored (no depth image).
+float64 depth_fit

@@ -22,7 +22,7 @@ packages=(
   python3-rospy python3-roslaunch python3-numpy python3-yaml python3-scipy python3-matplotlib
   xvfb imagemagick rviz
   nlohmann-json3-dev graphviz
-  libembree-dev
+  libembree-dev libsensor-msgs-dev python3-sensor-msgs
 )
 
 missing=()

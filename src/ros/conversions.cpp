@@ -219,6 +219,7 @@ SearchNode toMsg(const core::TraceEntry& entry)
   msg.expanded = entry.expanded;
   msg.simulated = entry.simulated;
   msg.detail = entry.detail;
+  msg.depth_fit = entry.depth_fit;
   return msg;
 }
 
@@ -256,6 +257,8 @@ ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<st
   msg.elapsed_sec = result.elapsed_sec;
   msg.timed_out = result.timed_out;
   msg.unexplored_probability = result.unexplored_probability;
+  msg.depth_fit = result.depth_fit;
+  msg.rejected_mismatch = static_cast<uint32_t>(result.rejected_mismatch);
 
   std::ostringstream text;
   if (result.valid)
