@@ -156,6 +156,7 @@ target_link_libraries(${PROJECT_NAME}_depth_benchmark ${PROJECT_NAME}_core)
 add_library(${PROJECT_NAME}_ros SHARED
   src/ros/conversions.cpp
   src/ros/depth_conversions.cpp
+  src/ros/depth_validation.cpp
   src/ros/mapper_node.cpp
   src/ros/marker_builder.cpp
   src/ros/parameters.cpp
@@ -222,6 +223,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/bad_inputs.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/report_scenes.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/topics.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/depth_service.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests (issue 4)
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).

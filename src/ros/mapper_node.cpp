@@ -12,6 +12,7 @@
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/input_error.h"
 #include "physics_mapper/ros/conversions.h"
+#include "physics_mapper/ros/depth_validation.h"
 #include "physics_mapper/ros/scene_converter.h"
 
 namespace physics_mapper
@@ -372,7 +373,7 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
     }
     if (!request.scene.objects.empty())
     {
-      response.result = process(request.scene, p);
+      response.result = process(request.scene, p, &request);
       return true;
     }
     // No objects: the latest scene assembled from the topics, plus the request's statics.
@@ -400,7 +401,7 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
       scene.static_objects.insert(scene.static_objects.end(), request.scene.static_objects.begin(),
                                   request.scene.static_objects.end());
     }
-    response.result = process(scene, p);
+    response.result = process(scene, p, &request);
   }
   catch (const std::exception& error)
   {
@@ -445,7 +446,8 @@ core::Pose MapperNode::lookupTransform(const std::string& target, const std::str
   }
 }
 
-ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodeParameters& p)
+ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodeParameters& p,
+                                       const ValidateConfiguration::Request* depth_request)
 {
   std_msgs::Header header;
   header.frame_id = p.world_frame;
@@ -458,10 +460,18 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
         [this, &p](const std::string& target, const std::string& source, const ros::Time& stamp)
     { return lookupTransform(target, source, stamp, p.transform_timeout_sec); };
     const core::Scene scene = converter.convert(msg, lookup);
-    core::ConfigurationSearch search(scene, p.physics, p.search);
+    // The request's depth image, if any, is the search's data term (docs/design.md, "Depth fit").
+    core::SearchParameters search_parameters = p.search;
+    const std::unique_ptr<core::DepthFit> fit =
+        depth_request ? depthFitFromMsgs(scene, depth_request->depth, depth_request->camera_info, p.world_frame,
+                                         lookup, core::DepthFitParameters(), &search_parameters)
+                      : nullptr;
+    core::ConfigurationSearch search(scene, p.physics, search_parameters);
     const core::SearchResult found = search.run();
     ++counters_.searches;
     result = toMsg(found, SceneConverter::objectIds(msg), header);
+    if (fit)
+      fillDepthFit(*fit, found, &result);
     publishMap(scene, found, result);
   }
   catch (const TransformError& error)

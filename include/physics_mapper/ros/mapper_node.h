@@ -129,7 +129,8 @@ class MapperNode
    * @brief Converts, searches and publishes. Never throws: every failure is in the returned
    * result's status and message (which is also published on ~result).
    */
-  ConfigurationResult process(const SceneHypotheses& msg, const NodeParameters& parameters);
+  ConfigurationResult process(const SceneHypotheses& msg, const NodeParameters& parameters,
+                              const ValidateConfiguration::Request* depth_request = nullptr);
   /** @brief Counts, keeps for the diagnostics and publishes on ~result; returns `result`. */
   ConfigurationResult report(const ConfigurationResult& result);
   void publishMap(const core::Scene& scene, const core::SearchResult& result, const ConfigurationResult& msg);
