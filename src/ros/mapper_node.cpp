@@ -12,6 +12,7 @@
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/input_error.h"
 #include "physics_mapper/ros/conversions.h"
+#include "physics_mapper/ros/depth_conversions.h"
 #include "physics_mapper/ros/depth_validation.h"
 #include "physics_mapper/ros/scene_converter.h"
 
@@ -129,6 +130,7 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
 
   result_pub_ = private_nh_.advertise<ConfigurationResult>(names::kResult, kOutputQueueSize, true);
   map_markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>(names::kMapMarkers, kOutputQueueSize, true);
+  rendered_depth_pub_ = private_nh_.advertise<sensor_msgs::Image>(names::kRenderedDepth, 1, true);
   hypothesis_markers_pub_ =
       private_nh_.advertise<visualization_msgs::MarkerArray>(names::kHypothesisMarkers, kOutputQueueSize, true);
 
@@ -471,7 +473,10 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     ++counters_.searches;
     result = toMsg(found, SceneConverter::objectIds(msg), header);
     if (fit)
+    {
       fillDepthFit(*fit, found, &result);
+      rendered_depth_pub_.publish(toMsg(fit->renderImage(found.selected), depth_request->depth.header));
+    }
     publishMap(scene, found, result);
   }
   catch (const TransformError& error)

@@ -6,7 +6,6 @@ A 20 cm cube may rest at either of two places, both physically valid; the reques
 `selection: best_fit` must pick it. Bad images get INVALID_INPUT or TRANSFORM_FAILED with a
 message naming the field, and the node keeps answering.
 """
-import struct
 import unittest
 
 import numpy as np
@@ -109,6 +108,13 @@ class DepthService(unittest.TestCase):
             self.assertGreater(result.depth_fit, 0.9)
             self.assertEqual(len(result.object_depth_fit), 1)
             self.assertIn('depth fit', result.message)
+            # ~rendered_depth: the selection as the same camera sees it (latched).
+            rendered = rospy.wait_for_message('/physics_mapper/rendered_depth', Image, timeout=10.0)
+            self.assertEqual((rendered.encoding, rendered.width, rendered.height), ('32FC1', WIDTH, HEIGHT))
+            self.assertEqual(rendered.header.frame_id, CAMERA_FRAME)
+            depth = np.frombuffer(rendered.data, dtype='<f4').reshape(HEIGHT, WIDTH)
+            close = np.abs(depth - analytic_depth(PLACES[shown])) < 0.005
+            self.assertGreater(close.mean(), 0.98)
 
     def test_sixteen_bit_millimetres(self):
         result = self.call(request(1, image=image_16uc1(analytic_depth(PLACES[1]))))

@@ -45,6 +45,7 @@ constexpr char kResult[] = "result";
 constexpr char kMapMarkers[] = "map_markers";
 constexpr char kHypothesisMarkers[] = "hypothesis_markers";
 constexpr char kValidateConfiguration[] = "validate_configuration";
+constexpr char kRenderedDepth[] = "rendered_depth";
 }  // namespace names
 
 /** @brief Queue of ~scene_hypotheses: a whole scene supersedes the previous one. */
@@ -170,6 +171,7 @@ class MapperNode
   ros::Publisher result_pub_;
   ros::Publisher map_markers_pub_;
   ros::Publisher hypothesis_markers_pub_;
+  ros::Publisher rendered_depth_pub_;  ///< the selection's rendering, in the depth image's camera
   ros::Subscriber scene_sub_;
   std::vector<ros::Subscriber> object_subs_;
   ros::ServiceServer validate_service_;
