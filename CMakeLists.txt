@@ -149,6 +149,7 @@ target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core)
 add_executable(${PROJECT_NAME}_depth_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/depth_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_depth_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_link_libraries(${PROJECT_NAME}_depth_benchmark ${PROJECT_NAME}_core)
+install(TARGETS ${PROJECT_NAME}_depth_benchmark RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 # ROS layer: conversions, parameters, markers and the node. Owns the core, decides nothing.

@@ -57,6 +57,7 @@ TEST(DepthSearch, BestFitPicksTheConfigurationTheImageShows)
   const int kSeeds = 20;
   int correct = 0;
   int min_jitter_correct = 0;
+  int decomposed = 0;
   for (int seed = 0; seed < kSeeds; ++seed)
   {
     std::mt19937 rng(1000 + seed);
@@ -103,12 +104,22 @@ TEST(DepthSearch, BestFitPicksTheConfigurationTheImageShows)
     ASSERT_TRUE(r.valid);
     correct += r.selected == truth ? 1 : 0;
     EXPECT_GT(r.depth_fit, 0.0);
+    // The cubes are apart, so the search scores each cluster alone; scoring whole
+    // configurations (no decomposition) must choose the same.
+    SearchParameters whole = search;
+    whole.decompose = false;
+    const SearchResult undivided = ConfigurationSearch(scene, PhysicsParameters(), whole).run();
+    EXPECT_EQ(undivided.clusters, 1u);
+    EXPECT_EQ(undivided.selected, r.selected) << "seed " << seed;
+    EXPECT_NEAR(undivided.depth_fit, r.depth_fit, 1e-12);
+    decomposed += r.clusters > 1 ? 1 : 0;
 
     const SearchResult physics_only =
         ConfigurationSearch(scene, PhysicsParameters(), allConfigurations(Selection::kMinJitter)).run();
     min_jitter_correct += physics_only.selected == truth ? 1 : 0;
   }
   EXPECT_GE(correct, (95 * kSeeds + 99) / 100) << correct << " of " << kSeeds;
+  EXPECT_GT(decomposed, kSeeds / 2);  // the cluster path was exercised
   RecordProperty("best_fit_correct", correct);
   RecordProperty("min_jitter_correct", min_jitter_correct);
   // Physics alone cannot tell: min_jitter is right about as often as chance (1 in 4).
