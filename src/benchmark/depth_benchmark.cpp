@@ -13,8 +13,9 @@
  *
  * Usage: physics_mapper_depth_benchmark [--repeats R] [--width W --height H --stride S]
  */
+#include <time.h>
+
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -26,7 +27,18 @@
 #include "physics_mapper/core/depth_fit.h"
 
 using namespace physics_mapper;
-using Clock = std::chrono::steady_clock;
+/** CPU time of this thread (s): on a machine shared with other work, wall time would count the
+ *  time the scheduler gave to others. Embree runs with one thread, on this one. */
+struct Clock
+{
+  using time_point = double;
+  static double now()
+  {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  }
+};
 
 namespace
 {
@@ -39,7 +51,7 @@ struct Case
 
 double ms(Clock::time_point a, Clock::time_point b)
 {
-  return std::chrono::duration<double, std::milli>(b - a).count();
+  return 1000.0 * (b - a);
 }
 
 double median(std::vector<double> v)
@@ -98,7 +110,8 @@ int main(int argc, char** argv)
   cases.push_back({"sphere in groove", benchmark::sphereInGroove(10, 4), 0.0});
   cases.push_back({"tabletop 6x5", benchmark::tabletop(6, 5, 4, noise), 0.001});
 
-  std::printf("camera %dx%d, stride %d, %d repeats (medians)\n", width, height, stride, repeats);
+  std::printf("camera %dx%d, stride %d, %d repeats (medians of this thread's CPU time)\n", width, height, stride,
+              repeats);
   std::printf("%-17s %6s %9s %9s %6s %9s %9s %9s %9s %6s %5s %9s\n", "scene", "layers", "layer_ms", "full_ms", "cells",
               "score_us", "build_ms", "plain_ms", "depth_ms", "ratio", "same", "search_ms");
   for (const Case& c : cases)

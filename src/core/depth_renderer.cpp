@@ -92,9 +92,31 @@ int DepthRenderer::addModel(const std::vector<Primitive>& primitives)
   RTCScene scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);  // no cracks along shared triangle edges
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+  // Spheres are Embree's own analytic sphere primitives (exact, and no mesh to build: a
+  // tessellated sphere's BVH took 0.45 ms); everything else is a triangle mesh.
   TriangleMesh mesh;
+  std::vector<const Primitive*> spheres;
   for (const Primitive& p : primitives)
-    mesh.append(tessellate(p));
+    if (p.type == Primitive::Type::kSphere)
+      spheres.push_back(&p);
+    else
+      mesh.append(tessellate(p));
+  if (!spheres.empty())
+  {
+    RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+    float* v = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                                           4 * sizeof(float), spheres.size()));
+    check(impl_->device, "allocate spheres");
+    for (std::size_t k = 0; k < spheres.size(); ++k)
+    {
+      for (int c = 0; c < 3; ++c)
+        v[4 * k + c] = static_cast<float>(spheres[k]->pose.position[c]);
+      v[4 * k + 3] = static_cast<float>(spheres[k]->dimensions.x());
+    }
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(scene, geometry);
+    rtcReleaseGeometry(geometry);
+  }
   if (!mesh.triangles.empty())
   {
     RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -132,31 +154,43 @@ void DepthRenderer::render(int model, const Pose& pose, const PixelGrid& grid, c
   RTCScene scene = impl_->models[model];
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh;
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // neighbouring pixels, one origin
+  // Packets of 8 neighbouring rays of a row (measured about twice as fast as single rays,
+  // docs/performance.md).
+  constexpr int kPacket = 8;
+  RTCRayHit8 rh;
+  alignas(32) int valid[kPacket];
   for (int j = 0; j < cells.rows; ++j)
   {
     const double y = (grid.v(cells.j0 + j) - cam.cy) / cam.fy;
     const Eigen::Vector3d row = m.col(1) * y + m.col(2);
-    for (int i = 0; i < cells.columns; ++i)
+    float* out_row = out + static_cast<std::size_t>(j) * cells.columns;
+    for (int i0 = 0; i0 < cells.columns; i0 += kPacket)
     {
-      const double x = (grid.u(cells.i0 + i) - cam.cx) / cam.fx;
-      const Eigen::Vector3d d = m.col(0) * x + row;
-      rh.ray.org_x = static_cast<float>(origin.x());
-      rh.ray.org_y = static_cast<float>(origin.y());
-      rh.ray.org_z = static_cast<float>(origin.z());
-      rh.ray.dir_x = static_cast<float>(d.x());
-      rh.ray.dir_y = static_cast<float>(d.y());
-      rh.ray.dir_z = static_cast<float>(d.z());
-      rh.ray.tnear = 0.0F;
-      rh.ray.tfar = kInfinity;
-      rh.ray.mask = 0xFFFFFFFFu;
-      rh.ray.time = 0.0F;
-      rh.ray.flags = 0;
-      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-      rtcIntersect1(scene, &context, &rh);
-      out[static_cast<std::size_t>(j) * cells.columns + i] =
-          rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? kInfinity : rh.ray.tfar;
+      const int count = std::min(kPacket, cells.columns - i0);
+      for (int k = 0; k < kPacket; ++k)
+      {
+        valid[k] = k < count ? -1 : 0;
+        const double x = (grid.u(cells.i0 + i0 + std::min(k, count - 1)) - cam.cx) / cam.fx;
+        const Eigen::Vector3d d = m.col(0) * x + row;
+        rh.ray.org_x[k] = static_cast<float>(origin.x());
+        rh.ray.org_y[k] = static_cast<float>(origin.y());
+        rh.ray.org_z[k] = static_cast<float>(origin.z());
+        rh.ray.dir_x[k] = static_cast<float>(d.x());
+        rh.ray.dir_y[k] = static_cast<float>(d.y());
+        rh.ray.dir_z[k] = static_cast<float>(d.z());
+        rh.ray.tnear[k] = 0.0F;
+        rh.ray.tfar[k] = kInfinity;
+        rh.ray.mask[k] = 0xFFFFFFFFu;
+        rh.ray.time[k] = 0.0F;
+        rh.ray.flags[k] = 0;
+        rh.ray.id[k] = static_cast<unsigned>(k);
+        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect8(valid, scene, &context, &rh);
+      for (int k = 0; k < count; ++k)
+        out_row[i0 + k] = rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID ? kInfinity : rh.ray.tfar[k];
     }
   }
 }

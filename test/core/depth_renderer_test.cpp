@@ -1,7 +1,7 @@
 /**
  * @file depth_renderer_test.cpp
  * @brief DepthRenderer against depth computed analytically (boxes, spheres, the ground plane),
- * the other primitives' known depths, the static world and the image bound of a ball.
+ * the tessellated primitives' known depths, the static world and the image bound of a ball.
  */
 #include "physics_mapper/core/depth_renderer.h"
 
@@ -87,32 +87,22 @@ TEST(DepthRenderer, RotatedBoxMatchesAnalyticSlabs)
   EXPECT_LE(cmp.disagree, cmp.hits / 200);  // only pixels grazing an edge
 }
 
-TEST(DepthRenderer, SphereMatchesAnalyticWithinTessellation)
+TEST(DepthRenderer, SphereMatchesAnalytic)
 {
+  // Spheres are analytic in the renderer too: exact up to float rays.
   const DepthCamera c = obliqueCamera();
   DepthRenderer r(c);
   const double radius = 0.12;
-  const Pose pose(Eigen::Vector3d(0.0, 0.05, 0.12), Eigen::Quaterniond::Identity());
-  const std::vector<float> depth = renderModel(r, {Primitive::sphere(radius)}, pose);
+  const Pose pose = Pose::fromXyzRpy(0.0, 0.05, 0.12, 0.3, 0.2, 0.1);
+  const Pose offset = Pose::fromXyzRpy(0.02, -0.01, 0.0, 0.0, 0.0, 0.0);  // off the object origin
+  const std::vector<float> depth = renderModel(r, {Primitive::sphere(radius, offset)}, pose);
+  const Eigen::Vector3d centre = pose.transformPoint(offset.position);
   const Comparison cmp = compare(c, depth,
                                  [&](const Eigen::Vector3d& o, const Eigen::Vector3d& d)
-                                 { return test::sphereHit(o, d, pose.position, radius); });
+                                 { return test::sphereHit(o, d, centre, radius); });
   EXPECT_GT(cmp.hits, 300);
-  // Inscribed 48-gon: within r (1 - cos(pi / 48)) along the normal; away from the rim the depth
-  // error is of that order (1 mm here); the rim itself may miss.
-  int far_off = 0;
-  for (int v = 0; v < c.height; ++v)
-    for (int u = 0; u < c.width; ++u)
-    {
-      Eigen::Vector3d o, d;
-      test::pixelRay(c, u, v, &o, &d);
-      const double expected = test::sphereHit(o, d, pose.position, radius);
-      const float got = depth[static_cast<std::size_t>(v) * c.width + u];
-      if (std::isfinite(expected) && std::isfinite(got) && std::abs(expected - got) > 0.002)
-        ++far_off;
-    }
-  EXPECT_LE(far_off, cmp.hits / 20);  // grazing rays near the rim
-  EXPECT_LE(cmp.disagree, cmp.hits / 20);
+  EXPECT_LT(cmp.max_error, 2e-4);
+  EXPECT_LE(cmp.disagree, cmp.hits / 100);  // only rays grazing the rim
 }
 
 TEST(DepthRenderer, GroundPlaneAndStaticBlock)
