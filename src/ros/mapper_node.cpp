@@ -96,6 +96,8 @@ std::string applyOverrides(const ValidateConfiguration::Request& request, NodePa
     error = overridePositive(request.jitter_threshold, "jitter_threshold", &physics.jitter_threshold);
   if (error.empty())
     error = overridePositive(request.settle_time_sec, "settle_time_sec", &physics.settle_time_sec);
+  if (error.empty())
+    error = overridePositive(request.min_depth_fit, "min_depth_fit", &search.min_depth_fit);
   if (!error.empty())
   {
     return error;

@@ -116,6 +116,20 @@ class DepthService(unittest.TestCase):
             close = np.abs(depth - analytic_depth(PLACES[shown])) < 0.005
             self.assertGreater(close.mean(), 0.98)
 
+    def test_min_depth_fit_rejects_what_the_image_contradicts(self):
+        # The image shows the cube at neither hypothesised place.
+        r = request(0, image=image_32fc1(analytic_depth((0.0, -0.35))))
+        r.min_depth_fit = 0.8
+        result = self.call(r)
+        self.assertEqual(result.status, ConfigurationResult.NO_VALID_CONFIGURATION, result.message)
+        self.assertEqual([n.outcome for n in result.trace], [SearchNode.MISMATCH] * 2)
+        self.assertEqual(result.rejected_mismatch, 2)
+        self.assertTrue(all(n.depth_fit < 0.8 for n in result.trace))
+        r.min_depth_fit = 1.5
+        result = self.call(r)
+        self.assertEqual(result.status, ConfigurationResult.INVALID_INPUT)
+        self.assertIn('min_depth_fit', result.message)
+
     def test_sixteen_bit_millimetres(self):
         result = self.call(request(1, image=image_16uc1(analytic_depth(PLACES[1]))))
         self.assertEqual(result.status, ConfigurationResult.SUCCESS, result.message)
