@@ -415,11 +415,13 @@ SearchResult ClusterSearch::run(const Limits& limits)
     std::vector<std::size_t> by_fit(valid.size());
     for (std::size_t k = 0; k < valid.size(); ++k)
       by_fit[k] = k;
-    std::stable_sort(by_fit.begin(), by_fit.end(), [&valid, &fits](std::size_t a, std::size_t b) {
-      if (fits[a] != fits[b])
-        return fits[a] > fits[b];
-      return valid[a].stability.total_jitter < valid[b].stability.total_jitter;
-    });
+    std::stable_sort(by_fit.begin(), by_fit.end(),
+                     [&valid, &fits](std::size_t a, std::size_t b)
+                     {
+                       if (fits[a] != fits[b])
+                         return fits[a] > fits[b];
+                       return valid[a].stability.total_jitter < valid[b].stability.total_jitter;
+                     });
     for (std::size_t k : by_fit)
       if (!early || confirm(valid[k]))
       {

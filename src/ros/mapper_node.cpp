@@ -451,7 +451,7 @@ core::Pose MapperNode::lookupTransform(const std::string& target, const std::str
 }
 
 ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodeParameters& p,
-                                       const ValidateConfiguration::Request* depth_request)
+                                        const ValidateConfiguration::Request* depth_request)
 {
   std_msgs::Header header;
   header.frame_id = p.world_frame;
@@ -467,8 +467,8 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     // The request's depth image, if any, is the search's data term (docs/design.md, "Depth fit").
     core::SearchParameters search_parameters = p.search;
     const std::unique_ptr<core::DepthFit> fit =
-        depth_request ? depthFitFromMsgs(scene, depth_request->depth, depth_request->camera_info, p.world_frame,
-                                         lookup, core::DepthFitParameters(), &search_parameters)
+        depth_request ? depthFitFromMsgs(scene, depth_request->depth, depth_request->camera_info, p.world_frame, lookup,
+                                         core::DepthFitParameters(), &search_parameters)
                       : nullptr;
     core::ConfigurationSearch search(scene, p.physics, search_parameters);
     const core::SearchResult found = search.run();

@@ -16,7 +16,7 @@ namespace core
 /** @brief Which valid configuration the search returns. */
 enum class Selection
 {
-  kMinJitter,      ///< the report's: least total jitter among the valid configurations tested
+  kMinJitter,       ///< the report's: least total jitter among the valid configurations tested
   kMaxProbability,  ///< the first valid configuration taken from the queue (most probable valid)
   /** The best configuration_scorer score (depth fit) among the valid configurations tested,
    *  ties by least jitter, then the earlier; without a scorer exactly kMinJitter. */
