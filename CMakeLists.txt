@@ -19,6 +19,7 @@ find_package(catkin REQUIRED COMPONENTS
   nodelet
   pluginlib
   roscpp
+  sensor_msgs
   shape_msgs
   std_msgs
   tf2
@@ -38,6 +39,9 @@ if(NOT ODE_INCLUDE_DIR OR NOT ODE_LIBRARY)
 endif()
 set(ODE_INCLUDE_DIRS ${ODE_INCLUDE_DIR})
 set(ODE_LIBRARIES ${ODE_LIBRARY})
+# Embree (Debian's libembree-dev 3.13): ray casting of depth images for visual validation.
+# Linked privately: no public core header includes it.
+find_package(embree 3 REQUIRED)
 
 add_message_files(FILES
   ConfigurationResult.msg
@@ -48,14 +52,14 @@ add_message_files(FILES
   StaticObject.msg
 )
 add_service_files(FILES ValidateConfiguration.srv)
-generate_messages(DEPENDENCIES geometry_msgs shape_msgs std_msgs)
+generate_messages(DEPENDENCIES geometry_msgs sensor_msgs shape_msgs std_msgs)
 generate_dynamic_reconfigure_options(cfg/PhysicsMapper.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_nodelet
-  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime nodelet pluginlib roscpp shape_msgs
-                 std_msgs tf2 tf2_eigen tf2_msgs tf2_ros visualization_msgs
+  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime nodelet pluginlib roscpp
+                 sensor_msgs shape_msgs std_msgs tf2 tf2_eigen tf2_msgs tf2_ros visualization_msgs
   DEPENDS EIGEN3 ODE
 )
 
@@ -101,6 +105,11 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/configuration_queue.cpp
   src/core/configuration_search.cpp
   src/core/deadline.cpp
+  src/core/depth_camera.cpp
+  src/core/depth_fit.cpp
+  src/core/depth_image.cpp
+  src/core/depth_layers.cpp
+  src/core/depth_renderer.cpp
   src/core/free_fall.cpp
   src/core/hypothesis_order.cpp
   src/core/input_check.cpp
@@ -111,8 +120,10 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/ode_world.cpp
   src/core/physics_parameters.cpp
   src/core/physics_validator.cpp
+  src/core/pixel_grid.cpp
   src/core/pose.cpp
   src/core/primitive.cpp
+  src/core/primitive_tessellation.cpp
   src/core/scaled_probability.cpp
   src/core/scene.cpp
   src/core/search_result_codec.cpp
@@ -126,6 +137,7 @@ target_include_directories(${PROJECT_NAME}_core PUBLIC
 #catkin_lint: ignore_once external_interface_path
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${ODE_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_core PRIVATE embree)
 
 # Example: the report's 3-cube scenes from the command line, with a Fig. 4-style tree.
 add_executable(${PROJECT_NAME}_tree src/tools/physics_mapper_tree.cpp)
@@ -144,12 +156,19 @@ install(TARGETS ${PROJECT_NAME}_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_D
 add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/physics_mapper_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core)
+# Benchmark of the depth term (visual validation): layer rendering, scoring, search with depth.
+add_executable(${PROJECT_NAME}_depth_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/depth_benchmark.cpp)
+target_include_directories(${PROJECT_NAME}_depth_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+target_link_libraries(${PROJECT_NAME}_depth_benchmark ${PROJECT_NAME}_core)
+install(TARGETS ${PROJECT_NAME}_depth_benchmark RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 # ROS layer: conversions, parameters, markers and the node. Owns the core, decides nothing.
 # ---------------------------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_ros SHARED
   src/ros/conversions.cpp
+  src/ros/depth_conversions.cpp
+  src/ros/depth_validation.cpp
   src/ros/drop_counter.cpp
   src/ros/input_gate.cpp
   src/ros/input_transform_listener.cpp
@@ -244,6 +263,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/hysteresis.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/output.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/nodelet.test DEPENDENCIES ${PROJECT_NAME}_nodelet)
+  add_rostest(test/ros/depth_service.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).

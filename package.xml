@@ -26,9 +26,11 @@
 
   <!-- Open Dynamics Engine; rosdep resolves opende to libode-dev on Debian and Ubuntu. -->
   <depend>opende</depend>
+  <depend>libembree-dev</depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>sensor_msgs</depend>
   <depend>shape_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>tf2</depend>

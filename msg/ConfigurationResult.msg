@@ -50,3 +50,9 @@ bool memory_limit_reached
 # The search was stopped before its end by the node (a newer topic input, a reconfiguration or a
 # shutdown), not by the time budget: the result is what it had found so far.
 bool cancelled
+# Depth fit of the selection in [0, 1] (docs/design.md, "Depth fit"), and per object (the pixels
+# where it is in front); -1 and empty when there is no depth image.
+float64 depth_fit
+float64[] object_depth_fit
+# Valid configurations rejected because their depth fit was below min_depth_fit.
+uint32 rejected_mismatch

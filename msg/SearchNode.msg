@@ -2,6 +2,8 @@
 uint8 VALID=1
 uint8 COLLISION=2
 uint8 UNSTABLE=3
+# Valid, but its depth fit is below min_depth_fit: contradicted by the depth image.
+uint8 MISMATCH=4
 # 0-based rank of each object's hypothesis by decreasing probability (the report's code ijk
 # minus one per digit), in the order of ConfigurationResult.object_ids. With the `fast`
 # strategy the scene is split into independent clusters and each node is a configuration of
@@ -25,3 +27,6 @@ string detail
 # Index of the independent cluster this configuration belongs to (0 when the scene is one
 # cluster, always with the `paper` strategy).
 int32 cluster
+# Depth fit in [0, 1] against the depth image (docs/design.md, "Depth fit") for configurations
+# found valid or mismatching; -1 when not scored (no depth image).
+float64 depth_fit

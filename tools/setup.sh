@@ -42,6 +42,7 @@ packages=(
   python3-setuptools python3-rospkg xvfb imagemagick rviz tf2-tools
   nlohmann-json3-dev graphviz
   libnodeletlib-dev libnodeletlib-tools pluginlib-dev
+  libembree-dev libsensor-msgs-dev python3-sensor-msgs
 )
 
 missing=()

@@ -383,6 +383,22 @@ SearchResult ClusterSearch::run(const Limits& limits)
   StabilityReport incumbent;
   bool have_incumbent = false;
   std::size_t incumbent_index = 0;
+  // The optional data term (depth fit, docs/design.md "Depth fit") sees the objects by id.
+  const ConfigurationScorer& scorer = search_.configuration_scorer;
+  const bool by_fit = search_.selection == Selection::kBestFit && static_cast<bool>(scorer);
+  std::vector<std::string> ids;
+  if (scorer)
+    for (const SceneObject& o : validator.scene().objects)
+      ids.push_back(o.id);
+  std::vector<double> fits;  // scorer's score per entry of `valid`
+  // Candidate a ranks before b: by depth fit (best_fit with a scorer), then by least jitter;
+  // ties keep the earlier.
+  const auto better = [&](std::size_t a, std::size_t b)
+  {
+    if (by_fit && fits[a] != fits[b])
+      return fits[a] > fits[b];
+    return valid[a].jitter < valid[b].jitter;
+  };
   bool have_fallback = false;
   std::vector<int> fallback_ranks = root;
 
@@ -395,6 +411,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
   {
     return fixed_bytes + queue.bytes() + cache.bytes() + memo.bytes() + trace_bytes +
            result.trace.capacity() * sizeof(TraceEntry) + candidate_bytes + valid.capacity() * sizeof(Candidate) +
+           fits.capacity() * sizeof(double) +
            static_cast<std::size_t>(n) * (2 * sizeof(double) + sizeof(Pose));
   };
   // What one more configuration can add: its children, its cache entries and memo parts, its
@@ -555,13 +572,31 @@ SearchResult ClusterSearch::run(const Limits& limits)
       continue;
     }
 
+    if (scorer)
+    {
+      entry.depth_fit = scorer(ids, configuration);
+      if (entry.depth_fit < search_.min_depth_fit)
+      {
+        entry.outcome = Outcome::kMismatch;
+        std::ostringstream detail;
+        detail << "mismatch: depth fit " << std::fixed << std::setprecision(3) << entry.depth_fit
+               << " below min_depth_fit " << search_.min_depth_fit;
+        entry.detail = detail.str();
+        ++result.rejected_mismatch;
+        trace_bytes += traceEntryBytes(entry);
+        result.trace.push_back(std::move(entry));
+        continue;
+      }
+    }
     entry.outcome = Outcome::kValid;
     entry.detail = "valid, jitter " + metres(stability.total_jitter);
+    const double fit = entry.depth_fit;
     trace_bytes += traceEntryBytes(entry);
     result.trace.push_back(std::move(entry));
     valid.push_back(Candidate{ranks, stability.total_jitter, result.trace.size() - 1});
+    fits.push_back(fit);
     candidate_bytes += ranks.capacity() * sizeof(int) + kBlockOverhead;
-    if (!have_incumbent || stability.total_jitter < valid[incumbent_index].jitter)
+    if (!have_incumbent || better(valid.size() - 1, incumbent_index))
     {
       incumbent = std::move(stability);
       incumbent_index = valid.size() - 1;
@@ -589,6 +624,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
       }
       valid.pop_back();
       have_incumbent = false;
+      fits.pop_back();
     }
   }
 
@@ -604,7 +640,44 @@ SearchResult ClusterSearch::run(const Limits& limits)
   // candidate selected if none was confirmed.
   const Candidate* best = nullptr;
   StabilityReport best_full;
-  if (early && search_.selection == Selection::kMinJitter && !valid.empty())
+  if (early && by_fit && !valid.empty())
+  {
+    // Best depth fit, ties by jitter, then the earlier; an early acceptance must survive the
+    // full settle, else the next one is taken.
+    std::vector<std::size_t> order_by_fit(valid.size());
+    for (std::size_t k = 0; k < valid.size(); ++k)
+      order_by_fit[k] = k;
+    std::stable_sort(order_by_fit.begin(), order_by_fit.end(), better);
+    for (std::size_t k : order_by_fit)
+    {
+      StabilityReport full;
+      const int verdict = confirm(valid[k], &full);
+      if (verdict < 0)
+      {
+        if (!best)
+        {
+          // The incumbent is the front of order_by_fit (same order, ties to the earlier).
+          best = &valid[incumbent_index];
+          best_full = incumbent;
+          note(result,
+               "the full settle confirming the selection was cut by the time budget: its verdict and "
+               "jitter are the early ones");
+        }
+        if (deadline.cancelled())
+          result.cancelled = true;
+        else
+          result.timed_out = true;
+        break;
+      }
+      if (verdict > 0)
+      {
+        best = &valid[k];
+        best_full = std::move(full);
+        break;
+      }
+    }
+  }
+  else if (early && search_.selection != Selection::kMaxProbability && !valid.empty())
   {
     std::vector<std::size_t> by_jitter(valid.size());
     for (std::size_t k = 0; k < valid.size(); ++k)
@@ -697,6 +770,8 @@ SearchResult ClusterSearch::run(const Limits& limits)
     result.object_jitter.assign(n, 0.0);
     result.settled_poses = result.poses;
   }
+  if (scorer)
+    result.depth_fit = best ? result.trace[best->trace_index].depth_fit : scorer(ids, result.selected);
   result.elapsed_sec = deadline.elapsedSec();
   return result;
 }

@@ -145,7 +145,9 @@ SearchResult ConfigurationSearch::run()
   double work = 0.0;
   for (std::size_t k = 0; k < clusters.size(); ++k)
     work += std::exp(std::min(size[k], 40.0));
-  const int workers = search_.workerCount();
+  // A configuration scorer (the depth term) runs in this process only: its renderer's state and
+  // the scores it adds to the trace are not carried by the workers' result codec.
+  const int workers = search_.configuration_scorer ? 1 : search_.workerCount();
   if (workers > 1 && work >= kParallelMinConfigurations)
   {
     std::vector<ClusterWorkers::Job> jobs;
@@ -238,6 +240,7 @@ SearchResult ConfigurationSearch::run()
     result.configurations_simulated += part.configurations_simulated;
     result.rejected_collision += part.rejected_collision;
     result.rejected_unstable += part.rejected_unstable;
+    result.rejected_mismatch += part.rejected_mismatch;
     result.collision_tests += part.collision_tests;
     result.cache_hits += part.cache_hits;
     result.component_simulations += part.component_simulations;
@@ -253,6 +256,13 @@ SearchResult ConfigurationSearch::run()
   result.fallback = !result.valid;
   result.probability = probability.value();
   addNote(result, graph_note);
+  if (search_.configuration_scorer)  // the whole selection, all clusters together
+  {
+    std::vector<std::string> ids;
+    for (const SceneObject& o : scene_.objects)
+      ids.push_back(o.id);
+    result.depth_fit = search_.configuration_scorer(ids, result.selected);
+  }
   result.elapsed_sec = std::chrono::duration<double>(Clock::now() - start).count();
   release();
   return result;

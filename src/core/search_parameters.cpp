@@ -20,6 +20,8 @@ std::string SearchParameters::validate() const
     out << "max_search_memory_mb is " << max_search_memory_mb << ", must be in [0, 1e7] MB (0: no bound)";
   else if (threads < 0 || threads > 64)
     out << "threads is " << threads << ", must be in [0, 64] (0: the machine's cores, at most " << kMaxThreads << ")";
+  else if (!std::isfinite(min_depth_fit) || min_depth_fit < 0.0 || min_depth_fit > 1.0)
+    out << "min_depth_fit is " << min_depth_fit << ", must be in [0, 1]";
   return out.str();
 }
 
@@ -33,6 +35,8 @@ int SearchParameters::workerCount() const
 
 std::string toString(Selection selection)
 {
+  if (selection == Selection::kBestFit)
+    return "best_fit";
   return selection == Selection::kMinJitter ? "min_jitter" : "max_probability";
 }
 
@@ -47,6 +51,8 @@ bool parseSelection(const std::string& text, Selection* selection)
     *selection = Selection::kMinJitter;
   else if (text == "max_probability")
     *selection = Selection::kMaxProbability;
+  else if (text == "best_fit")
+    *selection = Selection::kBestFit;
   else
     return false;
   return true;

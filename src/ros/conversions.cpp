@@ -314,6 +314,7 @@ SearchNode toMsg(const core::TraceEntry& entry)
   msg.simulated = entry.simulated;
   msg.detail = entry.detail;
   msg.cluster = entry.cluster;
+  msg.depth_fit = entry.depth_fit;
   return msg;
 }
 
@@ -354,6 +355,8 @@ ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<st
   msg.cancelled = result.cancelled;
   msg.unexplored_probability = result.unexplored_probability;
   msg.node_limit_reached = result.node_limit_reached;
+  msg.depth_fit = result.depth_fit;
+  msg.rejected_mismatch = static_cast<uint32_t>(result.rejected_mismatch);
 
   std::ostringstream text;
   if (result.valid)

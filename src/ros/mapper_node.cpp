@@ -14,6 +14,8 @@
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/input_error.h"
 #include "physics_mapper/ros/conversions.h"
+#include "physics_mapper/ros/depth_conversions.h"
+#include "physics_mapper/ros/depth_validation.h"
 #include "physics_mapper/ros/scene_converter.h"
 
 namespace physics_mapper
@@ -162,6 +164,8 @@ std::string applyOverrides(const ValidateConfiguration::Request& request, NodePa
     error = overridePositive(request.jitter_threshold, "jitter_threshold", &physics.jitter_threshold);
   if (error.empty())
     error = overridePositive(request.settle_time_sec, "settle_time_sec", &physics.settle_time_sec);
+  if (error.empty())
+    error = overridePositive(request.min_depth_fit, "min_depth_fit", &search.min_depth_fit);
   if (!error.empty())
   {
     return error;
@@ -196,6 +200,7 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
 
   result_pub_ = private_nh_.advertise<ConfigurationResult>(names::kResult, kOutputQueueSize, true);
   map_markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>(names::kMapMarkers, kOutputQueueSize, true);
+  rendered_depth_pub_ = private_nh_.advertise<sensor_msgs::Image>(names::kRenderedDepth, 1, true);
   hypothesis_markers_pub_ =
       private_nh_.advertise<visualization_msgs::MarkerArray>(names::kHypothesisMarkers, kOutputQueueSize, true);
 
@@ -651,6 +656,7 @@ bool MapperNode::onValidateConfiguration(ValidateConfiguration::Request& request
     RunOptions options;
     options.live = request.publish;
     options.keep_trace = request.return_trace;
+    options.request = &request;
     const std::string error = applyOverrides(request, &p);
     if (!error.empty())
     {
@@ -763,7 +769,14 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
         [this, &p](const std::string& target, const std::string& source, const ros::Time& stamp)
     { return lookupTransform(target, source, stamp, p.transform_timeout_sec); };
     const core::Scene scene = converter.convert(msg, lookup);
-    core::ConfigurationSearch search(scene, p.physics, p.search);
+    // A request's depth image, if any, is the search's data term (docs/design.md, "Depth fit").
+    const ValidateConfiguration::Request* depth_request = options.request;
+    core::SearchParameters search_parameters = p.search;
+    const std::unique_ptr<core::DepthFit> fit =
+        depth_request ? depthFitFromMsgs(scene, depth_request->depth, depth_request->camera_info, p.world_frame, lookup,
+                                         core::DepthFitParameters(), &search_parameters)
+                      : nullptr;
+    core::ConfigurationSearch search(scene, p.physics, search_parameters);
     core::SearchResult found = search.run();
     const SearchWorker::StopReason reason = stop != nullptr ? stop->reason() : SearchWorker::StopReason::kNone;
     if (shuttingDown() || reason == SearchWorker::StopReason::kReconfigured ||
@@ -841,8 +854,16 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
                         " s: a newer input arrived, which is searched next)";
     }
     result.log_probability = logProbability(scene, found.selected, p.search.normalise_probabilities);
+    if (fit)
+    {
+      fillDepthFit(*fit, found, &result);
+    }
     if (options.live)
     {
+      if (fit)
+      {
+        rendered_depth_pub_.publish(toMsg(fit->renderImage(found.selected), depth_request->depth.header));
+      }
       publishMap(scene, found, result);
     }
   }
