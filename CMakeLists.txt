@@ -16,6 +16,7 @@ find_package(catkin REQUIRED COMPONENTS
   dynamic_reconfigure
   geometry_msgs
   message_generation
+  resource_retriever
   roscpp
   shape_msgs
   std_msgs
@@ -49,7 +50,7 @@ generate_dynamic_reconfigure_options(cfg/PhysicsMapper.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime roscpp shape_msgs
+  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime resource_retriever roscpp shape_msgs
                  std_msgs tf2 tf2_eigen tf2_ros visualization_msgs
   DEPENDS EIGEN3 ODE
 )
@@ -93,6 +94,8 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/cluster_search.cpp
   src/core/collision_cache.cpp
   src/core/configuration_search.cpp
+  src/core/convex_collider.cpp
+  src/core/convex_hull.cpp
   src/core/hypothesis_order.cpp
   src/core/input_check.cpp
   src/core/input_error.cpp
@@ -115,6 +118,14 @@ target_include_directories(${PROJECT_NAME}_core PUBLIC
 #catkin_lint: ignore_once external_interface_path
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${ODE_LIBRARIES})
+# Convex hulls of mesh parts: Debian's libqhull-dev (reentrant C library).
+find_path(QHULL_INCLUDE_DIR libqhull_r/qhull_ra.h)
+find_library(QHULL_R_LIBRARY qhull_r)
+if(NOT QHULL_INCLUDE_DIR OR NOT QHULL_R_LIBRARY)
+  message(FATAL_ERROR "qhull not found: install libqhull-dev")
+endif()
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${QHULL_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME}_core PRIVATE ${QHULL_R_LIBRARY})
 
 # Example: the report's 3-cube scenes from the command line, with a Fig. 4-style tree.
 add_executable(${PROJECT_NAME}_tree src/tools/physics_mapper_tree.cpp)

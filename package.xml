@@ -20,6 +20,9 @@
   <exec_depend>message_runtime</exec_depend>
 
   <depend>libode-dev</depend>
+  <depend>libqhull</depend>
+  <depend>assimp</depend>
+  <depend>resource_retriever</depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>

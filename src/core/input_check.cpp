@@ -35,6 +35,8 @@ constexpr double InputCheck::kQuaternionTolerance;
 constexpr int InputCheck::kMaxObjects;
 constexpr int InputCheck::kMaxHypothesesPerObject;
 constexpr int InputCheck::kMaxPrimitivesPerObject;
+constexpr int InputCheck::kMaxHullVertices;
+constexpr int InputCheck::kMaxMeshVertices;
 
 void InputCheck::checkRange(double value, double min, double max, const std::string& object, int hypothesis,
                             const std::string& field)
@@ -85,10 +87,33 @@ void InputCheck::checkPrimitive(const Primitive& primitive, const std::string& o
       checkRange(primitive.dimensions.x(), kMinSize, kMaxSize, object, -1, dims + ".radius");
       checkRange(primitive.dimensions.y(), kMinSize, kMaxSize, object, -1, dims + ".length");
       break;
+    case Primitive::Type::kConvex:
+      checkHull(primitive.hull.get(), object, field + ".hull");
+      break;
     default:
       throw InputError(object, -1, field + ".type", "is not a known primitive type");
   }
   checkPose(primitive.pose, object, -1, field + ".pose");
+}
+
+void InputCheck::checkHull(const ConvexHull* hull, const std::string& object, const std::string& field)
+{
+  if (hull == nullptr)
+    throw InputError(object, -1, field, "is missing: a convex part needs its hull");
+  if (hull->vertices.size() > static_cast<std::size_t>(kMaxHullVertices))
+    throw InputError(object, -1, field + ".vertices",
+                     "has " + std::to_string(hull->vertices.size()) + " vertices, more than " +
+                         std::to_string(kMaxHullVertices) + " (decimate the mesh or split it into more parts)");
+  if (hull->vertices.size() < 4 || hull->faces.size() < 4)
+    throw InputError(object, -1, field, "has no volume (fewer than 4 vertices or faces)");
+  for (std::size_t v = 0; v < hull->vertices.size(); ++v)
+    for (int k = 0; k < 3; ++k)
+      checkRange(hull->vertices[v][k], -kMaxSize, kMaxSize, object, -1,
+                 field + ".vertices[" + std::to_string(v) + "]");
+  if (!(hull->min_width >= kMinSize) || !(hull->volume > 0.0) || !std::isfinite(hull->volume))
+    throw InputError(object, -1, field,
+                     "is flat: its thinnest extent is " + number(hull->min_width) + " m, at least " +
+                         number(kMinSize) + " m needed");
 }
 
 void InputCheck::checkModel(const ObjectModel& model, const std::string& object)

@@ -1,6 +1,7 @@
 #include "physics_mapper/core/ode_world.h"
 
 #include "physics_mapper/core/ode_log.h"
+#include "convex_collider.h"
 
 #include <algorithm>
 #include <cmath>
@@ -20,12 +21,14 @@ constexpr double kSoftCfm = 1e-5;
 constexpr double kMaxCorrectingVelocity = 0.1;
 constexpr double kFiniteRange = 1e6;  // m: a body beyond this has left the scene
 
-void initialiseOde()
+void initialiseOde(HullLookup lookup)
 {
   static std::once_flag once;
-  std::call_once(once, [] {
+  std::call_once(once, [lookup] {
     dInitODE2(0);
     OdeLog::install();
+    // Contact manifolds for convex parts instead of libccd's single point (docs/design.md).
+    registerConvexColliders(lookup);
   });
   thread_local bool allocated = false;
   if (!allocated)
@@ -76,6 +79,15 @@ void addPrimitiveMass(const Primitive& p, double share, dMass* total)
     case Primitive::Type::kCapsule:
       dMassSetCapsuleTotal(&m, share, 3, r, p.dimensions.y());
       break;
+    case Primitive::Type::kConvex:
+    {
+      // Exact volume integrals of the hull: inertia about its centroid, scaled to the share.
+      const Eigen::Matrix3d inertia = p.hull->inertia * (share / p.hull->volume);
+      dMassSetParameters(&m, share, 0, 0, 0, inertia(0, 0), inertia(1, 1), inertia(2, 2), inertia(0, 1),
+                         inertia(0, 2), inertia(1, 2));
+      dMassTranslate(&m, p.hull->centroid.x(), p.hull->centroid.y(), p.hull->centroid.z());
+      break;
+    }
   }
   dMatrix3 R;
   toOdeRotation(p.pose.orientation, R);
@@ -87,7 +99,7 @@ void addPrimitiveMass(const Primitive& p, double share, dMass* total)
 
 OdeWorld::OdeWorld(const Scene& scene, const PhysicsParameters& parameters) : parameters_(parameters)
 {
-  initialiseOde();
+  initialiseOde(&OdeWorld::hullOf);
   world_ = dWorldCreate();
   space_ = dSimpleSpaceCreate(nullptr);
   contacts_ = dJointGroupCreate(0);
@@ -124,7 +136,7 @@ OdeWorld::OdeWorld(const Scene& scene, const PhysicsParameters& parameters) : pa
       dQuaternion q;
       toOde(world_pose.orientation.normalized(), q);
       dGeomSetQuaternion(g, q);
-      geom_info_.push_back(GeomInfo{-1, owner, s.friction});
+      geom_info_.push_back(GeomInfo{-1, owner, s.friction, p.hull.get()});
       dGeomSetData(g, &geom_info_.back());
       static_geoms_.push_back(g);
     }
@@ -154,7 +166,7 @@ OdeWorld::OdeWorld(const Scene& scene, const PhysicsParameters& parameters) : pa
       dQuaternion q;
       toOde(p.pose.orientation.normalized(), q);
       dGeomSetOffsetQuaternion(g, q);
-      geom_info_.push_back(GeomInfo{static_cast<int>(i), -1, model.friction});
+      geom_info_.push_back(GeomInfo{static_cast<int>(i), -1, model.friction, p.hull.get()});
       dGeomSetData(g, &geom_info_.back());
       body.geoms.push_back(g);
     }
@@ -182,8 +194,38 @@ dGeomID OdeWorld::createGeom(const Primitive& p)
       return dCreateCylinder(space_, r, p.dimensions.y());
     case Primitive::Type::kCapsule:
       return dCreateCapsule(space_, r, p.dimensions.y());
+    case Primitive::Type::kConvex:
+      return createConvex(p);
   }
   return dCreateSphere(space_, r);
+}
+
+dGeomID OdeWorld::createConvex(const Primitive& p)
+{
+  std::unique_ptr<ConvexData> data(new ConvexData);
+  data->hull = p.hull;
+  const ConvexHull& hull = *p.hull;
+  for (std::size_t f = 0; f < hull.faces.size(); ++f)
+  {
+    data->planes.insert(data->planes.end(),
+                        {hull.normals[f].x(), hull.normals[f].y(), hull.normals[f].z(), hull.offsets[f]});
+    data->polygons.push_back(static_cast<unsigned int>(hull.faces[f].size()));
+    for (int v : hull.faces[f])
+      data->polygons.push_back(static_cast<unsigned int>(v));
+  }
+  for (const Eigen::Vector3d& v : hull.vertices)
+    data->points.insert(data->points.end(), {v.x(), v.y(), v.z()});
+  dGeomID g = dCreateConvex(space_, data->planes.data(), static_cast<unsigned int>(hull.faces.size()),
+                            data->points.data(), static_cast<unsigned int>(hull.vertices.size()),
+                            data->polygons.data());
+  convex_data_.push_back(std::move(data));
+  return g;
+}
+
+const ConvexHull* OdeWorld::hullOf(dGeomID geom)
+{
+  const GeomInfo* info = static_cast<const GeomInfo*>(dGeomGetData(geom));
+  return info ? info->hull : nullptr;
 }
 
 void OdeWorld::placeObject(int i, const Pose& pose)
@@ -208,6 +250,17 @@ Pose OdeWorld::objectPose(int i) const
   const Eigen::Quaterniond orientation(q[0], q[1], q[2], q[3]);
   const Eigen::Vector3d position = Eigen::Vector3d(p[0], p[1], p[2]) - orientation * b.com;
   return Pose(position, orientation);
+}
+
+void OdeWorld::massProperties(int i, double* mass, Eigen::Vector3d* com, Eigen::Matrix3d* inertia) const
+{
+  dMass m;
+  dBodyGetMass(bodies_[i].body, &m);
+  *mass = m.mass;
+  *com = bodies_[i].com;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      (*inertia)(r, c) = m.I[4 * r + c];
 }
 
 double OdeWorld::deepest(dGeomID a, dGeomID b)

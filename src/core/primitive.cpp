@@ -1,6 +1,7 @@
 #include "physics_mapper/core/primitive.h"
 
 #include <cmath>
+#include <utility>
 
 namespace physics_mapper
 {
@@ -38,6 +39,13 @@ Primitive Primitive::capsule(double radius, double length, const Pose& pose)
   return make(Type::kCapsule, Eigen::Vector3d(radius, length, 0.0), pose);
 }
 
+Primitive Primitive::convex(std::shared_ptr<const ConvexHull> hull, const Pose& pose)
+{
+  Primitive p = make(Type::kConvex, Eigen::Vector3d::Zero(), pose);
+  p.hull = std::move(hull);
+  return p;
+}
+
 double Primitive::volume() const
 {
   const double r = dimensions.x();
@@ -51,6 +59,8 @@ double Primitive::volume() const
       return M_PI * r * r * dimensions.y();
     case Type::kCapsule:
       return M_PI * r * r * dimensions.y() + 4.0 / 3.0 * M_PI * r * r * r;
+    case Type::kConvex:
+      return hull ? hull->volume : 0.0;
   }
   return 0.0;
 }
@@ -68,6 +78,8 @@ double Primitive::localRadius() const
       return std::hypot(r, 0.5 * dimensions.y());
     case Type::kCapsule:
       return r + 0.5 * dimensions.y();
+    case Type::kConvex:
+      return hull ? hull->radiusAbout(Eigen::Vector3d::Zero()) : 0.0;
   }
   return 0.0;
 }
@@ -89,6 +101,8 @@ std::string Primitive::typeName() const
       return "cylinder";
     case Type::kCapsule:
       return "capsule";
+    case Type::kConvex:
+      return "convex";
   }
   return "unknown";
 }

@@ -201,6 +201,8 @@ shape_msgs::SolidPrimitive toMsg(const core::Primitive& primitive, geometry_msgs
       break;
     case core::Primitive::Type::kCapsule:
       throw std::invalid_argument("a capsule has no shape_msgs/SolidPrimitive equivalent");
+    case core::Primitive::Type::kConvex:
+      throw std::invalid_argument("a convex mesh part has no shape_msgs/SolidPrimitive equivalent");
   }
   if (pose != nullptr)
   {

@@ -89,6 +89,8 @@ void MarkerBuilder::addShapes(const std::vector<core::Primitive>& primitives, co
         marker.scale.x = marker.scale.y = 2.0 * d.x();
         marker.scale.z = d.y();
         break;
+      case core::Primitive::Type::kConvex:
+        break;  // drawn by addMeshPart() above
     }
     array->markers.push_back(marker);
     if (primitive.type == core::Primitive::Type::kCapsule)

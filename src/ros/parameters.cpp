@@ -305,6 +305,8 @@ core::Primitive parsePrimitive(const XmlRpcValue& value, const std::string& key)
       return type == core::Primitive::Type::kCylinder ? core::Primitive::cylinder(d[0], d[1], pose)
                                                       : core::Primitive::capsule(d[0], d[1], pose);
     }
+    case core::Primitive::Type::kConvex:
+      break;  // meshes are parsed by parseMeshPrimitive
   }
   throw ParameterError(key + "/type", "unhandled type");
 }

@@ -125,6 +125,8 @@ Primitive primitive(const json& object, const std::string& where)
       const std::vector<double> d = numbers(member(object, "dimensions", where), 2, 2, dims);
       return Primitive::capsule(d[0], d[1], placement);
     }
+    case Primitive::Type::kConvex:
+      break;  // convex parts come from meshes, not from a type name
   }
   fail(where, "unknown primitive");
 }

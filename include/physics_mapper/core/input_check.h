@@ -29,6 +29,10 @@ public:
   static constexpr int kMaxObjects = 1000;
   static constexpr int kMaxHypothesesPerObject = 100000;
   static constexpr int kMaxPrimitivesPerObject = 256;
+  /** Vertices of one convex part's hull: the contact test is linear in it (per pair). */
+  static constexpr int kMaxHullVertices = 1024;
+  /** Vertices of a mesh before its parts are hulled (file or message). */
+  static constexpr int kMaxMeshVertices = 1000000;
 
   /**
    * @brief Checks the whole scene and returns a sanitised copy in which every quaternion is
@@ -44,6 +48,12 @@ public:
 
   /** @brief Checks the primitives of `object`, whose poses are relative to its frame. */
   static void checkPrimitive(const Primitive& primitive, const std::string& object, const std::string& field);
+
+  /**
+   * @brief Checks a convex part's hull: present, at most kMaxHullVertices vertices, finite
+   * coordinates within kMaxSize of the part's origin, and at least kMinSize thick.
+   */
+  static void checkHull(const ConvexHull* hull, const std::string& object, const std::string& field);
 
   /**
    * @brief Checks a pose (finite, within kMaxCoordinate, quaternion within

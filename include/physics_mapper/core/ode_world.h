@@ -9,6 +9,7 @@
 #include <ode/ode.h>
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ public:
   void placeObject(int i, const Pose& pose);
   /** @brief Current pose of object i's frame. */
   Pose objectPose(int i) const;
+  /** @brief Mass (kg), centre of mass (object frame) and inertia about it (object axes) of
+   *  object i's body, as ODE holds them. */
+  void massProperties(int i, double* mass, Eigen::Vector3d* com, Eigen::Matrix3d* inertia) const;
 
   /** @brief Deepest contact depth between objects i and j at their current poses (0 if apart). */
   double objectDepth(int i, int j);
@@ -80,6 +84,15 @@ private:
     int object = -1;  ///< owning dynamic object, -1 for static
     int static_owner = -1;  ///< index into static_names_, -1 for dynamic
     double friction = 0.8;
+    const ConvexHull* hull = nullptr;  ///< convex geoms: their hull (for the contact manifold)
+  };
+  /** @brief The arrays dCreateConvex keeps pointers to, alive as long as the world. */
+  struct ConvexData
+  {
+    std::shared_ptr<const ConvexHull> hull;
+    std::vector<dReal> planes;
+    std::vector<dReal> points;
+    std::vector<unsigned int> polygons;
   };
   struct Body
   {
@@ -91,6 +104,9 @@ private:
   static void nearCallback(void* data, dGeomID o1, dGeomID o2);
   double deepest(dGeomID a, dGeomID b);
   dGeomID createGeom(const Primitive& primitive);
+  dGeomID createConvex(const Primitive& primitive);
+  /** @brief The hull of a convex geom created here (for the contact manifold), else null. */
+  static const ConvexHull* hullOf(dGeomID geom);
 
   PhysicsParameters parameters_;
   dWorldID world_ = nullptr;
@@ -100,6 +116,7 @@ private:
   std::vector<dGeomID> static_geoms_;
   std::vector<std::string> static_names_;
   std::vector<GeomInfo> geom_info_;  ///< reserved once: geoms keep pointers into it
+  std::vector<std::unique_ptr<ConvexData>> convex_data_;
 };
 
 }  // namespace core

@@ -1,11 +1,14 @@
 /**
  * @file primitive.h
- * @brief A solid primitive volume (box, sphere, cylinder, capsule) placed in an object's frame.
+ * @brief A solid primitive volume (box, sphere, cylinder, capsule, convex part of a mesh) placed
+ * in an object's frame.
  */
 #pragma once
 
+#include <memory>
 #include <string>
 
+#include "physics_mapper/core/convex_hull.h"
 #include "physics_mapper/core/pose.h"
 
 namespace physics_mapper
@@ -23,7 +26,8 @@ struct Primitive
     kBox,
     kSphere,
     kCylinder,
-    kCapsule
+    kCapsule,
+    kConvex  ///< one convex part of a mesh: `hull`, vertices in the primitive frame
   };
 
   Type type = Type::kBox;
@@ -32,11 +36,21 @@ struct Primitive
   Eigen::Vector3d dimensions = Eigen::Vector3d::Ones();
   /** Pose of the primitive in the object's frame. */
   Pose pose;
+  /** Convex: the hull, shared between copies (it is never modified once built). */
+  std::shared_ptr<const ConvexHull> hull;
+  /** Convex part of a mesh file: the file's URI (package:// or file://), for display; empty for
+   *  inline meshes. The mesh's scale is already applied to `hull`. */
+  std::string mesh_resource;
+  Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
+  /** Index of this part in its mesh (0 for the first, which displays the whole mesh). */
+  int mesh_part = 0;
 
   static Primitive box(double size_x, double size_y, double size_z, const Pose& pose = Pose());
   static Primitive sphere(double radius, const Pose& pose = Pose());
   static Primitive cylinder(double radius, double length, const Pose& pose = Pose());
   static Primitive capsule(double radius, double length, const Pose& pose = Pose());
+  /** @brief A convex part; `hull` must not be null. */
+  static Primitive convex(std::shared_ptr<const ConvexHull> hull, const Pose& pose = Pose());
 
   /** @brief Solid volume (m^3). */
   double volume() const;
@@ -47,10 +61,11 @@ struct Primitive
   /** @brief Distance from the object origin to the farthest point of the primitive. */
   double boundingRadius() const;
 
-  /** @brief Lower-case type name ("box", "sphere", "cylinder", "capsule"). */
+  /** @brief Lower-case type name ("box", "sphere", "cylinder", "capsule", "convex"). */
   std::string typeName() const;
 
-  /** @brief Parses a type name; returns false if unknown. */
+  /** @brief Parses a type name of a solid primitive (not "convex", which comes from meshes);
+   *  returns false if unknown. */
   static bool parseType(const std::string& name, Type* type);
 };
 

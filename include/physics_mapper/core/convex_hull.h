@@ -1,0 +1,93 @@
+/**
+ * @file convex_hull.h
+ * @brief A convex polyhedron (one convex part of a mesh) with its exact volume integrals.
+ */
+#pragma once
+
+#include <Eigen/Core>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace physics_mapper
+{
+namespace core
+{
+/** @brief The points cannot make a solid hull (too few, flat, not finite); what() says why. */
+class HullError : public std::runtime_error
+{
+public:
+  explicit HullError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/**
+ * @brief The convex hull of a point set, computed by qhull, as polygonal faces (coplanar
+ * triangles merged), with the mass properties of the solid at unit density.
+ *
+ * Every face lists its vertices counter-clockwise seen from outside; `normals[f]` is the
+ * outward unit normal and `offsets[f]` the plane offset: a point x is inside when
+ * normals[f].dot(x) <= offsets[f] for every face.
+ */
+struct ConvexHull
+{
+  /** @brief An edge between vertices a and b, shared by faces `left` and `right`. */
+  struct Edge
+  {
+    int a = 0;
+    int b = 0;
+    int left = 0;
+    int right = 0;
+  };
+
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::vector<int>> faces;
+  std::vector<Eigen::Vector3d> normals;
+  std::vector<double> offsets;
+  std::vector<Edge> edges;
+  double volume = 0.0;                               ///< m^3
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< centre of volume
+  /** Inertia tensor about the centroid at unit density (kg m^2 per kg/m^3). */
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+  /** Smallest extent along a face normal (m): the thickness of the thinnest direction. */
+  double min_width = 0.0;
+  /** Optional: the part's own surface, three points per triangle, for display only. */
+  std::vector<Eigen::Vector3d> surface;
+
+  /**
+   * @brief The hull of `points` (at least 4, not all coplanar).
+   * @throws HullError if the points are not finite or span no volume
+   */
+  static ConvexHull fromPoints(const std::vector<Eigen::Vector3d>& points);
+
+  /** @brief A box of full side lengths `size` centred at the origin (exact, without qhull). */
+  static ConvexHull box(const Eigen::Vector3d& size);
+
+  /**
+   * @brief A convex polyhedron from polygons listed counter-clockwise seen from outside
+   * (normals by Newell's method). The caller guarantees convexity.
+   */
+  static ConvexHull fromPolygons(const std::vector<Eigen::Vector3d>& vertices,
+                                 const std::vector<std::vector<int>>& faces);
+
+  /**
+   * @brief A prism with a regular `segments`-gon section inscribed in the circle of `radius`,
+   * axis along z, centred at the origin: a polyhedral stand-in for a cylinder.
+   */
+  static ConvexHull cylinder(double radius, double length, int segments);
+
+  /**
+   * @brief A polyhedral stand-in for a capsule (axis along z): the prism of cylinder() with
+   * `rings` latitude rings per hemispherical cap, every vertex on the capsule's surface.
+   */
+  static ConvexHull capsule(double radius, double length, int segments, int rings);
+
+  /** @brief Largest distance from `origin` to a vertex. */
+  double radiusAbout(const Eigen::Vector3d& origin) const;
+
+  /** @brief Rebuilds edges, volume, centroid, inertia and width from vertices and faces. */
+  void finish();
+};
+
+}  // namespace core
+}  // namespace physics_mapper
