@@ -49,7 +49,7 @@ generate_dynamic_reconfigure_options(cfg/PhysicsMapper.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh ${PROJECT_NAME}_ros
   CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime resource_retriever roscpp shape_msgs
                  std_msgs tf2 tf2_eigen tf2_ros visualization_msgs
   DEPENDS EIGEN3 ODE
@@ -127,6 +127,14 @@ endif()
 target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${QHULL_INCLUDE_DIR})
 target_link_libraries(${PROJECT_NAME}_core PRIVATE ${QHULL_R_LIBRARY})
 
+# Mesh files to convex parts: assimp (Debian's libassimp-dev), ROS-free like the core.
+find_package(assimp REQUIRED)
+add_library(${PROJECT_NAME}_mesh SHARED src/mesh/mesh_loader.cpp)
+target_include_directories(${PROJECT_NAME}_mesh BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+#catkin_lint: ignore_once external_interface_path
+target_include_directories(${PROJECT_NAME}_mesh SYSTEM PRIVATE ${ASSIMP_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_mesh PUBLIC ${PROJECT_NAME}_core PRIVATE ${ASSIMP_LIBRARIES})
+
 # Example: the report's 3-cube scenes from the command line, with a Fig. 4-style tree.
 add_executable(${PROJECT_NAME}_tree src/tools/physics_mapper_tree.cpp)
 target_include_directories(${PROJECT_NAME}_tree BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
@@ -160,7 +168,7 @@ add_library(${PROJECT_NAME}_ros SHARED
 target_include_directories(${PROJECT_NAME}_ros PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 add_executable(${PROJECT_NAME}_node src/physics_mapper_node.cpp)
@@ -180,7 +188,7 @@ install(DIRECTORY scripts/${PROJECT_NAME}_demo DESTINATION ${CATKIN_PACKAGE_BIN_
   FILES_MATCHING PATTERN "*.py")
 install(PROGRAMS scripts/record_demo_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_tree
+install(TARGETS ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh ${PROJECT_NAME}_tree
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -198,6 +206,14 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${PROJECT_NAME}_core_test PRIVATE
       PHYSICS_MAPPER_CORE_LIBRARY="$<TARGET_FILE:${PROJECT_NAME}_core>")
     target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
+  endif()
+  # Mesh loading: formats, parts and bad inputs (files written by the test; no roscore).
+  catkin_add_gtest(${PROJECT_NAME}_mesh_test test/mesh/mesh_loader_test.cpp)
+  if(TARGET ${PROJECT_NAME}_mesh_test)
+    target_include_directories(${PROJECT_NAME}_mesh_test BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+    target_compile_definitions(${PROJECT_NAME}_mesh_test PRIVATE
+      PHYSICS_MAPPER_MESH_LIBRARY="$<TARGET_FILE:${PROJECT_NAME}_mesh>")
+    target_link_libraries(${PROJECT_NAME}_mesh_test ${PROJECT_NAME}_mesh)
   endif()
   # ROS layer: conversion gtests (no roscore), a parameter-server gtest and node rostests that
   # use only the node's topics, service and tf.
