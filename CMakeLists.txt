@@ -16,8 +16,8 @@ find_package(catkin REQUIRED COMPONENTS
   dynamic_reconfigure
   geometry_msgs
   message_generation
-  resource_retriever
   roscpp
+  roslib
   shape_msgs
   std_msgs
   tf2
@@ -50,7 +50,7 @@ generate_dynamic_reconfigure_options(cfg/PhysicsMapper.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime resource_retriever roscpp shape_msgs
+  CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime roscpp roslib shape_msgs
                  std_msgs tf2 tf2_eigen tf2_ros visualization_msgs
   DEPENDS EIGEN3 ODE
 )
@@ -160,6 +160,7 @@ add_library(${PROJECT_NAME}_ros SHARED
   src/ros/conversions.cpp
   src/ros/mapper_node.cpp
   src/ros/marker_builder.cpp
+  src/ros/mesh_conversions.cpp
   src/ros/parameters.cpp
   src/ros/rate_limiter.cpp
   src/ros/scene_assembler.cpp
@@ -224,6 +225,8 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET ${PROJECT_NAME}_ros_test)
     target_include_directories(${PROJECT_NAME}_ros_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(${PROJECT_NAME}_ros_test ${PROJECT_NAME}_ros)
+    target_compile_definitions(${PROJECT_NAME}_ros_test PRIVATE
+      PHYSICS_MAPPER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
   endif()
   add_rostest_gtest(${PROJECT_NAME}_parameters_rostest test/ros/parameters_loading.test
     test/ros/parameters_loading_rostest.cpp)

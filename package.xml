@@ -22,8 +22,8 @@
   <depend>libode-dev</depend>
   <depend>libqhull</depend>
   <depend>assimp</depend>
-  <depend>resource_retriever</depend>
   <depend>roscpp</depend>
+  <depend>roslib</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>shape_msgs</depend>

@@ -15,3 +15,8 @@ geometry_msgs/Pose[] shape_poses
 float64 mass
 # At least one hypothesis.
 PoseHypothesis[] hypotheses
+# Inline triangle meshes in the object frame (used when `model` is empty, alone or with
+# `shapes`): each connected component of a mesh is one convex part (its convex hull).
+shape_msgs/Mesh[] meshes
+# One pose per mesh, in the object frame (same length as `meshes`).
+geometry_msgs/Pose[] mesh_poses

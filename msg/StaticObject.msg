@@ -8,3 +8,8 @@ shape_msgs/SolidPrimitive[] shapes
 geometry_msgs/Pose[] shape_poses
 # Pose of the static object's frame in the frame of the enclosing SceneHypotheses header.
 geometry_msgs/Pose pose
+# Inline triangle meshes (used when `model` is empty, alone or with `shapes`): each connected
+# component is one convex part.
+shape_msgs/Mesh[] meshes
+# One pose per mesh, in the static object's frame.
+geometry_msgs/Pose[] mesh_poses

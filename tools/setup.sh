@@ -22,7 +22,7 @@ packages=(
   python3-rospy python3-roslaunch python3-numpy python3-yaml python3-scipy python3-matplotlib
   xvfb imagemagick rviz
   nlohmann-json3-dev graphviz
-  libqhull-dev libassimp-dev libresource-retriever-dev
+  libqhull-dev libassimp-dev
 )
 
 missing=()

@@ -223,7 +223,6 @@ std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)
     {
       found = component.emplace(r, parts.size()).first;
       parts.emplace_back();
-      parts.back().name = mesh.name + (mesh.name.empty() ? "" : "/") + "component " + std::to_string(parts.size() - 1);
       index.emplace_back();
     }
     MeshPart& part = parts[found->second];
@@ -232,7 +231,10 @@ std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)
     {
       const auto inserted = index[found->second].emplace(t[k], static_cast<int>(part.vertices.size()));
       if (inserted.second)
+      {
         part.vertices.push_back(mesh.vertices[t[k]]);
+        part.source_index.push_back(mesh.source_index.empty() ? t[k] : mesh.source_index[t[k]]);
+      }
       local[k] = inserted.first->second;
     }
     part.triangles.push_back(local);
@@ -257,10 +259,10 @@ std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>
   for (std::size_t p = 0; p < parts.size(); ++p)
   {
     const MeshPart& part = parts[p];
-    const std::string field =
-        "parts[" + std::to_string(p) + "]" + (part.name.empty() ? std::string() : " ('" + part.name + "')");
+    const std::string field = "parts[" + std::to_string(p) + "]";
+    const std::string named = part.name.empty() ? std::string() : "(part '" + part.name + "') ";
     if (part.triangles.empty())
-      throw MeshError(field, "is empty: it has no triangles");
+      throw MeshError(field, named + "is empty: it has no triangles");
     if (part.vertices.size() > static_cast<std::size_t>(InputCheck::kMaxMeshVertices))
       throw MeshError(field + ".vertices", "has " + std::to_string(part.vertices.size()) + " vertices, more than " +
                                                std::to_string(InputCheck::kMaxMeshVertices));
@@ -271,8 +273,10 @@ std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>
       const Eigen::Vector3d point = part.vertices[v].cwiseProduct(scale);
       for (int k = 0; k < 3; ++k)
         if (!std::isfinite(point[k]) || std::abs(point[k]) > InputCheck::kMaxSize)
-          throw MeshError(field + ".vertices[" + std::to_string(v) + "]." + kAxes[k],
-                          "is " + number(point[k]) + " m (scaled), must be finite and within " +
+          throw MeshError(field + ".vertices[" +
+                              std::to_string(part.source_index.empty() ? static_cast<int>(v) : part.source_index[v]) +
+                              "]." + kAxes[k],
+                          named + "is " + number(point[k]) + " m (scaled), must be finite and within " +
                               number(InputCheck::kMaxSize) + " m of the mesh origin");
       points.push_back(point);
     }
@@ -287,7 +291,7 @@ std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>
     }
     catch (const core::HullError& error)
     {
-      throw MeshError(field, std::string("is flat or degenerate: ") + error.what());
+      throw MeshError(field, named + "is flat or degenerate: " + error.what());
     }
     if (resource.empty())
       for (const auto& t : part.triangles)
@@ -303,7 +307,7 @@ std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>
     }
     catch (const core::InputError& error)
     {
-      throw MeshError(error.field(), error.problem());
+      throw MeshError(error.field(), named + error.problem());
     }
     primitives.push_back(primitive);
   }

@@ -16,6 +16,7 @@ constexpr float MarkerBuilder::kHypothesisAlpha;
 constexpr float MarkerBuilder::kGhostAlpha;
 constexpr double MarkerBuilder::kLabelClearance;
 constexpr double MarkerBuilder::kLabelTextHeight;
+constexpr double MarkerBuilder::kHullLineWidth;
 
 namespace
 {
@@ -67,6 +68,11 @@ void MarkerBuilder::addShapes(const std::vector<core::Primitive>& primitives, co
     const core::Primitive& primitive = primitives[k];
     const core::Pose placed = pose * primitive.pose;
     const int id = first_id + static_cast<int>(k) * kPartsPerPrimitive;
+    if (primitive.type == core::Primitive::Type::kConvex)
+    {
+      addMeshPart(primitive, placed, ns, id, color, stamp, array);
+      continue;
+    }
     visualization_msgs::Marker marker = base(ns, id, stamp);
     marker.pose = toMsg(placed);
     marker.color = color;
@@ -110,6 +116,89 @@ void MarkerBuilder::addShapes(const std::vector<core::Primitive>& primitives, co
   }
 }
 
+void MarkerBuilder::addMeshPart(const core::Primitive& primitive, const core::Pose& placed, const std::string& ns,
+                                int id, const std_msgs::ColorRGBA& color, const ros::Time& stamp,
+                                visualization_msgs::MarkerArray* array) const
+{
+  if (!primitive.hull)
+  {
+    return;
+  }
+  visualization_msgs::Marker marker = base(ns, id, stamp);
+  marker.pose = toMsg(placed);
+  marker.color = color;
+  if (!primitive.mesh_resource.empty())
+  {
+    if (primitive.mesh_part != 0)
+    {
+      return;  // the first part draws the whole file; rviz loads package:// and file:// itself
+    }
+    marker.type = visualization_msgs::Marker::MESH_RESOURCE;
+    marker.mesh_resource = primitive.mesh_resource;
+    marker.mesh_use_embedded_materials = false;
+    marker.scale.x = primitive.mesh_scale.x();
+    marker.scale.y = primitive.mesh_scale.y();
+    marker.scale.z = primitive.mesh_scale.z();
+    array->markers.push_back(marker);
+    return;
+  }
+  // Inline meshes: their own triangles (or the hull's faces when none were kept).
+  marker.type = visualization_msgs::Marker::TRIANGLE_LIST;
+  marker.scale.x = marker.scale.y = marker.scale.z = 1.0;
+  const core::ConvexHull& hull = *primitive.hull;
+  std::vector<Eigen::Vector3d> triangles = hull.surface;
+  if (triangles.empty())
+  {
+    for (const std::vector<int>& face : hull.faces)
+    {
+      for (std::size_t k = 1; k + 1 < face.size(); ++k)
+      {
+        triangles.insert(triangles.end(), { hull.vertices[face[0]], hull.vertices[face[k]], hull.vertices[face[k + 1]] });
+      }
+    }
+  }
+  for (const Eigen::Vector3d& v : triangles)
+  {
+    geometry_msgs::Point point;
+    point.x = v.x();
+    point.y = v.y();
+    point.z = v.z();
+    marker.points.push_back(point);
+  }
+  array->markers.push_back(marker);
+}
+
+void MarkerBuilder::addConvexHulls(const std::vector<core::Primitive>& primitives, const core::Pose& pose,
+                                   const std::string& ns, const ros::Time& stamp,
+                                   visualization_msgs::MarkerArray* array) const
+{
+  for (std::size_t k = 0; k < primitives.size(); ++k)
+  {
+    const core::Primitive& primitive = primitives[k];
+    if (primitive.type != core::Primitive::Type::kConvex || !primitive.hull)
+    {
+      continue;
+    }
+    visualization_msgs::Marker marker = base(ns, static_cast<int>(k), stamp);
+    marker.type = visualization_msgs::Marker::LINE_LIST;
+    marker.pose = toMsg(pose * primitive.pose);
+    marker.scale.x = kHullLineWidth;
+    marker.color = rgba(1.0F, 1.0F, 0.2F, 0.8F);
+    for (const core::ConvexHull::Edge& edge : primitive.hull->edges)
+    {
+      for (int v : { edge.a, edge.b })
+      {
+        geometry_msgs::Point point;
+        point.x = primitive.hull->vertices[v].x();
+        point.y = primitive.hull->vertices[v].y();
+        point.z = primitive.hull->vertices[v].z();
+        marker.points.push_back(point);
+      }
+    }
+    array->markers.push_back(marker);
+  }
+}
+
 visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& scene, const core::SearchResult& result,
                                                           const std::vector<std::string>& object_ids,
                                                           const ros::Time& stamp) const
@@ -122,6 +211,7 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
   for (const core::StaticObject& object : scene.static_world.objects)
   {
     addShapes(object.primitives, object.pose, "static/" + object.id, 0, rgba(0.75F, 0.75F, 0.75F, 1.0F), stamp, &array);
+    addConvexHulls(object.primitives, object.pose, "static/" + object.id + "/convex_hulls", stamp, &array);
   }
   const std::size_t count = std::min(scene.objects.size(), result.poses.size());
   for (std::size_t i = 0; i < count; ++i)
@@ -130,6 +220,7 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
     const std::string& id = i < object_ids.size() ? object_ids[i] : object.id;
     const core::Pose& pose = result.poses[i];
     addShapes(object.model.primitives, pose, id, 0, modelColor(object.model, 1.0F), stamp, &array);
+    addConvexHulls(object.model.primitives, pose, id + "/convex_hulls", stamp, &array);
 
     bool moved = false;
     double distance = 0.0;

@@ -9,6 +9,7 @@
 #include "physics_mapper/core/input_check.h"
 #include "physics_mapper/core/input_error.h"
 #include "physics_mapper/ros/conversions.h"
+#include "physics_mapper/ros/mesh_conversions.h"
 
 namespace physics_mapper
 {
@@ -259,19 +260,62 @@ core::Pose parsePose(const XmlRpcValue& value, const std::string& key)
   return pose;
 }
 
+/** @brief Whether a primitives[] entry is `{type: mesh, ...}`. */
+bool isMeshPrimitive(const XmlRpcValue& value)
+{
+  return value.getType() == XmlRpcValue::TypeStruct && value.hasMember("type") &&
+         value["type"].getType() == XmlRpcValue::TypeString && static_cast<std::string>(value["type"]) == "mesh";
+}
+
+/**
+ * @brief `{type: mesh, resource: "package://..." | "file:///...", scale: [sx, sy, sz], position,
+ * orientation | rpy}`: one convex primitive per part of the mesh.
+ */
+std::vector<core::Primitive> parseMeshPrimitive(const XmlRpcValue& value, const std::string& key)
+{
+  requireKnownMembers(value, key, {"type", "resource", "scale", "position", "orientation", "rpy"});
+  if (!value.hasMember("resource"))
+  {
+    throw ParameterError(key + "/resource", "is required (package://<package>/<path> or file:///<absolute path>)");
+  }
+  const std::string resource = toString(value["resource"], key + "/resource");
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  if (value.hasMember("scale"))
+  {
+    const std::vector<double> s = toNumbers(value["scale"], key + "/scale", 3);
+    for (int k = 0; k < 3; ++k)
+    {
+      if (!(s[k] > 0.0))
+      {
+        throw ParameterError(key + "/scale[" + std::to_string(k) + "]", "is " + formatNumber(s[k]) + ", must be > 0");
+      }
+    }
+    scale = Eigen::Vector3d(s[0], s[1], s[2]);
+  }
+  const core::Pose pose = parsePose(value, key);
+  try
+  {
+    return mesh::MeshLoader::convexParts(loadMeshResource(resource), scale, pose, resource);
+  }
+  catch (const mesh::MeshError& error)
+  {
+    throw ParameterError(key + "/" + error.field(), error.problem());
+  }
+}
+
 core::Primitive parsePrimitive(const XmlRpcValue& value, const std::string& key)
 {
   requireStruct(value, key);
   requireKnownMembers(value, key, {"type", "dimensions", "position", "orientation", "rpy"});
   if (!value.hasMember("type"))
   {
-    throw ParameterError(key + "/type", "is required (box, sphere, cylinder or capsule)");
+    throw ParameterError(key + "/type", "is required (box, sphere, cylinder, capsule or mesh)");
   }
   const std::string type_name = toString(value["type"], key + "/type");
   core::Primitive::Type type;
   if (!core::Primitive::parseType(type_name, &type))
   {
-    throw ParameterError(key + "/type", "unknown type '" + type_name + "' (box, sphere, cylinder or capsule)");
+    throw ParameterError(key + "/type", "unknown type '" + type_name + "' (box, sphere, cylinder, capsule or mesh)");
   }
   if (!value.hasMember("dimensions"))
   {
@@ -368,7 +412,14 @@ core::ObjectModel parseObjectModel(const std::string& name, const XmlRpcValue& v
   }
   for (int k = 0; k < primitives.size(); ++k)
   {
-    model.primitives.push_back(parsePrimitive(primitives[k], key + "/primitives[" + std::to_string(k) + "]"));
+    const std::string primitive_key = key + "/primitives[" + std::to_string(k) + "]";
+    if (isMeshPrimitive(primitives[k]))
+    {
+      const std::vector<core::Primitive> parts = parseMeshPrimitive(primitives[k], primitive_key);
+      model.primitives.insert(model.primitives.end(), parts.begin(), parts.end());
+      continue;
+    }
+    model.primitives.push_back(parsePrimitive(primitives[k], primitive_key));
   }
   return checked(model, key);
 }

@@ -8,6 +8,7 @@
 #include "physics_mapper/core/input_check.h"
 #include "physics_mapper/core/input_error.h"
 #include "physics_mapper/ros/conversions.h"
+#include "physics_mapper/ros/mesh_conversions.h"
 
 namespace physics_mapper
 {
@@ -64,6 +65,20 @@ const core::ObjectModel* modelOrShapes(const ModelLibrary& models, const std::st
     throw InputError(name, -1, "model", "'" + model + "' is unknown (" + knownModels(models) + ")");
   }
   return &found->second;
+}
+
+/** Inline geometry of a message: its shapes, then the convex parts of its meshes. */
+template <typename Msg>
+std::vector<core::Primitive> inlinePrimitives(const Msg& msg, const std::string& name)
+{
+  std::vector<core::Primitive> primitives;
+  if (!msg.shapes.empty() || msg.meshes.empty())
+  {
+    primitives = primitivesFromMsg(msg.shapes, msg.shape_poses, name);
+  }
+  const std::vector<core::Primitive> parts = meshPrimitivesFromMsg(msg.meshes, msg.mesh_poses, name);
+  primitives.insert(primitives.end(), parts.begin(), parts.end());
+  return primitives;
 }
 }  // namespace
 
@@ -214,14 +229,15 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
   }
 
   // Geometry: a model of the library, or inline shapes.
-  if (const core::ObjectModel* model = modelOrShapes(models_, msg.model, !msg.shapes.empty(), name, "object"))
+  if (const core::ObjectModel* model =
+          modelOrShapes(models_, msg.model, !msg.shapes.empty() || !msg.meshes.empty(), name, "object"))
   {
     object.model = *model;
   }
   else
   {
     object.model.name = name;
-    object.model.primitives = primitivesFromMsg(msg.shapes, msg.shape_poses, name);
+    object.model.primitives = inlinePrimitives(msg, name);
     object.model.mass = 1.0;
   }
   if (msg.mass != 0.0)
@@ -296,14 +312,14 @@ core::StaticObject SceneConverter::convertStatic(const StaticObject& msg, std::s
   core::StaticObject object;
   object.id = msg.object_id;
   if (const core::ObjectModel* model =
-          modelOrShapes(models_, msg.model, !msg.shapes.empty(), name, "static object"))
+          modelOrShapes(models_, msg.model, !msg.shapes.empty() || !msg.meshes.empty(), name, "static object"))
   {
     object.primitives = model->primitives;
     object.friction = model->friction;
   }
   else
   {
-    object.primitives = primitivesFromMsg(msg.shapes, msg.shape_poses, name);
+    object.primitives = inlinePrimitives(msg, name);
   }
   object.pose = world_from_scene * poseFromMsgChecked(msg.pose, name, -1, "pose");
   object.pose.orientation.normalize();

@@ -41,6 +41,8 @@ struct MeshPart
   std::string name;
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<int, 3>> triangles;
+  /** Optional: index of each vertex in the mesh this part was split from (for messages). */
+  std::vector<int> source_index;
 };
 
 /**

@@ -22,8 +22,9 @@ namespace physics_mapper
  * marker (rviz clears the display, then adds), so objects that left the scene disappear.
  *
  * Keys: the map uses ns "<object_id>" (solid shapes, id = primitive part), "<object_id>/label"
- * (id 0), "<object_id>/settled" (ghost at the settled pose) and "static/<id>" for static
- * objects; the hypotheses use ns "<object_id>/hypotheses" with id = hypothesis index as sent
+ * (id 0), "<object_id>/settled" (ghost at the settled pose), "<object_id>/convex_hulls"
+ * (outlines of the simulated convex parts of mesh models, which rviz can hide by namespace) and
+ * "static/<id>" (and "static/<id>/convex_hulls") for static objects; the hypotheses use ns "<object_id>/hypotheses" with id = hypothesis index as sent
  * times kIdsPerHypothesis plus the primitive part.
  */
 class MarkerBuilder
@@ -40,6 +41,8 @@ class MarkerBuilder
   static constexpr double kLabelClearance = 0.03;
   /** Height of the label's capital letters (m; a TEXT marker's scale.z). */
   static constexpr double kLabelTextHeight = 0.04;
+  /** Width of the convex hull outlines (m). */
+  static constexpr double kHullLineWidth = 0.002;
 
   /** @brief Outcome of a hypothesis in the last search (see hypothesisOutcomes()). */
   enum class HypothesisOutcome
@@ -83,6 +86,14 @@ class MarkerBuilder
                  int first_id, const std_msgs::ColorRGBA& color, const ros::Time& stamp,
                  visualization_msgs::MarkerArray* array) const;
   visualization_msgs::Marker base(const std::string& ns, int id, const ros::Time& stamp) const;
+  /** @brief A mesh part: a resource mesh once (MESH_RESOURCE, by its first part), an inline
+   *  mesh's triangles (TRIANGLE_LIST). */
+  void addMeshPart(const core::Primitive& primitive, const core::Pose& placed, const std::string& ns, int id,
+                   const std_msgs::ColorRGBA& color, const ros::Time& stamp,
+                   visualization_msgs::MarkerArray* array) const;
+  /** @brief Outlines (LINE_LIST) of the convex hulls actually simulated, id = primitive index. */
+  void addConvexHulls(const std::vector<core::Primitive>& primitives, const core::Pose& pose, const std::string& ns,
+                      const ros::Time& stamp, visualization_msgs::MarkerArray* array) const;
 
   std::string world_frame_;
 };
