@@ -145,7 +145,7 @@ target_link_libraries(${PROJECT_NAME}_tree ${PROJECT_NAME}_core)
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(${PROJECT_NAME}_solve src/tools/physics_mapper_solve.cpp src/tools/scene_json.cpp)
 target_include_directories(${PROJECT_NAME}_solve BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_link_libraries(${PROJECT_NAME}_solve ${PROJECT_NAME}_core nlohmann_json::nlohmann_json)
+target_link_libraries(${PROJECT_NAME}_solve ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh nlohmann_json::nlohmann_json)
 install(TARGETS ${PROJECT_NAME}_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmark (issue 6): paper vs fast strategies side by side; core only.

@@ -3,11 +3,14 @@
  * @brief JSON <-> core conversions of the batch solver (see scene_json.h).
  *
  * Models use the format of config/default.yaml's `object_models` (so the evaluation passes
- * them through unchanged): `primitives` as {type, dimensions, position, orientation | rpy}, or
+ * them through unchanged): `primitives` as {type, dimensions, position, orientation | rpy} or
+ * {type: mesh, resource: file:// URI, scale, position, orientation | rpy}, or
  * a named `shape` (cube/box/sphere/cylinder), or for static objects a `generator`
  * (square_hole_block, Fig. 3; v_groove, Fig. 7).
  */
 #include "scene_json.h"
+
+#include "physics_mapper/mesh/mesh_loader.h"
 
 #include <cmath>
 #include <sstream>
@@ -131,13 +134,47 @@ Primitive primitive(const json& object, const std::string& where)
   fail(where, "unknown primitive");
 }
 
+/** {type: mesh, resource: "file:///abs/path" | "/abs/path", scale, position, orientation | rpy}:
+ *  one convex primitive per part (no package:// here: the solver has no ROS). */
+std::vector<Primitive> meshPrimitives(const json& object, const std::string& where)
+{
+  const json& resource = member(object, "resource", where);
+  if (!resource.is_string())
+    fail(where + ".resource", "must be a string");
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  if (object.contains("scale"))
+  {
+    const std::vector<double> s = numbers(object.at("scale"), 3, 3, where + ".scale");
+    scale = Eigen::Vector3d(s[0], s[1], s[2]);
+  }
+  try
+  {
+    const std::string uri = resource.get<std::string>();
+    return mesh::MeshLoader::convexParts(mesh::MeshLoader::loadFile(mesh::MeshLoader::localPath(uri)), scale,
+                                         pose(object, where), uri);
+  }
+  catch (const mesh::MeshError& error)
+  {
+    fail(where + "." + error.field(), error.problem());
+  }
+}
+
 std::vector<Primitive> primitives(const json& list, const std::string& where)
 {
   if (!list.is_array() || list.empty())
     fail(where, "must be a non-empty list");
   std::vector<Primitive> out;
   for (std::size_t k = 0; k < list.size(); ++k)
-    out.push_back(primitive(list[k], where + "[" + std::to_string(k) + "]"));
+  {
+    const std::string at = where + "[" + std::to_string(k) + "]";
+    if (list[k].is_object() && list[k].contains("type") && list[k].at("type") == "mesh")
+    {
+      const std::vector<Primitive> parts = meshPrimitives(list[k], at);
+      out.insert(out.end(), parts.begin(), parts.end());
+      continue;
+    }
+    out.push_back(primitive(list[k], at));
+  }
   return out;
 }
 
