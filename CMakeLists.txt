@@ -149,7 +149,8 @@ target_link_libraries(${PROJECT_NAME}_solve ${PROJECT_NAME}_core ${PROJECT_NAME}
 install(TARGETS ${PROJECT_NAME}_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmark (issue 6): paper vs fast strategies side by side; core only.
-add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/physics_mapper_benchmark.cpp)
+add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/physics_mapper_benchmark.cpp
+  src/benchmark/mesh_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core)
 

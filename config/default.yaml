@@ -61,6 +61,14 @@ expected_input_rate_hz: 0.0
 #  (rad), both optional, in the object frame}}, or instead of primitives a generator:
 #  {generator: square_hole_block, outer_size, hole_size, height} or
 #  {generator: v_groove, slope_rad, face_length, width, thickness} (static compounds).
+# A primitives entry may also be a mesh: {type: mesh, resource: "package://<pkg>/<path>" or
+#  "file:///<absolute path>" (STL binary or ASCII, OBJ, PLY, DAE), scale: [sx, sy, sz] (> 0,
+#  default [1, 1, 1]), position, orientation | rpy}. Each part of the mesh (an OBJ object or
+#  group, a DAE node, a connected component of an STL or PLY) becomes one convex part, its
+#  convex hull: a non-convex object must come as several parts (scripts/convex_decompose.py
+#  makes such a file). Limits: 256 parts per object, 1024 hull vertices per part, 1e6 vertices
+#  per mesh, 64 MB per file; every part at least 0.1 mm thick and within 100 m of the mesh
+#  origin. Mass is spread over the parts by volume.
 object_models:
   cube_20cm:
     mass: 1.0

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "benchmark_scenes.h"
+#include "mesh_benchmark.h"
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/physics_validator.h"
 
@@ -277,6 +278,9 @@ int main(int argc, char** argv)
             << 1000.0 * random.total / random.full_ms << "\n"
             << "Both strategies agree wherever both finish: " << (all_agree ? "yes" : "NO") << "\n";
 
+  std::ostringstream mesh_json;
+  benchmark::meshRows(quick, std::cout, &mesh_json);
+
   if (!json_path.empty())
   {
     std::ofstream out(json_path);
@@ -285,7 +289,8 @@ int main(int argc, char** argv)
         << ", \"report_agree\": " << report.agree << ", \"early_steps\": " << random.early_steps / random.total
         << ", \"full_steps\": " << random.full_steps / random.total
         << ", \"early_per_sec\": " << 1000.0 * random.total / random.early_ms
-        << ", \"full_per_sec\": " << 1000.0 * random.total / random.full_ms << "}\n}\n";
+        << ", \"full_per_sec\": " << 1000.0 * random.total / random.full_ms << "},\n\"meshes\": " << mesh_json.str()
+        << "\n}\n";
   }
   return all_agree ? 0 : 1;
 }

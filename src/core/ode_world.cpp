@@ -53,6 +53,15 @@ void toOdeRotation(const Eigen::Quaterniond& q, dMatrix3 out)
   dRfromQ(out, dq);
 }
 
+/** Frame of a primitive's geom: convex geoms are centred on their hull's centroid, as ODE's
+ *  convex class expects the origin inside (it warns on stdout otherwise). */
+Pose geomFrame(const Primitive& p)
+{
+  if (p.type != Primitive::Type::kConvex)
+    return p.pose;
+  return Pose(p.pose.transformPoint(p.hull->centroid), p.pose.orientation);
+}
+
 bool finite(const dReal* v, int n)
 {
   for (int k = 0; k < n; ++k)
@@ -131,12 +140,12 @@ OdeWorld::OdeWorld(const Scene& scene, const PhysicsParameters& parameters) : pa
     for (const Primitive& p : s.primitives)
     {
       dGeomID g = createGeom(p);
-      const Pose world_pose = s.pose * p.pose;
+      const Pose world_pose = s.pose * geomFrame(p);
       dGeomSetPosition(g, world_pose.position.x(), world_pose.position.y(), world_pose.position.z());
       dQuaternion q;
       toOde(world_pose.orientation.normalized(), q);
       dGeomSetQuaternion(g, q);
-      geom_info_.push_back(GeomInfo{-1, owner, s.friction, p.hull.get()});
+      geom_info_.push_back(GeomInfo{-1, owner, s.friction, centredHull(g)});
       dGeomSetData(g, &geom_info_.back());
       static_geoms_.push_back(g);
     }
@@ -161,12 +170,12 @@ OdeWorld::OdeWorld(const Scene& scene, const PhysicsParameters& parameters) : pa
     {
       dGeomID g = createGeom(p);
       dGeomSetBody(g, body.body);
-      const Eigen::Vector3d offset = p.pose.position - body.com;
+      const Eigen::Vector3d offset = geomFrame(p).position - body.com;
       dGeomSetOffsetPosition(g, offset.x(), offset.y(), offset.z());
       dQuaternion q;
       toOde(p.pose.orientation.normalized(), q);
       dGeomSetOffsetQuaternion(g, q);
-      geom_info_.push_back(GeomInfo{static_cast<int>(i), -1, model.friction, p.hull.get()});
+      geom_info_.push_back(GeomInfo{static_cast<int>(i), -1, model.friction, centredHull(g)});
       dGeomSetData(g, &geom_info_.back());
       body.geoms.push_back(g);
     }
@@ -203,8 +212,15 @@ dGeomID OdeWorld::createGeom(const Primitive& p)
 dGeomID OdeWorld::createConvex(const Primitive& p)
 {
   std::unique_ptr<ConvexData> data(new ConvexData);
-  data->hull = p.hull;
-  const ConvexHull& hull = *p.hull;
+  // The hull in the geom frame: shifted to its centroid (see geomFrame()).
+  std::shared_ptr<ConvexHull> centred = std::make_shared<ConvexHull>(*p.hull);
+  const Eigen::Vector3d shift = p.hull->centroid;
+  for (Eigen::Vector3d& v : centred->vertices)
+    v -= shift;
+  centred->surface.clear();
+  centred->finish();
+  data->hull = centred;
+  const ConvexHull& hull = *centred;
   for (std::size_t f = 0; f < hull.faces.size(); ++f)
   {
     data->planes.insert(data->planes.end(),
@@ -218,8 +234,17 @@ dGeomID OdeWorld::createConvex(const Primitive& p)
   dGeomID g = dCreateConvex(space_, data->planes.data(), static_cast<unsigned int>(hull.faces.size()),
                             data->points.data(), static_cast<unsigned int>(hull.vertices.size()),
                             data->polygons.data());
+  data->geom = g;
   convex_data_.push_back(std::move(data));
   return g;
+}
+
+const ConvexHull* OdeWorld::centredHull(dGeomID geom) const
+{
+  for (const std::unique_ptr<ConvexData>& data : convex_data_)
+    if (data->geom == geom)
+      return data->hull.get();
+  return nullptr;
 }
 
 const ConvexHull* OdeWorld::hullOf(dGeomID geom)

@@ -292,6 +292,56 @@ TEST(ConvexColliderTest, RoundShapesOnMeshPartsHaveManifoldsAndDepths)
     EXPECT_NEAR(c.depth, 0.001, 1e-9);
 }
 
+TEST(ConvexColliderTest, OffCentreMeshPartsBehaveLikeTheirBoxes)
+{
+  // Mesh vertices far from the mesh origin (as in any CAD file), in a rotated primitive frame:
+  // ODE's convex class wants the origin inside (else it prints warnings on stdout), so geoms
+  // are centred on the hull; depths and settled poses must match the boxes'.
+  const Eigen::Vector3d shift(0.3, -0.2, 0.15);
+  const Pose frame(Eigen::Vector3d(0.01, 0.02, -0.03), Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())));
+  std::vector<Eigen::Vector3d> corners;
+  for (int k = 0; k < 8; ++k)
+    corners.push_back(shift + Eigen::Vector3d((k & 1 ? 0.5 : -0.5) * kCube, (k & 2 ? 0.5 : -0.5) * kCube,
+                                              (k & 4 ? 0.5 : -0.5) * kCube));
+  ObjectModel mesh;
+  mesh.name = "mesh";
+  mesh.primitives.push_back(Primitive::convex(std::make_shared<ConvexHull>(ConvexHull::fromPoints(corners)), frame));
+  ObjectModel box = ObjectModel::cube("box", kCube, 1.0);
+  box.primitives[0].pose = frame * Pose(shift, Eigen::Quaterniond::Identity());
+  // Object frames placed so that the cubes stand in a column, the middle one 3 cm into the
+  // bottom one; the object frame is rotated back so the cubes are axis-aligned.
+  const Eigen::Vector3d centre = box.primitives[0].pose.position;
+  const Eigen::Quaterniond back = frame.orientation.inverse();
+  const auto place = [&](double z) { return Pose(Eigen::Vector3d(0, 0, z) - back * centre, back); };
+  for (const bool embedded : { false, true })
+  {
+    Scene boxes;
+    Scene meshes;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double z = kHalf + k * kCube - (embedded && k == 1 ? 0.03 : 0.0) - (embedded && k == 2 ? 0.03 : 0.0);
+      boxes.objects.push_back(test::makeObject("c" + std::to_string(k), box, { Hypothesis(place(z), 1.0) }));
+      meshes.objects.push_back(test::makeObject("c" + std::to_string(k), mesh, { Hypothesis(place(z), 1.0) }));
+    }
+    testing::internal::CaptureStdout();
+    PhysicsValidator b(boxes, PhysicsParameters());
+    PhysicsValidator m(meshes, PhysicsParameters());
+    EXPECT_NEAR(m.pairDepth(0, 0, 1, 0), b.pairDepth(0, 0, 1, 0), 1e-6);
+    EXPECT_NEAR(m.pairDepth(0, 0, 1, 0), embedded ? 0.03 : 0.0, 0.001);
+    std::string owner;
+    EXPECT_NEAR(m.staticDepth(0, 0, &owner), b.staticDepth(0, 0, &owner), 1e-6);
+    if (!embedded)
+    {
+      const StabilityReport sb = b.checkStability({ 0, 0, 0 });
+      const StabilityReport sm = m.checkStability({ 0, 0, 0 });
+      EXPECT_TRUE(sm.stable);
+      for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(sm.jitter[i], sb.jitter[i], 0.001);
+    }
+    EXPECT_EQ(testing::internal::GetCapturedStdout(), "") << "ODE warned about the convex geoms";
+  }
+}
+
 TEST(ConvexColliderTest, MeshPyramidGivesTheBoxPyramidsVerdicts)
 {
   // The report's pyramid with noisy hypotheses (1 cm per axis, 0.05 rad yaw, M = 3): every

@@ -89,7 +89,8 @@ private:
   /** @brief The arrays dCreateConvex keeps pointers to, alive as long as the world. */
   struct ConvexData
   {
-    std::shared_ptr<const ConvexHull> hull;
+    dGeomID geom = nullptr;
+    std::shared_ptr<const ConvexHull> hull;  ///< in the geom frame (centred on its centroid)
     std::vector<dReal> planes;
     std::vector<dReal> points;
     std::vector<unsigned int> polygons;
@@ -105,6 +106,8 @@ private:
   double deepest(dGeomID a, dGeomID b);
   dGeomID createGeom(const Primitive& primitive);
   dGeomID createConvex(const Primitive& primitive);
+  /** @brief The centred hull given to ODE for `geom` (null for other geoms). */
+  const ConvexHull* centredHull(dGeomID geom) const;
   /** @brief The hull of a convex geom created here (for the contact manifold), else null. */
   static const ConvexHull* hullOf(dGeomID geom);
 
