@@ -152,7 +152,8 @@ install(TARGETS ${PROJECT_NAME}_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_D
 add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/physics_mapper_benchmark.cpp
   src/benchmark/mesh_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core)
+target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh nlohmann_json::nlohmann_json)
+target_compile_definitions(${PROJECT_NAME}_benchmark PRIVATE PHYSICS_MAPPER_YCB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/ycb")
 
 # ---------------------------------------------------------------------------------------------
 # ROS layer: conversions, parameters, markers and the node. Owns the core, decides nothing.
@@ -196,6 +197,8 @@ install(TARGETS ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_m
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The YCB meshes of the ycb scene (package://physics_mapper/data/ycb/...).
+install(DIRECTORY data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 # Tests
@@ -242,7 +245,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python_unittest demo_perception rosunit-demo_perception.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_perception_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_perception.xml")
   add_rostest(test/demo/simulated_perception.test)
-  foreach(scene stack pyramid peg_in_hole sphere_groove table)
+  foreach(scene stack pyramid peg_in_hole sphere_groove table ycb)
     add_rostest(test/demo/demo_scene.test ARGS scene:=${scene} DEPENDENCIES ${PROJECT_NAME}_node)
   endforeach()
   add_rostest(test/demo/replay_bag.test DEPENDENCIES ${PROJECT_NAME}_node)

@@ -1,10 +1,17 @@
 #include "mesh_benchmark.h"
 
+#include <algorithm>
 #include <chrono>
+#include <random>
+#include <string>
 #include <iomanip>
 #include <memory>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "benchmark_scenes.h"
+#include "physics_mapper/mesh/mesh_loader.h"
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/physics_validator.h"
 
@@ -86,6 +93,59 @@ double searchMillis(const core::Scene& scene, int repeats, core::SearchResult* r
   std::sort(times.begin(), times.end());
   return times[times.size() / 2];
 }
+/**
+ * The YCB pile of data/ycb/pile.json (written by scripts/make_ycb_scene.py: settled in ODE) on
+ * its table, M noisy hypotheses per object with the true pose at a random rank.
+ */
+bool ycbPile(const std::string& dir, int hypotheses, unsigned seed, core::Scene* scene)
+{
+  std::ifstream in(dir + "/pile.json");
+  if (!in)
+    return false;
+  const nlohmann::json pile = nlohmann::json::parse(in);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> position(0.0, 0.01);
+  std::normal_distribution<double> yaw(0.0, 0.03);
+  std::uniform_real_distribution<double> weight(0.05, 1.0);
+  core::StaticObject table;
+  table.id = "table";
+  for (const auto& box : pile.at("table"))
+  {
+    const auto& d = box.at("dimensions");
+    const auto& p = box.at("position");
+    table.primitives.push_back(core::Primitive::box(d[0], d[1], d[2], core::Pose(Eigen::Vector3d(p[0], p[1], p[2]),
+                                                                                   Eigen::Quaterniond::Identity())));
+  }
+  scene->static_world.objects = { table };
+  for (const auto& o : pile.at("objects"))
+  {
+    core::SceneObject object;
+    object.id = o.at("id");
+    object.model.name = o.at("mesh");
+    object.model.mass = o.at("mass_kg");
+    object.model.friction = 0.6;
+    object.model.primitives = mesh::MeshLoader::convexParts(
+        mesh::MeshLoader::loadFile(dir + "/" + o.at("file").get<std::string>()), Eigen::Vector3d::Ones(), core::Pose(),
+        "");
+    const auto& p = o.at("pose").at("position");
+    const auto& q = o.at("pose").at("orientation");
+    const core::Pose truth(Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized());
+    const int true_slot = std::uniform_int_distribution<int>(0, hypotheses - 1)(rng);
+    for (int h = 0; h < hypotheses; ++h)
+    {
+      core::Pose pose = truth;
+      if (h != true_slot)
+      {
+        pose.position += Eigen::Vector3d(position(rng), position(rng), position(rng));
+        pose.orientation =
+            (Eigen::Quaterniond(Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ())) * pose.orientation).normalized();
+      }
+      object.hypotheses.emplace_back(pose, weight(rng));
+    }
+    scene->objects.push_back(object);
+  }
+  return true;
+}
 }  // namespace
 
 void meshRows(bool quick, std::ostream& out, std::ostream* json)
@@ -112,8 +172,27 @@ void meshRows(bool quick, std::ostream& out, std::ostream* json)
   const bool same = box_result.selected == mesh_result.selected && box_result.valid == mesh_result.valid;
   out << std::setprecision(2) << "  report pyramid M=5 exhaustive (fast): box " << search_box << " ms, convex "
       << search_mesh << " ms, same selection: " << (same ? "yes" : "NO") << "\n";
+  // The YCB pile: 8 objects, M = 5, exhaustive.
+  core::Scene ycb;
+  double ycb_ms = -1.0;
+  core::SearchResult ycb_result;
+  if (ycbPile(PHYSICS_MAPPER_YCB_DIR, 5, 7, &ycb))
+  {
+    ycb_ms = searchMillis(ycb, quick ? 1 : 3, &ycb_result);
+    int parts = 0;
+    for (const auto& o : ycb.objects)
+      parts += static_cast<int>(o.model.primitives.size());
+    out << std::setprecision(2) << "  YCB pile, " << ycb.objects.size() << " objects (" << parts
+        << " convex parts), M=5 exhaustive (fast): " << ycb_ms << " ms, tested " << ycb_result.configurations_tested
+        << ", simulated " << ycb_result.configurations_simulated << ", valid " << (ycb_result.valid ? "yes" : "no")
+        << ", clusters " << ycb_result.clusters << "\n";
+  }
+  else
+  {
+    out << "  YCB pile: " << PHYSICS_MAPPER_YCB_DIR << "/pile.json not found (scripts/make_ycb_scene.py)\n";
+  }
   if (json)
-    *json << "{\"pair_box_us\": " << pair_box << ", \"pair_convex_us\": " << pair_mesh
+    *json << "{\"ycb_ms\": " << ycb_ms << ", \"ycb_tested\": " << ycb_result.configurations_tested << ", \"pair_box_us\": " << pair_box << ", \"pair_convex_us\": " << pair_mesh
           << ", \"settle_box_ms\": " << settle_box << ", \"settle_convex_ms\": " << settle_mesh
           << ", \"pyramid_box_ms\": " << search_box << ", \"pyramid_convex_ms\": " << search_mesh
           << ", \"pyramid_same_selection\": " << (same ? "true" : "false") << "}";

@@ -1,0 +1,131 @@
+#!/usr/bin/python3
+"""Writes config/scenes/ycb.yaml: the YCB objects of data/ycb/ dropped into a pile on a table
+and settled in ODE by physics_mapper_solve; the settled pile is the scene's ground truth.
+
+Run after scripts/prepare_ycb.py:
+    scripts/make_ycb_scene.py --solver <devel>/lib/physics_mapper/physics_mapper_solve
+The drop is seeded (--seed): the same inputs give the same file.
+"""
+
+import argparse
+import json
+import math
+import os
+import subprocess
+
+import numpy as np
+import yaml
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+PACKAGE = os.path.dirname(HERE)
+TABLE_TOP = 0.40  # m, upper face of the table top
+TABLE = [
+    {"type": "box", "dimensions": [0.8, 0.6, 0.04], "position": [0.0, 0.0, 0.38]},
+    {"type": "box", "dimensions": [0.04, 0.04, 0.36], "position": [0.36, 0.26, 0.18]},
+    {"type": "box", "dimensions": [0.04, 0.04, 0.36], "position": [-0.36, 0.26, 0.18]},
+    {"type": "box", "dimensions": [0.04, 0.04, 0.36], "position": [0.36, -0.26, 0.18]},
+    {"type": "box", "dimensions": [0.04, 0.04, 0.36], "position": [-0.36, -0.26, 0.18]},
+]
+
+
+def quaternion_from_rpy(r, p, y):
+    cr, sr, cp, sp, cy, sy = (math.cos(r / 2), math.sin(r / 2), math.cos(p / 2), math.sin(p / 2),
+                              math.cos(y / 2), math.sin(y / 2))
+    return [sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy]
+
+
+def short_name(name):
+    return name.split("_", 1)[1]
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--solver", required=True)
+    parser.add_argument("--seed", type=int, default=3)
+    parser.add_argument("--output", default=os.path.join(PACKAGE, "config", "scenes", "ycb.yaml"))
+    args = parser.parse_args()
+    with open(os.path.join(PACKAGE, "data", "ycb", "objects.json")) as f:
+        index = json.load(f)
+    rng = np.random.default_rng(args.seed)
+    names = sorted(index)
+    models = {}
+    objects = []
+    # Drop: a 3 x 3 grid 12 cm apart (the middle cell empty), each object lying on its largest
+    # face, 1 cm above the table plus a random lift, random yaw; the bowl goes last, on top.
+    cells = [(-0.12, -0.12), (0.0, -0.12), (0.12, -0.12), (-0.12, 0.0), (0.12, 0.0), (-0.12, 0.12),
+             (0.0, 0.12), (0.12, 0.12)]
+    for k, name in enumerate(names):
+        entry = index[name]
+        extents = entry["extents_m"]
+        model = "ycb_" + short_name(name)
+        models[model] = {"mass": entry["mass_kg"], "friction": 0.6,
+                         "primitives": [{"type": "mesh", "resource": "package://physics_mapper/data/ycb/%s.obj" % name}]}
+        # Lie on the largest face: the smallest extent vertical.
+        axis = int(np.argmin(extents))
+        rpy = [0.0, 0.0, float(rng.uniform(-math.pi, math.pi))]
+        if axis == 0:
+            rpy[1] = math.pi / 2
+        elif axis == 1:
+            rpy[0] = math.pi / 2
+        height = extents[axis]
+        x, y = cells[k % len(cells)]
+        z = TABLE_TOP + 0.5 * height + 0.01 + float(rng.uniform(0.0, 0.02))
+        objects.append({"id": short_name(name), "model": model, "rpy": rpy,
+                        "position": [x + float(rng.normal(0, 0.01)), y + float(rng.normal(0, 0.01)), z]})
+    problem = {"id": "ycb_drop", "trace": False,
+               "objects": [{"id": o["id"], "model": dict(models[o["model"]]),
+                            "hypotheses": [{"position": o["position"], "orientation": quaternion_from_rpy(*o["rpy"])}]}
+                           for o in objects],
+               "static_world": {"ground_plane": True, "objects": [{"id": "table", "primitives": TABLE}]},
+               "physics": {"rest_time_sec": 3.0}}
+    for o in problem["objects"]:
+        o["model"]["primitives"] = [dict(p, resource="file://%s/data/ycb/%s.obj" % (PACKAGE, p["resource"].split("/")[-1][:-4]))
+                                    for p in o["model"]["primitives"]]
+    out = subprocess.run([args.solver], input=json.dumps(problem) + "\n", capture_output=True, text=True, check=True)
+    result = json.loads(out.stdout.splitlines()[0])
+    if not result.get("ok"):
+        raise SystemExit("solver: %s" % result.get("error"))
+    settled = result["settled_poses"]
+    # Check: the settled pile must be valid as it stands.
+    for o, pose in zip(problem["objects"], settled):
+        o["hypotheses"] = [{"position": pose["position"], "orientation": pose["orientation"]}]
+    check = json.loads(subprocess.run([args.solver], input=json.dumps(problem) + "\n", capture_output=True,
+                                      text=True, check=True).stdout.splitlines()[0])
+    print("settled pile valid: %s, jitter %.4f m" % (check.get("valid"), check.get("jitter", float("nan"))))
+    truth = []
+    for o, pose in zip(objects, settled):
+        truth.append({"id": o["id"], "model": o["model"], "topic": "/perception/" + o["id"],
+                      "pose": {"position": [round(v, 5) for v in pose["position"]],
+                               "orientation": [round(v, 6) for v in pose["orientation"]]}})
+    scene = {
+        "object_models": models,
+        "object_topics": [t["topic"] for t in truth],
+        "static_world": [{"id": "table", "pose": {"position": [0.0, 0.0, 0.0]}, "primitives": TABLE}],
+        "ground_truth": {
+            "description": "Eight YCB objects dropped into a pile on a table and settled in ODE",
+            "perception": {"position_sigma_m": [0.01, 0.01, 0.01]},
+            "objects": truth,
+        },
+    }
+    # The pile for the benchmark (physics_mapper_benchmark reads it without a YAML parser).
+    pile = {"table": TABLE, "objects": [{"id": t["id"], "mesh": t["model"][4:], "file": n + ".obj",
+                                         "mass_kg": index[n]["mass_kg"], "pose": t["pose"]}
+                                        for t, n in zip(truth, names)]}
+    with open(os.path.join(PACKAGE, "data", "ycb", "pile.json"), "w") as f:
+        json.dump(pile, f, indent=1)
+        f.write("\n")
+    header = ("# Scene \"ycb\": eight YCB objects (data/ycb/, CC BY 4.0, see data/ycb/LICENSE.md) dropped into\n"
+              "# a pile on a table and settled in ODE: the settled poses are the ground truth.\n"
+              "# Written by scripts/make_ycb_scene.py (seed %d); the models are meshes of convex parts\n"
+              "# ({type: mesh}, see config/default.yaml). Read like config/scenes/table.yaml: every\n"
+              "# top-level key but ground_truth is a node parameter; ground_truth feeds the simulated\n"
+              "# perception. Settled pile valid when written: %s.\n" % (args.seed, check.get("valid")))
+    with open(args.output, "w") as f:
+        f.write(header)
+        yaml.safe_dump(scene, f, default_flow_style=None, sort_keys=False, width=110)
+    print("wrote", args.output)
+
+
+if __name__ == "__main__":
+    main()
