@@ -51,48 +51,43 @@ def main():
     names = sorted(index)
     models = {}
     objects = []
-    # Drop: a 3 x 3 grid 12 cm apart (the middle cell empty), each object lying on its largest
-    # face, 1 cm above the table plus a random lift, random yaw; the bowl goes last, on top.
-    cells = [(-0.12, -0.12), (0.0, -0.12), (0.12, -0.12), (-0.12, 0.0), (0.12, 0.0), (-0.12, 0.12),
-             (0.0, 0.12), (0.12, 0.12)]
-    for k, name in enumerate(names):
+    # Drop: one object at a time, largest first, from 25 cm above the table top at a random
+    # point near its centre, each lying on its largest face with a random yaw; after each drop
+    # the whole pile is settled (the solver's damped settle of its collision-free fallback).
+    order = sorted(names, key=lambda n: -float(np.prod(index[n]["extents_m"])))
+    solve = lambda problem: json.loads(subprocess.run([args.solver], input=json.dumps(problem) + "\n",
+                                                      capture_output=True, text=True, check=True).stdout.splitlines()[0])
+    problem = {"id": "ycb_drop", "trace": False, "objects": [],
+               "static_world": {"ground_plane": True, "objects": [{"id": "table", "primitives": TABLE}]},
+               "physics": {"rest_time_sec": 3.0}}
+    for name in order:
         entry = index[name]
         extents = entry["extents_m"]
         model = "ycb_" + short_name(name)
         models[model] = {"mass": entry["mass_kg"], "friction": 0.6,
                          "primitives": [{"type": "mesh", "resource": "package://physics_mapper/data/ycb/%s.obj" % name}]}
-        # Lie on the largest face: the smallest extent vertical.
         axis = int(np.argmin(extents))
         rpy = [0.0, 0.0, float(rng.uniform(-math.pi, math.pi))]
         if axis == 0:
             rpy[1] = math.pi / 2
         elif axis == 1:
             rpy[0] = math.pi / 2
-        height = extents[axis]
-        x, y = cells[k % len(cells)]
-        z = TABLE_TOP + 0.5 * height + 0.01 + float(rng.uniform(0.0, 0.02))
-        objects.append({"id": short_name(name), "model": model, "rpy": rpy,
-                        "position": [x + float(rng.normal(0, 0.01)), y + float(rng.normal(0, 0.01)), z]})
-    problem = {"id": "ycb_drop", "trace": False,
-               "objects": [{"id": o["id"], "model": dict(models[o["model"]]),
-                            "hypotheses": [{"position": o["position"], "orientation": quaternion_from_rpy(*o["rpy"])}]}
-                           for o in objects],
-               "static_world": {"ground_plane": True, "objects": [{"id": "table", "primitives": TABLE}]},
-               "physics": {"rest_time_sec": 3.0}}
-    for o in problem["objects"]:
-        o["model"]["primitives"] = [dict(p, resource="file://%s/data/ycb/%s.obj" % (PACKAGE, p["resource"].split("/")[-1][:-4]))
-                                    for p in o["model"]["primitives"]]
-    out = subprocess.run([args.solver], input=json.dumps(problem) + "\n", capture_output=True, text=True, check=True)
-    result = json.loads(out.stdout.splitlines()[0])
-    if not result.get("ok"):
-        raise SystemExit("solver: %s" % result.get("error"))
-    settled = result["settled_poses"]
-    # Check: the settled pile must be valid as it stands.
-    for o, pose in zip(problem["objects"], settled):
-        o["hypotheses"] = [{"position": pose["position"], "orientation": pose["orientation"]}]
-    check = json.loads(subprocess.run([args.solver], input=json.dumps(problem) + "\n", capture_output=True,
-                                      text=True, check=True).stdout.splitlines()[0])
+        position = [float(rng.uniform(-0.12, 0.12)), float(rng.uniform(-0.08, 0.08)), TABLE_TOP + 0.25]
+        local = dict(models[model])
+        local["primitives"] = [{"type": "mesh", "resource": "file://%s/data/ycb/%s.obj" % (PACKAGE, name)}]
+        problem["objects"].append({"id": short_name(name), "model": local,
+                                   "hypotheses": [{"position": position, "orientation": quaternion_from_rpy(*rpy)}]})
+        objects.append({"id": short_name(name), "model": model, "name": name})
+        result = solve(problem)
+        if not result.get("ok"):
+            raise SystemExit("solver: %s" % result.get("error"))
+        for o, pose in zip(problem["objects"], result["settled_poses"]):
+            o["hypotheses"] = [{"position": pose["position"], "orientation": pose["orientation"]}]
+        print("dropped %s (valid before the drop settled: %s)" % (name, result.get("valid")))
+    settled = [o["hypotheses"][0] for o in problem["objects"]]
+    check = solve(problem)
     print("settled pile valid: %s, jitter %.4f m" % (check.get("valid"), check.get("jitter", float("nan"))))
+    names = [o["name"] for o in objects]
     truth = []
     for o, pose in zip(objects, settled):
         truth.append({"id": o["id"], "model": o["model"], "topic": "/perception/" + o["id"],

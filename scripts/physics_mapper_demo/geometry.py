@@ -114,6 +114,8 @@ def primitive_half_extents(primitive, orientation):
     test resting contacts.
     """
     kind = primitive["type"]
+    if kind == "mesh":
+        return np.zeros(3)  # the demo does not read mesh files: their origin only
     dims = [float(d) for d in primitive["dimensions"]]
     r = rotation_matrix(orientation)
     if kind == "box":
@@ -162,6 +164,8 @@ def wireframe_segments(primitive, position, orientation, circle_points=24):
     great circles. Used for the ground-truth markers (a LINE_LIST per object).
     """
     kind = primitive["type"]
+    if kind == "mesh":
+        return []  # drawn by the node (MESH_RESOURCE); the demo does not read mesh files
     dims = [float(d) for d in primitive["dimensions"]]
     r = rotation_matrix(orientation)
     p = np.asarray(position, dtype=float)

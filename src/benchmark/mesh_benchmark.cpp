@@ -77,12 +77,12 @@ double settleMillis(const core::Scene& scene, int repeats)
 }
 
 /** Median time (ms) of an exhaustive fast search. */
-double searchMillis(const core::Scene& scene, int repeats, core::SearchResult* result)
+double searchMillis(const core::Scene& scene, int repeats, core::SearchResult* result, double budget = 60.0)
 {
   core::SearchParameters search;
   search.probability_threshold = 0.0;
   search.max_configurations = 0;
-  search.time_budget_sec = 60.0;
+  search.time_budget_sec = budget;
   std::vector<double> times;
   for (int r = 0; r < repeats; ++r)
   {
@@ -178,13 +178,14 @@ void meshRows(bool quick, std::ostream& out, std::ostream* json)
   core::SearchResult ycb_result;
   if (ycbPile(PHYSICS_MAPPER_YCB_DIR, 5, 7, &ycb))
   {
-    ycb_ms = searchMillis(ycb, quick ? 1 : 3, &ycb_result);
+    ycb_ms = searchMillis(ycb, 1, &ycb_result, quick ? 5.0 : 20.0);
     int parts = 0;
     for (const auto& o : ycb.objects)
       parts += static_cast<int>(o.model.primitives.size());
     out << std::setprecision(2) << "  YCB pile, " << ycb.objects.size() << " objects (" << parts
         << " convex parts), M=5 exhaustive (fast): " << ycb_ms << " ms, tested " << ycb_result.configurations_tested
         << ", simulated " << ycb_result.configurations_simulated << ", valid " << (ycb_result.valid ? "yes" : "no")
+        << ", finished " << (ycb_result.timed_out ? "no (budget)" : "yes")
         << ", clusters " << ycb_result.clusters << "\n";
   }
   else

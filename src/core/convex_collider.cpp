@@ -30,21 +30,23 @@ struct Placed
   std::vector<Eigen::Vector3d> v;
   std::vector<Eigen::Vector3d> n;
   std::vector<double> d;
-  Eigen::Vector3d centre;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
 
-  Placed(const ConvexHull& h, const Eigen::Isometry3d& pose) : hull(&h)
+  /** Places `h` at `pose`, reusing the buffers (no allocation once warm). */
+  void set(const ConvexHull& h, const Eigen::Isometry3d& pose)
   {
+    hull = &h;
     const Eigen::Matrix3d r = pose.linear();
     const Eigen::Vector3d t = pose.translation();
-    v.reserve(h.vertices.size());
-    for (const Eigen::Vector3d& p : h.vertices)
-      v.push_back(r * p + t);
-    n.reserve(h.normals.size());
-    d.reserve(h.normals.size());
+    v.resize(h.vertices.size());
+    for (std::size_t k = 0; k < h.vertices.size(); ++k)
+      v[k] = r * h.vertices[k] + t;
+    n.resize(h.normals.size());
+    d.resize(h.normals.size());
     for (std::size_t f = 0; f < h.normals.size(); ++f)
     {
-      n.push_back(r * h.normals[f]);
-      d.push_back(h.offsets[f] + n.back().dot(t));
+      n[f] = r * h.normals[f];
+      d[f] = h.offsets[f] + n[f].dot(t);
     }
     centre = r * h.centroid + t;
   }
@@ -376,8 +378,10 @@ int collideConvex(dGeomID o1, dGeomID o2, int flags, dContactGeom* contact, int 
 std::vector<HullContact> collideHulls(const ConvexHull& a, const Eigen::Isometry3d& pose_a, const ConvexHull& b,
                                       const Eigen::Isometry3d& pose_b, int max_contacts)
 {
-  const Placed pa(a, pose_a);
-  const Placed pb(b, pose_b);
+  thread_local Placed pa;
+  thread_local Placed pb;
+  pa.set(a, pose_a);
+  pb.set(b, pose_b);
   const FaceQuery face_a = queryFaces(pa, pb);
   if (face_a.separation > 0.0)
     return {};
