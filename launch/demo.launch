@@ -11,7 +11,7 @@
        doc="scene yaml (ground truth + the node's overlay parameters); overrides scene"/>
   <arg name="rviz" default="false" doc="true: start rviz with config/physics_mapper.rviz"/>
   <arg name="rviz_config"
-       default="$(eval find('physics_mapper') + '/config/' + ('physics_mapper_wide' if arg('scene') in ('table', 'ycb') else 'physics_mapper') + '.rviz')"
+       default="$(eval find('physics_mapper') + '/config/' + ('physics_mapper_wide' if arg('scene') == 'table' else 'physics_mapper') + '.rviz')"
        doc="rviz configuration; default: config/physics_mapper.rviz (physics_mapper_wide.rviz for the table)"/>
   <arg name="console" default="true" doc="true: print a summary of every search"/>
   <arg name="duration" default="0" doc="wall seconds before the console exits and the whole demo ends; 0: until Ctrl-C"/>

@@ -19,6 +19,12 @@ import yaml
 HERE = os.path.dirname(os.path.abspath(__file__))
 PACKAGE = os.path.dirname(HERE)
 TABLE_TOP = 0.40  # m, upper face of the table top
+# Display colours, roughly the objects' own.
+COLORS = {
+    "003_cracker_box": [0.85, 0.2, 0.15], "004_sugar_box": [0.95, 0.85, 0.4], "005_tomato_soup_can": [0.8, 0.1, 0.1],
+    "006_mustard_bottle": [0.95, 0.8, 0.1], "010_potted_meat_can": [0.3, 0.4, 0.8], "011_banana": [0.95, 0.9, 0.3],
+    "024_bowl": [0.75, 0.2, 0.2], "025_mug": [0.2, 0.5, 0.9],
+}
 TABLE = [
     {"type": "box", "dimensions": [0.8, 0.6, 0.04], "position": [0.0, 0.0, 0.38]},
     {"type": "box", "dimensions": [0.04, 0.04, 0.36], "position": [0.36, 0.26, 0.18]},
@@ -64,7 +70,7 @@ def main():
         entry = index[name]
         extents = entry["extents_m"]
         model = "ycb_" + short_name(name)
-        models[model] = {"mass": entry["mass_kg"], "friction": 0.6,
+        models[model] = {"mass": entry["mass_kg"], "friction": 0.6, "color": COLORS[name],
                          "primitives": [{"type": "mesh", "resource": "package://physics_mapper/data/ycb/%s.obj" % name}]}
         axis = int(np.argmin(extents))
         rpy = [0.0, 0.0, float(rng.uniform(-math.pi, math.pi))]

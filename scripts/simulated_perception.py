@@ -187,7 +187,8 @@ class SimulatedPerceptionNode(object):
                 for a, b in wireframe_segments(primitive, position, orientation):
                     lines.points.append(Point(*a))
                     lines.points.append(Point(*b))
-            array.markers.append(lines)
+            if lines.points:  # mesh models have no outline here (rviz rejects an empty LINE_LIST)
+                array.markers.append(lines)
             label = Marker(header=header, ns="ground_truth_labels", id=index, type=Marker.TEXT_VIEW_FACING,
                            action=Marker.ADD, text="%s (truth)" % obj.object_id)
             _, upper = model_bounds(model.get("primitives", []), obj.position, obj.orientation)

@@ -8,41 +8,49 @@ object_models:
   ycb_cracker_box:
     mass: 0.411
     friction: 0.6
+    color: [0.85, 0.2, 0.15]
     primitives:
     - {type: mesh, resource: 'package://physics_mapper/data/ycb/003_cracker_box.obj'}
   ycb_bowl:
     mass: 0.147
     friction: 0.6
+    color: [0.75, 0.2, 0.2]
     primitives:
     - {type: mesh, resource: 'package://physics_mapper/data/ycb/024_bowl.obj'}
   ycb_mustard_bottle:
     mass: 0.603
     friction: 0.6
+    color: [0.95, 0.8, 0.1]
     primitives:
     - {type: mesh, resource: 'package://physics_mapper/data/ycb/006_mustard_bottle.obj'}
   ycb_mug:
     mass: 0.118
     friction: 0.6
+    color: [0.2, 0.5, 0.9]
     primitives:
     - {type: mesh, resource: 'package://physics_mapper/data/ycb/025_mug.obj'}
   ycb_sugar_box:
     mass: 0.514
     friction: 0.6
+    color: [0.95, 0.85, 0.4]
     primitives:
     - {type: mesh, resource: 'package://physics_mapper/data/ycb/004_sugar_box.obj'}
   ycb_banana:
     mass: 0.066
     friction: 0.6
+    color: [0.95, 0.9, 0.3]
     primitives:
     - {type: mesh, resource: 'package://physics_mapper/data/ycb/011_banana.obj'}
   ycb_potted_meat_can:
     mass: 0.37
     friction: 0.6
+    color: [0.3, 0.4, 0.8]
     primitives:
     - {type: mesh, resource: 'package://physics_mapper/data/ycb/010_potted_meat_can.obj'}
   ycb_tomato_soup_can:
     mass: 0.349
     friction: 0.6
+    color: [0.8, 0.1, 0.1]
     primitives:
     - {type: mesh, resource: 'package://physics_mapper/data/ycb/005_tomato_soup_can.obj'}
 object_topics: [/perception/cracker_box, /perception/bowl, /perception/mustard_bottle, /perception/mug, /perception/sugar_box,
