@@ -93,33 +93,48 @@ struct EdgeQuery
   double separation = -std::numeric_limits<double>::infinity();
 };
 
-/** Whether arcs (a, b) and (c, d) of the Gauss map cross: then edges make a Minkowski face. */
-bool minkowskiFace(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                   const Eigen::Vector3d& d)
-{
-  const Eigen::Vector3d bxa = b.cross(a);
-  const Eigen::Vector3d dxc = d.cross(c);
-  const double cba = c.dot(bxa);
-  const double dba = d.dot(bxa);
-  const double adc = a.dot(dxc);
-  const double bdc = b.dot(dxc);
-  return cba * dba < 0.0 && adc * bdc < 0.0 && cba * bdc > 0.0;
-}
-
+/* An edge pair of A and B makes a face of the Minkowski difference A - B when the arcs of
+ * their Gauss maps, (a, b) for A's adjacent face normals and (c, d) for B's negated ones,
+ * cross: c.(b x a) and d.(b x a) of opposite signs, a.(d x c) and b.(d x c) too, and
+ * c.(b x a), b.(d x c) of the same sign (both arcs on one hemisphere). */
 EdgeQuery queryEdges(const Placed& a, const Placed& b)
 {
-  EdgeQuery best;
+  // Gauss-map arcs of B's edges, negated (the Minkowski difference A - B), computed once.
+  struct Arc
+  {
+    Eigen::Vector3d c;
+    Eigen::Vector3d d;
+    Eigen::Vector3d dxc;
+  };
+  thread_local std::vector<Arc> arcs;
   const std::vector<ConvexHull::Edge>& ea = a.hull->edges;
   const std::vector<ConvexHull::Edge>& eb = b.hull->edges;
+  arcs.resize(eb.size());
+  for (std::size_t j = 0; j < eb.size(); ++j)
+  {
+    arcs[j].c = -b.n[eb[j].left];
+    arcs[j].d = -b.n[eb[j].right];
+    arcs[j].dxc = arcs[j].d.cross(arcs[j].c);
+  }
+  EdgeQuery best;
   for (std::size_t i = 0; i < ea.size(); ++i)
   {
     const Eigen::Vector3d& pa = a.v[ea[i].a];
     const Eigen::Vector3d da = a.v[ea[i].b] - pa;
     const Eigen::Vector3d& u1 = a.n[ea[i].left];
     const Eigen::Vector3d& u2 = a.n[ea[i].right];
+    const Eigen::Vector3d bxa = u2.cross(u1);
     for (std::size_t j = 0; j < eb.size(); ++j)
     {
-      if (!minkowskiFace(u1, u2, -b.n[eb[j].left], -b.n[eb[j].right]))
+      // minkowskiFace(u1, u2, c, d) with the cross products hoisted out of the loop.
+      const Arc& arc = arcs[j];
+      const double cba = arc.c.dot(bxa);
+      const double dba = arc.d.dot(bxa);
+      if (!(cba * dba < 0.0))
+        continue;
+      const double adc = u1.dot(arc.dxc);
+      const double bdc = u2.dot(arc.dxc);
+      if (!(adc * bdc < 0.0 && cba * bdc > 0.0))
         continue;
       const Eigen::Vector3d& pb = b.v[eb[j].a];
       const Eigen::Vector3d db = b.v[eb[j].b] - pb;
