@@ -149,8 +149,8 @@ target_link_libraries(${PROJECT_NAME}_solve ${PROJECT_NAME}_core ${PROJECT_NAME}
 install(TARGETS ${PROJECT_NAME}_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmark (issue 6): paper vs fast strategies side by side; core only.
-add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/physics_mapper_benchmark.cpp
-  src/benchmark/mesh_benchmark.cpp)
+add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/mesh_benchmark.cpp
+  src/benchmark/physics_mapper_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh nlohmann_json::nlohmann_json)
 target_compile_definitions(${PROJECT_NAME}_benchmark PRIVATE PHYSICS_MAPPER_YCB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/ycb")
