@@ -19,6 +19,7 @@ find_package(catkin REQUIRED COMPONENTS
   nodelet
   pluginlib
   roscpp
+  roslib
   sensor_msgs
   shape_msgs
   std_msgs
@@ -57,9 +58,9 @@ generate_dynamic_reconfigure_options(cfg/PhysicsMapper.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros ${PROJECT_NAME}_nodelet
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh ${PROJECT_NAME}_ros ${PROJECT_NAME}_nodelet
   CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime nodelet pluginlib roscpp
-                 sensor_msgs shape_msgs std_msgs tf2 tf2_eigen tf2_msgs tf2_ros visualization_msgs
+                 roslib sensor_msgs shape_msgs std_msgs tf2 tf2_eigen tf2_msgs tf2_ros visualization_msgs
   DEPENDS EIGEN3 ODE
 )
 
@@ -104,6 +105,8 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/collision_cache.cpp
   src/core/configuration_queue.cpp
   src/core/configuration_search.cpp
+  src/core/convex_collider.cpp
+  src/core/convex_hull.cpp
   src/core/deadline.cpp
   src/core/depth_camera.cpp
   src/core/depth_fit.cpp
@@ -138,6 +141,22 @@ target_include_directories(${PROJECT_NAME}_core PUBLIC
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${ODE_LIBRARIES})
 target_link_libraries(${PROJECT_NAME}_core PRIVATE embree)
+# Convex hulls of mesh parts: Debian's libqhull-dev (reentrant C library).
+find_path(QHULL_INCLUDE_DIR libqhull_r/qhull_ra.h)
+find_library(QHULL_R_LIBRARY qhull_r)
+if(NOT QHULL_INCLUDE_DIR OR NOT QHULL_R_LIBRARY)
+  message(FATAL_ERROR "qhull not found: install libqhull-dev")
+endif()
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${QHULL_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME}_core PRIVATE ${QHULL_R_LIBRARY})
+
+# Mesh files to convex parts: assimp (Debian's libassimp-dev), ROS-free like the core.
+find_package(assimp REQUIRED)
+add_library(${PROJECT_NAME}_mesh SHARED src/mesh/mesh_loader.cpp)
+target_include_directories(${PROJECT_NAME}_mesh BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+#catkin_lint: ignore_once external_interface_path
+target_include_directories(${PROJECT_NAME}_mesh SYSTEM PRIVATE ${ASSIMP_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_mesh PUBLIC ${PROJECT_NAME}_core PRIVATE ${ASSIMP_LIBRARIES})
 
 # Example: the report's 3-cube scenes from the command line, with a Fig. 4-style tree.
 add_executable(${PROJECT_NAME}_tree src/tools/physics_mapper_tree.cpp)
@@ -149,13 +168,15 @@ target_link_libraries(${PROJECT_NAME}_tree ${PROJECT_NAME}_core)
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(${PROJECT_NAME}_solve src/tools/physics_mapper_solve.cpp src/tools/scene_json.cpp)
 target_include_directories(${PROJECT_NAME}_solve BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_link_libraries(${PROJECT_NAME}_solve ${PROJECT_NAME}_core nlohmann_json::nlohmann_json)
+target_link_libraries(${PROJECT_NAME}_solve ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh nlohmann_json::nlohmann_json)
 install(TARGETS ${PROJECT_NAME}_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmark: paper vs fast strategies side by side; core only.
-add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/physics_mapper_benchmark.cpp)
+add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/mesh_benchmark.cpp
+  src/benchmark/physics_mapper_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core)
+target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh nlohmann_json::nlohmann_json)
+target_compile_definitions(${PROJECT_NAME}_benchmark PRIVATE PHYSICS_MAPPER_YCB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/ycb")
 # Benchmark of the depth term (visual validation): layer rendering, scoring, search with depth.
 add_executable(${PROJECT_NAME}_depth_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/depth_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_depth_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
@@ -174,6 +195,7 @@ add_library(${PROJECT_NAME}_ros SHARED
   src/ros/input_transform_listener.cpp
   src/ros/mapper_node.cpp
   src/ros/marker_builder.cpp
+  src/ros/mesh_conversions.cpp
   src/ros/parameters.cpp
   src/ros/rate_limiter.cpp
   src/ros/scene_assembler.cpp
@@ -185,7 +207,7 @@ add_library(${PROJECT_NAME}_ros SHARED
 target_include_directories(${PROJECT_NAME}_ros PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 add_executable(${PROJECT_NAME}_node src/physics_mapper_node.cpp)
@@ -209,13 +231,14 @@ catkin_install_python(PROGRAMS scripts/demo_console.py scripts/simulated_percept
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/record_demo_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_tree
+install(TARGETS ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh ${PROJECT_NAME}_tree
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-# The demo bag, replay.launch's default (data/pyramid_hypotheses.bag).
+# The demo bag (replay.launch's default, data/pyramid_hypotheses.bag) and the YCB meshes of the
+# ycb scene (package://physics_mapper/data/ycb/...).
 install(DIRECTORY data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
@@ -230,6 +253,14 @@ if(CATKIN_ENABLE_TESTING)
       PHYSICS_MAPPER_CORE_LIBRARY="$<TARGET_FILE:${PROJECT_NAME}_core>")
     target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
   endif()
+  # Mesh loading: formats, parts and bad inputs (files written by the test; no roscore).
+  catkin_add_gtest(${PROJECT_NAME}_mesh_test test/mesh/mesh_loader_test.cpp)
+  if(TARGET ${PROJECT_NAME}_mesh_test)
+    target_include_directories(${PROJECT_NAME}_mesh_test BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+    target_compile_definitions(${PROJECT_NAME}_mesh_test PRIVATE
+      PHYSICS_MAPPER_MESH_LIBRARY="$<TARGET_FILE:${PROJECT_NAME}_mesh>")
+    target_link_libraries(${PROJECT_NAME}_mesh_test ${PROJECT_NAME}_mesh)
+  endif()
   # ROS layer: conversion gtests (no roscore), a parameter-server gtest and node rostests that
   # use only the node's topics, service and tf.
   find_package(rostest REQUIRED)
@@ -239,6 +270,8 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET ${PROJECT_NAME}_ros_test)
     target_include_directories(${PROJECT_NAME}_ros_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(${PROJECT_NAME}_ros_test ${PROJECT_NAME}_ros)
+    target_compile_definitions(${PROJECT_NAME}_ros_test PRIVATE
+      PHYSICS_MAPPER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
   endif()
   add_rostest_gtest(${PROJECT_NAME}_parameters_rostest test/ros/parameters_loading.test
     test/ros/parameters_loading_rostest.cpp)
@@ -270,7 +303,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python_unittest demo_perception rosunit-demo_perception.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_perception_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_perception.xml")
   add_rostest(test/demo/simulated_perception.test)
-  foreach(scene stack pyramid peg_in_hole sphere_groove table)
+  foreach(scene stack pyramid peg_in_hole sphere_groove table ycb)
     add_rostest(test/demo/demo_scene.test ARGS scene:=${scene} DEPENDENCIES ${PROJECT_NAME}_node)
   endforeach()
   add_rostest(test/demo/replay_bag.test DEPENDENCIES ${PROJECT_NAME}_node)

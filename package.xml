@@ -27,7 +27,10 @@
   <!-- Open Dynamics Engine; rosdep resolves opende to libode-dev on Debian and Ubuntu. -->
   <depend>opende</depend>
   <depend>libembree-dev</depend>
+  <depend>libqhull</depend>
+  <depend>assimp</depend>
   <depend>roscpp</depend>
+  <depend>roslib</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>

@@ -6,7 +6,7 @@
      With rviz:
        roslaunch physics_mapper demo.launch scene:=pyramid rviz:=true -->
 <launch>
-  <arg name="scene" default="pyramid" doc="config/scenes/NAME.yaml: stack, pyramid, peg_in_hole, sphere_groove, table"/>
+  <arg name="scene" default="pyramid" doc="config/scenes/NAME.yaml: stack, pyramid, peg_in_hole, sphere_groove, table, ycb"/>
   <arg name="scene_file" default="$(find physics_mapper)/config/scenes/$(arg scene).yaml"
        doc="scene yaml (ground truth + the node's overlay parameters); overrides scene"/>
   <arg name="rviz" default="false" doc="true: start rviz with config/physics_mapper.rviz"/>

@@ -43,6 +43,7 @@ packages=(
   nlohmann-json3-dev graphviz
   libnodeletlib-dev libnodeletlib-tools pluginlib-dev
   libembree-dev libsensor-msgs-dev python3-sensor-msgs
+  libqhull-dev libassimp-dev
 )
 
 missing=()

@@ -25,6 +25,7 @@
 #include <ode/ode.h>
 
 #include "benchmark_scenes.h"
+#include "mesh_benchmark.h"
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/physics_validator.h"
 
@@ -481,6 +482,9 @@ int main(int argc, char** argv)
     std::ofstream out(peer_path);
     out << "{\"scenes\": [\n" << peer.str() << "\n]}\n";
   }
+  std::ostringstream mesh_json;
+  benchmark::meshRows(quick, std::cout, &mesh_json);
+
   if (!json_path.empty())
   {
     std::ofstream out(json_path);
@@ -489,7 +493,8 @@ int main(int argc, char** argv)
         << ", \"report_agree\": " << report.agree << ", \"early_steps\": " << random.early_steps / random.total
         << ", \"full_steps\": " << random.full_steps / random.total
         << ", \"early_per_sec\": " << 1000.0 * random.total / random.early_ms
-        << ", \"full_per_sec\": " << 1000.0 * random.total / random.full_ms << "}\n}\n";
+        << ", \"full_per_sec\": " << 1000.0 * random.total / random.full_ms << "},\n\"meshes\": " << mesh_json.str()
+        << "\n}\n";
   }
   // Non-zero on any disagreement: with `paper`, with the full-settle search, or of an early
   // verdict with the full settle on the corpora.
