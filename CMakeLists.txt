@@ -101,9 +101,14 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/ode_log.cpp
   src/core/ode_world.cpp
   src/core/physics_parameters.cpp
+  src/core/physics_posterior.cpp
   src/core/physics_validator.cpp
   src/core/pose.cpp
+  src/core/pose_distribution.cpp
+  src/core/pose_refiner.cpp
+  src/core/post_search.cpp
   src/core/primitive.cpp
+  src/core/refine_parameters.cpp
   src/core/scaled_probability.cpp
   src/core/scene.cpp
   src/core/search_parameters.cpp

@@ -11,6 +11,7 @@
 #include "physics_mapper/core/input_check.h"
 #include "physics_mapper/core/input_error.h"
 #include "physics_mapper/core/interaction_graph.h"
+#include "physics_mapper/core/post_search.h"
 
 namespace physics_mapper
 {
@@ -71,7 +72,9 @@ SearchResult ConfigurationSearch::run()
     limits.threshold = threshold;
     limits.time_budget_sec = search_.time_budget_sec;
     limits.max_configurations = search_.max_configurations;
-    return ClusterSearch(scene_, physics_, search_).run(limits);
+    SearchResult single = ClusterSearch(scene_, physics_, search_).run(limits);
+    complete(start, &single);
+    return single;
   }
 
   // Exact decomposition (docs/performance.md): objects of different clusters can never touch
@@ -169,8 +172,16 @@ SearchResult ConfigurationSearch::run()
   }
   result.fallback = !result.valid;
   result.probability = probability.value();
-  result.elapsed_sec = std::chrono::duration<double>(Clock::now() - start).count();
+  complete(start, &result);
   return result;
+}
+
+void ConfigurationSearch::complete(std::chrono::steady_clock::time_point start, SearchResult* result) const
+{
+  // Posterior and refinement (PostSearch) in what the search left of the budget.
+  const double spent = std::chrono::duration<double>(Clock::now() - start).count();
+  PostSearch::complete(scene_, physics_, search_, search_.time_budget_sec - spent, result);
+  result->elapsed_sec = std::chrono::duration<double>(Clock::now() - start).count();
 }
 
 }  // namespace core

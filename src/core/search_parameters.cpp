@@ -14,6 +14,8 @@ std::string SearchParameters::validate() const
     out << "probability_threshold is " << probability_threshold << ", must be finite and >= 0";
   else if (!std::isfinite(time_budget_sec) || time_budget_sec <= 0.0 || time_budget_sec > 3600.0)
     out << "time_budget_sec is " << time_budget_sec << ", must be in (0, 3600] s";
+  else
+    out << refine.validate();
   return out.str();
 }
 

@@ -260,6 +260,24 @@ core::PhysicsParameters physics(const json& object, const std::string& where)
   return out;
 }
 
+/** The refinement's settings: "refine" (bool) and "refine_*" keys beside the search's. */
+void refineFromJson(const json& object, const std::string& where, core::RefineParameters* out)
+{
+  out->enabled = boolOr(object, "refine", out->enabled, where);
+  if (object.contains("refine_target") && (!object.at("refine_target").is_string() ||
+                                           !core::parseRefineTarget(object.at("refine_target"), &out->target)))
+    fail(where + ".refine_target", "must be prior or posterior");
+  const double iterations =
+      numberOr(object, "refine_max_iterations", static_cast<double>(out->max_iterations), where);
+  if (!(iterations >= 0.0 && iterations <= 100000.0) || std::floor(iterations) != iterations)
+    fail(where + ".refine_max_iterations", "must be an integer in [0, 100000]");
+  out->max_iterations = static_cast<std::size_t>(iterations);
+  out->time_limit_sec = numberOr(object, "refine_time_limit_sec", out->time_limit_sec, where);
+  out->step_fraction = numberOr(object, "refine_step_fraction", out->step_fraction, where);
+  out->max_step_m = numberOr(object, "refine_max_step_m", out->max_step_m, where);
+  out->settle_time_sec = numberOr(object, "refine_settle_time_sec", out->settle_time_sec, where);
+}
+
 core::SearchParameters search(const json& object, const std::string& where)
 {
   core::SearchParameters out;
@@ -276,6 +294,7 @@ core::SearchParameters search(const json& object, const std::string& where)
       (!object.at("strategy").is_string() || !core::parseStrategy(object.at("strategy"), &out.strategy)))
     fail(where + ".strategy", "must be fast or paper");
   out.normalise_probabilities = boolOr(object, "normalise_probabilities", out.normalise_probabilities, where);
+  refineFromJson(object, where, &out.refine);
   const std::string problem = out.validate();
   if (!problem.empty())
     fail(where, problem);
@@ -356,7 +375,17 @@ json resultToJson(const std::string& id, const core::SearchResult& r, bool trace
            {"elapsed_sec", r.elapsed_sec},
            {"timed_out", r.timed_out},
            {"node_limit_reached", r.node_limit_reached},
-           {"unexplored_probability", r.unexplored_probability}};
+           {"unexplored_probability", r.unexplored_probability},
+           {"posterior_probabilities", r.posterior_probabilities},
+           {"posterior_means", posesToJson(r.posterior_means)},
+           {"valid_probability_mass", r.valid_probability_mass},
+           {"tested_probability_mass", r.tested_probability_mass},
+           {"total_probability_mass", r.total_probability_mass},
+           {"refined_poses", posesToJson(r.refined_poses)},
+           {"refined_valid", r.refined_valid},
+           {"refine_outcome", r.refine_outcome},
+           {"refine_iterations", r.refine_iterations},
+           {"refine_elapsed_sec", r.refine_elapsed_sec}};
   if (trace)
   {
     json nodes = json::array();

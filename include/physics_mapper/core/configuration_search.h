@@ -4,6 +4,7 @@
  */
 #pragma once
 
+#include <chrono>
 #include <vector>
 
 #include "physics_mapper/core/physics_parameters.h"
@@ -30,6 +31,9 @@ public:
   SearchResult run();
 
 private:
+  /** @brief Posterior and refined poses (PostSearch), then the total elapsed time. */
+  void complete(std::chrono::steady_clock::time_point start, SearchResult* result) const;
+
   Scene scene_;
   PhysicsParameters physics_;
   SearchParameters search_;

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <string>
 
+#include "physics_mapper/core/refine_parameters.h"
+
 namespace physics_mapper
 {
 namespace core
@@ -45,6 +47,8 @@ struct SearchParameters
   bool memoise_stability = true;
   /** Divide each object's probabilities by their sum before the search (off: as given). */
   bool normalise_probabilities = false;
+  /** The refinement after the search (PoseRefiner); its time comes out of time_budget_sec. */
+  RefineParameters refine;
 
   /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
   std::string validate() const;

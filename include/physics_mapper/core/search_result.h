@@ -68,6 +68,23 @@ struct SearchResult
   bool node_limit_reached = false;
   /** Sum of p(C) over configurations still in the queue when the search stopped. */
   double unexplored_probability = 0.0;
+
+  // After the search (PostSearch): the physics posterior and the refined poses.
+  /** Per object, indexed like its hypotheses as given: p(h | valid) (PhysicsPosterior); empty
+   *  when no valid configuration of the object's cluster was tested. */
+  std::vector<std::vector<double>> posterior_probabilities;
+  /** Per object, the posterior-weighted mean pose (the prior-weighted one where the posterior
+   *  is empty). */
+  std::vector<Pose> posterior_means;
+  double valid_probability_mass = 0.0;   ///< sum of p(C) over the valid configurations tested
+  double tested_probability_mass = 0.0;  ///< sum of p(C) over every configuration tested
+  double total_probability_mass = 0.0;   ///< sum of p(C) over all configurations
+  /** Refined pose per object (PoseRefiner); empty when refinement is off or had no time. */
+  std::vector<Pose> refined_poses;
+  bool refined_valid = false;  ///< the refined poses pass both tests (same validator)
+  std::string refine_outcome;  ///< PoseRefiner::Report::outcome, or why it did not run
+  std::size_t refine_iterations = 0;
+  double refine_elapsed_sec = 0.0;  ///< wall time of the refinement (part of elapsed_sec)
 };
 
 }  // namespace core

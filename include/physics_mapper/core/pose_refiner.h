@@ -1,0 +1,102 @@
+/**
+ * @file pose_refiner.h
+ * @brief Moves the selected poses off the hypothesis grid: as close to each object's hypothesis
+ * distribution as the two tests of Sec. III-B allow, with ODE itself doing the projection.
+ */
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "physics_mapper/core/physics_parameters.h"
+#include "physics_mapper/core/pose.h"
+#include "physics_mapper/core/pose_distribution.h"
+#include "physics_mapper/core/refine_parameters.h"
+#include "physics_mapper/core/scene.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+class OdeWorld;
+
+/**
+ * @brief Refinement by pull and settle (docs/design.md, "Refined poses").
+ *
+ * Minimises sum_i d_i(x_i)^2, the Mahalanobis distance of object i's horizontal position and
+ * yaw to its target distribution (weighted mean, weighted covariance plus a regularisation),
+ * subject to volume separation and rest under gravity. Gravity and the supports decide height
+ * and tilt; the distribution pulls the horizontal position and the yaw:
+ *   1. objects of the start configuration that collide with nothing and move at most 1 mm in the
+ *      full settle are anchored: they keep their pose exactly;
+ *   2. the others come to rest from the start (ODE resolves overlaps and drops hovering objects);
+ *   3. each iteration moves every free object a fraction of its metric-weighted offset to the
+ *      target (x, y and yaw), then a short settle lets contacts and gravity project the
+ *      configuration back (pushing, supporting, toppling);
+ *   4. a final settle to rest, then the validator's own two tests decide `valid`.
+ * Among the valid candidates (the refined configuration, the start when valid, the rest of the
+ * start) the one of least total distance is returned.
+ */
+class PoseRefiner
+{
+ public:
+  /** @brief What a refinement returns. */
+  struct Report
+  {
+    std::vector<Pose> poses;     ///< refined pose per object
+    bool valid = false;          ///< `poses` pass both tests (PhysicsValidator, full settle)
+    std::vector<bool> anchored;  ///< kept exactly at its start pose
+    std::size_t iterations = 0;
+    double objective_start = 0.0;  ///< sum of squared Mahalanobis distances of the start
+    double objective = 0.0;        ///< the same for `poses`
+    double elapsed_sec = 0.0;
+    bool time_limit_reached = false;
+    /** "refined", "start kept (already at rest)", "start kept (closer)", "rest of start",
+     *  "not valid" */
+    std::string outcome;
+  };
+
+  /** Objects moving at most this much (m, jitter length) in the full settle of a
+   *  collision-free start are at a valid rest pose and are never moved. */
+  static constexpr double kAnchorTolerance = 0.001;
+
+  /** @param scene a sanitised scene (its hypotheses are not used, only models and statics) */
+  PoseRefiner(const Scene& scene, const PhysicsParameters& physics, const RefineParameters& parameters);
+  ~PoseRefiner();
+  PoseRefiner(const PoseRefiner&) = delete;
+  PoseRefiner& operator=(const PoseRefiner&) = delete;
+
+  /**
+   * @param start one pose per object (the selection's hypothesised poses)
+   * @param targets one distribution per object
+   * @param time_limit_sec wall time available (the iterations stop there; one final settle and
+   *   the verification may follow, each bounded by the scene's settle times)
+   */
+  Report refine(const std::vector<Pose>& start, const std::vector<PoseDistribution>& targets, double time_limit_sec);
+
+  /** @brief sum_i of the squared Mahalanobis distance of `poses` to `targets` in horizontal
+   *  position and yaw (the coordinates the prior decides; height and tilt at rest are the
+   *  support's), covariances regularised as in the parameters. */
+  double objective(const std::vector<Pose>& poses, const std::vector<PoseDistribution>& targets) const;
+
+  /** @brief The two tests of Sec. III-B on arbitrary poses, by PhysicsValidator. */
+  bool passesBothTests(const std::vector<Pose>& poses, std::vector<double>* jitter = nullptr,
+                       std::vector<bool>* colliding = nullptr) const;
+
+ private:
+  /** @brief objective(), plus the height's squared Mahalanobis distance when `with_height`. */
+  double objective(const std::vector<Pose>& poses, const std::vector<PoseDistribution>& targets,
+                   bool with_height) const;
+  /** @brief `poses` with deep overlaps removed by the shortest axis shift, lowest object first. */
+  std::vector<Pose> separate(const std::vector<Pose>& poses);
+
+  Scene scene_;
+  PhysicsParameters physics_;
+  RefineParameters parameters_;
+  std::unique_ptr<OdeWorld> world_;
+  std::vector<double> radius_;
+};
+
+}  // namespace core
+}  // namespace physics_mapper

@@ -1,0 +1,55 @@
+/**
+ * @file refine_parameters.h
+ * @brief Settings of the pose refinement that follows the search (PoseRefiner).
+ */
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+namespace physics_mapper
+{
+namespace core
+{
+/** @brief Which weights define each object's target distribution. */
+enum class RefineTarget
+{
+  kPrior,     ///< the hypotheses' own probabilities (the perception's belief)
+  kPosterior  ///< the physics posterior where defined, else the prior
+};
+
+/** @brief Settings of PoseRefiner; defaults and their measurements in docs/design.md. */
+struct RefineParameters
+{
+  /** Refine the selection (or the fallback) after the search. */
+  bool enabled = true;
+  RefineTarget target = RefineTarget::kPrior;
+  /** At most this many pull-and-settle iterations. */
+  std::size_t max_iterations = 40;
+  /** At most this much wall time (s) for the refinement; it never starts past the search's
+   *  time_budget_sec, and the time left of the budget bounds it too. */
+  double time_limit_sec = 0.5;
+  /** Fraction of the remaining offset to the target taken per iteration, in (0, 1]. */
+  double step_fraction = 0.5;
+  /** Largest horizontal move of one object per iteration (m). */
+  double max_step_m = 0.01;
+  /** Simulated time under gravity and contact after each pull (s). */
+  double settle_time_sec = 0.04;
+  /** Added to the hypotheses' position variance (m, as a standard deviation): keeps the
+   *  Mahalanobis metric finite for a single hypothesis or collinear ones. */
+  double position_regularisation_m = 0.005;
+  /** Added to the rotation variance (rad, as a standard deviation). */
+  double rotation_regularisation_rad = 0.02;
+  /** Stop when no object's pull exceeds this (m). */
+  double convergence_m = 2e-4;
+
+  /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
+  std::string validate() const;
+};
+
+std::string toString(RefineTarget target);
+/** @brief Parses "prior" / "posterior"; false if unknown. */
+bool parseRefineTarget(const std::string& text, RefineTarget* target);
+
+}  // namespace core
+}  // namespace physics_mapper

@@ -1,0 +1,458 @@
+#include "physics_mapper/core/pose_refiner.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "physics_mapper/core/input_check.h"
+#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/core/ode_world.h"
+#include "physics_mapper/core/physics_validator.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+/** The rest criterion of PhysicsValidator::settleToRest: at most 1 mm per 0.1 s. */
+constexpr double kRestWindowSec = 0.1;
+constexpr double kRestTolerance = 0.001;
+/** Smallest weight of the metric-weighted pull relative to the most certain direction. */
+constexpr double kMinPullWeight = 0.1;
+
+/** The scene with one hypothesis per object, at `poses`. */
+Scene sceneAt(const Scene& scene, const std::vector<Pose>& poses)
+{
+  Scene out;
+  out.static_world = scene.static_world;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+  {
+    SceneObject o;
+    o.id = scene.objects[i].id;
+    o.model = scene.objects[i].model;
+    o.hypotheses.emplace_back(poses[i], 1.0);
+    out.objects.push_back(o);
+  }
+  return out;
+}
+
+/** Rotation angle about world z taking `from` towards `to` (the twist of to * from^-1). */
+double yawOffset(const Eigen::Quaterniond& from, const Eigen::Quaterniond& to)
+{
+  const Eigen::Quaterniond r = to * from.conjugate();
+  if (std::hypot(r.w(), r.z()) < 1e-9)
+    return 0.0;
+  double angle = 2.0 * std::atan2(r.z(), r.w());
+  if (angle > M_PI)
+    angle -= 2.0 * M_PI;
+  if (angle < -M_PI)
+    angle += 2.0 * M_PI;
+  return angle;
+}
+
+/** A pulled object whose height drops, or whose farthest point tips, by more than this in one
+ *  short settle (m) is leaving its support. */
+constexpr double kSlipDrop = 0.001;
+/** How many iterations back the pull returns to when an object slips. */
+constexpr std::size_t kSlipHistory = 5;
+
+/** Depth at which a lowered object counts as resting on what is below it (m): about how far a
+ *  resting box sinks into its support in ODE. */
+constexpr double kTouchingDepth = 0.0005;
+
+/** Overlap below which a start is left to ODE's own contact correction (m). */
+constexpr double kSeparatedDepth = 0.001;
+
+bool finitePose(const Pose& p)
+{
+  return p.position.allFinite() && p.orientation.coeffs().allFinite() && p.orientation.norm() > 0.5;
+}
+}  // namespace
+
+PoseRefiner::PoseRefiner(const Scene& scene, const PhysicsParameters& physics, const RefineParameters& parameters)
+    : scene_(scene), physics_(physics), parameters_(parameters)
+{
+  std::string problem = parameters_.validate();
+  if (!problem.empty())
+    throw InputError("", -1, "refine parameters", problem);
+  problem = physics_.validate();
+  if (!problem.empty())
+    throw InputError("", -1, "physics parameters", problem);
+  for (const SceneObject& o : scene_.objects)
+    radius_.push_back(o.model.boundingRadius());
+  world_.reset(new OdeWorld(scene_, physics_));
+}
+
+PoseRefiner::~PoseRefiner() = default;
+
+double PoseRefiner::objective(const std::vector<Pose>& poses, const std::vector<PoseDistribution>& targets) const
+{
+  return objective(poses, targets, false);
+}
+
+double PoseRefiner::objective(const std::vector<Pose>& poses, const std::vector<PoseDistribution>& targets,
+                              bool with_height) const
+{
+  // The coordinates the prior decides: horizontal position and yaw (about world z). Height and
+  // tilt of an object at rest are its support's (the stability test), so they are not compared.
+  const double rp = parameters_.position_regularisation_m * parameters_.position_regularisation_m;
+  const double rr = parameters_.rotation_regularisation_rad * parameters_.rotation_regularisation_rad;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < poses.size() && i < targets.size(); ++i)
+  {
+    const Eigen::Matrix2d sp = targets[i].position_covariance.topLeftCorner<2, 2>() + rp * Eigen::Matrix2d::Identity();
+    const Eigen::Matrix3d world = targets[i].mean.orientation.toRotationMatrix();
+    const double yaw_variance = (world * targets[i].rotation_covariance * world.transpose())(2, 2) + rr;
+    const Eigen::Vector2d dp = (poses[i].position - targets[i].mean.position).head<2>();
+    const double dyaw = yawOffset(targets[i].mean.orientation, poses[i].orientation);
+    const double dz = poses[i].position.z() - targets[i].mean.position.z();
+    const double z_variance = targets[i].position_covariance(2, 2) + rp;
+    sum += dp.dot(sp.ldlt().solve(dp)) + dyaw * dyaw / yaw_variance + (with_height ? dz * dz / z_variance : 0.0);
+  }
+  return sum;
+}
+
+bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<double>* jitter,
+                                  std::vector<bool>* colliding) const
+{
+  // The same validator, the same two tests as the search (Sec. III-B), full settle.
+  PhysicsValidator validator(sceneAt(scene_, poses), physics_);
+  const std::vector<int> configuration(poses.size(), 0);
+  const CollisionReport separation = validator.checkVolumeSeparation(configuration, false);
+  if (colliding)
+  {
+    colliding->assign(poses.size(), false);
+    for (const PairDepth& p : separation.colliding)
+    {
+      (*colliding)[p.first] = true;
+      if (p.second >= 0)
+        (*colliding)[p.second] = true;
+    }
+  }
+  if (!separation.separated && !jitter)
+    return false;
+  const StabilityReport stability = validator.checkStability(configuration);
+  if (jitter)
+    *jitter = stability.peak_jitter;
+  return separation.separated && stability.stable;
+}
+
+std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses)
+{
+  // Objects are placed from the lowest up; each one that overlaps the static world or an
+  // object placed before it by more than kSeparatedDepth is moved by the shortest shift along
+  // +-x, +-y or +z that clears them (never down: gravity will bring it there). Two cubes side by
+  // side are moved apart, a cube sunk into its support is lifted, and deep overlaps are not
+  // left to the contact solver, which may eject an object sideways.
+  const int n = static_cast<int>(poses.size());
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i)
+    order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&poses](int a, int b) { return poses[a].position.z() < poses[b].position.z(); });
+  std::vector<Pose> out = poses;
+  std::vector<int> placed;
+  const std::vector<Eigen::Vector3d> directions = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
+                                                   -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                                   -Eigen::Vector3d::UnitY()};
+  // The shortest shift along one of `candidates` after which `depth` is at most
+  // kSeparatedDepth: grown until clear, then bisected to within 0.1 mm.
+  const auto shortestShift =
+      [&](int i, const std::function<double(const Pose&)>& depth, const std::vector<Eigen::Vector3d>& candidates)
+  {
+    const double d0 = depth(out[i]);
+    Eigen::Vector3d best_shift = Eigen::Vector3d::Zero();
+    if (d0 <= kSeparatedDepth)
+      return best_shift;
+    const double reach = 4.0 * std::max(radius_[i], 1e-3);
+    double best = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& u : candidates)
+    {
+      double lo = 0.0;
+      double hi = d0;
+      while (hi <= reach && hi < best && depth(Pose(out[i].position + hi * u, out[i].orientation)) > kSeparatedDepth)
+      {
+        lo = hi;
+        hi *= 2.0;
+      }
+      if (hi > reach || hi >= best)
+        continue;
+      while (hi - lo > 1e-4)
+      {
+        const double mid = 0.5 * (lo + hi);
+        (depth(Pose(out[i].position + mid * u, out[i].orientation)) > kSeparatedDepth ? lo : hi) = mid;
+      }
+      best = hi;
+      best_shift = hi * u;
+    }
+    return best_shift;
+  };
+  for (int i : order)
+  {
+    // First out of the static world, upwards; then clear of the objects below, along the
+    // shortest axis (a horizontal shift keeps a flat support clear).
+    const auto static_depth = [&](const Pose& p)
+    {
+      world_->placeObject(i, p);
+      return world_->staticDepth(i, nullptr);
+    };
+    const auto depth = [&](const Pose& p)
+    {
+      double d = static_depth(p);
+      for (int j : placed)
+        d = std::max(d, world_->objectDepth(i, j));
+      return d;
+    };
+    out[i].position += shortestShift(i, static_depth, {Eigen::Vector3d::UnitZ()});
+    out[i].position += shortestShift(i, depth, directions);
+    // Then down onto whatever is below (the objects placed before it are already there), so
+    // that nothing falls from a height onto supports that are falling too.
+    const double resting_depth = depth(out[i]);
+    if (resting_depth <= kSeparatedDepth)
+    {
+      // A side contact already there does not stop the descent: only a deeper one does.
+      const double reach = 4.0 * std::max(radius_[i], 1e-3);
+      const double stop = std::max(kTouchingDepth, resting_depth + kTouchingDepth);
+      const auto touching = [&](double h)
+      { return depth(Pose(out[i].position - h * Eigen::Vector3d::UnitZ(), out[i].orientation)) > stop; };
+      double lo = 0.0;
+      double hi = 1e-3;
+      while (hi <= reach && !touching(hi))
+      {
+        lo = hi;
+        hi *= 2.0;
+      }
+      if (hi <= reach)
+      {
+        while (hi - lo > 1e-4)
+        {
+          const double mid = 0.5 * (lo + hi);
+          (touching(mid) ? hi : lo) = mid;
+        }
+        out[i].position.z() -= lo;
+      }
+    }
+    world_->placeObject(i, out[i]);
+    placed.push_back(i);
+  }
+  return out;
+}
+
+PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const std::vector<PoseDistribution>& targets,
+                                        double time_limit_sec)
+{
+  const Clock::time_point began = Clock::now();
+  const auto elapsed = [&began] { return std::chrono::duration<double>(Clock::now() - began).count(); };
+  const int n = static_cast<int>(scene_.objects.size());
+  if (static_cast<int>(start.size()) != n || static_cast<int>(targets.size()) != n)
+    throw InputError("", -1, "refine", "needs one start pose and one target per object");
+  for (int i = 0; i < n; ++i)
+    if (!finitePose(start[i]) || !finitePose(targets[i].mean) || !targets[i].position_covariance.allFinite() ||
+        !targets[i].rotation_covariance.allFinite())
+      throw InputError(scene_.objects[i].id, -1, "refine", "start pose or target is not finite");
+
+  Report report;
+  report.objective_start = objective(start, targets);
+
+  // 1. Which objects already rest where they are: they are never moved.
+  std::vector<double> start_jitter;
+  std::vector<bool> start_colliding;
+  const bool start_valid = passesBothTests(start, &start_jitter, &start_colliding);
+  const double settle_steps = std::ceil(physics_.settle_time_sec / physics_.time_step_sec);
+  double sec_per_step = elapsed() / std::max(1.0, settle_steps);
+  report.anchored.assign(n, false);
+  bool all_anchored = true;
+  for (int i = 0; i < n; ++i)
+  {
+    report.anchored[i] = !start_colliding[i] && start_jitter[i] <= kAnchorTolerance;
+    all_anchored = all_anchored && report.anchored[i];
+  }
+  const auto finish = [&](const std::vector<Pose>& poses, bool valid, const std::string& outcome)
+  {
+    report.poses = poses;
+    report.valid = valid;
+    report.outcome = outcome;
+    report.objective = objective(poses, targets);
+    report.elapsed_sec = elapsed();
+    return report;
+  };
+  if (start_valid && all_anchored)
+    return finish(start, true, "start kept (already at rest)");
+
+  const auto anchor = [&](std::vector<Pose>* poses)
+  {
+    for (int i = 0; i < n; ++i)
+      if (report.anchored[i])
+        (*poses)[i] = start[i];
+  };
+  const double dt = physics_.time_step_sec;
+  const int window = std::max(1, static_cast<int>(std::lround(kRestWindowSec / dt)));
+  // Settle to rest, with as many steps as the time left allows (at least one window).
+  const auto rest = [&](const std::vector<Pose>& from, std::vector<Pose>* to)
+  {
+    int steps = static_cast<int>(std::ceil(physics_.rest_time_sec / dt - 1e-9));
+    const double left = time_limit_sec - elapsed();
+    if (sec_per_step > 0.0)
+      steps = std::min(steps, static_cast<int>(std::max(0.0, left) / sec_per_step));
+    steps = std::max(steps, window);
+    bool diverged = false;
+    world_->settleToRest(from, steps, window, kRestTolerance, radius_, to, &diverged);
+    anchor(to);
+    return !diverged;
+  };
+
+  // The pull of each object: a fraction of its offset to the target, weighted by the inverse
+  // covariance relative to the most certain direction of all objects (so that, where two
+  // objects push each other, each gives way in proportion to its variance: the constrained
+  // Mahalanobis minimum), between kMinPullWeight and 1.
+  const double rp = parameters_.position_regularisation_m * parameters_.position_regularisation_m;
+  std::vector<Eigen::Matrix2d> covariance(n);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i)
+  {
+    covariance[i] = targets[i].position_covariance.topLeftCorner<2, 2>() + rp * Eigen::Matrix2d::Identity();
+    if (!report.anchored[i])
+      smallest = std::min(smallest, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance[i]).eigenvalues()(0));
+  }
+  std::vector<Eigen::Matrix2d> weight(n, Eigen::Matrix2d::Identity());
+  for (int i = 0; i < n; ++i)
+  {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(covariance[i]);
+    Eigen::Vector2d w;
+    for (int k = 0; k < 2; ++k)
+      w(k) = std::min(1.0, std::max(kMinPullWeight, smallest / es.eigenvalues()(k)));
+    weight[i] = es.eigenvectors() * w.asDiagonal() * es.eigenvectors().transpose();
+  }
+
+  // 2-4 from one start: separated and at rest, pulled and settled, at rest again.
+  const auto descend = [&](const std::vector<Pose>& from, std::vector<Pose>* rested, std::vector<Pose>* refined)
+  {
+    // 2. At rest: overlaps removed, hovering objects lowered, then settled.
+    std::vector<Pose> separated = separate(from);
+    anchor(&separated);
+    if (!rest(separated, rested))
+      *rested = from;
+    std::vector<Pose> x = *rested;
+    // 3. Pull and settle.
+    const int short_steps = std::max(1, static_cast<int>(std::lround(parameters_.settle_time_sec / dt)));
+    const double alpha = parameters_.step_fraction;
+    std::size_t steps_run = 0;
+    const double pull_began = elapsed();
+    std::vector<bool> frozen(n, false);
+    std::vector<std::vector<Pose>> history{x};
+    std::size_t iterations = 0;
+    while (iterations < parameters_.max_iterations)
+    {
+      if (elapsed() > time_limit_sec)
+      {
+        report.time_limit_reached = true;
+        break;
+      }
+      std::vector<Pose> proposal = x;
+      double largest = 0.0;
+      for (int i = 0; i < n; ++i)
+      {
+        if (report.anchored[i] || frozen[i])
+          continue;
+        const Eigen::Vector2d offset = (targets[i].mean.position - x[i].position).head<2>();
+        Eigen::Vector2d step = alpha * (weight[i] * offset);
+        if (step.norm() > parameters_.max_step_m)
+          step *= parameters_.max_step_m / step.norm();
+        double yaw = alpha * yawOffset(x[i].orientation, targets[i].mean.orientation);
+        const double max_yaw = parameters_.max_step_m / std::max(radius_[i], 1e-3);
+        yaw = std::max(-max_yaw, std::min(max_yaw, yaw));
+        proposal[i].position.head<2>() += step;
+        proposal[i].orientation =
+            (Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())) * x[i].orientation).normalized();
+        largest = std::max(largest, step.norm() + std::abs(yaw) * radius_[i]);
+      }
+      if (largest < parameters_.convergence_m)
+        break;
+      std::vector<Pose> settled;
+      bool diverged = false;
+      world_->settle(proposal, std::vector<bool>(n, true), short_steps, &settled, &diverged);
+      if (diverged)
+        break;
+      anchor(&settled);
+      // An object that starts to sink or tip has been pulled off its support: go back a few
+      // iterations (tipping is slow to show) and pull it no more.
+      bool slipping = false;
+      for (int i = 0; i < n; ++i)
+      {
+        const double drop = x[i].position.z() - settled[i].position.z();
+        const double tilt =
+            angularDistance(settled[i].orientation,
+                            Eigen::Quaterniond(Eigen::AngleAxisd(yawOffset(x[i].orientation, settled[i].orientation),
+                                                                 Eigen::Vector3d::UnitZ())) *
+                                x[i].orientation);
+        if (!report.anchored[i] && !frozen[i] && (drop > kSlipDrop || tilt * radius_[i] > kSlipDrop))
+        {
+          frozen[i] = true;
+          slipping = true;
+        }
+      }
+      if (slipping)
+      {
+        x = history.front();
+        history.assign(1, x);
+        ++iterations;
+        continue;
+      }
+      history.push_back(settled);
+      if (history.size() > kSlipHistory)
+        history.erase(history.begin());
+      x = settled;
+      ++iterations;
+      steps_run += static_cast<std::size_t>(short_steps);
+    }
+    if (steps_run > 0)
+      sec_per_step = (elapsed() - pull_began) / static_cast<double>(steps_run);
+
+    report.iterations += iterations;
+    // 4. Where the pulled configuration comes to rest.
+    if (!rest(x, refined))
+      *refined = x;
+  };
+
+  // From the selection, and from the targets' means (whose overlaps the separation removes):
+  // a start that falls apart on its way to rest (an object sliding off a support that settles
+  // under it) need not spoil the result.
+  std::vector<Pose> rested;
+  std::vector<Pose> refined;
+  descend(start, &rested, &refined);
+  std::vector<Pose> means(n);
+  for (int i = 0; i < n; ++i)
+    means[i] = targets[i].mean;
+  anchor(&means);
+  std::vector<Pose> rested_means;
+  std::vector<Pose> refined_means;
+  if (elapsed() < time_limit_sec)
+    descend(means, &rested_means, &refined_means);
+
+  // The verdict of the two tests, and among the valid candidates the one of least distance.
+  // Between two rest configurations the height counts too (an object that fell is far from its
+  // target); against the start, which is not at rest, only what the prior decides.
+  bool refined_valid = passesBothTests(refined);
+  if (!refined_means.empty() && passesBothTests(refined_means) &&
+      (!refined_valid || objective(refined_means, targets, true) < objective(refined, targets, true)))
+  {
+    refined = refined_means;
+    refined_valid = true;
+  }
+  if (refined_valid && (!start_valid || objective(refined, targets) <= report.objective_start))
+    return finish(refined, true, "refined");
+  if (start_valid)
+    return finish(start, true, "start kept (closer)");
+  if (passesBothTests(rested))
+    return finish(rested, true, "rest of start");
+  return finish(refined, false, "not valid");
+}
+
+}  // namespace core
+}  // namespace physics_mapper

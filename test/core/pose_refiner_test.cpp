@@ -1,0 +1,179 @@
+/**
+ * @file pose_refiner_test.cpp
+ * @brief PoseRefiner: refined poses pass both tests (checked by an independent validator), an
+ * object already at a valid rest pose is not moved by more than 1 mm, and a hypothesis set
+ * containing the truth refines to within 5 mm of it.
+ */
+#include "physics_mapper/core/pose_refiner.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "physics_mapper/core/configuration_search.h"
+#include "physics_mapper/core/input_check.h"
+#include "physics_mapper/core/physics_validator.h"
+#include "test_scenes.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+namespace
+{
+using test::at;
+
+SearchParameters withRefinement()
+{
+  SearchParameters s;
+  s.time_budget_sec = 60.0;
+  s.max_configurations = 0;
+  s.normalise_probabilities = true;
+  s.refine.enabled = true;
+  s.refine.time_limit_sec = 30.0;  // never the limit here
+  return s;
+}
+
+PhysicsParameters perceptionPhysics()
+{
+  PhysicsParameters p;
+  p.penetration_threshold_m = 0.02;  // as for hypotheses from a centimetre perception
+  return p;
+}
+
+/** The pyramid's cubes with M noisy hypotheses each (sigma in m, and in rad about each axis). */
+Scene noisyPyramid(unsigned seed, int hypotheses, double sigma, double rotation_sigma)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> w(0.1, 1.0);
+  const Scene truth = test::pyramidScene();
+  Scene scene;
+  for (const SceneObject& o : truth.objects)
+  {
+    std::vector<Hypothesis> h;
+    for (int k = 0; k < hypotheses; ++k)
+    {
+      const Pose& t = o.hypotheses[0].pose;
+      const Eigen::Vector3d p = t.position + sigma * Eigen::Vector3d(n(rng), n(rng), n(rng));
+      const Eigen::Vector3d r = rotation_sigma * Eigen::Vector3d(n(rng), n(rng), n(rng));
+      const Eigen::Quaterniond q(Eigen::AngleAxisd(r.norm(), r.norm() > 0 ? r.normalized() : Eigen::Vector3d::UnitZ()));
+      h.emplace_back(Pose(p, q * t.orientation), w(rng));
+    }
+    scene.objects.push_back(test::cubeObject(o.id, h));
+  }
+  return scene;
+}
+
+/** Both tests of Sec. III-B on `poses`, by a validator of its own (full settle). */
+bool independentlyValid(const Scene& scene, const std::vector<Pose>& poses, const PhysicsParameters& physics)
+{
+  Scene at_poses = scene;
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    at_poses.objects[i].hypotheses = {Hypothesis(poses[i], 1.0)};
+  PhysicsValidator validator(at_poses, physics);
+  const std::vector<int> c(poses.size(), 0);
+  return validator.checkVolumeSeparation(c).separated && validator.checkStability(c).stable;
+}
+
+TEST(PoseRefinerTest, RefinedPosesPassBothTests)
+{
+  const PhysicsParameters physics = perceptionPhysics();
+  int invalid_selections = 0;
+  for (unsigned seed = 1; seed <= 6; ++seed)
+  {
+    const Scene scene = noisyPyramid(seed, 4, 0.02, 0.03);
+    const SearchResult r = ConfigurationSearch(scene, physics, withRefinement()).run();
+    invalid_selections += r.valid ? 0 : 1;
+    ASSERT_EQ(r.refined_poses.size(), 3u) << "seed " << seed;
+    EXPECT_TRUE(r.refined_valid) << "seed " << seed << ": " << r.refine_outcome;
+    EXPECT_TRUE(independentlyValid(scene, r.refined_poses, physics)) << "seed " << seed;
+    EXPECT_TRUE(independentlyValid(scene, r.refined_poses, physics) || !r.refined_valid);
+  }
+  // The refinement must also have repaired searches that found nothing valid.
+  EXPECT_GT(invalid_selections, 0);
+}
+
+TEST(PoseRefinerTest, ObjectsAtAValidRestPoseAreNotMoved)
+{
+  // The report's pyramid, exactly at rest, with two further hypotheses per cube around it: the
+  // selection is the resting pyramid, and refinement leaves it where it is.
+  Scene scene = test::pyramidScene();
+  for (SceneObject& o : scene.objects)
+  {
+    const Pose t = o.hypotheses[0].pose;
+    o.hypotheses = {Hypothesis(t, 0.6), Hypothesis(at(t.position.x() + 0.015, 0.01, t.position.z()), 0.2),
+                    Hypothesis(at(t.position.x() - 0.01, -0.015, t.position.z() + 0.01), 0.2)};
+  }
+  const SearchResult r = ConfigurationSearch(scene, PhysicsParameters(), withRefinement()).run();
+  ASSERT_TRUE(r.valid);
+  ASSERT_TRUE(r.refined_valid);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_LE((r.refined_poses[i].position - scene.objects[i].hypotheses[0].pose.position).norm(), 0.001) << i;
+
+  // One cube resting far from a hovering one: the resting cube stays, the other comes down.
+  Scene two = test::cubesScene({at(0, 0, 0.1), at(1.0, 0, 0.15)});
+  two.objects[0].hypotheses.push_back(Hypothesis(at(0.02, 0.01, 0.12), 0.5));
+  const Scene sanitised = InputCheck::sanitise(two);
+  PoseRefiner refiner(sanitised, PhysicsParameters(), RefineParameters());
+  std::vector<PoseDistribution> targets(2);
+  PoseDistribution::of(two.objects[0].hypotheses, {1.0, 0.5}, &targets[0]);
+  PoseDistribution::of(two.objects[1].hypotheses, {1.0}, &targets[1]);
+  const PoseRefiner::Report report = refiner.refine({at(0, 0, 0.1), at(1.0, 0, 0.15)}, targets, 30.0);
+  ASSERT_TRUE(report.valid) << report.outcome;
+  EXPECT_TRUE(report.anchored[0]);
+  EXPECT_FALSE(report.anchored[1]);
+  EXPECT_LE((report.poses[0].position - Eigen::Vector3d(0, 0, 0.1)).norm(), 0.001);
+  EXPECT_NEAR(report.poses[1].position.z(), 0.1, 0.002);
+}
+
+TEST(PoseRefinerTest, HypothesesAroundTheTruthRefineToIt)
+{
+  // Each cube of the pyramid: the truth and four hypotheses displaced symmetrically about it
+  // (+-x, +-y by 1.5 cm, with heights off by +-1 cm) and more probable, so the weighted mean is
+  // the truth but the search (most probable valid) selects displaced hypotheses: the refinement
+  // must bring them back to the truth.
+  Scene scene = test::pyramidScene();
+  for (SceneObject& o : scene.objects)
+  {
+    const Eigen::Vector3d t = o.hypotheses[0].pose.position;
+    o.hypotheses = {Hypothesis(at(t.x(), t.y(), t.z()), 0.16)};
+    const double d = 0.015;
+    o.hypotheses.emplace_back(at(t.x() + d, t.y(), t.z() + 0.01), 0.21);
+    o.hypotheses.emplace_back(at(t.x() - d, t.y(), t.z() - 0.01), 0.21);
+    o.hypotheses.emplace_back(at(t.x(), t.y() + d, t.z() - 0.01), 0.21);
+    o.hypotheses.emplace_back(at(t.x(), t.y() - d, t.z() + 0.01), 0.21);
+  }
+  const Scene truth = test::pyramidScene();
+  SearchParameters s = withRefinement();
+  s.selection = Selection::kMaxProbability;
+  const SearchResult r = ConfigurationSearch(scene, perceptionPhysics(), s).run();
+  ASSERT_TRUE(r.valid);
+  double selected_error = 0.0;
+  for (std::size_t i = 0; i < 3; ++i)
+    selected_error =
+        std::max(selected_error, (r.poses[i].position - truth.objects[i].hypotheses[0].pose.position).norm());
+  EXPECT_GT(selected_error, 0.01) << "the selection should not be the truth already";
+  ASSERT_TRUE(r.refined_valid) << r.refine_outcome;
+  EXPECT_EQ(r.refine_outcome, "refined");
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_LE((r.refined_poses[i].position - truth.objects[i].hypotheses[0].pose.position).norm(), 0.005)
+        << scene.objects[i].id << " (" << r.refine_outcome << ")";
+}
+
+TEST(PoseRefinerTest, OffDisabledAndBadParametersRefused)
+{
+  SearchParameters s = withRefinement();
+  s.refine.enabled = false;
+  const SearchResult r = ConfigurationSearch(test::pyramidScene(), PhysicsParameters(), s).run();
+  EXPECT_TRUE(r.refined_poses.empty());
+  EXPECT_FALSE(r.refined_valid);
+  EXPECT_EQ(r.refine_outcome, "off");
+  s.refine.enabled = true;
+  s.refine.step_fraction = 0.0;
+  EXPECT_NE(s.validate().find("refine_step_fraction"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace core
+}  // namespace physics_mapper
