@@ -37,6 +37,7 @@ set(ODE_LIBRARIES ${ODE_LIBRARY})
 add_message_files(FILES
   ConfigurationResult.msg
   ObjectHypotheses.msg
+  ObjectPosterior.msg
   PoseHypothesis.msg
   SceneHypotheses.msg
   SearchNode.msg

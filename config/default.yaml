@@ -19,6 +19,22 @@ strategy: fast
 # Divide each object's probabilities by their sum before searching. Default: false.
 normalise_probabilities: false
 
+# --- Refinement after the search (docs/design.md, "Physics posterior and refined poses") ---
+# Move the selection (or the fallback) off the hypothesis grid: nearest the hypotheses'
+# weighted mean (Mahalanobis, horizontal position and yaw) that passes both tests. Default: true.
+refine: true
+# Weights of each object's target distribution: prior (the hypotheses' probabilities) |
+# posterior (the physics posterior where defined). Default: prior.
+refine_target: prior
+# Most pull-and-settle iterations, >= 0. Default: 40.
+refine_max_iterations: 40
+# Most wall time of the refinement (s), in [0, 3600]; it also never runs past time_budget_sec.
+# Default: 0.5.
+refine_time_limit_sec: 0.5
+# tf and the map markers show the refined poses when they are valid (else the selection).
+# Default: true.
+show_refined_poses: true
+
 # --- Physics (Sec. III-B) ---
 # Volume separation: deepest allowed overlap of two volumes (m), > 0. Default: 0.005.
 penetration_threshold_m: 0.005

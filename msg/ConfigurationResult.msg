@@ -37,3 +37,14 @@ float64 elapsed_sec
 bool timed_out
 # Sum of p(C) over the configurations left in the queue.
 float64 unexplored_probability
+# Physics posterior of each object's hypotheses, in the order of object_ids.
+ObjectPosterior[] posteriors
+# Sum of p(C) over the valid configurations tested, and over every configuration tested (the
+# posterior is exact when the latter is the whole mass, the product of each object's sums).
+float64 valid_probability_mass
+float64 tested_probability_mass
+# Refined poses (off the hypothesis grid, nearest the hypotheses' distribution that passes both
+# tests), in the order of object_ids; empty when refinement is off or had no time left.
+geometry_msgs/Pose[] refined_poses
+# The refined poses pass both tests (same validator, full settle).
+bool refined_valid

@@ -222,6 +222,40 @@ SearchNode toMsg(const core::TraceEntry& entry)
   return msg;
 }
 
+void fillPhysicsEstimate(const core::SearchResult& result, ConfigurationResult* msg)
+{
+  msg->posteriors.clear();
+  for (std::size_t i = 0; i < msg->object_ids.size(); ++i)
+  {
+    ObjectPosterior posterior;
+    posterior.object_id = msg->object_ids[i];
+    if (i < result.posterior_probabilities.size())
+      posterior.probabilities = result.posterior_probabilities[i];
+    if (i < result.posterior_means.size())
+      posterior.mean = toMsg(result.posterior_means[i]);
+    msg->posteriors.push_back(posterior);
+  }
+  msg->valid_probability_mass = result.valid_probability_mass;
+  msg->tested_probability_mass = result.tested_probability_mass;
+  msg->refined_poses.clear();
+  for (const core::Pose& pose : result.refined_poses)
+    msg->refined_poses.push_back(toMsg(pose));
+  msg->refined_valid = result.refined_valid;
+}
+
+core::SearchResult shownResult(const core::SearchResult& result, bool show_refined)
+{
+  // Only what tf and the map markers read: the trace can be large and is not copied.
+  core::SearchResult shown;
+  shown.valid = result.valid;
+  shown.selected = result.selected;
+  shown.selected_ranks = result.selected_ranks;
+  const bool refined = show_refined && result.refined_valid && result.refined_poses.size() == result.poses.size();
+  shown.poses = refined ? result.refined_poses : result.poses;
+  shown.settled_poses = refined ? result.refined_poses : result.settled_poses;
+  return shown;
+}
+
 ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<std::string>& object_ids,
                           const std_msgs::Header& header)
 {
@@ -256,6 +290,7 @@ ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<st
   msg.elapsed_sec = result.elapsed_sec;
   msg.timed_out = result.timed_out;
   msg.unexplored_probability = result.unexplored_probability;
+  fillPhysicsEstimate(result, &msg);
 
   std::ostringstream text;
   if (result.valid)

@@ -482,13 +482,14 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
 void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& found, const ConfigurationResult& msg)
 {
   const MarkerBuilder markers(msg.header.frame_id);
-  map_markers_pub_.publish(markers.mapMarkers(scene, found, msg.object_ids, msg.header.stamp));
+  const core::SearchResult shown = shownResult(found, parameters().show_refined_poses);
+  map_markers_pub_.publish(markers.mapMarkers(scene, shown, msg.object_ids, msg.header.stamp));
   hypothesis_markers_pub_.publish(markers.hypothesisMarkers(scene, found, msg.header.stamp));
 
   std::vector<geometry_msgs::TransformStamped> transforms;
-  for (std::size_t i = 0; i < msg.object_ids.size() && i < msg.poses.size(); ++i)
+  for (std::size_t i = 0; i < msg.object_ids.size() && i < shown.poses.size(); ++i)
   {
-    const geometry_msgs::Pose& pose = msg.poses[i];
+    const geometry_msgs::Pose pose = toMsg(shown.poses[i]);
     ros::Time stamp = msg.header.stamp;
     SentTransform& last = last_tf_[msg.object_ids[i]];
     // A stamp already sent (a second search of the same input stamp, e.g. the assembled scene
@@ -512,10 +513,10 @@ void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& 
     transform.header = msg.header;
     transform.header.stamp = stamp;
     transform.child_frame_id = msg.object_ids[i];
-    transform.transform.translation.x = msg.poses[i].position.x;
-    transform.transform.translation.y = msg.poses[i].position.y;
-    transform.transform.translation.z = msg.poses[i].position.z;
-    transform.transform.rotation = msg.poses[i].orientation;
+    transform.transform.translation.x = pose.position.x;
+    transform.transform.translation.y = pose.position.y;
+    transform.transform.translation.z = pose.position.z;
+    transform.transform.rotation = pose.orientation;
     transforms.push_back(transform);
   }
   if (!transforms.empty())

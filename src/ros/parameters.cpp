@@ -574,6 +574,26 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
   }
   if (get("normalise_probabilities"))
     p.search.normalise_probabilities = toBool(value, ns + "normalise_probabilities");
+  // Refinement after the search (core PoseRefiner).
+  if (get("refine"))
+    p.search.refine.enabled = toBool(value, ns + "refine");
+  if (get("refine_target"))
+  {
+    const std::string text = toString(value, ns + "refine_target");
+    if (!core::parseRefineTarget(text, &p.search.refine.target))
+      throw ParameterError(ns + "refine_target", "is '" + text + "', must be prior or posterior");
+  }
+  if (get("refine_max_iterations"))
+  {
+    const int count = toInt(value, ns + "refine_max_iterations");
+    if (count < 0)
+      throw ParameterError(ns + "refine_max_iterations", "is " + std::to_string(count) + ", must be >= 0");
+    p.search.refine.max_iterations = static_cast<std::size_t>(count);
+  }
+  if (get("refine_time_limit_sec"))
+    p.search.refine.time_limit_sec = toNumber(value, ns + "refine_time_limit_sec");
+  if (get("show_refined_poses"))
+    p.show_refined_poses = toBool(value, ns + "show_refined_poses");
   if (get("penetration_threshold_m"))
     p.physics.penetration_threshold_m = toNumber(value, ns + "penetration_threshold_m");
   if (get("jitter_threshold"))

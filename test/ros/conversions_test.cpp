@@ -221,6 +221,37 @@ TEST(Conversions, SearchResultToMessage)
   EXPECT_NE(msg.message.find("2-1"), std::string::npos) << msg.message;
 }
 
+TEST(Conversions, PosteriorAndRefinedPosesToMessage)
+{
+  core::SearchResult result = twoObjectResult(true);
+  result.posterior_probabilities = {{0.0, 0.25, 0.75}, {}};
+  result.posterior_means = {core::Pose::fromXyzRpy(0.01, 0, 0.1, 0, 0, 0), core::Pose::fromXyzRpy(0, 0, 0.3, 0, 0, 0)};
+  result.valid_probability_mass = 0.2;
+  result.tested_probability_mass = 0.9;
+  result.refined_poses = {core::Pose::fromXyzRpy(0.005, 0, 0.1, 0, 0, 0), core::Pose::fromXyzRpy(0, 0, 0.3, 0, 0, 0)};
+  result.refined_valid = true;
+  const ConfigurationResult msg = toMsg(result, {"a", "b"}, std_msgs::Header());
+  ASSERT_EQ(msg.posteriors.size(), 2U);
+  EXPECT_EQ(msg.posteriors[0].object_id, "a");
+  EXPECT_EQ(msg.posteriors[0].probabilities, (std::vector<double>{0.0, 0.25, 0.75}));
+  EXPECT_TRUE(msg.posteriors[1].probabilities.empty());
+  EXPECT_DOUBLE_EQ(msg.posteriors[0].mean.position.x, 0.01);
+  EXPECT_DOUBLE_EQ(msg.valid_probability_mass, 0.2);
+  EXPECT_DOUBLE_EQ(msg.tested_probability_mass, 0.9);
+  ASSERT_EQ(msg.refined_poses.size(), 2U);
+  EXPECT_DOUBLE_EQ(msg.refined_poses[0].position.x, 0.005);
+  EXPECT_TRUE(msg.refined_valid);
+
+  // tf and markers: the refined poses when asked for and valid, else the selection's.
+  EXPECT_DOUBLE_EQ(shownResult(result, true).poses[0].position.x(), 0.005);
+  EXPECT_DOUBLE_EQ(shownResult(result, true).settled_poses[0].position.x(), 0.005);
+  EXPECT_DOUBLE_EQ(shownResult(result, false).poses[0].position.x(), 0.0);
+  EXPECT_DOUBLE_EQ(shownResult(result, false).settled_poses[0].position.z(), 0.0995);
+  result.refined_valid = false;
+  EXPECT_DOUBLE_EQ(shownResult(result, true).poses[0].position.x(), 0.0);
+  EXPECT_TRUE(shownResult(result, true).trace.empty());
+}
+
 TEST(Conversions, FallbackIsReportedAsNoValidConfiguration)
 {
   const ConfigurationResult msg = toMsg(twoObjectResult(false), {"a", "b"}, std_msgs::Header());

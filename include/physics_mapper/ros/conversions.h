@@ -88,6 +88,19 @@ SearchNode toMsg(const core::TraceEntry& entry);
 ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<std::string>& object_ids,
                           const std_msgs::Header& header);
 
+/**
+ * @brief The physics posterior (one ObjectPosterior per object, in `msg->object_ids` order), the
+ * probability masses and the refined poses of `result` into `msg` (toMsg calls it).
+ */
+void fillPhysicsEstimate(const core::SearchResult& result, ConfigurationResult* msg);
+
+/**
+ * @brief What tf and the map markers show of a result (valid, selected, poses, settled poses;
+ * not the trace): with `show_refined` and valid refined poses, the refined poses (as settled
+ * poses too, so no ghost), else the selection's.
+ */
+core::SearchResult shownResult(const core::SearchResult& result, bool show_refined);
+
 /** @brief A result carrying only a failure status (INVALID_INPUT, TRANSFORM_FAILED,
  *  INTERNAL_ERROR) and its message. */
 ConfigurationResult failureResult(uint8_t status, const std::string& message, const std_msgs::Header& header);

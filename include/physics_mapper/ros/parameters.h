@@ -79,6 +79,8 @@ struct NodeParameters
   /** Rate at which topic input should arrive (Hz), in [0, kMaxExpectedInputRateHz]: the
    *  "input rate" diagnostic warns below 90 % of it. 0: no rate check (and no such task). */
   double expected_input_rate_hz = 0.0;
+  /** tf and the map markers show the refined poses when they are valid (else the selection). */
+  bool show_refined_poses = true;
   ModelLibrary object_models;
   /** The configured static objects, in world_frame. */
   std::vector<core::StaticObject> static_world;
