@@ -4,7 +4,7 @@ beyond, and writes docs/results.md and its PNG plots (issue 5).
 
 Usage (from anywhere, after catkin_make; the solver is found with catkin_find, or give it):
     /usr/bin/python3 scripts/evaluate.py [--profile full|quick] [--output-dir DIR]
-        [--solver PATH] [--only tree,pyramid,sphere,peg,scaling] [--json PATH] [--from-json PATH]
+        [--solver PATH] [--only tree,pyramid,sphere,peg,scaling,refine] [--json PATH] [--from-json PATH]
 
 Seeded: the same command gives the same page (up to the few time-budgeted searches of the
 largest scenes, which the page counts). ``--profile quick`` is the regression test's few runs.
@@ -23,14 +23,14 @@ matplotlib.use("Agg")
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from physics_mapper_eval import (peg_experiment, pyramid_experiment, results_page, scaling_experiment,  # noqa: E402
-                                 sphere_experiment, tree_experiment)
+from physics_mapper_eval import (peg_experiment, pyramid_experiment, refinement_experiment,  # noqa: E402
+                                 results_page, scaling_experiment, sphere_experiment, tree_experiment)
 from physics_mapper_eval.problem import default_models  # noqa: E402
 from physics_mapper_eval.settings import MATCHED_PENETRATION_M, profile  # noqa: E402
 from physics_mapper_eval.solver import Solver  # noqa: E402
 
 PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EXPERIMENTS = ("tree", "pyramid", "sphere", "peg", "scaling")
+EXPERIMENTS = ("tree", "pyramid", "sphere", "peg", "scaling", "refine")
 
 
 def parse_args(argv):
@@ -58,16 +58,18 @@ def log(message):
 def run_experiments(settings, models, solver, only):
     """Runs the experiments in ``only`` (in the page's order); returns their results."""
     modules = {"tree": tree_experiment, "pyramid": pyramid_experiment, "sphere": sphere_experiment,
-               "peg": peg_experiment, "scaling": scaling_experiment}
+               "peg": peg_experiment, "scaling": scaling_experiment, "refine": refinement_experiment}
     titles = {"tree": "Fig. 4: tree", "pyramid": "Figs. 5-6: pyramid", "sphere": "Figs. 7-8: sphere",
-              "peg": "Figs. 3, 9: peg", "scaling": "beyond the report: 3-20 objects"}
+              "peg": "Figs. 3, 9: peg", "scaling": "beyond the report: 3-20 objects",
+              "refine": "beyond selection: posterior and refined poses"}
     results = {}
     for name in EXPERIMENTS:
         if name in only:
             log(titles[name])
             module = modules[name]
             runner = module.run_all if hasattr(module, "run_all") else module.run
-            results[name] = runner(solver, models, settings[name])
+            # The refinement experiment reruns the others' protocols: it reads all the settings.
+            results[name] = runner(solver, models, settings if name == "refine" else settings[name])
     return results
 
 
@@ -90,6 +92,8 @@ def plot_all(results, models, output_dir):
         peg_experiment.plot(results["peg"], models, out("peg", "fig3_fig9_peg.png"))
     if "scaling" in results:
         scaling_experiment.plot(results["scaling"], out("scaling", "scaling_errors.png"))
+    if "refine" in results:
+        refinement_experiment.plot(results["refine"], out("refine", "refined_errors.png"))
     return plots
 
 

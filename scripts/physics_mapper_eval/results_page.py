@@ -317,6 +317,73 @@ def scaling_section(sc, png):
     return lines
 
 
+def _refine_row(label, r):
+    return "| %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %.0f / %.0f |" % (
+        label, r["searches"], ci(r["c1"]), ci(r["mean"]), ci(r["selection"]), ci(r["posterior"]), ci(r["refined"]),
+        ci(r["difference_mean"]), pct(r["selection_valid"]), pct(r["refined_valid"]), pct(r["posterior_defined"]),
+        r["refine_ms"], r["search_ms"])
+
+
+REFINE_HEADER = [
+    "| | searches | C_1 | weighted means | selection | posterior mean | refined | means - refined | "
+    "selection valid | refined valid | posterior defined | refine / search ms |",
+    "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+]
+
+
+def refine_section(rf, png):
+    """Beyond selection: physics posterior and refined poses on the same protocols and seeds."""
+    ex = rf["experiments"]
+    lines = [
+        "## Beyond selection: physics posterior and refined poses",
+    ] + regenerate("refine") + [
+        "The protocols and seeds above, rerun with the core's refinement on (docs/design.md, \"Physics",
+        "posterior and refined poses\"): the pyramid's (20 runs x 10 iterations), the same on the stack",
+        "(config/scenes/stack.yaml), the sphere's main variant (%s) and the scaling scenes (one search" %
+        ex["sphere_groove"]["variant"],
+        "after the 10th iteration). Total errors in cm, mean ± 95% t-interval over the searches; \"means -",
+        "refined\" is the per-search difference (positive: the refined map is better). *Weighted means*: each",
+        "filter's weighted mean over all its particles (not a hypothesis the core is given); *posterior",
+        "mean*: the physics-posterior-weighted mean of the hypotheses (ObjectPosterior.mean; the prior-weighted",
+        "mean where no valid configuration was tested); *refined*: `refined_poses`. *Valid*: passes both",
+        "tests (for the refined map, verified by the validator after refining). Refinement time is part of",
+        "each search's answer time; \"search ms\" is the rest.",
+        "",
+        "![refined](%s)" % png,
+        "",
+    ] + REFINE_HEADER
+    for name in ("pyramid", "stack", "sphere_groove"):
+        lines.append(_refine_row(name.replace("_", " "), ex[name]["overall"]))
+    for g in ex["scaling"]["by_n"]:
+        lines.append(_refine_row("scaling N = %d" % g["n"], g))
+    lines += ["", "Per iteration (pyramid):", ""] + REFINE_HEADER
+    for p in ex["pyramid"]["per_iteration"]:
+        lines.append(_refine_row("iteration %d" % p["iteration"], p))
+    lines += ["", "Per iteration (stack):", ""] + REFINE_HEADER
+    for p in ex["stack"]["per_iteration"]:
+        lines.append(_refine_row("iteration %d" % p["iteration"], p))
+    py = ex["pyramid"]["overall"]
+    d = py["difference_mean"]
+    low = d[0] - d[1]
+    lines += [
+        "",
+        "**Targets on the pyramid protocol.** Refined map below the weighted means: %s (%s vs %s cm); 95%% "
+        "interval of the per-search difference above zero: %s (%s, lower end %s cm); physically valid in at "
+        "least 95%% of the searches: %s (%s; the selection alone: %s). Refinement time vs search time: %s "
+        "(mean %.0f vs %.0f ms, max %.0f ms)." % (
+            _word(py["refined"][0] < py["mean"][0], "met", "missed"), f(py["refined"][0]), f(py["mean"][0]),
+            _word(low > 0, "met", "missed"), ci(d), f(low), _word(py["refined_valid"] >= 0.95, "met", "missed"),
+            pct(py["refined_valid"]), pct(py["selection_valid"]),
+            _word(py["refine_ms"] <= py["search_ms"], "at most the search's", "more than the search's"),
+            py["refine_ms"], py["search_ms"], py["refine_ms_max"]),
+        "",
+        "How the refinements ended (pyramid): %s." % ", ".join(
+            "%s %d" % (k, v) for k, v in sorted(py["outcomes"].items(), key=lambda kv: -kv[1])),
+        "",
+    ]
+    return lines
+
+
 def write(path, meta, results, plots, extra=()):
     lines = header(meta)
     if "tree" in results:
@@ -329,6 +396,8 @@ def write(path, meta, results, plots, extra=()):
         lines += peg_section(results["peg"], plots["peg"])
     if "scaling" in results:
         lines += scaling_section(results["scaling"], plots["scaling"])
+    if "refine" in results:
+        lines += refine_section(results["refine"], plots["refine"])
     lines += discussion_lines(results, meta)
     lines += extra
     with open(path, "w") as out:

@@ -19,7 +19,7 @@ FULL = {
                 "sigma_m": 0.03, "rotation_sigma_rad": math.radians(3.0), "hypothesis_mode": "top",
                 "penetration_threshold_m": MATCHED_PENETRATION_M,
                 "search": {"probability_threshold": 0.0, "max_configurations": 0, "time_budget_sec": 60.0,
-                           "normalise_probabilities": True},
+                           "normalise_probabilities": True, "refine": False},
                 # Sensitivity: (hypothesis mode, penetration threshold m, rotation sigma rad) besides
                 # the main one. 1 degree is the demo's default rotation noise (its reading of the
                 # report's unitless "3" for angles); 3 degrees is ours (cm and degrees).
@@ -29,7 +29,7 @@ FULL = {
     "sphere": {"seed": 2000, "runs": 20, "iterations": 10, "particles": 1000, "hypotheses": 10,
                "hypothesis_mode": "top", "groove_length_m": 2.0,
                "search": {"probability_threshold": 0.0, "max_configurations": 0, "time_budget_sec": 60.0,
-                          "normalise_probabilities": True},
+                          "normalise_probabilities": True, "refine": False},
                "variants": [{"name": "sigma 10 cm, 2 cm threshold", "sigma_m": 0.10, "penetration_threshold_m": 0.02},
                             {"name": "sigma 10 cm, 5 mm threshold", "sigma_m": 0.10, "penetration_threshold_m": 0.005},
                             {"name": "sigma 10 mm, 2 cm threshold", "sigma_m": 0.01, "penetration_threshold_m": 0.02}]},
@@ -43,9 +43,13 @@ FULL = {
                 "rotation_sigma_rad": math.radians(3.0), "hypothesis_mode": "spread",
                 "penetration_threshold_m": MATCHED_PENETRATION_M,
                 "search": {"probability_threshold": 0.0, "normalise_probabilities": True, "max_configurations": 50000,
-                           "time_budget_sec": 10.0},
+                           "time_budget_sec": 10.0, "refine": False},
                 "search_by_size": {}},
 }
+
+
+# The selection experiments above run with refinement off (their numbers are the search's
+# alone); the "refine" experiment reruns their protocols with it on (refinement_experiment.py).
 
 
 def profile(name):

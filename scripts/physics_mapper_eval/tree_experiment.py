@@ -65,7 +65,8 @@ def run(solver, models, settings):
     first ``figure_nodes`` when nothing is valid."""
     scene = load_scene("stack", models)
     hyps = hypotheses(scene, settings)
-    search = {"probability_threshold": settings["threshold"], "max_configurations": 0, "time_budget_sec": 60.0}
+    search = {"probability_threshold": settings["threshold"], "max_configurations": 0, "time_budget_sec": 60.0,
+              "refine": False}
     result = solver.solve(scene_problem("fig4", scene, models, hyps, search,
                                         physics={"penetration_threshold_m": settings["penetration_threshold_m"]},
                                         trace=True))

@@ -407,9 +407,17 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
       history.push_back(settled);
       if (history.size() > kSlipHistory)
         history.erase(history.begin());
+      // Converged when the configuration no longer moves: the pulls are balanced by contacts
+      // (or have reached the targets).
+      double moved = 0.0;
+      for (int i = 0; i < n; ++i)
+        moved = std::max(moved, (settled[i].position - x[i].position).norm() +
+                                    angularDistance(settled[i].orientation, x[i].orientation) * radius_[i]);
       x = settled;
       ++iterations;
       steps_run += static_cast<std::size_t>(short_steps);
+      if (moved < parameters_.convergence_m)
+        break;
     }
     if (steps_run > 0)
       sec_per_step = (elapsed() - pull_began) / static_cast<double>(steps_run);
@@ -436,22 +444,46 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     descend(means, &rested_means, &refined_means);
 
   // The verdict of the two tests, and among the valid candidates the one of least distance.
-  // Between two rest configurations the height counts too (an object that fell is far from its
-  // target); against the start, which is not at rest, only what the prior decides.
-  bool refined_valid = passesBothTests(refined);
-  if (!refined_means.empty() && passesBothTests(refined_means) &&
-      (!refined_valid || objective(refined_means, targets, true) < objective(refined, targets, true)))
+  // Between two rest configurations the height counts too; against the start, which is not at
+  // rest, only what the prior decides. A candidate in which an object ended far below its
+  // target (it fell off its support on the way) is not an estimate of the scene.
+  const auto fell = [&](const std::vector<Pose>& poses)
   {
-    refined = refined_means;
-    refined_valid = true;
-  }
-  if (refined_valid && (!start_valid || objective(refined, targets) <= report.objective_start))
-    return finish(refined, true, "refined");
+    for (int i = 0; i < n; ++i)
+    {
+      const double sigma_z = std::sqrt(targets[i].position_covariance(2, 2)) + parameters_.position_regularisation_m;
+      if (poses[i].position.z() < targets[i].mean.position.z() - std::max(3.0 * sigma_z, 0.5 * radius_[i]))
+        return true;
+    }
+    return false;
+  };
+  struct Candidate
+  {
+    const std::vector<Pose>* poses;
+    bool valid;
+    bool fallen;
+  };
+  std::vector<Candidate> rests;
+  rests.push_back(Candidate{&refined, passesBothTests(refined), fell(refined)});
+  if (!refined_means.empty())
+    rests.push_back(Candidate{&refined_means, passesBothTests(refined_means), fell(refined_means)});
+  const Candidate* best = nullptr;
+  for (const Candidate& c : rests)
+    if (c.valid && !c.fallen && (!best || objective(*c.poses, targets, true) < objective(*best->poses, targets, true)))
+      best = &c;
+  if (best && (!start_valid || objective(*best->poses, targets) <= report.objective_start))
+    return finish(*best->poses, true, "refined");
   if (start_valid)
     return finish(start, true, "start kept (closer)");
-  if (passesBothTests(rested))
+  if (!fell(rested) && passesBothTests(rested))
     return finish(rested, true, "rest of start");
-  return finish(refined, false, "not valid");
+  // Nothing passes (a configuration in which an object fell off its support passes the tests
+  // but is no estimate of the scene): the rest configuration nearest the targets, not valid.
+  const std::vector<Pose>* nearest = &rested;
+  for (const Candidate& c : rests)
+    if (objective(*c.poses, targets, true) < objective(*nearest, targets, true))
+      nearest = c.poses;
+  return finish(*nearest, false, "not valid");
 }
 
 }  // namespace core

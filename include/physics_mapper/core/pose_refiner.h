@@ -35,8 +35,10 @@ class OdeWorld;
  *      target (x, y and yaw), then a short settle lets contacts and gravity project the
  *      configuration back (pushing, supporting, toppling);
  *   4. a final settle to rest, then the validator's own two tests decide `valid`.
- * Among the valid candidates (the refined configuration, the start when valid, the rest of the
- * start) the one of least total distance is returned.
+ * This runs from the selection and from the targets' means. Among the valid candidates (the two
+ * refined configurations, the start when valid, the start at rest) the one of least distance is
+ * returned; a candidate in which an object ended far below its target (it fell off a support)
+ * is not one.
  */
 class PoseRefiner
 {
@@ -53,7 +55,7 @@ class PoseRefiner
     double elapsed_sec = 0.0;
     bool time_limit_reached = false;
     /** "refined", "start kept (already at rest)", "start kept (closer)", "rest of start",
-     *  "not valid" */
+     *  "not valid" (then `poses` is the rest configuration nearest the targets) */
     std::string outcome;
   };
 

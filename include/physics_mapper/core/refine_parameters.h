@@ -40,7 +40,7 @@ struct RefineParameters
   double position_regularisation_m = 0.005;
   /** Added to the rotation variance (rad, as a standard deviation). */
   double rotation_regularisation_rad = 0.02;
-  /** Stop when no object's pull exceeds this (m). */
+  /** Stop when no object's pull, or no object's movement in an iteration, exceeds this (m). */
   double convergence_m = 2e-4;
 
   /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
