@@ -42,6 +42,8 @@ def parse_args(argv):
     parser.add_argument("--only", default=",".join(EXPERIMENTS), help="comma-separated subset of " + ", ".join(EXPERIMENTS))
     parser.add_argument("--json", help="also dump every number to this JSON file")
     parser.add_argument("--from-json", help="only re-draw the page and plots from an earlier --json dump")
+    parser.add_argument("--update-page", help="with --only refine: put its section into this existing page (and "
+                        "its plot beside it) instead of a new page in --output-dir")
     args = parser.parse_args(argv)
     args.only = [e for e in args.only.split(",") if e]
     unknown = set(args.only) - set(EXPERIMENTS)
@@ -135,6 +137,15 @@ def main(argv=None):
         if args.json:
             with open(args.json, "w") as f:
                 json.dump({"meta": meta, "results": results}, f, default=str)
+    if args.update_page:
+        if set(results) != {"refine"}:
+            raise SystemExit("--update-page works with --only refine")
+        page_dir = os.path.dirname(os.path.abspath(args.update_page))
+        plots = plot_all(results, models, page_dir)
+        results_page.update_section(args.update_page, results_page.refine_section(results["refine"], plots["refine"]),
+                                    meta)
+        log("updated %s" % args.update_page)
+        return 0
     plots = plot_all(results, models, args.output_dir)
     results_page.write(os.path.join(args.output_dir, "results.md"), meta, results, plots)
     log("%.1f min, %d searches: %s" % (meta["wall_sec"] / 60.0, meta["searches"],

@@ -384,6 +384,28 @@ def refine_section(rf, png):
     return lines
 
 
+REFINE_HEADING = "## Beyond selection: physics posterior and refined poses"
+
+
+def update_section(page_path, section_lines, meta):
+    """Puts the refinement section (from a run of ``--only refine``) into an existing page, before
+    its discussion, replacing an older copy; says which run it comes from."""
+    with open(page_path) as f:
+        page = f.read().split("\n")
+    if REFINE_HEADING in page:
+        start = page.index(REFINE_HEADING)
+        end = next((k for k in range(start + 1, len(page)) if page[k].startswith("## ")), len(page))
+        page = page[:start] + page[end:]
+    at = next((k for k, line in enumerate(page) if line.startswith("## Discussion")), len(page))
+    note = ["", "This section comes from its own run (`%s --only refine --update-page docs/results.md`): %s, %d "
+            "searches, %.1f min wall time, package source %s; the sections above from the run in the header." %
+            (COMMAND, meta.get("date", "?"), meta["searches"], meta["wall_sec"] / 60.0, meta.get("source", "?")), ""]
+    lines = section_lines[:1] + note + section_lines[1:]
+    page = page[:at] + lines + page[at:]
+    with open(page_path, "w") as out:
+        out.write("\n".join(page).rstrip() + "\n")
+
+
 def write(path, meta, results, plots, extra=()):
     lines = header(meta)
     if "tree" in results:

@@ -50,6 +50,7 @@ Run measure(const Case& c, Strategy strategy, double budget, int repeats)
   search.probability_threshold = c.threshold;
   search.time_budget_sec = budget;
   search.max_configurations = 0;
+  search.refine.enabled = false;  // the search alone; refinement is measured apart (refinementRows)
   std::vector<double> times;
   Run run;
   for (int r = 0; r < repeats; ++r)
@@ -164,6 +165,38 @@ Agreement reportScenes(int seeds)
     }
   return a;
 }
+/** Time the refinement adds after the `fast` search (median over repeats), per case. */
+void refinementRows(const std::vector<Case>& cases, int repeats)
+{
+  std::cout << "\nRefinement after the fast search (median ms over " << repeats << " runs):\n"
+            << std::left << std::setw(22) << "scene" << std::right << std::setw(11) << "search ms" << std::setw(11)
+            << "refine ms" << std::setw(8) << "ratio" << std::setw(7) << "iters" << std::setw(9) << "refined"
+            << "  outcome\n";
+  for (const Case& c : cases)
+  {
+    SearchParameters search;
+    search.probability_threshold = c.threshold;
+    search.time_budget_sec = 60.0;
+    search.max_configurations = 0;
+    std::vector<double> search_ms;
+    std::vector<double> refine_ms;
+    SearchResult r;
+    for (int k = 0; k < repeats; ++k)
+    {
+      r = core::ConfigurationSearch(c.scene, core::PhysicsParameters(), search).run();
+      refine_ms.push_back(1000.0 * r.refine_elapsed_sec);
+      search_ms.push_back(1000.0 * (r.elapsed_sec - r.refine_elapsed_sec));
+    }
+    std::sort(search_ms.begin(), search_ms.end());
+    std::sort(refine_ms.begin(), refine_ms.end());
+    const double s = search_ms[search_ms.size() / 2];
+    const double f = refine_ms[refine_ms.size() / 2];
+    std::cout << std::left << std::setw(22) << c.name << std::right << std::fixed << std::setprecision(2)
+              << std::setw(11) << s << std::setw(11) << f << std::setw(8) << f / std::max(s, 1e-6) << std::setw(7)
+              << r.refine_iterations << std::setw(9) << (r.refined_valid ? "valid" : "invalid") << "  "
+              << r.refine_outcome << "\n";
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv)
@@ -262,6 +295,8 @@ int main(int argc, char** argv)
               << ", \"agree\": " << json(agree) << "}";
     }
   }
+
+  refinementRows(cases, repeats);
 
   // Stability throughput on the 3-cube pyramid and agreement of the early verdicts.
   const Agreement random = randomCorpus(corpus, 1);
