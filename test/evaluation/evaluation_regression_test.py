@@ -21,7 +21,8 @@ matplotlib.use("Agg")
 PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 sys.path.insert(0, os.path.join(PACKAGE_DIR, "scripts"))
 
-from physics_mapper_eval import pyramid_experiment, sphere_experiment  # noqa: E402
+from physics_mapper_eval import pyramid_experiment, refinement_experiment, sphere_experiment  # noqa: E402
+from physics_mapper_demo.scene import load_scene  # noqa: E402
 from physics_mapper_eval.problem import default_models  # noqa: E402
 from physics_mapper_eval.settings import profile  # noqa: E402
 from physics_mapper_eval.solver import Solver  # noqa: E402
@@ -48,6 +49,19 @@ class EvaluationRegressionTest(unittest.TestCase):
         # The search did something: some valid configuration was found and chosen over C_111.
         self.assertGreater(result["valid_share"], 0.0)
         self.assertGreater(result["changed_share"], 0.0)
+
+    def test_pyramid_refined_map_valid_and_better_than_selection(self):
+        # The pyramid protocol with refinement on (the refinement experiment's generator).
+        records = {}
+        scene = load_scene("pyramid", self.models)
+        rows = refinement_experiment.run_rows(
+            self.solver, refinement_experiment.pyramid_problems(scene, self.models, self.settings["pyramid"], records),
+            records)
+        s = refinement_experiment.summarise(rows)
+        self.assertEqual(s["searches"], self.settings["pyramid"]["runs"] * self.settings["pyramid"]["iterations"])
+        self.assertGreaterEqual(s["refined_valid"], 0.9, "refined map valid in only %.0f%%" % (100 * s["refined_valid"]))
+        self.assertLess(s["refined"][0], s["selection"][0],
+                        "refined %.2f cm >= selection %.2f cm" % (s["refined"][0], s["selection"][0]))
 
     def test_settled_sphere_better_than_c1(self):
         result = sphere_experiment.run(self.solver, self.models, self.settings["sphere"])
