@@ -381,6 +381,26 @@ def refine_section(rf, png):
             "%s %d" % (k, v) for k, v in sorted(py["outcomes"].items(), key=lambda kv: -kv[1])),
         "",
     ]
+    missed = [g for g in ex["scaling"]["by_n"] if not (g["difference_mean"][0] - g["difference_mean"][1] > 0 and
+                                                       g["refined_valid"] >= 0.95)]
+    if missed:
+        lines += [
+            "**Scaling scenes: the same targets missed** for %s: %s. Why: the refinement's target is "
+            "the weighted mean of the M hypotheses the core is given (here 5 per object, the best particle "
+            "and 4 drawn), whereas the filters' weighted means average all 1000 particles of each filter; "
+            "and where the refinement finds no valid configuration (e.g. the interlocked 2-D pyramids of 10 and "
+            "20 cubes: in a trial run of pyramids_20 one cube sliding off its supports brought others down) the refined map is "
+            "the selection. %s" % (
+                ", ".join("N = %d" % g["n"] for g in missed),
+                "; ".join("N = %d: refined %s vs means %s cm (difference %s), valid %s" % (
+                    g["n"], f(g["refined"][0]), f(g["mean"][0]), ci(g["difference_mean"]), pct(g["refined_valid"]))
+                    for g in missed),
+                _word(all(g["refined"][0] < g["selection"][0] and g["refined"][0] < g["c1"][0]
+                          for g in ex["scaling"]["by_n"]),
+                      "The refined map is still more accurate than the selection and than C_1 at every N.",
+                      "")),
+            "",
+        ]
     return lines
 
 
