@@ -4,7 +4,7 @@ beyond, and writes docs/results.md and its PNG plots.
 
 Usage (from anywhere, after catkin_make; the solver is found with catkin_find, or give it):
     /usr/bin/python3 scripts/evaluate.py [--profile full|quick] [--output-dir DIR]
-        [--solver PATH] [--only tree,pyramid,sphere,peg,scaling] [--json PATH] [--from-json PATH]
+        [--solver PATH] [--only tree,pyramid,sphere,peg,scaling,refine] [--json PATH] [--from-json PATH]
 
 Seeded: the same command gives the same page (up to the few time-budgeted searches of the
 largest scenes, which the page counts). ``--profile quick`` is the regression test's few runs.
@@ -24,14 +24,14 @@ matplotlib.use("Agg")
 # physics_mapper_eval and physics_mapper_demo are the package's Python modules (src/, setup.py):
 # importable once the workspace's devel/setup.bash (or install/setup.bash) is sourced.
 
-from physics_mapper_eval import (peg_experiment, pyramid_experiment, results_page, scaling_experiment,  # noqa: E402
-                                 sphere_experiment, tree_experiment)
+from physics_mapper_eval import (peg_experiment, pyramid_experiment, refinement_experiment,  # noqa: E402
+                                 results_page, scaling_experiment, sphere_experiment, tree_experiment)
 from physics_mapper_eval.problem import default_models  # noqa: E402
 from physics_mapper_eval.settings import MATCHED_PENETRATION_M, profile  # noqa: E402
 from physics_mapper_eval.solver import Solver  # noqa: E402
 
 PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EXPERIMENTS = ("tree", "pyramid", "sphere", "peg", "scaling")
+EXPERIMENTS = ("tree", "pyramid", "sphere", "peg", "scaling", "refine")
 
 
 def parse_args(argv):
@@ -43,6 +43,8 @@ def parse_args(argv):
     parser.add_argument("--only", default=",".join(EXPERIMENTS), help="comma-separated subset of " + ", ".join(EXPERIMENTS))
     parser.add_argument("--json", help="also dump every number to this JSON file")
     parser.add_argument("--from-json", help="only re-draw the page and plots from an earlier --json dump")
+    parser.add_argument("--update-page", help="with --only refine: put its section into this existing page (and "
+                        "its plot beside it) instead of a new page in --output-dir")
     args = parser.parse_args(argv)
     args.only = [e for e in args.only.split(",") if e]
     unknown = set(args.only) - set(EXPERIMENTS)
@@ -59,16 +61,18 @@ def log(message):
 def run_experiments(settings, models, solver, only):
     """Runs the experiments in ``only`` (in the page's order); returns their results."""
     modules = {"tree": tree_experiment, "pyramid": pyramid_experiment, "sphere": sphere_experiment,
-               "peg": peg_experiment, "scaling": scaling_experiment}
+               "peg": peg_experiment, "scaling": scaling_experiment, "refine": refinement_experiment}
     titles = {"tree": "Fig. 4: tree", "pyramid": "Figs. 5-6: pyramid", "sphere": "Figs. 7-8: sphere",
-              "peg": "Figs. 3, 9: peg", "scaling": "beyond the report: 3-20 objects"}
+              "peg": "Figs. 3, 9: peg", "scaling": "beyond the report: 3-20 objects",
+              "refine": "beyond selection: posterior and refined poses"}
     results = {}
     for name in EXPERIMENTS:
         if name in only:
             log(titles[name])
             module = modules[name]
             runner = module.run_all if hasattr(module, "run_all") else module.run
-            results[name] = runner(solver, models, settings[name])
+            # The refinement experiment reruns the others' protocols: it reads all the settings.
+            results[name] = runner(solver, models, settings if name == "refine" else settings[name])
     return results
 
 
@@ -91,6 +95,8 @@ def plot_all(results, models, output_dir):
         peg_experiment.plot(results["peg"], models, out("peg", "fig3_fig9_peg.png"))
     if "scaling" in results:
         scaling_experiment.plot(results["scaling"], out("scaling", "scaling_errors.png"))
+    if "refine" in results:
+        refinement_experiment.plot(results["refine"], out("refine", "refined_errors.png"))
     return plots
 
 
@@ -132,6 +138,15 @@ def main(argv=None):
         if args.json:
             with open(args.json, "w") as f:
                 json.dump({"meta": meta, "results": results}, f, default=str)
+    if args.update_page:
+        if set(results) != {"refine"}:
+            raise SystemExit("--update-page works with --only refine")
+        page_dir = os.path.dirname(os.path.abspath(args.update_page))
+        plots = plot_all(results, models, page_dir)
+        results_page.update_section(args.update_page, results_page.refine_section(results["refine"], plots["refine"]),
+                                    meta)
+        log("updated %s" % args.update_page)
+        return 0
     plots = plot_all(results, models, args.output_dir)
     results_page.write(os.path.join(args.output_dir, "results.md"), meta, results, plots)
     log("%.1f min, %d searches: %s" % (meta["wall_sec"] / 60.0, meta["searches"],

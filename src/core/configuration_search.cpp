@@ -16,6 +16,7 @@
 #include "physics_mapper/core/input_check.h"
 #include "physics_mapper/core/input_error.h"
 #include "physics_mapper/core/interaction_graph.h"
+#include "physics_mapper/core/post_search.h"
 
 namespace physics_mapper
 {
@@ -97,7 +98,7 @@ SearchResult ConfigurationSearch::run()
     SearchResult result = ClusterSearch(scene_, physics_, search_).run(limits);
     result.cancelled = result.cancelled || deadline.cancelled();
     addNote(result, graph_note);
-    result.elapsed_sec = std::chrono::duration<double>(Clock::now() - start).count();
+    complete(start, &result);
     release();
     return result;
   }
@@ -263,9 +264,17 @@ SearchResult ConfigurationSearch::run()
       ids.push_back(o.id);
     result.depth_fit = search_.configuration_scorer(ids, result.selected);
   }
-  result.elapsed_sec = std::chrono::duration<double>(Clock::now() - start).count();
+  complete(start, &result);
   release();
   return result;
+}
+
+void ConfigurationSearch::complete(std::chrono::steady_clock::time_point start, SearchResult* result) const
+{
+  // Posterior and refinement (PostSearch) in what the search left of the budget.
+  const double spent = std::chrono::duration<double>(Clock::now() - start).count();
+  PostSearch::complete(scene_, physics_, search_, search_.time_budget_sec - spent, result);
+  result->elapsed_sec = std::chrono::duration<double>(Clock::now() - start).count();
 }
 
 void ConfigurationSearch::release()

@@ -808,6 +808,13 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
         previous = previous_selection_;
       }
       kept_previous = hysteresis.apply(scene, p.physics, p.search.normalise_probabilities, previous, &found);
+      if (kept_previous)
+      {
+        // The refined poses were computed from the search's own choice, not the kept one.
+        found.refined_poses.clear();
+        found.refined_valid = false;
+        found.refine_outcome = "not shown: prefer_previous kept the previous map";
+      }
     }
     result = toMsg(found, SceneConverter::objectIds(msg), header);
     std::map<std::string, std::string> models;
@@ -889,7 +896,8 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
 void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& found, const ConfigurationResult& msg)
 {
   const MarkerBuilder markers(msg.header.frame_id);
-  map_markers_pub_.publish(markers.mapMarkers(scene, found, msg.object_ids, msg.header.stamp));
+  const core::SearchResult shown = shownResult(found, parameters().show_refined_poses);
+  map_markers_pub_.publish(markers.mapMarkers(scene, shown, msg.object_ids, msg.header.stamp));
   hypothesis_markers_pub_.publish(markers.hypothesisMarkers(scene, found, msg.header.stamp));
 
   std::vector<geometry_msgs::TransformStamped> transforms;
@@ -900,10 +908,11 @@ void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& 
   last_tf_.forget(now, forget_after_sec);
   live_frames_ = msg.object_ids;
   live_parent_ = msg.header.frame_id;
-  for (std::size_t i = 0; i < msg.object_ids.size() && i < msg.poses.size(); ++i)
+  for (std::size_t i = 0; i < msg.object_ids.size() && i < shown.poses.size(); ++i)
   {
+    const geometry_msgs::Pose pose = toMsg(shown.poses[i]);
     ros::Time stamp;
-    if (!last_tf_.next(msg.object_ids[i], msg.header.stamp, msg.poses[i], now, &stamp))
+    if (!last_tf_.next(msg.object_ids[i], msg.header.stamp, pose, now, &stamp))
     {
       continue;
     }
@@ -911,10 +920,10 @@ void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& 
     transform.header = msg.header;
     transform.header.stamp = stamp;
     transform.child_frame_id = msg.object_ids[i];
-    transform.transform.translation.x = msg.poses[i].position.x;
-    transform.transform.translation.y = msg.poses[i].position.y;
-    transform.transform.translation.z = msg.poses[i].position.z;
-    transform.transform.rotation = msg.poses[i].orientation;
+    transform.transform.translation.x = pose.position.x;
+    transform.transform.translation.y = pose.position.y;
+    transform.transform.translation.z = pose.position.z;
+    transform.transform.rotation = pose.orientation;
     transforms.push_back(transform);
     // The republisher already sent the old pose at later stamps: the new one also goes out
     // now, so that the latest transform is the new map (lookups at the result's stamp get it

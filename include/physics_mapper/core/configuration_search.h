@@ -4,6 +4,7 @@
  */
 #pragma once
 
+#include <chrono>
 #include <vector>
 
 #include "physics_mapper/core/physics_parameters.h"
@@ -35,6 +36,8 @@ public:
 private:
   /** @brief Returns the memory the search freed to the system. */
   static void release();
+  /** @brief Posterior and refined poses (PostSearch), then the total elapsed time. */
+  void complete(std::chrono::steady_clock::time_point start, SearchResult* result) const;
 
   Scene scene_;
   PhysicsParameters physics_;

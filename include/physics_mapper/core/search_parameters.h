@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "physics_mapper/core/refine_parameters.h"
+
 namespace physics_mapper
 {
 namespace core
@@ -80,6 +82,8 @@ struct SearchParameters
   /** With a scorer: a valid configuration scoring below this is rejected as Outcome::kMismatch
    *  (contradicts the image). In [0, 1]; 0 rejects nothing. */
   double min_depth_fit = 0.0;
+  /** The refinement after the search (PoseRefiner); its time comes out of time_budget_sec. */
+  RefineParameters refine;
 
   /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
   std::string validate() const;

@@ -118,6 +118,8 @@ struct NodeParameters
   /** Subscriber queue of each object topic, in [1, kMaxObjectQueueSize]; messages it drops
    *  are counted in the diagnostics. */
   int object_queue_size = 5;
+  /** tf and the map markers show the refined poses when they are valid (else the selection). */
+  bool show_refined_poses = true;
   ModelLibrary object_models;
   /** The configured static objects, in world_frame. */
   std::vector<core::StaticObject> static_world;
