@@ -217,7 +217,7 @@ class BadInputsTopicsTest(unittest.TestCase):
         cube = scenes.obj('huge_p', 'cube_20cm', [((-7.0, 0.0, 0.1), 1e300)], frame='map')
         cube2 = scenes.obj('huge_p2', 'cube_20cm', [((-7.0, 1.0, 0.1), 1e300)], frame='map')
         tiny = scenes.obj('tiny_p', 'cube_20cm', [((-7.0, 2.0, 0.1), 1e-300)], frame='map')
-        result = self.proxy(ValidateConfigurationRequest(scene=scenes.scene([cube, cube2]))).result
+        result = self.proxy(ValidateConfigurationRequest(scene=scenes.scene([cube, cube2]), return_trace=True)).result
         self.assertEqual(result.status, ConfigurationResult.SUCCESS, result.message)
         self.assertTrue(math.isinf(result.probability))
         self.assertAlmostEqual(result.log_probability, 600 * math.log(10.0), places=6)

@@ -77,6 +77,7 @@ def request(shown, image=None, info=None):
     r.selection = 'best_fit'
     # The live map (publish): ~rendered_depth is a live output, as ~result and the markers.
     r.publish = True
+    r.return_trace = True
     r.depth = image if image is not None else image_32fc1(analytic_depth(PLACES[shown]))
     r.camera_info = info if info is not None else camera_info()
     return r
