@@ -37,8 +37,8 @@ refine: true
 refine_target: prior
 # Most pull-and-settle iterations, >= 0. Default: 40.
 refine_max_iterations: 40
-# Most wall time of the refinement (s), in [0, 3600]; it also never runs past time_budget_sec.
-# Default: 0.5.
+# Wall time of the refinement's iterations (s), in [0, 3600]; its verdicts may take as long
+# again, and it never runs past time_budget_sec (at most half the time left of it). Default: 0.5.
 refine_time_limit_sec: 0.5
 # tf and the map markers show the refined poses when they are valid (else the selection).
 # Default: true.

@@ -119,7 +119,7 @@ double PoseRefiner::objective(const std::vector<Pose>& poses, const std::vector<
 }
 
 bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<double>* jitter,
-                                  std::vector<bool>* colliding) const
+                                  std::vector<bool>* colliding, const std::function<bool()>& stop) const
 {
   // The same validator, the same two tests as the search (Sec. III-B), full settle.
   PhysicsValidator validator(sceneAt(scene_, poses), physics_);
@@ -137,10 +137,12 @@ bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<do
   }
   if (!separation.separated && !jitter)
     return false;
-  const StabilityReport stability = validator.checkStability(configuration);
+  SettleLimits limits;
+  limits.stop = stop;
+  const StabilityReport stability = validator.checkStability(configuration, {}, false, limits);
   if (jitter)
     *jitter = stability.peak_jitter;
-  return separation.separated && stability.stable;
+  return separation.separated && stability.stable && !stability.cut;
 }
 
 std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses)
@@ -249,6 +251,10 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
 {
   const Clock::time_point began = Clock::now();
   const auto elapsed = [&began] { return std::chrono::duration<double>(Clock::now() - began).count(); };
+  // The verdicts' full settles may run past the time limit by as much again (the pull stops at
+  // it), never further: a settle cut there has no verdict, so its candidate fails. Whole
+  // refinement: at most twice time_limit_sec.
+  const std::function<bool()> out_of_time = [&elapsed, time_limit_sec] { return elapsed() > 2.0 * time_limit_sec; };
   const int n = static_cast<int>(scene_.objects.size());
   if (static_cast<int>(start.size()) != n || static_cast<int>(targets.size()) != n)
     throw InputError("", -1, "refine", "needs one start pose and one target per object");
@@ -263,7 +269,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
   // 1. Which objects already rest where they are: they are never moved.
   std::vector<double> start_jitter;
   std::vector<bool> start_colliding;
-  const bool start_valid = passesBothTests(start, &start_jitter, &start_colliding);
+  const bool start_valid = passesBothTests(start, &start_jitter, &start_colliding, out_of_time);
   const double settle_steps = std::ceil(physics_.settle_time_sec / physics_.time_step_sec);
   double sec_per_step = elapsed() / std::max(1.0, settle_steps);
   report.anchored.assign(n, false);
@@ -464,9 +470,9 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     bool fallen;
   };
   std::vector<Candidate> rests;
-  rests.push_back(Candidate{&refined, passesBothTests(refined), fell(refined)});
+  rests.push_back(Candidate{&refined, passesBothTests(refined, nullptr, nullptr, out_of_time), fell(refined)});
   if (!refined_means.empty())
-    rests.push_back(Candidate{&refined_means, passesBothTests(refined_means), fell(refined_means)});
+    rests.push_back(Candidate{&refined_means, passesBothTests(refined_means, nullptr, nullptr, out_of_time), fell(refined_means)});
   const Candidate* best = nullptr;
   for (const Candidate& c : rests)
     if (c.valid && !c.fallen && (!best || objective(*c.poses, targets, true) < objective(*best->poses, targets, true)))
@@ -475,7 +481,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     return finish(*best->poses, true, "refined");
   if (start_valid)
     return finish(start, true, "start kept (closer)");
-  if (!fell(rested) && passesBothTests(rested))
+  if (!fell(rested) && passesBothTests(rested, nullptr, nullptr, out_of_time))
     return finish(rested, true, "rest of start");
   // Nothing passes (a configuration in which an object fell off its support passes the tests
   // but is no estimate of the scene): the rest configuration nearest the targets, not valid.

@@ -39,7 +39,14 @@ void PostSearch::complete(const Scene& scene, const PhysicsParameters& physics, 
     result->refine_outcome = "no selection";
     return;
   }
-  const double limit = std::min(refine.time_limit_sec, time_left_sec);
+  if (result->cancelled)
+  {
+    // should_stop asked the search to end: its caller wants the answer now.
+    result->refine_outcome = "not run: the search was cancelled";
+    return;
+  }
+  // PoseRefiner takes at most twice its limit (the pull, then the verdicts' settles).
+  const double limit = std::min(refine.time_limit_sec, 0.5 * time_left_sec);
   if (!(limit > 0.0))
   {
     result->refine_outcome = "no time left";

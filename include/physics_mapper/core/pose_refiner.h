@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <functional>
 #include <vector>
 
 #include "physics_mapper/core/physics_parameters.h"
@@ -72,8 +73,8 @@ class PoseRefiner
   /**
    * @param start one pose per object (the selection's hypothesised poses)
    * @param targets one distribution per object
-   * @param time_limit_sec wall time available (the iterations stop there; one final settle and
-   *   the verification may follow, each bounded by the scene's settle times)
+   * @param time_limit_sec wall time of the iterations (they stop there); the final settle and
+   *   the verdicts may follow until twice this, where a settle is cut and its candidate fails
    */
   Report refine(const std::vector<Pose>& start, const std::vector<PoseDistribution>& targets, double time_limit_sec);
 
@@ -82,9 +83,11 @@ class PoseRefiner
    *  support's), covariances regularised as in the parameters. */
   double objective(const std::vector<Pose>& poses, const std::vector<PoseDistribution>& targets) const;
 
-  /** @brief The two tests of Sec. III-B on arbitrary poses, by PhysicsValidator. */
+  /** @brief The two tests of Sec. III-B on arbitrary poses, by PhysicsValidator. `stop`, asked
+   *  at every settle step, cuts the stability test: a cut test has no verdict, so the poses do
+   *  not pass. */
   bool passesBothTests(const std::vector<Pose>& poses, std::vector<double>* jitter = nullptr,
-                       std::vector<bool>* colliding = nullptr) const;
+                       std::vector<bool>* colliding = nullptr, const std::function<bool()>& stop = {}) const;
 
  private:
   /** @brief objective(), plus the height's squared Mahalanobis distance when `with_height`. */

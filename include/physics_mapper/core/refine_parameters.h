@@ -26,8 +26,9 @@ struct RefineParameters
   RefineTarget target = RefineTarget::kPrior;
   /** At most this many pull-and-settle iterations. */
   std::size_t max_iterations = 40;
-  /** At most this much wall time (s) for the refinement; it never starts past the search's
-   *  time_budget_sec, and the time left of the budget bounds it too. */
+  /** Wall time (s) of the refinement's iterations; its verdicts may take as long again. It never
+   *  starts past the search's time_budget_sec, and half the time left of the budget bounds it
+   *  too, so refinement ends within the budget. */
   double time_limit_sec = 0.5;
   /** Fraction of the remaining offset to the target taken per iteration, in (0, 1]. */
   double step_fraction = 0.5;
