@@ -31,8 +31,10 @@ if ! nice catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Re
   echo "[sanitize] build failed (full log: $ws/build.log)"
   exit 1
 fi
+set +u  # the ROS setup scripts read unset variables
 # shellcheck disable=SC1091
 source "$ws/devel/setup.bash"
+set -u
 rm -f "$ws"/sanitizer/asan.* "$ws"/sanitizer/ubsan.* "$ws"/sanitizer/*.out
 # ODE, roscpp and Python are not instrumented; their leaks at exit are not ours.
 cat > "$ws/lsan.supp" <<'SUPP'

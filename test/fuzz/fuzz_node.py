@@ -280,7 +280,12 @@ class Fuzzer(unittest.TestCase):
                 self.topic_round(rng, stats, limits)
             done += 1
             if done % 500 == 0:
-                rospy.loginfo('fuzzer: %d of %d inputs, %.0f s', done, len(schedule), time.time() - start)
+                # Cumulative, so that a run stopped early still says what it found.
+                rospy.loginfo('fuzzer: %d of %d inputs, %.0f s: tried %d, bad %d, crashes %d, hangs %d, unclear %d, '
+                              'not recovered %d, peak RSS %.1f MB', done, len(schedule), time.time() - start,
+                              stats.inputs['service'] + stats.inputs['topics'], stats.bad['service'] + stats.bad['topics'],
+                              stats.crashes, stats.hangs, stats.unclear, stats.not_recovered,
+                              node_process.memory_kb(self.pid, 'VmHWM') / 1024.0 if node_process.alive(self.pid) else -1)
             if not alive:
                 break
         peak_kb = node_process.memory_kb(self.pid, 'VmHWM') if node_process.alive(self.pid) else -1

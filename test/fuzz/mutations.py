@@ -288,7 +288,10 @@ def object_count(request, rng, limits):
         request.scene.static_objects = [StaticObject(object_id='x', model='no_such_model', pose=pose_msg())]
         # With no objects the service searches the topics' scene: either problem may be named.
         return Spoiled('no objects, a bad static object', True, [], topic_ok=False)
-    template = request.scene.objects[0]
+    template = copy.deepcopy(request.scene.objects[0])
+    # A first mutation may have given the template 100,001 hypotheses: copies of it would make a
+    # message of millions (gigabytes in the fuzzer), which tests nothing more.
+    template.hypotheses = template.hypotheses[:max(1, min(len(template.hypotheses), 3))]
     count = limits.max_objects + 1 if kind == 'too_many' else rng.randint(2, limits.allowed_objects)
     objects = []
     for n in range(count):
