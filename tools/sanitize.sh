@@ -23,7 +23,7 @@ ln -sfn "$repo" "$ws/src/physics_mapper"
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g -O1"
 cd "$ws"
 echo "[sanitize] building in $ws ($flags)"
-if ! nice catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+if ! nice catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
     -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" -j"$jobs" > "$ws/build.log" 2>&1 ||
    ! nice catkin_make -j"$jobs" tests >> "$ws/build.log" 2>&1; then

@@ -71,6 +71,11 @@ ln -sfn "${repo}" "${PHYSICS_MAPPER_WS}/src/physics_mapper"
 echo "[setup] building in ${PHYSICS_MAPPER_WS}" >&2
 (
   cd "${PHYSICS_MAPPER_WS}"
-  catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCMAKE_BUILD_TYPE=Release -j2 >&2
+  # The ROS interpreter first: Debian's nodelet finds pluginlib 5 (ament), whose CMake runs the
+  # first python3 on PATH (FindPython3) and needs ament_package, which only /usr/bin/python3 has;
+  # a python3 of another installation first on PATH fails the configure.
+  export PATH="/usr/bin:${PATH}"
+  catkin_make -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+    -DCMAKE_BUILD_TYPE=Release -j2 >&2
 )
 echo "${PHYSICS_MAPPER_WS}"

@@ -87,7 +87,7 @@ class InstallSpaceTest(unittest.TestCase):
         env = {"HOME": os.environ.get("HOME", "/root"), "PATH": "/usr/local/bin:/usr/bin:/bin",
                "LANG": os.environ.get("LANG", "C.UTF-8")}
         system = system_ros_setup()
-        script = "set -e\n%scd '%s'\ncatkin_make install -DPYTHON_EXECUTABLE=/usr/bin/python3 " \
+        script = "set -e\n%scd '%s'\ncatkin_make install -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 " \
                  "-DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=OFF -j2\n" % (
                      "source '%s'\n" % system if system else "", ws)
         done = subprocess.run(["bash", "-c", script], env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
