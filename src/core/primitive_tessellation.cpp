@@ -128,6 +128,17 @@ TriangleMesh tessellate(const Primitive& primitive, int segments)
       profile.back().first = 0.0;
       mesh = lathe(profile, segments);
       break;
+    case Primitive::Type::kConvex:
+      // A mesh part: its hull's faces (convex polygons, counter-clockwise from outside) as fans.
+      if (primitive.hull)
+      {
+        mesh.vertices = primitive.hull->vertices;
+        for (const std::vector<int>& face : primitive.hull->faces)
+          for (std::size_t k = 2; k < face.size(); ++k)
+            mesh.triangles.push_back({static_cast<unsigned>(face[0]), static_cast<unsigned>(face[k - 1]),
+                                      static_cast<unsigned>(face[k])});
+      }
+      break;
   }
   const Eigen::Isometry3d pose = primitive.pose.isometry();
   for (Eigen::Vector3d& v : mesh.vertices)

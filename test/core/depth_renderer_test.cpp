@@ -9,8 +9,10 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "depth_test_images.h"
+#include "physics_mapper/core/convex_hull.h"
 #include "physics_mapper/core/input_error.h"
 #include "physics_mapper/core/object_model.h"
 
@@ -85,6 +87,26 @@ TEST(DepthRenderer, RotatedBoxMatchesAnalyticSlabs)
   EXPECT_GT(cmp.hits, 500);
   EXPECT_LT(cmp.max_error, 1e-4);           // exact triangles, float rays
   EXPECT_LE(cmp.disagree, cmp.hits / 200);  // only pixels grazing an edge
+}
+
+TEST(DepthRenderer, ConvexMeshPartMatchesAnalyticBox)
+{
+  // A mesh part is its convex hull: the hull of a box's corners renders as the box.
+  const DepthCamera c = obliqueCamera();
+  DepthRenderer r(c);
+  const Eigen::Vector3d size(0.2, 0.3, 0.15);
+  std::vector<Eigen::Vector3d> corners;
+  for (int k = 0; k < 8; ++k)
+    corners.emplace_back((k & 1 ? 0.5 : -0.5) * size.x(), (k & 2 ? 0.5 : -0.5) * size.y(),
+                         (k & 4 ? 0.5 : -0.5) * size.z());
+  const Primitive part = Primitive::convex(std::make_shared<ConvexHull>(ConvexHull::fromPoints(corners)));
+  const Pose pose = Pose::fromXyzRpy(0.05, -0.02, 0.075, 0.1, -0.2, 0.7);
+  const std::vector<float> depth = renderModel(r, {part}, pose);
+  const Comparison cmp = compare(
+      c, depth, [&](const Eigen::Vector3d& o, const Eigen::Vector3d& d) { return test::boxHit(o, d, pose, size); });
+  EXPECT_GT(cmp.hits, 500);
+  EXPECT_LT(cmp.max_error, 1e-4);
+  EXPECT_LE(cmp.disagree, cmp.hits / 200);
 }
 
 TEST(DepthRenderer, SphereMatchesAnalytic)
