@@ -78,6 +78,7 @@ std::string outcome(const TraceEntry& e)
       out << "Invalid (" << e.detail << ")";
       break;
     case Outcome::kUnstable:
+    case Outcome::kMismatch:
       out << "Invalid (" << e.detail << ")";
       break;
   }

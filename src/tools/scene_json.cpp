@@ -350,6 +350,8 @@ const char* outcomeName(core::Outcome outcome)
       return "collision";
     case core::Outcome::kUnstable:
       return "unstable";
+    case core::Outcome::kMismatch:
+      return "mismatch";
   }
   return "unknown";
 }
