@@ -135,8 +135,8 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/refine_parameters.cpp
   src/core/scaled_probability.cpp
   src/core/scene.cpp
-  src/core/search_result_codec.cpp
   src/core/search_parameters.cpp
+  src/core/search_result_codec.cpp
   src/core/selection_hysteresis.cpp
   src/core/static_world.cpp
 )
