@@ -30,7 +30,15 @@ class Recorder(object):
     def __init__(self, topic, msg_type):
         self.messages = []
         self.condition = threading.Condition()
-        rospy.Subscriber(topic, msg_type, self.callback, queue_size=50)
+        self.subscriber = rospy.Subscriber(topic, msg_type, self.callback, queue_size=50)
+
+    def wait_connected(self, timeout):
+        """Until the node's publisher is connected, so that the first live call does not race the
+        subscription's set-up (one run of this test missed the first call's markers)."""
+        deadline = time.time() + timeout
+        while self.subscriber.get_num_connections() < 1 and time.time() < deadline:
+            time.sleep(0.05)
+        return self.subscriber.get_num_connections() >= 1
 
     def callback(self, msg):
         with self.condition:
@@ -60,6 +68,8 @@ class OutputTest(unittest.TestCase):
         cls.proxy = rospy.ServiceProxy(NODE + '/validate_configuration', ValidateConfiguration)
         cls.results = Recorder(NODE + '/result', ConfigurationResult)
         cls.markers = Recorder(NODE + '/map_markers', MarkerArray)
+        for recorder in (cls.results, cls.markers):
+            assert recorder.wait_connected(20.0), 'no connection to the node\'s ' + recorder.subscriber.name
 
     def call(self, scene, **fields):
         result = self.proxy(ValidateConfigurationRequest(scene=scene, **fields)).result
