@@ -18,17 +18,6 @@ namespace core
 {
 namespace
 {
-/** One cube with `n` falling hypotheses: every configuration is simulated, none is valid. */
-Scene fallingCube(int n)
-{
-  std::vector<Hypothesis> hypotheses;
-  for (int k = 0; k < n; ++k)
-    hypotheses.emplace_back(test::at(0.01 * k, 0.0, 0.6), 1.0 / (k + 1));
-  Scene scene;
-  scene.objects.push_back(test::cubeObject("cube", hypotheses));
-  return scene;
-}
-
 SearchResult search(const Scene& scene)
 {
   SearchParameters parameters;
@@ -40,7 +29,7 @@ SearchResult search(const Scene& scene)
 
 TEST(ConcurrentSearchTest, TwoThreadsGiveTheResultsOfOne)
 {
-  const Scene falling = fallingCube(150);
+  const Scene falling = test::fallingCube(150);
   const Scene pyramid = test::pyramidScene();
   const SearchResult falling_alone = search(falling);
   const SearchResult pyramid_alone = search(pyramid);

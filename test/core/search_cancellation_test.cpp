@@ -16,17 +16,6 @@ namespace core
 {
 namespace
 {
-/** One cube with `n` hypotheses, all hovering 0.5 m up: every configuration is unstable. */
-Scene fallingCube(int n)
-{
-  std::vector<Hypothesis> hypotheses;
-  for (int k = 0; k < n; ++k)
-    hypotheses.emplace_back(test::at(0.01 * k, 0.0, 0.6), 1.0 / (k + 1));
-  Scene scene;
-  scene.objects.push_back(test::cubeObject("cube", hypotheses));
-  return scene;
-}
-
 class SearchCancellationTest : public ::testing::TestWithParam<Strategy>
 {
 };
@@ -43,7 +32,7 @@ TEST_P(SearchCancellationTest, StopsAtTheNextConfigurationBoundary)
   // configuration that asked, after at most 5 configurations, with `cancelled` (not
   // `timed_out`: the budget of 600 s did not run out).
   search.should_stop = [&calls] { return ++calls >= 5; };
-  const SearchResult result = ConfigurationSearch(fallingCube(50), PhysicsParameters(), search).run();
+  const SearchResult result = ConfigurationSearch(test::fallingCube(50), PhysicsParameters(), search).run();
   EXPECT_GE(calls, 5);
   EXPECT_LE(result.configurations_tested, 5u);
   EXPECT_TRUE(result.cancelled);
@@ -58,7 +47,7 @@ TEST_P(SearchCancellationTest, AnEmptyHookNeverStops)
   search.strategy = GetParam();
   search.time_budget_sec = 600.0;
   search.max_configurations = 0;
-  const SearchResult result = ConfigurationSearch(fallingCube(20), PhysicsParameters(), search).run();
+  const SearchResult result = ConfigurationSearch(test::fallingCube(20), PhysicsParameters(), search).run();
   EXPECT_EQ(result.configurations_tested, 20u);
   EXPECT_FALSE(result.timed_out);
   EXPECT_FALSE(result.cancelled);

@@ -422,6 +422,18 @@ inline Scene farApartScene(const std::vector<std::vector<double>>& probabilities
   return scene;
 }
 
+/** One cube with `n` hypotheses, all 0.6 m up: every configuration is simulated and unstable
+ *  (it falls), none is valid. */
+inline Scene fallingCube(int n)
+{
+  std::vector<Hypothesis> hypotheses;
+  for (int k = 0; k < n; ++k)
+    hypotheses.emplace_back(at(0.01 * k, 0.0, 0.6), 1.0 / (k + 1));
+  Scene scene;
+  scene.objects.push_back(cubeObject("cube", hypotheses));
+  return scene;
+}
+
 }  // namespace test
 }  // namespace core
 }  // namespace physics_mapper
