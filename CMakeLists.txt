@@ -143,6 +143,11 @@ add_library(${PROJECT_NAME}_core SHARED
 target_include_directories(${PROJECT_NAME}_core BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_include_directories(${PROJECT_NAME}_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# The core's internals (ODE wrapper, search queue and caches, worker processes): same include
+# paths as the public headers, but under src/core/private, so they are neither installed nor
+# seen by the ROS layer.
+set(CORE_PRIVATE_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src/core/private)
+target_include_directories(${PROJECT_NAME}_core PRIVATE ${CORE_PRIVATE_INCLUDE_DIR})
 #catkin_lint: ignore_once external_interface_path
 target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_core PUBLIC ${ODE_LIBRARIES})
@@ -255,6 +260,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(${PROJECT_NAME}_core_test ${CORE_TEST_SOURCES})
   if(TARGET ${PROJECT_NAME}_core_test)
     target_include_directories(${PROJECT_NAME}_core_test BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+    target_include_directories(${PROJECT_NAME}_core_test PRIVATE ${CORE_PRIVATE_INCLUDE_DIR})
     target_compile_definitions(${PROJECT_NAME}_core_test PRIVATE
       PHYSICS_MAPPER_CORE_LIBRARY="$<TARGET_FILE:${PROJECT_NAME}_core>")
     target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
