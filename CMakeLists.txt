@@ -62,7 +62,7 @@ catkin_package(
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh ${PROJECT_NAME}_ros ${PROJECT_NAME}_nodelet
   CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime nodelet pluginlib roscpp
                  roslib sensor_msgs shape_msgs std_msgs tf2 tf2_eigen tf2_msgs tf2_ros visualization_msgs
-  DEPENDS EIGEN3 ODE
+  DEPENDS EIGEN3
 )
 
 # ---------------------------------------------------------------------------------------------
@@ -104,6 +104,7 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/cluster_search.cpp
   src/core/cluster_workers.cpp
   src/core/collision_cache.cpp
+  src/core/configuration_code.cpp
   src/core/configuration_queue.cpp
   src/core/configuration_search.cpp
   src/core/convex_collider.cpp
@@ -119,6 +120,7 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/input_check.cpp
   src/core/input_error.cpp
   src/core/interaction_graph.cpp
+  src/core/model_schema.cpp
   src/core/object_model.cpp
   src/core/ode_log.cpp
   src/core/ode_world.cpp
@@ -137,8 +139,10 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/scene.cpp
   src/core/search_parameters.cpp
   src/core/search_result_codec.cpp
+  src/core/search_result_serialiser.cpp
   src/core/selection_hysteresis.cpp
   src/core/static_world.cpp
+  src/core/value.cpp
 )
 target_include_directories(${PROJECT_NAME}_core BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_include_directories(${PROJECT_NAME}_core PUBLIC
@@ -149,8 +153,11 @@ target_include_directories(${PROJECT_NAME}_core PUBLIC
 set(CORE_PRIVATE_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src/core/private)
 target_include_directories(${PROJECT_NAME}_core PRIVATE ${CORE_PRIVATE_INCLUDE_DIR})
 #catkin_lint: ignore_once external_interface_path
-target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS} ${ODE_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_core PUBLIC ${ODE_LIBRARIES})
+target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS})
+# ODE is an implementation detail: no installed header includes it, so it is neither a public
+# include directory nor an exported dependency (test/install checks the installed headers).
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${ODE_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core PRIVATE ${ODE_LIBRARIES})
 target_link_libraries(${PROJECT_NAME}_core PRIVATE embree)
 # Convex hulls of mesh parts: Debian's libqhull-dev (reentrant C library).
 find_path(QHULL_INCLUDE_DIR libqhull_r/qhull_ra.h)
@@ -177,7 +184,7 @@ target_link_libraries(${PROJECT_NAME}_tree ${PROJECT_NAME}_core)
 # Evaluation tools: the batch solver of scripts/evaluate.py, one JSON problem per line
 # on stdin, one JSON result per line on stdout. Core + header-only nlohmann JSON, no ROS.
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(${PROJECT_NAME}_solve src/tools/physics_mapper_solve.cpp src/tools/scene_json.cpp)
+add_executable(${PROJECT_NAME}_solve src/tools/json_value.cpp src/tools/physics_mapper_solve.cpp src/tools/scene_json.cpp)
 target_include_directories(${PROJECT_NAME}_solve BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_link_libraries(${PROJECT_NAME}_solve ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh nlohmann_json::nlohmann_json)
 install(TARGETS ${PROJECT_NAME}_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -187,6 +194,9 @@ add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/
   src/benchmark/physics_mapper_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh nlohmann_json::nlohmann_json)
+# The benchmark times ODE itself (a bare settle beside the core's).
+target_include_directories(${PROJECT_NAME}_benchmark SYSTEM PRIVATE ${ODE_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_benchmark ${ODE_LIBRARIES})
 target_compile_definitions(${PROJECT_NAME}_benchmark PRIVATE PHYSICS_MAPPER_YCB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/ycb")
 # Benchmark of the depth term (visual validation): layer rendering, scoring, search with depth.
 add_executable(${PROJECT_NAME}_depth_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/depth_benchmark.cpp)
@@ -214,6 +224,7 @@ add_library(${PROJECT_NAME}_ros SHARED
   src/ros/search_worker.cpp
   src/ros/sent_transforms.cpp
   src/ros/stamp_synchroniser.cpp
+  src/ros/xmlrpc_value.cpp
 )
 target_include_directories(${PROJECT_NAME}_ros PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -264,6 +275,9 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${PROJECT_NAME}_core_test PRIVATE
       PHYSICS_MAPPER_CORE_LIBRARY="$<TARGET_FILE:${PROJECT_NAME}_core>")
     target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
+    # A few core tests drive ODE directly (its message handler, degenerate inputs).
+    target_include_directories(${PROJECT_NAME}_core_test SYSTEM PRIVATE ${ODE_INCLUDE_DIRS})
+    target_link_libraries(${PROJECT_NAME}_core_test ${ODE_LIBRARIES})
   endif()
   # Mesh loading: formats, parts and bad inputs (files written by the test; no roscore).
   catkin_add_gtest(${PROJECT_NAME}_mesh_test test/mesh/mesh_loader_test.cpp)
@@ -282,6 +296,10 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET ${PROJECT_NAME}_ros_test)
     target_include_directories(${PROJECT_NAME}_ros_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
     target_link_libraries(${PROJECT_NAME}_ros_test ${PROJECT_NAME}_ros)
+    # The XmlRpc and JSON adapters of the model schema give the same models (schema_adapters_test).
+    target_sources(${PROJECT_NAME}_ros_test PRIVATE src/tools/json_value.cpp)
+    target_include_directories(${PROJECT_NAME}_ros_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/tools)
+    target_link_libraries(${PROJECT_NAME}_ros_test nlohmann_json::nlohmann_json)
     target_compile_definitions(${PROJECT_NAME}_ros_test PRIVATE
       PHYSICS_MAPPER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
   endif()

@@ -24,8 +24,10 @@
   <build_depend>nlohmann-json-dev</build_depend>
   <exec_depend>message_runtime</exec_depend>
 
-  <!-- Open Dynamics Engine; rosdep resolves opende to libode-dev on Debian and Ubuntu. -->
-  <depend>opende</depend>
+  <!-- Open Dynamics Engine; rosdep resolves opende to libode-dev on Debian and Ubuntu. Private to
+       the core (no installed header includes it), so it is not a build_export_depend. -->
+  <build_depend>opende</build_depend>
+  <exec_depend>opende</exec_depend>
   <depend>libembree-dev</depend>
   <depend>libqhull</depend>
   <depend>assimp</depend>

@@ -27,6 +27,7 @@ import numpy as np  # noqa: E402
 import rospy  # noqa: E402
 
 from physics_mapper.msg import ConfigurationResult, ObjectHypotheses, SceneHypotheses  # noqa: E402
+from physics_mapper_demo.configuration_code import configuration_code  # noqa: E402
 from physics_mapper_demo.errors import configuration_error  # noqa: E402
 
 STATUS_NAMES = {
@@ -51,14 +52,6 @@ def orientation(pose):
 def same_position(a, b):
     return (abs(a.position.x - b.position.x) < 1e-9 and abs(a.position.y - b.position.y) < 1e-9
             and abs(a.position.z - b.position.z) < 1e-9)
-
-
-def configuration_code(ranks):
-    """The report's code of a configuration (ranks 0, 3, 3 -> "144"), or the ranks joined by
-    dots when one is 9 or more."""
-    if all(0 <= r < 9 for r in ranks):
-        return "".join(str(r + 1) for r in ranks)
-    return ".".join(str(r + 1) for r in ranks)
 
 
 class DemoConsole(object):
@@ -136,7 +129,7 @@ class DemoConsole(object):
         if n == 0 or len(r.poses) != n or len(r.selected_ranks) != n:
             return lines
         ranks = list(r.selected_ranks)
-        lines[0] += "; chosen C_%s, p = %.3g, jitter %.1f mm" % (configuration_code(ranks), r.probability,
+        lines[0] += "; chosen %s, p = %.3g, jitter %.1f mm" % (configuration_code(ranks), r.probability,
                                                                  1000.0 * r.jitter)
         have_truth = all(i in self.truth for i in r.object_ids)
         c111 = []

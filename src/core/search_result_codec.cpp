@@ -3,12 +3,17 @@
 #include <cstdint>
 #include <cstring>
 
+#include "physics_mapper/core/search_result_fields.h"
+
 namespace physics_mapper
 {
 namespace core
 {
 namespace
 {
+constexpr std::uint32_t kMagic = 0x504d5346;  // "PMSF": the fields of search_result_fields.h
+
+/** Each field's raw bytes, in the order of search_result_fields.h (names are not written). */
 class Writer
 {
 public:
@@ -21,216 +26,203 @@ public:
   {
     raw(static_cast<std::uint64_t>(n));
   }
-  void text(const std::string& s)
+  void operator()(const char*, bool v)
+  {
+    raw(static_cast<char>(v));
+  }
+  void operator()(const char*, int v)
+  {
+    raw(static_cast<std::int32_t>(v));
+  }
+  void operator()(const char*, std::size_t v)
+  {
+    size(v);
+  }
+  void operator()(const char*, double v)
+  {
+    raw(v);
+  }
+  void operator()(const char*, Outcome v)
+  {
+    raw(static_cast<std::int32_t>(v));
+  }
+  void operator()(const char*, const std::string& s)
   {
     size(s.size());
     out.append(s);
   }
-  void ints(const std::vector<int>& v)
+  void operator()(const char* name, const std::vector<int>& v)
   {
     size(v.size());
     for (int x : v)
-      raw(static_cast<std::int32_t>(x));
+      (*this)(name, x);
   }
-  void doubles(const std::vector<double>& v)
+  void operator()(const char*, const std::vector<double>& v)
   {
     size(v.size());
     for (double x : v)
       raw(x);
   }
-  void pose(const Pose& p)
+  void operator()(const char* name, const std::vector<std::vector<double>>& v)
   {
-    raw(p.position.x());
-    raw(p.position.y());
-    raw(p.position.z());
-    raw(p.orientation.w());
-    raw(p.orientation.x());
-    raw(p.orientation.y());
-    raw(p.orientation.z());
+    size(v.size());
+    for (const std::vector<double>& row : v)
+      (*this)(name, row);
   }
-  void poses(const std::vector<Pose>& v)
+  void operator()(const char*, const std::vector<Pose>& v)
   {
     size(v.size());
     for (const Pose& p : v)
-      pose(p);
+    {
+      raw(p.position.x());
+      raw(p.position.y());
+      raw(p.position.z());
+      raw(p.orientation.w());
+      raw(p.orientation.x());
+      raw(p.orientation.y());
+      raw(p.orientation.z());
+    }
   }
   std::string out;
 };
 
+/** The Writer's bytes back; every read is bounds-checked and `ok` stays false after a failure. */
 class Reader
 {
 public:
   explicit Reader(const std::string& in) : in_(in) {}
   template <class T>
-  bool raw(T* v)
+  void raw(T* v)
   {
-    if (at_ + sizeof(T) > in_.size())
-      return false;
+    if (!ok || at_ + sizeof(T) > in_.size())
+    {
+      ok = false;
+      return;
+    }
     std::memcpy(v, in_.data() + at_, sizeof(T));
     at_ += sizeof(T);
-    return true;
   }
-  bool size(std::size_t* n)
+  /** A count of entries, each at least one byte (a corrupt count cannot allocate much). */
+  std::size_t size()
   {
-    std::uint64_t v;
-    if (!raw(&v) || v > in_.size())
-      return false;
-    *n = static_cast<std::size_t>(v);
-    return true;
+    std::uint64_t n = 0;
+    raw(&n);
+    if (n > in_.size())
+      ok = false;
+    return ok ? static_cast<std::size_t>(n) : 0;
   }
-  bool flag(bool* b)
+  void operator()(const char*, bool& v)
   {
-    char c;
-    if (!raw(&c))
-      return false;
-    *b = c != 0;
-    return true;
+    char c = 0;
+    raw(&c);
+    v = c != 0;
   }
-  bool text(std::string* s)
+  void operator()(const char*, int& v)
   {
-    std::size_t n;
-    if (!size(&n) || at_ + n > in_.size())
-      return false;
-    s->assign(in_, at_, n);
-    at_ += n;
-    return true;
+    std::int32_t x = 0;
+    raw(&x);
+    v = x;
   }
-  bool ints(std::vector<int>* v)
+  void operator()(const char*, std::size_t& v)
   {
-    std::size_t n;
-    if (!size(&n))
-      return false;
-    v->resize(n);
-    for (int& x : *v)
+    std::uint64_t x = 0;
+    raw(&x);
+    v = static_cast<std::size_t>(x);
+  }
+  void operator()(const char*, double& v)
+  {
+    raw(&v);
+  }
+  void operator()(const char*, Outcome& v)
+  {
+    std::int32_t x = 0;
+    raw(&x);
+    v = static_cast<Outcome>(x);
+  }
+  void operator()(const char*, std::string& s)
+  {
+    const std::size_t n = size();
+    if (!ok || at_ + n > in_.size())
     {
-      std::int32_t y;
-      if (!raw(&y))
-        return false;
-      x = y;
+      ok = false;
+      return;
     }
-    return true;
+    s.assign(in_, at_, n);
+    at_ += n;
   }
-  bool doubles(std::vector<double>* v)
+  void operator()(const char* name, std::vector<int>& v)
   {
-    std::size_t n;
-    if (!size(&n))
-      return false;
-    v->resize(n);
-    for (double& x : *v)
-      if (!raw(&x))
-        return false;
-    return true;
+    v.resize(size());
+    for (int& x : v)
+      (*this)(name, x);
   }
-  bool pose(Pose* p)
+  void operator()(const char*, std::vector<double>& v)
   {
-    double v[7];
+    v.resize(size());
     for (double& x : v)
-      if (!raw(&x))
-        return false;
-    p->position = Eigen::Vector3d(v[0], v[1], v[2]);
-    p->orientation = Eigen::Quaterniond(v[3], v[4], v[5], v[6]);
-    return true;
+      raw(&x);
   }
-  bool poses(std::vector<Pose>* v)
+  void operator()(const char* name, std::vector<std::vector<double>>& v)
   {
-    std::size_t n;
-    if (!size(&n))
-      return false;
-    v->resize(n);
-    for (Pose& p : *v)
-      if (!pose(&p))
-        return false;
-    return true;
+    v.resize(size());
+    for (std::vector<double>& row : v)
+      (*this)(name, row);
+  }
+  void operator()(const char*, std::vector<Pose>& v)
+  {
+    v.resize(size());
+    for (Pose& p : v)
+    {
+      double c[7] = {0, 0, 0, 1, 0, 0, 0};
+      for (double& x : c)
+        raw(&x);
+      p.position = Eigen::Vector3d(c[0], c[1], c[2]);
+      p.orientation = Eigen::Quaterniond(c[3], c[4], c[5], c[6]);
+    }
   }
   bool done() const
   {
-    return at_ == in_.size();
+    return ok && at_ == in_.size();
   }
+  bool ok = true;
 
-private:
+ private:
   const std::string& in_;
   std::size_t at_ = 0;
 };
-
-constexpr std::uint32_t kMagic = 0x504d5352;  // "PMSR"
 }  // namespace
 
-std::string SearchResultCodec::encode(const SearchResult& r)
+std::string SearchResultCodec::encode(const SearchResult& result)
 {
   Writer w;
   w.raw(kMagic);
-  w.raw(static_cast<char>(r.valid));
-  w.raw(static_cast<char>(r.fallback));
-  w.ints(r.selected);
-  w.ints(r.selected_ranks);
-  w.raw(r.probability);
-  w.raw(r.jitter);
-  w.doubles(r.object_jitter);
-  w.poses(r.poses);
-  w.poses(r.settled_poses);
-  w.size(r.trace.size());
-  for (const TraceEntry& e : r.trace)
-  {
-    w.ints(e.ranks);
-    w.raw(e.probability);
-    w.raw(e.log_probability);
-    w.raw(static_cast<std::int32_t>(e.outcome));
-    w.raw(e.jitter);
-    w.raw(static_cast<char>(e.expanded));
-    w.raw(static_cast<char>(e.simulated));
-    w.text(e.detail);
-    w.raw(static_cast<std::int32_t>(e.cluster));
-  }
-  for (std::size_t v : {r.configurations_tested, r.configurations_simulated, r.rejected_collision, r.rejected_unstable,
-                        r.collision_tests, r.cache_hits, r.component_simulations, r.stability_cache_hits, r.clusters,
-                        r.peak_memory_bytes, r.free_fall_verdicts})
-    w.raw(static_cast<std::uint64_t>(v));
-  w.raw(r.elapsed_sec);
-  w.raw(static_cast<char>(r.timed_out));
-  w.raw(static_cast<char>(r.node_limit_reached));
-  w.raw(r.unexplored_probability);
-  w.raw(static_cast<char>(r.memory_limit_reached));
-  w.raw(static_cast<char>(r.cancelled));
-  w.text(r.unchecked);
+  resultFields(result, w);
+  w.size(result.trace.size());
+  for (const TraceEntry& e : result.trace)
+    traceFields(e, w);
   return w.out;
 }
 
 bool SearchResultCodec::decode(const std::string& bytes, SearchResult* out)
 {
   Reader in(bytes);
-  SearchResult r;
   std::uint32_t magic = 0;
-  if (!in.raw(&magic) || magic != kMagic)
+  in.raw(&magic);
+  if (!in.ok || magic != kMagic)
     return false;
-  bool ok = in.flag(&r.valid) && in.flag(&r.fallback) && in.ints(&r.selected) && in.ints(&r.selected_ranks) &&
-            in.raw(&r.probability) && in.raw(&r.jitter) && in.doubles(&r.object_jitter) && in.poses(&r.poses) &&
-            in.poses(&r.settled_poses);
-  std::size_t entries = 0;
-  ok = ok && in.size(&entries);
-  for (std::size_t k = 0; ok && k < entries; ++k)
+  SearchResult r;
+  resultFields(r, in);
+  r.trace.resize(in.size());
+  for (TraceEntry& e : r.trace)
   {
-    TraceEntry e;
-    std::int32_t outcome = 0, cluster = 0;
-    ok = in.ints(&e.ranks) && in.raw(&e.probability) && in.raw(&e.log_probability) && in.raw(&outcome) &&
-         in.raw(&e.jitter) && in.flag(&e.expanded) && in.flag(&e.simulated) && in.text(&e.detail) && in.raw(&cluster);
-    e.outcome = static_cast<Outcome>(outcome);
-    e.cluster = cluster;
-    r.trace.push_back(std::move(e));
+    traceFields(e, in);
+    if (!in.ok)
+      return false;
   }
-  for (std::size_t* v : {&r.configurations_tested, &r.configurations_simulated, &r.rejected_collision,
-                         &r.rejected_unstable, &r.collision_tests, &r.cache_hits, &r.component_simulations,
-                         &r.stability_cache_hits, &r.clusters, &r.peak_memory_bytes, &r.free_fall_verdicts})
-  {
-    std::uint64_t count = 0;
-    ok = ok && in.raw(&count);
-    *v = static_cast<std::size_t>(count);
-  }
-  ok = ok && in.raw(&r.elapsed_sec) && in.flag(&r.timed_out) && in.flag(&r.node_limit_reached) &&
-       in.raw(&r.unexplored_probability) && in.flag(&r.memory_limit_reached) && in.flag(&r.cancelled) &&
-       in.text(&r.unchecked) && in.done();
-  if (ok)
-    *out = std::move(r);
-  return ok;
+  if (!in.done())
+    return false;
+  *out = std::move(r);
+  return true;
 }
 
 }  // namespace core

@@ -1,8 +1,10 @@
 """Scene problems for the batch solver (docs/evaluation_protocol.md) from the demo's scenes.
 
-Object models and static compounds come from ``config/default.yaml`` (plus a scene's own
-``object_models``) in the format the solver reads directly; hypotheses are the best particles
-of the demo's per-object particle filters (Sec. III-A: the robot's beliefs ``(h_k, p_k)``).
+Object models come from ``config/default.yaml`` (plus a scene's own ``object_models``) and the
+static world from the scene file; both are passed to the solver unchanged, where the core's one
+schema parser (core::ModelSchema, the node's) reads them. Nothing here knows the schema's rules.
+Hypotheses are the best particles of the demo's per-object particle filters (Sec. III-A: the
+robot's beliefs ``(h_k, p_k)``).
 """
 
 import copy
@@ -27,32 +29,14 @@ def default_models():
     return load_object_models()
 
 
-def model_json(models, name):
-    """A model of ``models`` as the solver reads it (color and display fields dropped)."""
-    model = models[name]
-    if "generator" in model:
-        raise ValueError("model '%s' is a static generator, not a dynamic object" % name)
-    return {"name": name, "mass": float(model["mass"]), "friction": float(model.get("friction", 0.8)),
-            "primitives": copy.deepcopy(model["primitives"])}
-
-
-def static_world_json(scene, models, ground_plane=True):
-    """The scene's static world: each ``static_world`` entry as a generator or primitives."""
-    objects = []
-    for entry in scene.static_world:
-        out = {"id": str(entry["id"]), "pose": copy.deepcopy(entry.get("pose", {"position": [0.0, 0.0, 0.0]}))}
-        if "model" in entry:
-            model = models[entry["model"]]
-            out["friction"] = float(model.get("friction", 0.8))
-            if "generator" in model:
-                out.update({k: v for k, v in model.items() if k not in ("mass", "friction", "color")})
-            else:
-                out["primitives"] = copy.deepcopy(model["primitives"])
-        else:
-            out["primitives"] = copy.deepcopy(entry["primitives"])
-            out["friction"] = float(entry.get("friction", 0.8))
-        objects.append(out)
-    return {"ground_plane": bool(ground_plane), "ground_height_m": 0.0, "objects": objects}
+def used_models(scene, models):
+    """The entries of ``models`` that the scene's objects and static world name, unchanged (the
+    others need not be loadable by the solver, e.g. meshes given as package:// URIs)."""
+    names = [obj.model for obj in scene.objects] + [e["model"] for e in scene.static_world if "model" in e]
+    missing = sorted(set(n for n in names if n not in models))
+    if missing:
+        raise ValueError("models %s are not in object_models" % ", ".join(missing))
+    return {name: copy.deepcopy(models[name]) for name in sorted(set(names))}
 
 
 def hypotheses_json(positions, orientations, probabilities):
@@ -68,12 +52,13 @@ def scene_problem(problem_id, scene, models, hypotheses, search, physics=None, t
         raise ValueError("%d hypothesis sets for %d objects" % (len(hypotheses), len(scene.objects)))
     objects = []
     for obj, (positions, orientations, probabilities) in zip(scene.objects, hypotheses):
-        objects.append({"id": obj.object_id, "model": model_json(models, obj.model),
+        objects.append({"id": obj.object_id, "model": obj.model,
                         "hypotheses": hypotheses_json(positions, orientations, probabilities)})
     merged = dict(PHYSICS)
     merged.update(physics or {})
-    return {"id": problem_id, "objects": objects, "static_world": static_world_json(scene, models),
-            "physics": merged, "search": dict(search), "trace": bool(trace)}
+    static_world = {"ground_plane": True, "ground_height_m": 0.0, "objects": copy.deepcopy(list(scene.static_world))}
+    return {"id": problem_id, "object_models": used_models(scene, models), "objects": objects,
+            "static_world": static_world, "physics": merged, "search": dict(search), "trace": bool(trace)}
 
 
 def estimates_hypotheses(estimates):

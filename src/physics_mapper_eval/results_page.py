@@ -75,7 +75,6 @@ def header(meta):
 def tree_section(t, png):
     s = t["settings"]
     r = t["result"]
-    from .tree_experiment import code
 
     shown = ("up to and including the selected configuration (%d of the %d tested)" % (len(t["trace"]), t["tested"])
              if r["valid"] else "for its first %d configurations (none was valid)" % len(t["trace"]))
@@ -97,14 +96,14 @@ def tree_section(t, png):
     ]
     for k, e in enumerate(t["trace"]):
         outcome = ("**J = %s cm**" % f(100 * e["jitter"])) if e["outcome"] == "valid" else e["outcome"]
-        lines.append("| %d | %s | %.5f | %s | %s | %s |" % (k + 1, code(e["ranks"]), e["probability"], outcome,
+        lines.append("| %d | %s | %.5f | %s | %s | %s |" % (k + 1, e["code"], e["probability"], outcome,
                                                           "yes" if e["expanded"] else "no (p < T)",
                                                           e["detail"].replace("|", "/")))
     first = t["first_valid"]
-    chosen = ("C%s (p = %.5f, J = %s cm): least total jitter of the %d valid configurations (%s)" %
+    chosen = ("%s (p = %.5f, J = %s cm): least total jitter of the %d valid configurations (%s)" %
               (t["selected_code"], r["probability"], f(100 * r["jitter"]), len(t["valid_nodes"]),
-               ", ".join("C" + c for c in t["valid_nodes"]))) if r["valid"] else \
-        ("none valid; the fallback is C%s" % t["selected_code"])
+               ", ".join(t["valid_nodes"]))) if r["valid"] else \
+        ("none valid; the fallback is %s" % t["selected_code"])
     lines += [
         "",
         "| | report (Fig. 4) | ours |",
@@ -112,7 +111,7 @@ def tree_section(t, png):
         "| root C_111 | invalid: collision, 2 cubes hovering | %s (%s) |" % (t["trace"][0]["outcome"],
                                                                           t["trace"][0]["detail"]),
         "| order | 111 112 113 121 211 122 212 123 131 213 221 132 311 222 | %s |" % " ".join(t["order"]),
-        "| first valid | C_211, J = 0.99 | %s |" % (("C%s (taken as no. %d), J = %s cm" % (
+        "| first valid | C_211, J = 0.99 | %s |" % (("%s (taken as no. %d), J = %s cm" % (
             t["order"][first], first + 1, f(100 * t["trace"][first]["jitter"]))) if first is not None else "none"),
         "| selected | C_311, J = 0.75 (less jitter than C_211) | %s |" % chosen,
         "| size of the search | 14 nodes drawn; C_222 bounded (p = 0.0001 < T) | %d tested, %d expanded, %d below T; %s ms |" %

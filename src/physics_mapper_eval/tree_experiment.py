@@ -20,10 +20,6 @@ from physics_mapper_demo.scene import load_scene
 from .problem import scene_problem
 
 
-def code(ranks):
-    return ("." if len(ranks) > 9 else "").join(str(r + 1) for r in ranks)
-
-
 def hypotheses(scene, settings):
     rng = np.random.default_rng(settings["seed"])
     noise = NoiseModel(settings["sigma_m"], settings["rotation_sigma_rad"])
@@ -71,15 +67,16 @@ def run(solver, models, settings):
                                         physics={"penetration_threshold_m": settings["penetration_threshold_m"]},
                                         trace=True))
     full = result["trace"]
-    selected = code(result["selected_ranks"])
+    # Configuration codes (C_111) as the solver writes them (core::ConfigurationCode).
+    selected = result["selected_code"]
     cut = settings["figure_nodes"]
     if result["valid"]:
-        cut = 1 + next(k for k, e in enumerate(full) if code(e["ranks"]) == selected)
+        cut = 1 + next(k for k, e in enumerate(full) if e["code"] == selected)
     trace = full[:cut]
     valid = [k for k, e in enumerate(full) if e["outcome"] == "valid"]
     return {"settings": settings, "result": {k: v for k, v in result.items() if k != "trace"}, "trace": trace,
-            "parents": parents(trace), "selected_code": selected, "order": [code(e["ranks"]) for e in trace],
-            "first_valid": valid[0] if valid else None, "valid_nodes": [code(full[k]["ranks"]) for k in valid],
+            "parents": parents(trace), "selected_code": selected, "order": [e["code"] for e in trace],
+            "first_valid": valid[0] if valid else None, "valid_nodes": [full[k]["code"] for k in valid],
             "tested": len(full), "expanded": sum(e["expanded"] for e in full),
             "below_threshold": sum(e["probability"] < settings["threshold"] for e in full),
             "hypotheses": [[{"position": h[0][k].tolist(), "probability": float(h[2][k])}
@@ -93,14 +90,14 @@ def dot_source(summary):
     lines.insert(1, '  graph [label="Fig. 4 (ours): [n] = order taken from the queue; green valid, red collision, '
                     'orange unstable, thick border selected", labelloc=t, fontname="Helvetica", fontsize=11];')
     for k, e in enumerate(summary["trace"]):
-        c = code(e["ranks"])
+        c = e["code"]
         colour = {"valid": "#c7e9c0", "collision": "#fcbba1", "unstable": "#fdd0a2"}[e["outcome"]]
         extra = ""
         if c == selected:
             extra = ', penwidth=2.5, color="#006d2c"'
         if not e["expanded"]:
             extra += ', style="rounded,filled,dashed"'
-        lines.append('  n%d [label="[%d] C%s\\np = %.5f\\n%s", fillcolor="%s"%s];' %
+        lines.append('  n%d [label="[%d] %s\\np = %.5f\\n%s", fillcolor="%s"%s];' %
                      (k, k + 1, c, e["probability"], label(e), colour, extra))
     for k, p in enumerate(summary["parents"]):
         if p is not None:

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "physics_mapper/core/configuration_code.h"
 #include "physics_mapper/core/input_check.h"
 #include "physics_mapper/core/input_error.h"
 
@@ -38,17 +39,6 @@ void checkSize(double value, const std::string& object, const std::string& field
 std::string trimmedNumber(std::size_t value)
 {
   return std::to_string(value);
-}
-
-std::string describeRanks(const std::vector<int>& ranks)
-{
-  // The report's configuration code: one-based rank per object (C = ijk).
-  std::ostringstream out;
-  for (std::size_t i = 0; i < ranks.size(); ++i)
-  {
-    out << (i == 0 ? "" : "-") << ranks[i] + 1;
-  }
-  return out.str();
 }
 }  // namespace
 
@@ -399,8 +389,9 @@ ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<st
   if (result.valid)
   {
     msg.status = ConfigurationResult::SUCCESS;
-    text << "valid configuration " << describeRanks(result.selected_ranks) << " (p = " << result.probability
-         << ", jitter " << result.jitter << " m) after " << result.configurations_tested << " configurations";
+    text << "valid configuration " << core::ConfigurationCode::format(result.selected_ranks)
+         << " (p = " << result.probability << ", jitter " << result.jitter << " m) after "
+         << result.configurations_tested << " configurations";
   }
   else
   {
@@ -412,7 +403,8 @@ ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<st
     }
     else
     {
-      text << "; reporting the fallback " << describeRanks(result.selected_ranks) << " (p = " << result.probability
+      text << "; reporting the fallback " << core::ConfigurationCode::format(result.selected_ranks)
+           << " (p = " << result.probability
            << "), the most probable collision-free configuration tested (else the most probable one)";
       if (result.node_limit_reached)
       {

@@ -9,9 +9,10 @@
 #include <sstream>
 
 #include "physics_mapper/core/input_check.h"
-#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/core/model_schema.h"
+#include "physics_mapper/core/schema_error.h"
 #include "physics_mapper/ros/conversions.h"
-#include "physics_mapper/ros/mesh_conversions.h"
+#include "physics_mapper/ros/xmlrpc_value.h"
 
 namespace physics_mapper
 {
@@ -20,207 +21,38 @@ namespace
 using core::InputCheck;
 using XmlRpc::XmlRpcValue;
 
-std::string typeName(const XmlRpcValue& value)
+/** @brief Runs a parse of the core's schema, re-throwing its errors as ParameterError. */
+template <class Parse>
+auto schema(Parse parse) -> decltype(parse())
 {
-  switch (value.getType())
+  try
   {
-    case XmlRpcValue::TypeBoolean:
-      return "a boolean";
-    case XmlRpcValue::TypeInt:
-      return "an integer";
-    case XmlRpcValue::TypeDouble:
-      return "a number";
-    case XmlRpcValue::TypeString:
-      return "a string";
-    case XmlRpcValue::TypeArray:
-      return "a list";
-    case XmlRpcValue::TypeStruct:
-      return "a dictionary";
-    default:
-      return "an unsupported value";
+    return parse();
+  }
+  catch (const core::SchemaError& error)
+  {
+    throw ParameterError(error.key(), error.problem());
   }
 }
 
 double toNumber(const XmlRpcValue& value, const std::string& key)
 {
-  double result = 0.0;
-  if (value.getType() == XmlRpcValue::TypeDouble)
-  {
-    result = static_cast<double>(value);
-  }
-  else if (value.getType() == XmlRpcValue::TypeInt)
-  {
-    result = static_cast<int>(value);
-  }
-  else
-  {
-    throw ParameterError(key, "must be a number, got " + typeName(value));
-  }
-  if (!std::isfinite(result))
-  {
-    throw ParameterError(key, "must be finite, got " + formatNumber(result));
-  }
-  return result;
+  return schema([&] { return valueFromXmlRpc(value, key).asNumber(); });
 }
 
 int toInt(const XmlRpcValue& value, const std::string& key)
 {
-  if (value.getType() != XmlRpcValue::TypeInt)
-  {
-    throw ParameterError(key, "must be an integer, got " + typeName(value));
-  }
-  return static_cast<int>(value);
+  return schema([&] { return static_cast<int>(valueFromXmlRpc(value, key).asInt()); });
 }
 
 bool toBool(const XmlRpcValue& value, const std::string& key)
 {
-  if (value.getType() != XmlRpcValue::TypeBoolean)
-  {
-    throw ParameterError(key, "must be true or false, got " + typeName(value));
-  }
-  return static_cast<bool>(value);
+  return schema([&] { return valueFromXmlRpc(value, key).asBool(); });
 }
 
 std::string toString(const XmlRpcValue& value, const std::string& key)
 {
-  if (value.getType() != XmlRpcValue::TypeString)
-  {
-    throw ParameterError(key, "must be a string, got " + typeName(value));
-  }
-  return static_cast<std::string>(value);
-}
-
-/** @param count the required length, or -1 for any */
-std::vector<double> toNumbers(const XmlRpcValue& value, const std::string& key, int count)
-{
-  if (value.getType() != XmlRpcValue::TypeArray)
-  {
-    throw ParameterError(key, "must be a list of numbers, got " + typeName(value));
-  }
-  if (count >= 0 && value.size() != count)
-  {
-    throw ParameterError(key, "must have " + std::to_string(count) + " numbers, got " + std::to_string(value.size()));
-  }
-  std::vector<double> numbers;
-  for (int k = 0; k < value.size(); ++k)
-  {
-    numbers.push_back(toNumber(value[k], key + "[" + std::to_string(k) + "]"));
-  }
-  return numbers;
-}
-
-void requireStruct(const XmlRpcValue& value, const std::string& key)
-{
-  if (value.getType() != XmlRpcValue::TypeStruct)
-  {
-    throw ParameterError(key, "must be a dictionary, got " + typeName(value));
-  }
-}
-
-/** @brief Rejects misspelt keys, which would otherwise be ignored silently. */
-void requireKnownMembers(const XmlRpcValue& value, const std::string& key, const std::set<std::string>& allowed)
-{
-  for (auto it = value.begin(); it != value.end(); ++it)
-  {
-    if (allowed.count(it->first) == 0)
-    {
-      std::string list;
-      for (const std::string& name : allowed)
-      {
-        list += (list.empty() ? "" : ", ") + name;
-      }
-      throw ParameterError(key + "/" + it->first, "unknown key (allowed: " + list + ")");
-    }
-  }
-}
-
-double requiredNumber(const XmlRpcValue& value, const std::string& member, const std::string& key)
-{
-  if (!value.hasMember(member))
-  {
-    throw ParameterError(key + "/" + member, "is required");
-  }
-  return toNumber(value[member], key + "/" + member);
-}
-
-void checkRange(double value, double min, double max, const std::string& key, const std::string& unit = "")
-{
-  if (!(value >= min && value <= max))
-  {
-    throw ParameterError(key, "is " + formatNumber(value) + unit + ", must be in [" + formatNumber(min) + ", " + formatNumber(max) + "]");
-  }
-}
-
-void checkPositive(double value, double max, const std::string& key, const std::string& unit = "")
-{
-  if (!(value > 0.0 && value <= max))
-  {
-    throw ParameterError(key, "is " + formatNumber(value) + unit + ", must be in (0, " + formatNumber(max) + "]");
-  }
-}
-
-void checkSize(double value, const std::string& key)
-{
-  checkRange(value, InputCheck::kMinSize, InputCheck::kMaxSize, key, " m");
-}
-
-/** @brief The core's own model check as a last line of defence, reported with the key. */
-core::ObjectModel checked(const core::ObjectModel& model, const std::string& key)
-{
-  try
-  {
-    core::InputCheck::checkModel(model, model.name);
-  }
-  catch (const core::InputError& error)
-  {
-    throw ParameterError(key, error.what());
-  }
-  return model;
-}
-
-core::ObjectModel parseGenerator(const std::string& name, const XmlRpcValue& value, const std::string& key,
-                                 core::ObjectModel model)
-{
-  const std::string generator = toString(value["generator"], key + "/generator");
-  if (generator == "square_hole_block")
-  {
-    requireKnownMembers(value, key, {"mass", "friction", "color", "generator", "outer_size", "hole_size", "height"});
-    const double outer = requiredNumber(value, "outer_size", key);
-    const double hole = requiredNumber(value, "hole_size", key);
-    const double height = requiredNumber(value, "height", key);
-    checkSize(outer, key + "/outer_size");
-    checkSize(hole, key + "/hole_size");
-    checkSize(height, key + "/height");
-    if (hole + 2.0 * InputCheck::kMinSize > outer)
-    {
-      throw ParameterError(key + "/hole_size",
-                           "is " + formatNumber(hole) + " m, must be smaller than outer_size " + formatNumber(outer) + " m");
-    }
-    model.primitives = core::StaticObject::squareHoleBlock(name, outer, hole, height).primitives;
-  }
-  else if (generator == "v_groove")
-  {
-    requireKnownMembers(value, key,
-                        {"mass", "friction", "color", "generator", "slope_rad", "face_length", "width", "thickness"});
-    const double slope = requiredNumber(value, "slope_rad", key);
-    const double face_length = requiredNumber(value, "face_length", key);
-    const double width = requiredNumber(value, "width", key);
-    const double thickness = requiredNumber(value, "thickness", key);
-    if (!(slope > 0.0 && slope < M_PI / 2.0))
-    {
-      throw ParameterError(key + "/slope_rad", "is " + formatNumber(slope) + " rad, must be in (0, pi/2)");
-    }
-    checkSize(face_length, key + "/face_length");
-    checkSize(width, key + "/width");
-    checkSize(thickness, key + "/thickness");
-    model.primitives = core::StaticObject::vGroove(name, slope, face_length, width, thickness).primitives;
-  }
-  else
-  {
-    throw ParameterError(key + "/generator",
-                         "unknown generator '" + generator + "' (known: square_hole_block, v_groove)");
-  }
-  return model;
+  return schema([&] { return valueFromXmlRpc(value, key).asString(); });
 }
 
 /** @brief Levenshtein distance, for "did you mean" suggestions of misspelt keys. */
@@ -292,292 +124,30 @@ std::vector<std::string> unknownParameterKeys(const ros::NodeHandle& private_nh,
 
 core::Pose parsePose(const XmlRpcValue& value, const std::string& key)
 {
-  core::Pose pose;
-  if (value.hasMember("position"))
-  {
-    const std::vector<double> p = toNumbers(value["position"], key + "/position", 3);
-    for (int k = 0; k < 3; ++k)
-    {
-      checkRange(p[k], -InputCheck::kMaxCoordinate, InputCheck::kMaxCoordinate,
-                 key + "/position[" + std::to_string(k) + "]", " m");
-    }
-    pose.position = Eigen::Vector3d(p[0], p[1], p[2]);
-  }
-  const bool has_quaternion = value.hasMember("orientation");
-  const bool has_rpy = value.hasMember("rpy");
-  if (has_quaternion && has_rpy)
-  {
-    throw ParameterError(key, "give either orientation [x, y, z, w] or rpy [r, p, y], not both");
-  }
-  if (has_quaternion)
-  {
-    const std::vector<double> q = toNumbers(value["orientation"], key + "/orientation", 4);
-    const double squared_norm = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
-    if (std::abs(squared_norm - 1.0) > 0.01)
-    {
-      throw ParameterError(key + "/orientation",
-                           "quaternion [x, y, z, w] has squared norm " + formatNumber(squared_norm) + ", must be 1 +- 0.01");
-    }
-    pose.orientation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized();
-  }
-  if (has_rpy)
-  {
-    const std::vector<double> rpy = toNumbers(value["rpy"], key + "/rpy", 3);
-    pose.orientation = core::Pose::fromXyzRpy(0, 0, 0, rpy[0], rpy[1], rpy[2]).orientation;
-  }
-  return pose;
-}
-
-/** @brief Whether a primitives[] entry is `{type: mesh, ...}`. */
-bool isMeshPrimitive(const XmlRpcValue& value)
-{
-  return value.getType() == XmlRpcValue::TypeStruct && value.hasMember("type") &&
-         value["type"].getType() == XmlRpcValue::TypeString && static_cast<std::string>(value["type"]) == "mesh";
-}
-
-/**
- * @brief `{type: mesh, resource: "package://..." | "file:///...", scale: [sx, sy, sz], position,
- * orientation | rpy}`: one convex primitive per part of the mesh.
- */
-std::vector<core::Primitive> parseMeshPrimitive(const XmlRpcValue& value, const std::string& key)
-{
-  requireKnownMembers(value, key, {"type", "resource", "scale", "position", "orientation", "rpy"});
-  if (!value.hasMember("resource"))
-  {
-    throw ParameterError(key + "/resource", "is required (package://<package>/<path> or file:///<absolute path>)");
-  }
-  const std::string resource = toString(value["resource"], key + "/resource");
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
-  if (value.hasMember("scale"))
-  {
-    const std::vector<double> s = toNumbers(value["scale"], key + "/scale", 3);
-    for (int k = 0; k < 3; ++k)
-    {
-      if (!(s[k] > 0.0))
-      {
-        throw ParameterError(key + "/scale[" + std::to_string(k) + "]", "is " + formatNumber(s[k]) + ", must be > 0");
-      }
-    }
-    scale = Eigen::Vector3d(s[0], s[1], s[2]);
-  }
-  const core::Pose pose = parsePose(value, key);
-  try
-  {
-    return mesh::MeshLoader::convexParts(loadMeshResource(resource), scale, pose, resource);
-  }
-  catch (const mesh::MeshError& error)
-  {
-    throw ParameterError(key + "/" + error.field(), error.problem());
-  }
+  return schema([&] { return core::ModelSchema::parsePose(valueFromXmlRpc(value, key)); });
 }
 
 core::Primitive parsePrimitive(const XmlRpcValue& value, const std::string& key)
 {
-  requireStruct(value, key);
-  requireKnownMembers(value, key, {"type", "dimensions", "position", "orientation", "rpy"});
-  if (!value.hasMember("type"))
-  {
-    throw ParameterError(key + "/type", "is required (box, sphere, cylinder, capsule or mesh)");
-  }
-  const std::string type_name = toString(value["type"], key + "/type");
-  core::Primitive::Type type;
-  if (!core::Primitive::parseType(type_name, &type))
-  {
-    throw ParameterError(key + "/type", "unknown type '" + type_name + "' (box, sphere, cylinder, capsule or mesh)");
-  }
-  if (!value.hasMember("dimensions"))
-  {
-    throw ParameterError(key + "/dimensions", "is required");
-  }
-  const std::string dimensions_key = key + "/dimensions";
-  const core::Pose pose = parsePose(value, key);
-  switch (type)
-  {
-    case core::Primitive::Type::kBox:
-    {
-      const std::vector<double> d = toNumbers(value["dimensions"], dimensions_key + " (box [x, y, z])", 3);
-      for (int k = 0; k < 3; ++k)
-      {
-        checkSize(d[k], dimensions_key + "[" + std::to_string(k) + "]");
-      }
-      return core::Primitive::box(d[0], d[1], d[2], pose);
-    }
-    case core::Primitive::Type::kSphere:
-    {
-      const std::vector<double> d = toNumbers(value["dimensions"], dimensions_key + " (sphere [radius])", 1);
-      checkSize(d[0], dimensions_key + "[0]");
-      return core::Primitive::sphere(d[0], pose);
-    }
-    case core::Primitive::Type::kCylinder:
-    case core::Primitive::Type::kCapsule:
-    {
-      const std::vector<double> d = toNumbers(value["dimensions"], dimensions_key + " ([radius, length])", 2);
-      checkSize(d[0], dimensions_key + "[0]");
-      checkSize(d[1], dimensions_key + "[1]");
-      return type == core::Primitive::Type::kCylinder ? core::Primitive::cylinder(d[0], d[1], pose)
-                                                      : core::Primitive::capsule(d[0], d[1], pose);
-    }
-    case core::Primitive::Type::kConvex:
-      break;  // meshes are parsed by parseMeshPrimitive
-  }
-  throw ParameterError(key + "/type", "unhandled type");
+  return schema([&] { return core::ModelSchema::parsePrimitive(valueFromXmlRpc(value, key)); });
 }
 
 core::ObjectModel parseObjectModel(const std::string& name, const XmlRpcValue& value, const std::string& key)
 {
-  requireStruct(value, key);
-  core::ObjectModel model;
-  model.name = name;
-  if (value.hasMember("mass"))
-  {
-    model.mass = toNumber(value["mass"], key + "/mass");
-    checkPositive(model.mass, InputCheck::kMaxMass, key + "/mass", " kg");
-  }
-  if (value.hasMember("friction"))
-  {
-    model.friction = toNumber(value["friction"], key + "/friction");
-    checkRange(model.friction, 0.0, InputCheck::kMaxFriction, key + "/friction");
-  }
-  if (value.hasMember("color"))
-  {
-    const std::vector<double> color = toNumbers(value["color"], key + "/color", -1);
-    if (color.size() != 3 && color.size() != 4)
-    {
-      throw ParameterError(key + "/color",
-                           "must be [r, g, b] or [r, g, b, a], got " + std::to_string(color.size()) + " numbers");
-    }
-    for (std::size_t k = 0; k < color.size(); ++k)
-    {
-      checkRange(color[k], 0.0, 1.0, key + "/color[" + std::to_string(k) + "]");
-      model.color[k] = static_cast<float>(color[k]);
-    }
-    if (color.size() == 3)
-    {
-      model.color[3] = 1.0F;
-    }
-  }
-  const bool has_primitives = value.hasMember("primitives");
-  const bool has_generator = value.hasMember("generator");
-  if (has_primitives == has_generator)
-  {
-    throw ParameterError(key, "needs exactly one of 'primitives' (a list) and 'generator'");
-  }
-  if (has_generator)
-  {
-    return checked(parseGenerator(name, value, key, model), key);
-  }
-  requireKnownMembers(value, key, {"mass", "friction", "color", "primitives"});
-
-  const XmlRpcValue& primitives = value["primitives"];
-  if (primitives.getType() != XmlRpcValue::TypeArray || primitives.size() == 0)
-  {
-    throw ParameterError(key + "/primitives", "must be a non-empty list, got " + typeName(primitives));
-  }
-  if (primitives.size() > InputCheck::kMaxPrimitivesPerObject)
-  {
-    throw ParameterError(key + "/primitives", "has " + std::to_string(primitives.size()) + " entries, at most " +
-                                                  std::to_string(InputCheck::kMaxPrimitivesPerObject) + " allowed");
-  }
-  for (int k = 0; k < primitives.size(); ++k)
-  {
-    const std::string primitive_key = key + "/primitives[" + std::to_string(k) + "]";
-    if (isMeshPrimitive(primitives[k]))
-    {
-      const std::vector<core::Primitive> parts = parseMeshPrimitive(primitives[k], primitive_key);
-      model.primitives.insert(model.primitives.end(), parts.begin(), parts.end());
-      continue;
-    }
-    model.primitives.push_back(parsePrimitive(primitives[k], primitive_key));
-  }
-  return checked(model, key);
+  return schema([&]
+                { return core::ModelSchema::parseObjectModel(name, valueFromXmlRpc(value, key), rosMeshSource()); });
 }
 
 ModelLibrary parseObjectModels(const XmlRpcValue& value, const std::string& key)
 {
-  ModelLibrary models;
-  if (value.getType() == XmlRpcValue::TypeArray && value.size() == 0)
-  {
-    return models;  // `object_models: []` is an empty library
-  }
-  requireStruct(value, key);
-  for (auto it = value.begin(); it != value.end(); ++it)
-  {
-    models[it->first] = parseObjectModel(it->first, it->second, key + "/" + it->first);
-  }
-  return models;
+  return schema([&] { return core::ModelSchema::parseObjectModels(valueFromXmlRpc(value, key), rosMeshSource()); });
 }
 
 std::vector<core::StaticObject> parseStaticWorld(const XmlRpcValue& value, const std::string& key,
                                                  const ModelLibrary& models)
 {
-  std::vector<core::StaticObject> objects;
-  if (value.getType() != XmlRpcValue::TypeArray)
-  {
-    throw ParameterError(key, "must be a list of {id, model | primitives, pose}, got " + typeName(value));
-  }
-  std::set<std::string> ids;
-  for (int k = 0; k < value.size(); ++k)
-  {
-    const std::string entry_key = key + "[" + std::to_string(k) + "]";
-    const XmlRpcValue& entry = value[k];
-    requireStruct(entry, entry_key);
-    requireKnownMembers(entry, entry_key, {"id", "model", "primitives", "pose", "friction"});
-    core::StaticObject object;
-    if (!entry.hasMember("id"))
-    {
-      throw ParameterError(entry_key + "/id", "is required");
-    }
-    object.id = toString(entry["id"], entry_key + "/id");
-    if (object.id.empty())
-    {
-      throw ParameterError(entry_key + "/id", "must not be empty");
-    }
-    if (object.id == kGroundId)
-    {
-      throw ParameterError(entry_key + "/id", "'ground' is reserved for the ground plane (see ground_plane)");
-    }
-    if (!ids.insert(object.id).second)
-    {
-      throw ParameterError(entry_key + "/id", "duplicate id '" + object.id + "'");
-    }
-    const bool has_model = entry.hasMember("model");
-    if (has_model == entry.hasMember("primitives"))
-    {
-      throw ParameterError(entry_key, "needs exactly one of 'model' and 'primitives'");
-    }
-    if (has_model)
-    {
-      const std::string model_name = toString(entry["model"], entry_key + "/model");
-      const auto found = models.find(model_name);
-      if (found == models.end())
-      {
-        throw ParameterError(entry_key + "/model", "unknown model '" + model_name + "' (not in object_models)");
-      }
-      object.primitives = found->second.primitives;
-      object.friction = found->second.friction;
-    }
-    else
-    {
-      core::ObjectModel inline_model;
-      XmlRpcValue wrapper;
-      wrapper["primitives"] = entry["primitives"];
-      inline_model = parseObjectModel(object.id, wrapper, entry_key);
-      object.primitives = inline_model.primitives;
-    }
-    if (entry.hasMember("friction"))
-    {
-      object.friction = toNumber(entry["friction"], entry_key + "/friction");
-      checkRange(object.friction, 0.0, InputCheck::kMaxFriction, entry_key + "/friction");
-    }
-    if (entry.hasMember("pose"))
-    {
-      requireStruct(entry["pose"], entry_key + "/pose");
-      requireKnownMembers(entry["pose"], entry_key + "/pose", {"position", "orientation", "rpy"});
-      object.pose = parsePose(entry["pose"], entry_key + "/pose");
-    }
-    objects.push_back(object);
-  }
-  return objects;
+  return schema([&]
+                { return core::ModelSchema::parseStaticWorld(valueFromXmlRpc(value, key), models, rosMeshSource()); });
 }
 
 std::string NodeParameters::validate(const std::string& ns) const
@@ -808,7 +378,8 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
   {
     if (value.getType() != XmlRpcValue::TypeArray)
     {
-      throw ParameterError(ns + "object_topics", "must be a list of topic names, got " + typeName(value));
+      throw ParameterError(ns + "object_topics",
+                           "must be a list of topic names, got " + valueFromXmlRpc(value, "").typeName());
     }
     for (int k = 0; k < value.size(); ++k)
     {

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "physics_mapper/core/configuration_code.h"
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/input_error.h"
 
@@ -51,19 +52,6 @@ std::vector<Eigen::Vector3d> truth(const std::string& scene)
   if (scene == "pyramid")
     return {{-0.101, 0, 0.1}, {0.101, 0, 0.1}, {0, 0, 0.3}};
   return {{0, 0, 0.1}, {0, 0, 0.3}, {0, 0, 0.5}};
-}
-
-/** Code of Fig. 4: one 1-based digit (or number) per object. */
-std::string code(const std::vector<int>& ranks)
-{
-  std::string out;
-  for (std::size_t i = 0; i < ranks.size(); ++i)
-  {
-    if (i > 0 && ranks.size() > 9)
-      out += ".";
-    out += std::to_string(ranks[i] + 1);
-  }
-  return out;
 }
 
 std::string outcome(const TraceEntry& e)
@@ -211,8 +199,9 @@ int main(int argc, char** argv)
   std::function<void(std::size_t, const std::string&, bool)> draw = [&](std::size_t k, const std::string& prefix,
                                                                         bool last) {
     const TraceEntry& e = result.trace[k];
-    std::cout << prefix << (prefix.empty() ? "" : (last ? "`-- " : "|-- ")) << "C" << code(e.ranks) << "  [" << k + 1
-              << "]  p=" << std::scientific << std::setprecision(3) << e.probability << "  " << outcome(e) << "\n";
+    std::cout << prefix << (prefix.empty() ? "" : (last ? "`-- " : "|-- ")) << ConfigurationCode::format(e.ranks)
+              << "  [" << k + 1 << "]  p=" << std::scientific << std::setprecision(3) << e.probability << "  "
+              << outcome(e) << "\n";
     const std::string next = prefix + (prefix.empty() ? "    " : (last ? "    " : "|   "));
     for (std::size_t c = 0; c < children[k].size(); ++c)
       draw(children[k][c], next.empty() ? "    " : next, c + 1 == children[k].size());
@@ -222,16 +211,16 @@ int main(int argc, char** argv)
 
   std::cout << "\nExpansion order:";
   for (const TraceEntry& e : result.trace)
-    std::cout << " " << code(e.ranks);
+    std::cout << " " << ConfigurationCode::format(e.ranks);
   std::cout << "\n\n";
   if (result.valid)
-    std::cout << "Selected C" << code(result.selected_ranks) << " (p=" << std::scientific << std::setprecision(3)
-              << result.probability << ", J=" << std::fixed << std::setprecision(4) << result.jitter
-              << " m): the valid configuration with "
+    std::cout << "Selected " << ConfigurationCode::format(result.selected_ranks) << " (p=" << std::scientific
+              << std::setprecision(3) << result.probability << ", J=" << std::fixed << std::setprecision(4)
+              << result.jitter << " m): the valid configuration with "
               << (search.selection == Selection::kMinJitter ? "least total jitter" : "highest probability") << ".\n";
   else
-    std::cout << "No valid configuration; most probable collision-free fallback C" << code(result.selected_ranks)
-              << ".\n";
+    std::cout << "No valid configuration; most probable collision-free fallback "
+              << ConfigurationCode::format(result.selected_ranks) << ".\n";
   std::cout << "Tested " << result.configurations_tested << ", simulated " << result.configurations_simulated
             << ", rejected " << result.rejected_collision << " by collision and " << result.rejected_unstable
             << " as unstable, " << result.collision_tests << " pair tests, " << std::fixed << std::setprecision(3)

@@ -2,18 +2,20 @@
  * @file scene_json.cpp
  * @brief JSON <-> core conversions of the batch solver (see scene_json.h).
  *
- * Models use the format of config/default.yaml's `object_models` (so the evaluation passes
- * them through unchanged): `primitives` as {type, dimensions, position, orientation | rpy} or
- * {type: mesh, resource: file:// URI, scale, position, orientation | rpy}, or
- * a named `shape` (cube/box/sphere/cylinder), or for static objects a `generator`
- * (square_hole_block, Fig. 3; v_groove, Fig. 7).
+ * Models and static objects are parsed by the core's one schema (core::ModelSchema, the rules
+ * of config/default.yaml's `object_models` and `static_world`) over the JSON's Value tree, so
+ * the evaluation passes them through unchanged; results are written by the core's one
+ * serialiser (core::SearchResultSerialiser).
  */
 #include "scene_json.h"
 
-#include "physics_mapper/mesh/mesh_loader.h"
-
 #include <cmath>
 #include <sstream>
+
+#include "json_value.h"
+#include "physics_mapper/core/model_schema.h"
+#include "physics_mapper/core/schema_error.h"
+#include "physics_mapper/core/search_result_serialiser.h"
 
 namespace physics_mapper
 {
@@ -101,150 +103,35 @@ Pose pose(const json& object, const std::string& where)
   return out;
 }
 
-Primitive primitive(const json& object, const std::string& where)
+/** Runs a parse of the core's schema, re-throwing its errors as JsonInputError. */
+template <class Parse>
+auto schema(Parse parse) -> decltype(parse())
 {
-  const json& type_json = member(object, "type", where);
-  Primitive::Type type;
-  if (!type_json.is_string() || !Primitive::parseType(type_json.get<std::string>(), &type))
-    fail(where + ".type", "must be box, sphere, cylinder or capsule");
-  const Pose placement = pose(object, where);
-  const std::string dims = where + ".dimensions";
-  switch (type)
-  {
-    case Primitive::Type::kBox:
-    {
-      const std::vector<double> d = numbers(member(object, "dimensions", where), 3, 3, dims);
-      return Primitive::box(d[0], d[1], d[2], placement);
-    }
-    case Primitive::Type::kSphere:
-      return Primitive::sphere(numbers(member(object, "dimensions", where), 1, 1, dims)[0], placement);
-    case Primitive::Type::kCylinder:
-    {
-      const std::vector<double> d = numbers(member(object, "dimensions", where), 2, 2, dims);
-      return Primitive::cylinder(d[0], d[1], placement);
-    }
-    case Primitive::Type::kCapsule:
-    {
-      const std::vector<double> d = numbers(member(object, "dimensions", where), 2, 2, dims);
-      return Primitive::capsule(d[0], d[1], placement);
-    }
-    case Primitive::Type::kConvex:
-      break;  // convex parts come from meshes, not from a type name
-  }
-  fail(where, "unknown primitive");
-}
-
-/** {type: mesh, resource: "file:///abs/path" | "/abs/path", scale, position, orientation | rpy}:
- *  one convex primitive per part (no package:// here: the solver has no ROS). */
-std::vector<Primitive> meshPrimitives(const json& object, const std::string& where)
-{
-  const json& resource = member(object, "resource", where);
-  if (!resource.is_string())
-    fail(where + ".resource", "must be a string");
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
-  if (object.contains("scale"))
-  {
-    const std::vector<double> s = numbers(object.at("scale"), 3, 3, where + ".scale");
-    scale = Eigen::Vector3d(s[0], s[1], s[2]);
-  }
   try
   {
-    const std::string uri = resource.get<std::string>();
-    return mesh::MeshLoader::convexParts(mesh::MeshLoader::loadFile(mesh::MeshLoader::localPath(uri)), scale,
-                                         pose(object, where), uri);
+    return parse();
   }
-  catch (const mesh::MeshError& error)
+  catch (const core::SchemaError& error)
   {
-    fail(where + "." + error.field(), error.problem());
+    throw JsonInputError(error.what());
   }
 }
 
-std::vector<Primitive> primitives(const json& list, const std::string& where)
+/** A scene object's `model`: a name in the problem's `object_models`, or a model itself. */
+core::ObjectModel model(const json& value, const std::string& id, const core::ModelLibrary& models,
+                        const std::string& where)
 {
-  if (!list.is_array() || list.empty())
-    fail(where, "must be a non-empty list");
-  std::vector<Primitive> out;
-  for (std::size_t k = 0; k < list.size(); ++k)
+  if (value.is_string())
   {
-    const std::string at = where + "[" + std::to_string(k) + "]";
-    if (list[k].is_object() && list[k].contains("type") && list[k].at("type") == "mesh")
-    {
-      const std::vector<Primitive> parts = meshPrimitives(list[k], at);
-      out.insert(out.end(), parts.begin(), parts.end());
-      continue;
-    }
-    out.push_back(primitive(list[k], at));
+    const auto found = models.find(value.get<std::string>());
+    if (found == models.end())
+      fail(where, "unknown model '" + value.get<std::string>() + "' (not in object_models)");
+    return found->second;
   }
-  return out;
+  return schema([&] { return core::ModelSchema::parseObjectModel(id, valueFromJson(value, where), fileMeshSource()); });
 }
 
-/** A dynamic object's model: primitives, or a named shape {shape, size | radius, length}. */
-core::ObjectModel model(const json& object, const std::string& where)
-{
-  core::ObjectModel out;
-  const double mass = numberOr(object, "mass", 1.0, where);
-  if (object.contains("primitives"))
-  {
-    out.primitives = primitives(object.at("primitives"), where + ".primitives");
-    out.mass = mass;
-  }
-  else if (object.contains("shape"))
-  {
-    const std::string shape = object.at("shape").is_string() ? object.at("shape").get<std::string>() : "";
-    if (shape == "cube")
-      out = core::ObjectModel::cube("", number(member(object, "size", where), where + ".size"), mass);
-    else if (shape == "box")
-    {
-      const std::vector<double> d = numbers(member(object, "size", where), 3, 3, where + ".size");
-      out = core::ObjectModel::box("", d[0], d[1], d[2], mass);
-    }
-    else if (shape == "sphere")
-      out = core::ObjectModel::sphere("", number(member(object, "radius", where), where + ".radius"), mass);
-    else if (shape == "cylinder")
-      out = core::ObjectModel::cylinder("", number(member(object, "radius", where), where + ".radius"),
-                                        number(member(object, "length", where), where + ".length"), mass);
-    else
-      fail(where + ".shape", "must be cube, box, sphere or cylinder");
-  }
-  else
-    fail(where, "give 'primitives' or 'shape'");
-  out.name = object.contains("name") && object.at("name").is_string() ? object.at("name").get<std::string>() : "";
-  out.friction = numberOr(object, "friction", out.friction, where);
-  return out;
-}
-
-core::StaticObject staticObject(const json& object, const std::string& where)
-{
-  const json& id = member(object, "id", where);
-  if (!id.is_string())
-    fail(where + ".id", "must be a string");
-  const Pose placement = object.contains("pose") ? pose(object.at("pose"), where + ".pose") : Pose();
-  core::StaticObject out;
-  if (object.contains("generator"))
-  {
-    const std::string generator = object.at("generator").is_string() ? object.at("generator").get<std::string>() : "";
-    auto value = [&](const char* key) { return number(member(object, key, where), where + "." + key); };
-    if (generator == "square_hole_block")
-      out = core::StaticObject::squareHoleBlock(id, value("outer_size"), value("hole_size"), value("height"), placement);
-    else if (generator == "v_groove")
-      out = core::StaticObject::vGroove(id, value("slope_rad"), value("face_length"), value("width"),
-                                        value("thickness"), placement);
-    else
-      fail(where + ".generator", "must be square_hole_block or v_groove");
-  }
-  else if (object.contains("primitives"))
-  {
-    out.id = id;
-    out.pose = placement;
-    out.primitives = primitives(object.at("primitives"), where + ".primitives");
-  }
-  else
-    fail(where, "give 'generator' or 'primitives'");
-  out.friction = numberOr(object, "friction", out.friction, where);
-  return out;
-}
-
-core::StaticWorld staticWorld(const json& object, const std::string& where)
+core::StaticWorld staticWorld(const json& object, const core::ModelLibrary& models, const std::string& where)
 {
   core::StaticWorld out;
   out.ground_plane = boolOr(object, "ground_plane", out.ground_plane, where);
@@ -252,23 +139,20 @@ core::StaticWorld staticWorld(const json& object, const std::string& where)
   out.ground_friction = numberOr(object, "ground_friction", out.ground_friction, where);
   if (object.contains("objects"))
   {
-    const json& list = object.at("objects");
-    if (!list.is_array())
-      fail(where + ".objects", "must be a list");
-    for (std::size_t k = 0; k < list.size(); ++k)
-      out.objects.push_back(staticObject(list[k], where + ".objects[" + std::to_string(k) + "]"));
+    const core::Value objects = valueFromJson(object.at("objects"), where + ".objects");
+    out.objects = schema([&] { return core::ModelSchema::parseStaticWorld(objects, models, fileMeshSource()); });
   }
   return out;
 }
 
-core::SceneObject sceneObject(const json& object, const std::string& where)
+core::SceneObject sceneObject(const json& object, const core::ModelLibrary& models, const std::string& where)
 {
   core::SceneObject out;
   const json& id = member(object, "id", where);
   if (!id.is_string())
     fail(where + ".id", "must be a string");
   out.id = id;
-  out.model = model(member(object, "model", where), where + ".model");
+  out.model = model(member(object, "model", where), out.id, models, where + ".model");
   const json& hypotheses = member(object, "hypotheses", where);
   if (!hypotheses.is_array())
     fail(where + ".hypotheses", "must be a list");
@@ -340,29 +224,6 @@ core::SearchParameters search(const json& object, const std::string& where)
   return out;
 }
 
-const char* outcomeName(core::Outcome outcome)
-{
-  switch (outcome)
-  {
-    case core::Outcome::kValid:
-      return "valid";
-    case core::Outcome::kCollision:
-      return "collision";
-    case core::Outcome::kUnstable:
-      return "unstable";
-    case core::Outcome::kMismatch:
-      return "mismatch";
-  }
-  return "unknown";
-}
-
-json posesToJson(const std::vector<Pose>& poses)
-{
-  json out = json::array();
-  for (const Pose& p : poses)
-    out.push_back(poseToJson(p));
-  return out;
-}
 }  // namespace
 
 Problem problemFromJson(const json& input)
@@ -372,13 +233,19 @@ Problem problemFromJson(const json& input)
   Problem out;
   if (input.contains("id"))
     out.id = input.at("id").is_string() ? input.at("id").get<std::string>() : input.at("id").dump();
+  core::ModelLibrary models;
+  if (input.contains("object_models"))
+  {
+    const core::Value library = valueFromJson(input.at("object_models"), "object_models");
+    models = schema([&] { return core::ModelSchema::parseObjectModels(library, fileMeshSource()); });
+  }
   const json& objects = member(input, "objects", "problem");
   if (!objects.is_array())
     fail("objects", "must be a list");
   for (std::size_t k = 0; k < objects.size(); ++k)
-    out.scene.objects.push_back(sceneObject(objects[k], "objects[" + std::to_string(k) + "]"));
+    out.scene.objects.push_back(sceneObject(objects[k], models, "objects[" + std::to_string(k) + "]"));
   if (input.contains("static_world"))
-    out.scene.static_world = staticWorld(input.at("static_world"), "static_world");
+    out.scene.static_world = staticWorld(input.at("static_world"), models, "static_world");
   if (input.contains("physics"))
     out.physics = physics(input.at("physics"), "physics");
   if (input.contains("search"))
@@ -387,59 +254,11 @@ Problem problemFromJson(const json& input)
   return out;
 }
 
-json poseToJson(const Pose& p)
-{
-  const Eigen::Quaterniond& q = p.orientation;
-  return json{{"position", {p.position.x(), p.position.y(), p.position.z()}},
-              {"orientation", {q.x(), q.y(), q.z(), q.w()}}};
-}
-
 json resultToJson(const std::string& id, const core::SearchResult& r, bool trace)
 {
-  json out{{"id", id},
-           {"ok", true},
-           {"valid", r.valid},
-           {"fallback", r.fallback},
-           {"selected", r.selected},
-           {"selected_ranks", r.selected_ranks},
-           {"probability", r.probability},
-           {"jitter", r.jitter},
-           {"object_jitter", r.object_jitter},
-           {"poses", posesToJson(r.poses)},
-           {"settled_poses", posesToJson(r.settled_poses)},
-           {"configurations_tested", r.configurations_tested},
-           {"configurations_simulated", r.configurations_simulated},
-           {"rejected_collision", r.rejected_collision},
-           {"rejected_unstable", r.rejected_unstable},
-           {"collision_tests", r.collision_tests},
-           {"cache_hits", r.cache_hits},
-           {"elapsed_sec", r.elapsed_sec},
-           {"timed_out", r.timed_out},
-           {"node_limit_reached", r.node_limit_reached},
-           {"unexplored_probability", r.unexplored_probability},
-           {"posterior_probabilities", r.posterior_probabilities},
-           {"posterior_means", posesToJson(r.posterior_means)},
-           {"valid_probability_mass", r.valid_probability_mass},
-           {"tested_probability_mass", r.tested_probability_mass},
-           {"total_probability_mass", r.total_probability_mass},
-           {"refined_poses", posesToJson(r.refined_poses)},
-           {"refined_valid", r.refined_valid},
-           {"refine_outcome", r.refine_outcome},
-           {"refine_iterations", r.refine_iterations},
-           {"refine_elapsed_sec", r.refine_elapsed_sec}};
-  if (trace)
-  {
-    json nodes = json::array();
-    for (const core::TraceEntry& e : r.trace)
-      nodes.push_back(json{{"ranks", e.ranks},
-                           {"probability", e.probability},
-                           {"outcome", outcomeName(e.outcome)},
-                           {"jitter", e.jitter},
-                           {"expanded", e.expanded},
-                           {"simulated", e.simulated},
-                           {"detail", e.detail}});
-    out["trace"] = nodes;
-  }
+  json out = valueToJson(core::SearchResultSerialiser::toValue(r, trace));
+  out["id"] = id;
+  out["ok"] = true;
   return out;
 }
 

@@ -40,10 +40,8 @@ struct Problem
 /** @brief Parses one problem. @throws JsonInputError naming the field */
 Problem problemFromJson(const nlohmann::json& json);
 
-/** @brief A pose as {"position": [x, y, z], "orientation": [x, y, z, w]} (geometry_msgs order). */
-nlohmann::json poseToJson(const core::Pose& pose);
-
-/** @brief The result of one search, with the trace when `trace` is set. */
+/** @brief The result of one search (core::SearchResultSerialiser's fields) with "id" and
+ *  "ok": true, and the trace when `trace` is set. */
 nlohmann::json resultToJson(const std::string& id, const core::SearchResult& result, bool trace);
 
 }  // namespace tools

@@ -40,7 +40,8 @@ Scene columns(unsigned seed, int count, int height, int hypotheses)
 
 std::string comparable(SearchResult r)
 {
-  r.elapsed_sec = 0.0;
+  r.elapsed_sec = 0.0;  // wall times
+  r.refine_elapsed_sec = 0.0;
   return SearchResultCodec::encode(r);
 }
 }  // namespace

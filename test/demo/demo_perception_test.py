@@ -14,6 +14,7 @@ import unittest
 import numpy as np
 
 from physics_mapper_demo import geometry  # noqa: E402
+from physics_mapper_demo.configuration_code import configuration_code  # noqa: E402
 from physics_mapper_demo.errors import configuration_error  # noqa: E402
 from physics_mapper_demo.particle_filter import (DEFAULT_POSITION_SIGMA_M, DEFAULT_ROTATION_SIGMA_RAD,  # noqa: E402
                                                  NoiseModel, ParticleFilter)
@@ -365,6 +366,17 @@ class SceneTest(unittest.TestCase):
                     load_scene(f.name, self.models)
             finally:
                 os.unlink(f.name)
+
+
+class ConfigurationCodeTest(unittest.TestCase):
+    """The Python twin of core::ConfigurationCode, on the examples of configuration_code_test.cpp."""
+
+    def test_same_codes_as_the_core(self):
+        self.assertEqual(configuration_code([0, 0, 0]), "C_111")
+        self.assertEqual(configuration_code([0, 3, 3]), "C_144")
+        self.assertEqual(configuration_code([8]), "C_9")
+        self.assertEqual(configuration_code([0, 9, 1]), "C_1.10.2")
+        self.assertEqual(configuration_code([]), "C_")
 
 
 if __name__ == "__main__":

@@ -11,7 +11,9 @@ written), then, in a clean environment with only that install space's setup.bash
 
 each with its own master on a free port, and checks that they end by themselves and print
 searches. It also checks that the package, its Python modules and the demo bag resolve into the
-install space, not into the source tree or the devel space.
+install space, not into the source tree or the devel space, and that the installed headers are
+the core's public API: none includes ODE or a core internal, and the exported CMake config does
+not name ODE.
 
 With PHYSICS_MAPPER_INSTALL_TEST_FRESH=1 it instead copies the source tree (without .git) into a
 fresh temporary workspace and runs `catkin_make install` there from a clean environment, as a
@@ -132,6 +134,37 @@ class InstallSpaceTest(unittest.TestCase):
         self.assertEqual(len(lines), 5, out)
         for line in lines:
             self.assertTrue(line.startswith(self.install + "/"), "%s is not in the install space %s" % (line, self.install))
+
+    def test_installed_headers_are_the_public_api_without_ode(self):
+        """No installed header includes ODE or a core internal (src/core/private), the installed
+        core headers compile on their own, and the exported CMake config does not name ODE."""
+        self.assertTrue(self.install_ok, self.install_output[-3000:])
+        include = os.path.join(self.install, "include")
+        headers = []
+        for root, _, files in os.walk(os.path.join(include, "physics_mapper")):
+            headers += [os.path.join(root, f) for f in files if f.endswith((".h", ".hpp"))]
+        core = sorted(h for h in headers if os.sep + "core" + os.sep in h)
+        self.assertGreater(len(core), 10, "core headers not installed under %s" % include)
+        ode = re.compile(r'^\s*#\s*include\s*[<"]ode/')
+        offenders = []
+        for header in headers:
+            with open(header) as f:
+                offenders += ["%s:%d: %s" % (header, n + 1, line.strip())
+                              for n, line in enumerate(f) if ode.match(line)]
+        self.assertEqual(offenders, [], "installed headers include ODE")
+        private = set(os.listdir(os.path.join(SOURCE_DIR, "src", "core", "private", "physics_mapper", "core")))
+        installed = set(os.path.basename(h) for h in core)
+        self.assertEqual(sorted(private & installed), [], "core internals installed")
+        source = "".join('#include "%s"\n' % os.path.relpath(h, include) for h in core)
+        done = subprocess.run(["g++", "-std=c++14", "-fsyntax-only", "-I", include, "-isystem", "/usr/include/eigen3",
+                               "-x", "c++", "-"], input=source, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                              universal_newlines=True, timeout=300)
+        self.assertEqual(done.returncode, 0,
+                         "the installed core headers do not compile alone:\n" + done.stdout[-3000:])
+        config = os.path.join(self.install, "share", "physics_mapper", "cmake", "physics_mapperConfig.cmake")
+        with open(config) as f:
+            exported = f.read()
+        self.assertNotRegex(exported, r"libode|ODE_", "ODE is exported by %s" % config)
 
     def test_demo_runs_from_the_install_space(self):
         code, out, ended = self.run_in_install_space(

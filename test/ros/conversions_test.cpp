@@ -218,7 +218,7 @@ TEST(Conversions, SearchResultToMessage)
   EXPECT_EQ(msg.rejected_collision, 1U);
   EXPECT_DOUBLE_EQ(msg.object_jitter[1], 0.0006);
   // The message gives the report's configuration code (one-based ranks).
-  EXPECT_NE(msg.message.find("2-1"), std::string::npos) << msg.message;
+  EXPECT_NE(msg.message.find("C_21"), std::string::npos) << msg.message;
 }
 
 TEST(Conversions, PosteriorAndRefinedPosesToMessage)

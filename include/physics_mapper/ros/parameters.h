@@ -1,7 +1,8 @@
 /**
  * @file parameters.h
  * @brief The node's private parameters as plain structs, and their loading from the
- * parameter server (XmlRpc parsing of object_models and static_world).
+ * parameter server. object_models and static_world are parsed by the core's schema
+ * (core::ModelSchema) over the parameters' XmlRpc tree (valueFromXmlRpc()).
  *
  * Every loading error names the full parameter key, e.g.
  * `/physics_mapper/object_models/cube/primitives[0]/dimensions`, so that a bad YAML file is
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "physics_mapper/core/model_schema.h"
 #include "physics_mapper/core/object_model.h"
 #include "physics_mapper/core/physics_parameters.h"
 #include "physics_mapper/core/pose.h"
@@ -42,7 +44,7 @@ constexpr double kMinForgetFramesAfterSec = 10.0;
 constexpr int kMaxObjectQueueSize = 10000;
 
 /** @brief The object_models parameter: model name -> model. */
-using ModelLibrary = std::map<std::string, core::ObjectModel>;
+using ModelLibrary = core::ModelLibrary;
 
 /** @brief A parameter that cannot be parsed or is out of range; what() names its full key. */
 class ParameterError : public std::runtime_error

@@ -3,8 +3,8 @@
  * @brief SearchResult to bytes and back, bit for bit (doubles are copied, not printed).
  *
  * Internal to the core: worker processes hand their cluster results back this way
- * (ConfigurationSearch, `threads`). A field added to SearchResult or TraceEntry must be added
- * here too; SearchResultCodecTest round-trips every field.
+ * (ConfigurationSearch, `threads`). The fields are those of search_result_fields.h, the one
+ * list that SearchResultSerialiser (JSON) uses too, so a field is added there only.
  */
 #pragma once
 
