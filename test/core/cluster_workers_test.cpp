@@ -40,7 +40,13 @@ Scene columns(unsigned seed, int count, int height, int hypotheses)
 
 std::string comparable(SearchResult r)
 {
-  r.elapsed_sec = 0.0;  // wall times
+  r.elapsed_sec = 0.0;  // wall time
+  // The refinement runs after the merge, in this process either way, under a time limit
+  // (refine_time_limit_sec): on a loaded machine it stops at a different iteration.
+  r.refined_poses.clear();
+  r.refined_valid = false;
+  r.refine_outcome.clear();
+  r.refine_iterations = 0;
   r.refine_elapsed_sec = 0.0;
   return SearchResultCodec::encode(r);
 }
