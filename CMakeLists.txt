@@ -348,6 +348,9 @@ if(CATKIN_ENABLE_TESTING)
   # tools/setup.sh builds one workspace per clone, linked to that clone (a stub catkin_make).
   catkin_run_tests_target(python_unittest setup_workspace rosunit-setup_workspace.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/setup_workspace_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-setup_workspace.xml")
+  # Code, tests and docs cite no external tracker and no notes outside the repository.
+  catkin_run_tests_target(python_unittest self_contained_text rosunit-self_contained_text.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/self_contained_text_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-self_contained_text.xml")
   # The install space alone (catkin_make install's install step into a temporary DESTDIR) runs
   # demo.launch and replay.launch; depends on every installed target.
   catkin_run_tests_target(python_unittest install_space rosunit-install_space.xml
