@@ -194,6 +194,7 @@ install(TARGETS ${PROJECT_NAME}_depth_benchmark RUNTIME DESTINATION ${CATKIN_PAC
 # ---------------------------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_ros SHARED
   src/ros/conversions.cpp
+  src/ros/depth_buffer.cpp
   src/ros/depth_conversions.cpp
   src/ros/depth_validation.cpp
   src/ros/drop_counter.cpp
@@ -303,6 +304,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/output.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/nodelet.test DEPENDENCIES ${PROJECT_NAME}_nodelet)
   add_rostest(test/ros/depth_service.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/depth_topics.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).

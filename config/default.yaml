@@ -20,8 +20,9 @@ max_search_memory_mb: 256
 # 1: one after the other in the node's process; 0: the machine's cores, at most 4. In [0, 64].
 # Default: 0.
 threads: 0
-# Which valid configuration is returned: min_jitter (the report's) | max_probability.
-# Default: min_jitter.
+# Which valid configuration is returned: min_jitter (the report's) | max_probability |
+# best_fit (the best depth fit against a depth image, ties by jitter; without an image exactly
+# min_jitter). Default: min_jitter.
 selection: min_jitter
 # How tests run: fast (cached pair verdicts) | paper (Algorithm 1 literally). Default: fast.
 strategy: fast
@@ -115,6 +116,21 @@ forget_frames_after_sec: 60.0
 # Subscriber queue length of each object topic, in [1, 10000]; messages lost before the node
 # read them are counted in the diagnostics (header.seq gaps). Default: 5.
 object_queue_size: 5
+
+# --- Depth input (visual validation; README "Depth camera", docs/design.md "Depth fit") ---
+# sensor_msgs/Image topic of a depth camera (32FC1 in m or 16UC1 in mm, REP 118) and its
+# sensor_msgs/CameraInfo topic, resolved in the node's namespace; both or neither; empty: no
+# depth term on topic input. The image's header.frame_id is the camera's optical frame, looked
+# up in tf (world_frame -> frame) at the image's stamp. Default: "" (off).
+depth_topic: ""
+camera_info_topic: ""
+# A topic search uses the image nearest its hypotheses' stamp if it is at most this far from it
+# (s, before or after); none that near: the search runs without the depth term and its result's
+# message says why. In [0, 60]. Default: 0.5.
+max_depth_age_sec: 0.5
+# With a depth image: valid configurations whose depth fit is below this are rejected as
+# contradicting the image (SearchNode.MISMATCH). In [0, 1]; 0: none rejected. Default: 0.0.
+min_depth_fit: 0.0
 
 # --- Object models ---
 # name -> {mass (kg, > 0), friction (>= 0), color [r, g, b, a] in [0, 1], primitives: list of

@@ -47,6 +47,7 @@ void toConfig(const NodeParameters& p, PhysicsMapperConfig* config)
   config->jitter_threshold = p.physics.jitter_threshold;
   config->settle_time_sec = p.physics.settle_time_sec;
   config->selection = core::toString(p.search.selection);
+  config->min_depth_fit = p.search.min_depth_fit;
   config->strategy = core::toString(p.search.strategy);
 }
 
@@ -66,6 +67,7 @@ const std::vector<ConfigField>& numericFields()
       {"penetration_threshold_m", [](const PhysicsMapperConfig& c) { return c.penetration_threshold_m; }},
       {"jitter_threshold", [](const PhysicsMapperConfig& c) { return c.jitter_threshold; }},
       {"settle_time_sec", [](const PhysicsMapperConfig& c) { return c.settle_time_sec; }},
+      {"min_depth_fit", [](const PhysicsMapperConfig& c) { return c.min_depth_fit; }},
   };
   return fields;
 }
@@ -136,9 +138,10 @@ std::string fromConfig(const PhysicsMapperConfig& config, NodeParameters* p)
   p->physics.penetration_threshold_m = config.penetration_threshold_m;
   p->physics.jitter_threshold = config.jitter_threshold;
   p->physics.settle_time_sec = config.settle_time_sec;
+  p->search.min_depth_fit = config.min_depth_fit;
   if (!core::parseSelection(config.selection, &p->search.selection))
   {
-    return "selection '" + config.selection + "' must be min_jitter or max_probability";
+    return "selection '" + config.selection + "' must be min_jitter, max_probability or best_fit";
   }
   if (!core::parseStrategy(config.strategy, &p->search.strategy))
   {
@@ -177,7 +180,7 @@ std::string applyOverrides(const ValidateConfiguration::Request& request, NodePa
   if (!request.selection.empty() && !core::parseSelection(request.selection, &search.selection))
   {
     return "request field 'selection' is '" + request.selection +
-           "': must be min_jitter, max_probability or empty (the node's parameter)";
+           "': must be min_jitter, max_probability, best_fit or empty (the node's parameter)";
   }
   if (!request.strategy.empty() && !core::parseStrategy(request.strategy, &search.strategy))
   {
@@ -229,6 +232,10 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
   }
   diagnostics_.add("input", this, &MapperNode::diagnoseInput);
   diagnostics_.add("search", this, &MapperNode::diagnoseSearch);
+  if (!p.depth_topic.empty())
+  {
+    diagnostics_.add("depth", this, &MapperNode::diagnoseDepth);
+  }
   diagnostics_timer_ = private_nh_.createTimer(ros::Duration(kDiagnosticsPollSec),
                                                [this](const ros::TimerEvent&)
                                                {
@@ -259,6 +266,16 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
         nh_, topic, p.object_queue_size,
         [this, topic](const ObjectHypotheses::ConstPtr& msg) { onObjectHypotheses(msg, topic); }, &drops_));
   }
+  if (!p.depth_topic.empty())
+  {
+    // Visual validation on topic input: images are checked on arrival and buffered; each topic
+    // search takes the one nearest its hypotheses' stamp (topicDepthFit).
+    depth_sub_ = nh_.subscribe<sensor_msgs::Image>(
+        p.depth_topic, kDepthQueueSize, [this](const sensor_msgs::Image::ConstPtr& msg) { onDepthImage(msg); });
+    camera_info_sub_ = nh_.subscribe<sensor_msgs::CameraInfo>(p.camera_info_topic, kDepthQueueSize,
+                                                              [this](const sensor_msgs::CameraInfo::ConstPtr& msg)
+                                                              { onCameraInfo(msg); });
+  }
   // The service on a queue and threads of its own: its searches block neither the topic
   // callbacks nor dynamic_reconfigure, and a second call is answered during a first one.
   ros::AdvertiseServiceOptions service_options = ros::AdvertiseServiceOptions::create<ValidateConfiguration>(
@@ -276,9 +293,12 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
         private_nh_.createTimer(ros::Duration(1.0 / p.tf_rate_hz), [this](const ros::TimerEvent&) { republishTf(); });
   }
 
-  ROS_INFO_STREAM("physics_mapper: world frame '" << p.world_frame << "', " << p.object_models.size()
-                                                  << " object models, " << p.static_world.size() << " static objects, "
-                                                  << p.object_topics.size() << " object topics");
+  ROS_INFO_STREAM("physics_mapper: world frame '"
+                  << p.world_frame << "', " << p.object_models.size() << " object models, " << p.static_world.size()
+                  << " static objects, " << p.object_topics.size() << " object topics"
+                  << (p.depth_topic.empty() ? std::string(", no depth input")
+                                            : ", depth image '" + depth_sub_.getTopic() + "' with camera info '" +
+                                                  camera_info_sub_.getTopic() + "'"));
 }
 
 MapperNode::~MapperNode()
@@ -487,6 +507,176 @@ void MapperNode::reportRejection(const InputGate::Rejection& rejection, const st
   report(failureResult(rejection.status, message, header));
 }
 
+void MapperNode::onDepthImage(const sensor_msgs::Image::ConstPtr& msg)
+{
+  try
+  {
+    if (msg->header.frame_id.empty())
+    {
+      throw core::InputError("depth", -1, "header.frame_id", "is empty: the camera's optical frame is needed");
+    }
+    sensor_msgs::CameraInfo::ConstPtr info;
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      info = depth_buffer_.latestCameraInfo();
+    }
+    // The camera's pose does not matter for these checks; the search looks it up at the stamp.
+    core::DepthCamera camera;
+    core::DepthImage image;
+    if (info)
+    {
+      depthInputFromMsgs(*msg, *info, core::Pose(), &camera, &image);
+    }
+    else
+    {
+      image = depthFromMsg(*msg);
+    }
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    depth_buffer_.addImage(msg);
+    ++counters_.depth_images;
+  }
+  catch (const core::InputError& error)
+  {
+    rejectDepthInput(std::string("rejected the depth image on '") + depth_sub_.getTopic() + "': " + error.what(),
+                     msg->header);
+  }
+  catch (const std::exception& error)
+  {
+    ROS_ERROR_STREAM_THROTTLE(2.0, "physics_mapper: depth image input: " << error.what());
+  }
+}
+
+void MapperNode::onCameraInfo(const sensor_msgs::CameraInfo::ConstPtr& msg)
+{
+  try
+  {
+    cameraFromMsg(*msg, core::Pose());
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    depth_buffer_.addCameraInfo(msg);
+  }
+  catch (const core::InputError& error)
+  {
+    rejectDepthInput(std::string("rejected the camera info on '") + camera_info_sub_.getTopic() + "': " + error.what(),
+                     msg->header);
+  }
+  catch (const std::exception& error)
+  {
+    ROS_ERROR_STREAM_THROTTLE(2.0, "physics_mapper: camera info input: " << error.what());
+  }
+}
+
+void MapperNode::rejectDepthInput(const std::string& message, const std_msgs::Header& input)
+{
+  const ros::Time now = ros::Time::now();
+  bool publish = false;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    ++counters_.depth_rejected;
+    last_depth_problem_ = message;
+    // A camera sends many a second: ~result gets one now and then, the count gets every one.
+    publish = last_depth_rejection_report_.isZero() || now < last_depth_rejection_report_ ||
+              (now - last_depth_rejection_report_).toSec() >= kDepthRejectionReportSec;
+    if (publish)
+    {
+      last_depth_rejection_report_ = now;
+    }
+  }
+  ROS_WARN_STREAM_THROTTLE(2.0, "physics_mapper: " << message << " (not stored; searches go on without it)");
+  if (publish)
+  {
+    std_msgs::Header header;
+    header.frame_id = parameters().world_frame;
+    header.stamp = resultStamp(input.stamp);
+    report(failureResult(ConfigurationResult::INVALID_INPUT, message + " (not stored; searches go on without it)",
+                         header));
+  }
+}
+
+std::unique_ptr<core::DepthFit> MapperNode::topicDepthFit(const core::Scene& scene, const ros::Time& stamp,
+                                                          const NodeParameters& p, const TransformLookup& lookup,
+                                                          core::SearchParameters* search,
+                                                          std_msgs::Header* image_header, std::string* problem)
+{
+  DepthBuffer::Pick pick;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    pick = depth_buffer_.nearest(stamp, p.max_depth_age_sec);
+  }
+  std::unique_ptr<core::DepthFit> fit;
+  if (!pick.image)
+  {
+    *problem = pick.problem + " (depth_topic '" + depth_sub_.getTopic() + "', camera_info_topic '" +
+               camera_info_sub_.getTopic() + "')";
+  }
+  else
+  {
+    try
+    {
+      // The camera's pose at the image's stamp (a camera on a moving robot, or a static one).
+      fit = depthFitFromMsgs(scene, *pick.image, *pick.info, p.world_frame, lookup, core::DepthFitParameters(), search);
+      *image_header = pick.image->header;
+    }
+    catch (const TransformError& error)
+    {
+      *problem = std::string("depth image: ") + error.what();
+    }
+    catch (const core::InputError& error)
+    {
+      *problem = std::string("depth image on '") + depth_sub_.getTopic() + "': " + error.what();
+    }
+  }
+  bool warn = false;
+  bool back = false;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    warn = !problem->empty() && !depth_missing_;
+    back = problem->empty() && depth_missing_;
+    depth_missing_ = !problem->empty();
+    if (!problem->empty())
+    {
+      last_depth_problem_ = *problem;
+    }
+  }
+  // Once per change, not once per search: each result's message says it too.
+  if (warn)
+  {
+    ROS_WARN_STREAM("physics_mapper: searching without the depth term: " << *problem);
+  }
+  if (back)
+  {
+    ROS_INFO_STREAM("physics_mapper: depth images usable again: searches are scored against them");
+  }
+  return fit;
+}
+
+void MapperNode::diagnoseDepth(diagnostic_updater::DiagnosticStatusWrapper& status)
+{
+  const NodeParameters p = parameters();
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  if (counters_.searches_with_depth + counters_.searches_without_depth == 0)
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "no topic search yet");
+  }
+  else if (depth_missing_)
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "last search without the depth term: " + last_depth_problem_);
+  }
+  else
+  {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "last search scored against a depth image");
+  }
+  status.add("depth_topic", depth_sub_.getTopic());
+  status.add("camera_info_topic", camera_info_sub_.getTopic());
+  status.add("max_depth_age_sec", p.max_depth_age_sec);
+  status.add("depth images stored", counters_.depth_images);
+  status.add("depth images or camera infos rejected", counters_.depth_rejected);
+  status.add("topic searches with the depth term", counters_.searches_with_depth);
+  status.add("topic searches without it (no usable image)", counters_.searches_without_depth);
+  status.add("last depth fit", last_depth_fit_);
+  status.add("last depth problem", last_depth_problem_);
+}
+
 bool MapperNode::acceptInput(SceneAssembler* trial, const std_msgs::Header& input, const std::string& what)
 {
   const NodeParameters p = parameters();
@@ -531,6 +721,7 @@ void MapperNode::onTimeJump(const std::string& what)
     {
       synchroniser_->reset();
     }
+    depth_buffer_.clear();
   }
   force_diagnostics_ = true;
   ROS_WARN_STREAM("physics_mapper: the clock jumped back by more than "
@@ -610,6 +801,7 @@ void MapperNode::searchAssembled(const SearchWorker::StopFlag& stop)
   RunOptions options;
   options.stop = &stop;
   options.keep_trace = p.publish_trace;
+  options.topic_depth = !p.depth_topic.empty();
   const ConfigurationResult result = process(scene, p, options, &discarded);
   if (discarded)
   {
@@ -772,10 +964,19 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     // A request's depth image, if any, is the search's data term (docs/design.md, "Depth fit").
     const ValidateConfiguration::Request* depth_request = options.request;
     core::SearchParameters search_parameters = p.search;
-    const std::unique_ptr<core::DepthFit> fit =
-        depth_request ? depthFitFromMsgs(scene, depth_request->depth, depth_request->camera_info, p.world_frame, lookup,
-                                         core::DepthFitParameters(), &search_parameters)
-                      : nullptr;
+    std::unique_ptr<core::DepthFit> fit;
+    std_msgs::Header depth_header;
+    std::string depth_problem;
+    if (depth_request)
+    {
+      fit = depthFitFromMsgs(scene, depth_request->depth, depth_request->camera_info, p.world_frame, lookup,
+                             core::DepthFitParameters(), &search_parameters);
+      depth_header = depth_request->depth.header;
+    }
+    else if (options.topic_depth)
+    {
+      fit = topicDepthFit(scene, msg.header.stamp, p, lookup, &search_parameters, &depth_header, &depth_problem);
+    }
     core::ConfigurationSearch search(scene, p.physics, search_parameters);
     core::SearchResult found = search.run();
     const SearchWorker::StopReason reason = stop != nullptr ? stop->reason() : SearchWorker::StopReason::kNone;
@@ -865,11 +1066,24 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     {
       fillDepthFit(*fit, found, &result);
     }
-    if (options.live)
+    else if (!depth_problem.empty())
     {
+      result.message += " (no depth term: " + depth_problem + ")";
+    }
+    if (options.topic_depth)
+    {
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      ++(fit ? counters_.searches_with_depth : counters_.searches_without_depth);
       if (fit)
       {
-        rendered_depth_pub_.publish(toMsg(fit->renderImage(found.selected), depth_request->depth.header));
+        last_depth_fit_ = result.depth_fit;
+      }
+    }
+    if (options.live)
+    {
+      if (fit && !found.selected.empty())
+      {
+        rendered_depth_pub_.publish(toMsg(fit->renderImage(found.selected), depth_header));
       }
       publishMap(scene, found, result);
     }

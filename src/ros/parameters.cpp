@@ -646,6 +646,16 @@ std::string NodeParameters::validate(const std::string& ns) const
   {
     error << ns << "object_queue_size is " << object_queue_size << ": must be in [1, " << kMaxObjectQueueSize << "]";
   }
+  else if (!(max_depth_age_sec >= 0.0 && max_depth_age_sec <= kMaxDepthAgeSec))
+  {
+    error << ns << "max_depth_age_sec is " << max_depth_age_sec << ": must be in [0, " << kMaxDepthAgeSec << "] s";
+  }
+  else if (depth_topic.empty() != camera_info_topic.empty())
+  {
+    error << ns << (depth_topic.empty() ? "depth_topic" : "camera_info_topic") << " is empty but "
+          << (depth_topic.empty() ? "camera_info_topic" : "depth_topic")
+          << " is set: give both (the depth term needs the image and its camera info) or neither";
+  }
   if (!error.str().empty())
   {
     return error.str();
@@ -669,6 +679,15 @@ std::string NodeParameters::validate(const std::string& ns) const
     if (topic[0] == '~')
     {
       return key + "a private name ('~'), but object_topics are resolved in the node's namespace";
+    }
+  }
+  for (const std::string* topic : {&depth_topic, &camera_info_topic})
+  {
+    std::string invalid;
+    if (!topic->empty() && !ros::names::validate(*topic, invalid))
+    {
+      return ns + (topic == &depth_topic ? "depth_topic" : "camera_info_topic") + " is '" + *topic +
+             "': not a valid graph resource name (" + invalid + ")";
     }
   }
   const std::string search_error = search.validate();
@@ -729,7 +748,7 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
     const std::string text = toString(value, ns + "selection");
     if (!core::parseSelection(text, &p.search.selection))
     {
-      throw ParameterError(ns + "selection", "is '" + text + "', must be min_jitter or max_probability");
+      throw ParameterError(ns + "selection", "is '" + text + "', must be min_jitter, max_probability or best_fit");
     }
   }
   if (get("strategy"))
@@ -804,6 +823,14 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
     p.forget_frames_after_sec = toNumber(value, ns + "forget_frames_after_sec");
   if (get("object_queue_size"))
     p.object_queue_size = toInt(value, ns + "object_queue_size");
+  if (get("depth_topic"))
+    p.depth_topic = toString(value, ns + "depth_topic");
+  if (get("camera_info_topic"))
+    p.camera_info_topic = toString(value, ns + "camera_info_topic");
+  if (get("max_depth_age_sec"))
+    p.max_depth_age_sec = toNumber(value, ns + "max_depth_age_sec");
+  if (get("min_depth_fit"))
+    p.search.min_depth_fit = toNumber(value, ns + "min_depth_fit");
   if (get("object_topics"))
   {
     if (value.getType() != XmlRpcValue::TypeArray)

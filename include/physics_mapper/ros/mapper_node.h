@@ -29,8 +29,10 @@
 #include "physics_mapper/PhysicsMapperConfig.h"
 #include "physics_mapper/SceneHypotheses.h"
 #include "physics_mapper/ValidateConfiguration.h"
+#include "physics_mapper/core/depth_fit.h"
 #include "physics_mapper/core/scene.h"
 #include "physics_mapper/core/search_result.h"
+#include "physics_mapper/ros/depth_buffer.h"
 #include "physics_mapper/ros/drop_counter.h"
 #include "physics_mapper/ros/input_gate.h"
 #include "physics_mapper/ros/input_transform_listener.h"
@@ -39,6 +41,7 @@
 #include "physics_mapper/ros/parameters.h"
 #include "physics_mapper/ros/rate_limiter.h"
 #include "physics_mapper/ros/scene_assembler.h"
+#include "physics_mapper/ros/scene_converter.h"
 #include "physics_mapper/ros/search_worker.h"
 #include "physics_mapper/ros/stamp_synchroniser.h"
 #include "physics_mapper/ros/sent_transforms.h"
@@ -66,6 +69,13 @@ constexpr double kDiagnosticsPollSec = 0.1;
 /** @brief Throttle of the per-search warning on NO_VALID_CONFIGURATION (s): a scene that has
  *  none gives one per search, several a second. */
 constexpr double kNoValidWarningPeriodSec = 10.0;
+/** @brief Subscriber queue of the depth image topic: the search takes the nearest image from
+ *  the node's own buffer (DepthBuffer), the queue only bridges a busy callback thread. */
+constexpr uint32_t kDepthQueueSize = 2;
+/** @brief A rejected depth image or camera info is published on ~result at most once per this
+ *  period (s); every one is counted in the diagnostics. A camera sends 30 a second. */
+constexpr double kDepthRejectionReportSec = 1.0;
+
 /** @brief Threads serving ~validate_configuration (each runs its call's search): a second call
  *  is answered while a first one searches. */
 constexpr uint32_t kServiceThreads = 2;
@@ -125,11 +135,29 @@ class MapperNode
     std::uint64_t selection_changes = 0;       ///< live maps whose selection differs from the previous one
     std::uint64_t kept_previous = 0;           ///< live maps where prefer_previous kept the previous poses
     std::map<std::uint8_t, std::uint64_t> by_status;
+    std::uint64_t depth_images = 0;            ///< depth images received and stored
+    std::uint64_t depth_rejected = 0;          ///< depth images or camera infos refused on arrival
+    std::uint64_t searches_with_depth = 0;     ///< topic searches scored against a depth image
+    std::uint64_t searches_without_depth = 0;  ///< topic searches with depth on but no usable image
   };
 
   void onSceneHypotheses(const SceneHypotheses::ConstPtr& msg);
   /** @param topic the object_topics entry it came on (for `sync: stamp`) */
   void onObjectHypotheses(const ObjectHypotheses::ConstPtr& msg, const std::string& topic);
+  /** @brief Depth topics: checked on arrival (depthFromMsg, against the latest camera info),
+   *  stored in depth_buffer_ if good, else reported (INVALID_INPUT naming the field). */
+  void onDepthImage(const sensor_msgs::Image::ConstPtr& msg);
+  void onCameraInfo(const sensor_msgs::CameraInfo::ConstPtr& msg);
+  /** @brief Counts a refused depth input and reports it on ~result (at most every
+   *  kDepthRejectionReportSec). */
+  void rejectDepthInput(const std::string& message, const std_msgs::Header& input);
+  /** @brief Topic searches: the depth image nearest `stamp` within max_depth_age_sec, as a
+   *  depth fit hooked into `search`; null (and `*problem` says why) when there is none. */
+  std::unique_ptr<core::DepthFit> topicDepthFit(const core::Scene& scene, const ros::Time& stamp,
+                                                const NodeParameters& p, const TransformLookup& lookup,
+                                                core::SearchParameters* search, std_msgs::Header* image_header,
+                                                std::string* problem);
+  void diagnoseDepth(diagnostic_updater::DiagnosticStatusWrapper& status);
   /**
    * @brief Checks a topic input before it is stored: `trial` is a copy of the assembler with the
    * input added, and its assembled scene must pass the same checks as a search (SceneConverter,
@@ -170,6 +198,9 @@ class MapperNode
     bool keep_trace = true;
     /** A service call's request: its depth image, if any, is the search's data term. */
     const ValidateConfiguration::Request* request = nullptr;
+    /** A topic search: with depth_topic set, the buffered image nearest the hypotheses' stamp
+     *  is the data term. */
+    bool topic_depth = false;
   };
   /**
    * @brief Converts, searches and publishes. Never throws: every failure is in the returned
@@ -237,6 +268,14 @@ class MapperNode
   ros::Publisher hypothesis_markers_pub_;
   ros::Publisher rendered_depth_pub_;  ///< the selection's rendering, in the depth image's camera
   ros::Subscriber scene_sub_;
+  ros::Subscriber depth_sub_;
+  ros::Subscriber camera_info_sub_;
+  /** Depth images and camera infos of depth_topic / camera_info_topic; behind state_mutex_. */
+  DepthBuffer depth_buffer_;
+  ros::Time last_depth_rejection_report_;  ///< behind state_mutex_
+  std::string last_depth_problem_;         ///< why the last topic search had no depth term; state_mutex_
+  double last_depth_fit_ = -1.0;           ///< of the last topic search with depth; state_mutex_
+  bool depth_missing_ = false;             ///< the last topic search had no depth term; state_mutex_
   std::vector<ros::Subscriber> object_subs_;
   ros::ServiceServer validate_service_;
 

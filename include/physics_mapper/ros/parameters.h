@@ -38,6 +38,8 @@ constexpr double kMaxStampLeadSec = 3600.0;
 /** @brief Lower bound of forget_frames_after_sec (s): tf2's default cache length, so that a
  *  listener no longer holds a forgotten frame's last stamp when it may be sent again. */
 constexpr double kMinForgetFramesAfterSec = 10.0;
+/** @brief Upper bound of max_depth_age_sec (s). */
+constexpr double kMaxDepthAgeSec = 60.0;
 /** @brief Upper bound of object_queue_size. */
 constexpr int kMaxObjectQueueSize = 10000;
 
@@ -118,6 +120,15 @@ struct NodeParameters
   /** Subscriber queue of each object topic, in [1, kMaxObjectQueueSize]; messages it drops
    *  are counted in the diagnostics. */
   int object_queue_size = 5;
+  /** Depth input (visual validation, docs/design.md "Depth fit"): sensor_msgs/Image topic
+   *  (32FC1 in m or 16UC1 in mm, REP 118) and its sensor_msgs/CameraInfo topic, resolved in the
+   *  node's namespace; both empty: no depth term on topic input. Both or neither. */
+  std::string depth_topic;
+  std::string camera_info_topic;
+  /** A topic search uses the depth image nearest the hypotheses' stamp if it is at most this
+   *  far from it (s), in [0, kMaxDepthAgeSec]; none that near: the search runs without the depth
+   *  term and its result says so. */
+  double max_depth_age_sec = 0.5;
   /** tf and the map markers show the refined poses when they are valid (else the selection). */
   bool show_refined_poses = true;
   ModelLibrary object_models;
