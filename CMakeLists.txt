@@ -310,11 +310,15 @@ if(CATKIN_ENABLE_TESTING)
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).
   catkin_run_tests_target(python_unittest demo_perception rosunit-demo_perception.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_perception_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_perception.xml")
+  # The demo's simulated depth camera and the selection flip count, against analytic answers.
+  catkin_run_tests_target(python_unittest demo_depth_camera rosunit-demo_depth_camera.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/depth_camera_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_depth_camera.xml")
   add_rostest(test/demo/simulated_perception.test)
   foreach(scene stack pyramid peg_in_hole sphere_groove table ycb)
     add_rostest(test/demo/demo_scene.test ARGS scene:=${scene} DEPENDENCIES ${PROJECT_NAME}_node)
   endforeach()
   add_rostest(test/demo/replay_bag.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/demo/demo_depth.test DEPENDENCIES ${PROJECT_NAME}_node)
   # The Quick start: roslaunch demo.launch duration:=8 ends by itself and prints the summaries.
   catkin_run_tests_target(python_unittest demo_quick_start rosunit-demo_quick_start.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/quick_start_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_quick_start.xml"

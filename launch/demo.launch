@@ -4,15 +4,19 @@
      it. Headless and bounded:
        roslaunch physics_mapper demo.launch scene:=pyramid duration:=20
      With rviz:
-       roslaunch physics_mapper demo.launch scene:=pyramid rviz:=true -->
+       roslaunch physics_mapper demo.launch scene:=pyramid rviz:=true
+     With the simulated depth camera (the search scored against its image, selection best_fit):
+       roslaunch physics_mapper demo.launch scene:=pyramid depth:=true rviz:=true -->
 <launch>
   <arg name="scene" default="pyramid" doc="config/scenes/NAME.yaml: stack, pyramid, peg_in_hole, sphere_groove, table, ycb"/>
   <arg name="scene_file" default="$(find physics_mapper)/config/scenes/$(arg scene).yaml"
        doc="scene yaml (ground truth + the node's overlay parameters); overrides scene"/>
   <arg name="rviz" default="false" doc="true: start rviz with config/physics_mapper.rviz"/>
+  <arg name="depth" default="false"
+       doc="true: a simulated depth camera (simulated_perception) feeds the node's depth_topic, selection best_fit"/>
   <arg name="rviz_config"
-       default="$(eval find('physics_mapper') + '/config/' + ('physics_mapper_wide' if arg('scene') == 'table' else 'physics_mapper') + '.rviz')"
-       doc="rviz configuration; default: config/physics_mapper.rviz (physics_mapper_wide.rviz for the table)"/>
+       default="$(eval find('physics_mapper') + '/config/' + ('physics_mapper_depth' if arg('depth') else 'physics_mapper_wide' if arg('scene') == 'table' else 'physics_mapper') + '.rviz')"
+       doc="rviz configuration; default: config/physics_mapper.rviz (physics_mapper_wide.rviz for the table, physics_mapper_depth.rviz with depth)"/>
   <arg name="console" default="true" doc="true: print a summary of every search"/>
   <arg name="duration" default="0" doc="wall seconds before the console exits and the whole demo ends; 0: until Ctrl-C"/>
   <arg name="mapper" default="true" doc="false: perception only (for recording a bag)"/>
@@ -41,10 +45,19 @@
     <param name="frame_id" value="$(arg frame)"/>
     <param name="rate_hz" value="$(arg rate)"/>
     <param name="max_cycles" value="$(arg cycles)"/>
+    <param name="depth_camera" value="$(arg depth)"/>
     <param if="$(eval arg('seed') != '')" name="seed" value="$(arg seed)"/>
     <param if="$(eval arg('num_hypotheses') != '')" name="num_hypotheses" value="$(arg num_hypotheses)"/>
     <param if="$(eval arg('num_particles') != '')" name="num_particles" value="$(arg num_particles)"/>
   </node>
+
+  <!-- depth:=true: the node scores each search against the camera's image (after the include, so
+       these override config/default.yaml and the scene file). -->
+  <group if="$(eval arg('depth') and arg('mapper'))" ns="physics_mapper">
+    <param name="depth_topic" value="/camera/depth/image_rect"/>
+    <param name="camera_info_topic" value="/camera/depth/camera_info"/>
+    <param name="selection" value="best_fit"/>
+  </group>
 
   <node if="$(arg console)" pkg="physics_mapper" type="demo_console.py" name="demo_console" output="screen"
         required="$(eval float(arg('duration')) > 0)">

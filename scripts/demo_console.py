@@ -138,6 +138,8 @@ class DemoConsole(object):
         ranks = list(r.selected_ranks)
         lines[0] += "; chosen C_%s, p = %.3g, jitter %.1f mm" % (configuration_code(ranks), r.probability,
                                                                  1000.0 * r.jitter)
+        if r.depth_fit >= 0.0:  # scored against a depth image
+            lines[0] += ", depth fit %.3f" % r.depth_fit
         have_truth = all(i in self.truth for i in r.object_ids)
         c111 = []
         for k, object_id in enumerate(r.object_ids):

@@ -28,6 +28,14 @@ Parameters (private)
   ~normalise_hypotheses: see physics_mapper_demo.perception.PerceptionSettings (docs/demo.md).
       Precedence: this parameter if set, else the scene's ground_truth.perception, else the
       default.
+
+Depth camera (~depth_camera: true; class DepthCameraPublisher below): the true scene rendered
+from a camera on a stand (physics_mapper_demo.depth_camera), published each cycle before the
+hypotheses, with the cycle's stamp, on camera/depth/image_rect (sensor_msgs/Image, 32FC1 in m,
+NaN: no return) and camera/depth/camera_info (sensor_msgs/CameraInfo); the camera's optical frame
+~depth_frame_id (default "depth_camera_optical") is a static transform from ~frame_id.
+  ~depth_<name>: the settings of physics_mapper_demo.depth_camera.DepthCameraSettings
+      (depth_width, depth_height, depth_position, depth_target, depth_noise_m_per_m2, ...).
 """
 
 import math
@@ -42,6 +50,7 @@ from std_msgs.msg import ColorRGBA, Header  # noqa: E402
 from visualization_msgs.msg import Marker, MarkerArray  # noqa: E402
 
 from physics_mapper.msg import ObjectHypotheses, PoseHypothesis, SceneHypotheses, StaticObject  # noqa: E402
+from physics_mapper_demo.depth_camera import DepthCameraSettings, SimulatedDepthCamera  # noqa: E402
 from physics_mapper_demo.geometry import compose, model_bounds, primitive_pose, wireframe_segments  # noqa: E402
 from physics_mapper_demo.perception import PerceptionSettings, SimulatedPerception  # noqa: E402
 from physics_mapper_demo.scene import SceneError, load_object_models, load_scene, parse_pose  # noqa: E402
@@ -84,6 +93,10 @@ class SimulatedPerceptionNode(object):
         self.truth_pub = rospy.Publisher("~ground_truth", SceneHypotheses, queue_size=1, latch=True)
         self.marker_pub = rospy.Publisher("~ground_truth_markers", MarkerArray, queue_size=1, latch=True)
         self.cycles = 0
+        self.depth_camera = DepthCameraPublisher(self) if rospy.get_param("~depth_camera", False) else None
+        if self.depth_camera is not None and not self.depth_camera.ok:
+            self.ok = False
+            return
         self.publish_markers()
         # Latched before the first cycle, so that error measurements can start with it.
         self.truth_pub.publish(self.ground_truth(rospy.Time.now()))
@@ -141,6 +154,8 @@ class SimulatedPerceptionNode(object):
         if self.max_cycles and self.cycles >= self.max_cycles:
             return
         stamp = rospy.Time.now()
+        if self.depth_camera is not None:
+            self.depth_camera.publish(stamp)  # before the hypotheses: a search finds its image
         estimates = self.perception.step()
         for publisher, estimate in zip(self.publishers, estimates):
             msg = ObjectHypotheses(header=self.header(stamp), object_id=estimate.object_id, model=estimate.model)
@@ -196,6 +211,58 @@ class SimulatedPerceptionNode(object):
             label.color = ColorRGBA(1.0, 0.0, 1.0, 1.0)
             array.markers.append(label)
         self.marker_pub.publish(array)
+
+
+class DepthCameraPublisher(object):
+    """The demo's depth camera: image, camera info and the camera's static tf."""
+
+    def __init__(self, node):
+        import tf2_ros  # noqa: E402 (only with a depth camera)
+        from geometry_msgs.msg import TransformStamped  # noqa: E402
+        from sensor_msgs.msg import CameraInfo, Image  # noqa: E402
+        self.ok = False
+        self.image_type, self.info_type = Image, CameraInfo
+        values = {}
+        for name in DepthCameraSettings.FIELDS:
+            if rospy.has_param("~depth_" + name):
+                values[name] = rospy.get_param("~depth_" + name)
+        self.frame_id = rospy.get_param("~depth_frame_id", "depth_camera_optical")
+        parameters = node.scene.node_parameters
+        try:
+            self.camera = SimulatedDepthCamera(node.scene, node.models, DepthCameraSettings(**values),
+                                               bool(parameters.get("ground_plane", True)),
+                                               float(parameters.get("ground_height_m", 0.0)))
+        except (ValueError, TypeError, KeyError) as e:
+            node.fail("bad depth camera parameter under %s (depth_<setting>): %s" % (rospy.resolve_name("~"), e))
+            return
+        self.image_pub = rospy.Publisher("camera/depth/image_rect", Image, queue_size=2)
+        self.info_pub = rospy.Publisher("camera/depth/camera_info", CameraInfo, queue_size=2)
+        transform = TransformStamped()
+        transform.header.frame_id, transform.header.stamp = node.frame_id, rospy.Time.now()
+        transform.child_frame_id = self.frame_id
+        t, q = transform.transform.translation, transform.transform.rotation
+        t.x, t.y, t.z = (float(v) for v in self.camera.position)
+        q.x, q.y, q.z, q.w = (float(v) for v in self.camera.orientation)
+        self.tf_broadcaster = tf2_ros.StaticTransformBroadcaster()
+        self.tf_broadcaster.sendTransform(transform)
+        s = self.camera.settings
+        rospy.loginfo("simulated_perception: depth camera %dx%d at %s looking at the scene, frame '%s'",
+                      s.width, s.height, self.camera.position.round(3).tolist(), self.frame_id)
+        self.ok = True
+
+    def publish(self, stamp):
+        depth = self.camera.capture()
+        header = Header(stamp=stamp, frame_id=self.frame_id)
+        image = self.image_type(header=header, height=depth.shape[0], width=depth.shape[1], encoding="32FC1",
+                                is_bigendian=0, step=4 * depth.shape[1])
+        image.data = depth.astype("<f4").tobytes()
+        info = self.info_type(header=header, height=depth.shape[0], width=depth.shape[1], distortion_model="plumb_bob")
+        info.D = [0.0] * 5
+        info.K = self.camera.intrinsics()
+        info.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+        info.P = [info.K[0], 0.0, info.K[2], 0.0, 0.0, info.K[4], info.K[5], 0.0, 0.0, 0.0, 1.0, 0.0]
+        self.info_pub.publish(info)
+        self.image_pub.publish(image)
 
 
 def main():

@@ -204,6 +204,7 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
   result_pub_ = private_nh_.advertise<ConfigurationResult>(names::kResult, kOutputQueueSize, true);
   map_markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>(names::kMapMarkers, kOutputQueueSize, true);
   rendered_depth_pub_ = private_nh_.advertise<sensor_msgs::Image>(names::kRenderedDepth, 1, true);
+  rendered_info_pub_ = private_nh_.advertise<sensor_msgs::CameraInfo>(names::kRenderedCameraInfo, 1, true);
   hypothesis_markers_pub_ =
       private_nh_.advertise<visualization_msgs::MarkerArray>(names::kHypothesisMarkers, kOutputQueueSize, true);
 
@@ -594,8 +595,8 @@ void MapperNode::rejectDepthInput(const std::string& message, const std_msgs::He
 
 std::unique_ptr<core::DepthFit> MapperNode::topicDepthFit(const core::Scene& scene, const ros::Time& stamp,
                                                           const NodeParameters& p, const TransformLookup& lookup,
-                                                          core::SearchParameters* search,
-                                                          std_msgs::Header* image_header, std::string* problem)
+                                                          core::SearchParameters* search, sensor_msgs::CameraInfo* info,
+                                                          std::string* problem)
 {
   DepthBuffer::Pick pick;
   {
@@ -614,7 +615,8 @@ std::unique_ptr<core::DepthFit> MapperNode::topicDepthFit(const core::Scene& sce
     {
       // The camera's pose at the image's stamp (a camera on a moving robot, or a static one).
       fit = depthFitFromMsgs(scene, *pick.image, *pick.info, p.world_frame, lookup, core::DepthFitParameters(), search);
-      *image_header = pick.image->header;
+      *info = *pick.info;
+      info->header = pick.image->header;
     }
     catch (const TransformError& error)
     {
@@ -965,17 +967,18 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     const ValidateConfiguration::Request* depth_request = options.request;
     core::SearchParameters search_parameters = p.search;
     std::unique_ptr<core::DepthFit> fit;
-    std_msgs::Header depth_header;
+    sensor_msgs::CameraInfo depth_info;  // header: the image's
     std::string depth_problem;
     if (depth_request)
     {
       fit = depthFitFromMsgs(scene, depth_request->depth, depth_request->camera_info, p.world_frame, lookup,
                              core::DepthFitParameters(), &search_parameters);
-      depth_header = depth_request->depth.header;
+      depth_info = depth_request->camera_info;
+      depth_info.header = depth_request->depth.header;
     }
     else if (options.topic_depth)
     {
-      fit = topicDepthFit(scene, msg.header.stamp, p, lookup, &search_parameters, &depth_header, &depth_problem);
+      fit = topicDepthFit(scene, msg.header.stamp, p, lookup, &search_parameters, &depth_info, &depth_problem);
     }
     core::ConfigurationSearch search(scene, p.physics, search_parameters);
     core::SearchResult found = search.run();
@@ -1083,7 +1086,8 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     {
       if (fit && !found.selected.empty())
       {
-        rendered_depth_pub_.publish(toMsg(fit->renderImage(found.selected), depth_header));
+        rendered_depth_pub_.publish(toMsg(fit->renderImage(found.selected), depth_info.header));
+        rendered_info_pub_.publish(depth_info);
       }
       publishMap(scene, found, result);
     }

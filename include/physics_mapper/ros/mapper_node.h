@@ -57,6 +57,9 @@ constexpr char kMapMarkers[] = "map_markers";
 constexpr char kHypothesisMarkers[] = "hypothesis_markers";
 constexpr char kValidateConfiguration[] = "validate_configuration";
 constexpr char kRenderedDepth[] = "rendered_depth";
+/** The camera info of ~rendered_depth (image_transport's name beside it, which rviz's DepthCloud
+ *  display reads). */
+constexpr char kRenderedCameraInfo[] = "camera_info";
 }  // namespace names
 
 /** @brief Queue of ~scene_hypotheses: a whole scene supersedes the previous one. */
@@ -155,7 +158,7 @@ class MapperNode
    *  depth fit hooked into `search`; null (and `*problem` says why) when there is none. */
   std::unique_ptr<core::DepthFit> topicDepthFit(const core::Scene& scene, const ros::Time& stamp,
                                                 const NodeParameters& p, const TransformLookup& lookup,
-                                                core::SearchParameters* search, std_msgs::Header* image_header,
+                                                core::SearchParameters* search, sensor_msgs::CameraInfo* info,
                                                 std::string* problem);
   void diagnoseDepth(diagnostic_updater::DiagnosticStatusWrapper& status);
   /**
@@ -267,6 +270,7 @@ class MapperNode
   ros::Publisher map_markers_pub_;
   ros::Publisher hypothesis_markers_pub_;
   ros::Publisher rendered_depth_pub_;  ///< the selection's rendering, in the depth image's camera
+  ros::Publisher rendered_info_pub_;   ///< its camera info (stamp and frame of the rendering)
   ros::Subscriber scene_sub_;
   ros::Subscriber depth_sub_;
   ros::Subscriber camera_info_sub_;
