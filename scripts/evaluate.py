@@ -4,7 +4,7 @@ beyond, and writes docs/results.md and its PNG plots.
 
 Usage (from anywhere, after catkin_make; the solver is found with catkin_find, or give it):
     /usr/bin/python3 scripts/evaluate.py [--profile full|quick] [--output-dir DIR]
-        [--solver PATH] [--only tree,pyramid,sphere,peg,scaling,refine] [--json PATH] [--from-json PATH]
+        [--solver PATH] [--only tree,pyramid,sphere,peg,scaling,refine,depth] [--json PATH] [--from-json PATH]
 
 Seeded: the same command gives the same page (up to the few time-budgeted searches of the
 largest scenes, which the page counts). ``--profile quick`` is the regression test's few runs.
@@ -26,12 +26,13 @@ matplotlib.use("Agg")
 
 from physics_mapper_eval import (peg_experiment, pyramid_experiment, refinement_experiment,  # noqa: E402
                                  results_page, scaling_experiment, sphere_experiment, tree_experiment)
+from physics_mapper_eval import depth_experiment  # noqa: E402
 from physics_mapper_eval.problem import default_models  # noqa: E402
 from physics_mapper_eval.settings import MATCHED_PENETRATION_M, profile  # noqa: E402
 from physics_mapper_eval.solver import Solver  # noqa: E402
 
 PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EXPERIMENTS = ("tree", "pyramid", "sphere", "peg", "scaling", "refine")
+EXPERIMENTS = ("tree", "pyramid", "sphere", "peg", "scaling", "refine", "depth")
 
 
 def parse_args(argv):
@@ -43,8 +44,8 @@ def parse_args(argv):
     parser.add_argument("--only", default=",".join(EXPERIMENTS), help="comma-separated subset of " + ", ".join(EXPERIMENTS))
     parser.add_argument("--json", help="also dump every number to this JSON file")
     parser.add_argument("--from-json", help="only re-draw the page and plots from an earlier --json dump")
-    parser.add_argument("--update-page", help="with --only refine: put its section into this existing page (and "
-                        "its plot beside it) instead of a new page in --output-dir")
+    parser.add_argument("--update-page", help="with --only refine (or --only depth): put its section into this existing "
+                        "page (and its plot beside it) instead of a new page in --output-dir")
     args = parser.parse_args(argv)
     args.only = [e for e in args.only.split(",") if e]
     unknown = set(args.only) - set(EXPERIMENTS)
@@ -61,10 +62,12 @@ def log(message):
 def run_experiments(settings, models, solver, only):
     """Runs the experiments in ``only`` (in the page's order); returns their results."""
     modules = {"tree": tree_experiment, "pyramid": pyramid_experiment, "sphere": sphere_experiment,
-               "peg": peg_experiment, "scaling": scaling_experiment, "refine": refinement_experiment}
+               "peg": peg_experiment, "scaling": scaling_experiment, "refine": refinement_experiment,
+               "depth": depth_experiment}
     titles = {"tree": "Fig. 4: tree", "pyramid": "Figs. 5-6: pyramid", "sphere": "Figs. 7-8: sphere",
               "peg": "Figs. 3, 9: peg", "scaling": "beyond the report: 3-20 objects",
-              "refine": "beyond selection: posterior and refined poses"}
+              "refine": "beyond selection: posterior and refined poses",
+              "depth": "beyond physics: the depth term"}
     results = {}
     for name in EXPERIMENTS:
         if name in only:
@@ -72,7 +75,7 @@ def run_experiments(settings, models, solver, only):
             module = modules[name]
             runner = module.run_all if hasattr(module, "run_all") else module.run
             # The refinement experiment reruns the others' protocols: it reads all the settings.
-            results[name] = runner(solver, models, settings if name == "refine" else settings[name])
+            results[name] = runner(solver, models, settings if name in ("refine", "depth") else settings[name])
     return results
 
 
@@ -138,6 +141,13 @@ def main(argv=None):
         if args.json:
             with open(args.json, "w") as f:
                 json.dump({"meta": meta, "results": results}, f, default=str)
+    if args.update_page and set(results) == {"depth"}:
+        live_path = os.path.join(os.path.dirname(os.path.abspath(args.update_page)), "depth_demo_flips.json")
+        live = json.load(open(live_path)) if os.path.exists(live_path) else None
+        results_page.replace_section(args.update_page, results_page.DEPTH_HEADING,
+                                     results_page.depth_section(results["depth"], live), meta, "depth")
+        log("updated %s" % args.update_page)
+        return 0
     if args.update_page:
         if set(results) != {"refine"}:
             raise SystemExit("--update-page works with --only refine")

@@ -440,6 +440,8 @@ def write(path, meta, results, plots, extra=()):
         lines += scaling_section(results["scaling"], plots["scaling"])
     if "refine" in results:
         lines += refine_section(results["refine"], plots["refine"])
+    if "depth" in results:
+        lines += depth_section(results["depth"])
     lines += discussion_lines(results, meta)
     lines += extra
     with open(path, "w") as out:
@@ -558,3 +560,101 @@ def discussion_lines(results, meta):
         "",
     ]
     return lines
+
+
+DEPTH_HEADING = "## Beyond physics: the depth term (visual validation)"
+
+DEPTH_MAPS = (("c1", "C_111 / C_1"), ("mean", "weighted means"), ("selection", "selection, no depth"),
+              ("refined", "refined, no depth"), ("selection_depth", "selection, depth"),
+              ("refined_depth", "refined, depth"))
+
+
+def depth_section(d, live=None):
+    """The pyramid, stack and table protocols without and with the depth term, and how often the
+    selection flips between consecutive cycles of the demo (replayed offline, and live)."""
+    ex, s = d["experiments"], d["settings"]
+    lines = [DEPTH_HEADING] + regenerate("depth") + [
+        "The same hypotheses searched twice: without the depth term (`min_jitter`, the report's) and",
+        "with it (`best_fit` against a depth image of the true scene, docs/design.md \"Depth fit\"). The",
+        "image comes from the demo's simulated depth camera (`physics_mapper_demo/depth_camera.py`: its",
+        "own numpy ray casting, not the core's renderer; 160 x 120 pixels from a stand beside the",
+        "scene; noise 1.5 mm x z^2, no return at grazing angles, depth edges and 0.5 % of the rest; a",
+        "new noise draw per search). Refinement is on in both (5 s limit); *refined* is the map the",
+        "node shows (the refined poses where they pass both tests, else the selection). Protocols:",
+        "pyramid and stack as Figs. 5-6 (sigma %s cm, M = %d %s particles, %s cm penetration" % (
+            f(100 * s["pyramid"]["sigma_m"], 0), s["pyramid"]["hypotheses"], s["pyramid"]["hypothesis_mode"],
+            f(100 * s["pyramid"]["penetration_threshold_m"], 0)),
+        "threshold, every one of %d iterations, %d runs); table as the scaling runs on" % (
+            s["pyramid"]["iterations"], d["runs"]["pyramid"]),
+        "config/scenes/table.yaml (10 objects, M = %d %s particles, one search after iteration %d, %d runs)." % (
+            s["table"]["hypotheses"], s["table"]["hypothesis_mode"], s["table"]["iterations"], d["runs"]["table"]),
+        "Total errors in cm, mean ± 95% t-interval over the searches; *gain* is the per-search",
+        "difference no depth - depth (positive: the depth term is better).",
+        "",
+        "| scene | searches | " + " | ".join(label for _, label in DEPTH_MAPS) +
+        " | gain, selection | gain, refined | valid (no depth / depth) | same choice | depth fit | search ms (no depth / depth) |",
+        "| --- " * (len(DEPTH_MAPS) + 9) + "|",
+    ]
+    for name in ("pyramid", "stack", "table"):
+        r = ex[name]
+        lines.append("| %s | %d | %s | %s | %s | %s / %s | %s | %.3f | %.0f / %.0f |" % (
+            name, r["searches"], " | ".join(ci(r[key]) for key, _ in DEPTH_MAPS), ci(r["difference_selection"]),
+            ci(r["difference_refined"]), pct(r["valid"]), pct(r["valid_depth"]), pct(r["same"]), r["depth_fit"],
+            r["search_ms"], r["search_ms_depth"]))
+    lines += [
+        "",
+        "**Flips on a static scene.** The demo as it runs (`demo.launch`, 2 Hz: the demo's perception with",
+        "its M = 5 best particles, the node's defaults, 1 s budget, the scene file's overrides), replayed",
+        "offline for %d cycles (%.0f s) per seed, each cycle searched without and with the depth term. A flip:" %
+        (d["runs"]["flip_cycles"], d["runs"]["flip_cycles"] / 2.0),
+        "between two consecutive valid maps an object's selected pose moves more than 5 cm (position + 0.1 m",
+        "per radian: the node's `prefer_previous_distance_m` measure, `physics_mapper_demo/selection_flips.py`);",
+        "cycles without a valid configuration have no selection and are skipped, as the node's own",
+        "\"selection changes\" counter skips them.",
+        "",
+        "| scene | seed | cycles | valid maps (no depth / depth) | flips, no depth | flips, depth | largest move cm (no depth / depth) |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for name in ("pyramid", "stack", "table"):
+        for run in d["flips"][name]:
+            a, b = run["plain"], run["depth"]
+            lines.append("| %s | %d | %d | %d / %d | %d of %d | %d of %d | %s / %s |" % (
+                name, run["seed"], a["cycles"], a["valid"], b["valid"], a["flips"], a["pairs"], b["flips"], b["pairs"],
+                f(100 * a["largest_move_m"], 1), f(100 * b["largest_move_m"], 1)))
+    if live:
+        lines += [
+            "",
+            "Live, the demo itself (`roslaunch physics_mapper demo.launch scene:=S depth:=true|false`, then",
+            "`/usr/bin/python3 scripts/count_selection_flips.py --duration 60 --label S/depth --append",
+            "docs/depth_demo_flips.json`; wall-clock timing on a shared machine, so searches may differ from",
+            "the replay):",
+            "",
+            "| run | measured | cycles | valid maps | flips | largest move cm | scored against the image | mean depth fit | timed out |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        ]
+        for e in live:
+            lines.append("| %s | %s | %d | %d | %d of %d | %s | %d | %s | %d |" % (
+                e["label"], e["date"], e["cycles"], e["valid"], e["flips"], e["pairs"],
+                f(100 * e["largest_move_m"], 1), e["depth_scored"],
+                f(e["mean_depth_fit"], 3) if e["mean_depth_fit"] >= 0 else "-", e["timed_out"]))
+    lines.append("")
+    return lines
+
+
+def replace_section(page_path, heading, section_lines, meta, only):
+    """Puts a section from its own run (``--only <only> --update-page``) into an existing page,
+    replacing an older copy in place, else before the discussion."""
+    with open(page_path) as f:
+        page = f.read().split("\n")
+    at = next((k for k, line in enumerate(page) if line.startswith("## Discussion")), len(page))
+    if heading in page:
+        at = page.index(heading)
+        end = next((k for k in range(at + 1, len(page)) if page[k].startswith("## ")), len(page))
+        page = page[:at] + page[end:]
+    note = ["", "This section comes from its own run (`%s --only %s --update-page docs/results.md`): %s, %d "
+            "searches, %.1f min wall time, package source %s; the sections above from the run in the header." %
+            (COMMAND, only, meta.get("date", "?"), meta["searches"], meta["wall_sec"] / 60.0, meta.get("source", "?")),
+            ""]
+    page = page[:at] + section_lines[:1] + note + section_lines[1:] + page[at:]
+    with open(page_path, "w") as out:
+        out.write("\n".join(page).rstrip() + "\n")

@@ -11,9 +11,11 @@
  * Usage: physics_mapper_solve < problems.jsonl > results.jsonl
  */
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "physics_mapper/core/configuration_search.h"
+#include "physics_mapper/core/depth_fit.h"
 #include "physics_mapper/core/input_error.h"
 #include "scene_json.h"
 
@@ -38,8 +40,20 @@ int main(int argc, char** argv)
       if (input.is_object() && input.contains("id"))
         id = input.at("id").is_string() ? input.at("id").get<std::string>() : input.at("id").dump();
       const physics_mapper::tools::Problem problem = physics_mapper::tools::problemFromJson(input);
-      physics_mapper::core::ConfigurationSearch search(problem.scene, problem.physics, problem.search);
-      out = physics_mapper::tools::resultToJson(problem.id, search.run(), problem.trace);
+      // With a depth image, every valid configuration is scored against it (visual validation).
+      std::unique_ptr<physics_mapper::core::DepthFit> fit;
+      physics_mapper::core::SearchParameters parameters = problem.search;
+      if (problem.has_depth)
+      {
+        fit.reset(new physics_mapper::core::DepthFit(problem.scene, problem.camera, problem.depth));
+        parameters.configuration_scorer = fit->scorer();
+      }
+      physics_mapper::core::ConfigurationSearch search(problem.scene, problem.physics, parameters);
+      const physics_mapper::core::SearchResult result = search.run();
+      out = physics_mapper::tools::resultToJson(problem.id, result, problem.trace);
+      out["depth_fit"] = -1.0;
+      if (fit && !result.selected.empty())
+        out["depth_fit"] = fit->evaluate(result.selected).fit;
     }
     catch (const std::exception& e)  // JSON parse, JsonInputError, core InputError
     {

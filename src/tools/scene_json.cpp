@@ -328,16 +328,46 @@ core::SearchParameters search(const json& object, const std::string& where)
   out.max_configurations = static_cast<std::size_t>(limit);
   if (object.contains("selection") &&
       (!object.at("selection").is_string() || !core::parseSelection(object.at("selection"), &out.selection)))
-    fail(where + ".selection", "must be min_jitter or max_probability");
+    fail(where + ".selection", "must be min_jitter, max_probability or best_fit");
   if (object.contains("strategy") &&
       (!object.at("strategy").is_string() || !core::parseStrategy(object.at("strategy"), &out.strategy)))
     fail(where + ".strategy", "must be fast or paper");
   out.normalise_probabilities = boolOr(object, "normalise_probabilities", out.normalise_probabilities, where);
+  out.min_depth_fit = numberOr(object, "min_depth_fit", out.min_depth_fit, where);
   refineFromJson(object, where, &out.refine);
   const std::string problem = out.validate();
   if (!problem.empty())
     fail(where, problem);
   return out;
+}
+
+/** The optional "depth" of a problem: a pinhole camera and its observed image. */
+void depthInput(const json& object, const std::string& where, Problem* out)
+{
+  const json& camera = member(object, "camera", where);
+  const std::string at = where + ".camera";
+  const double width = number(member(camera, "width", at), at + ".width");
+  const double height = number(member(camera, "height", at), at + ".height");
+  if (!(width >= 1 && width <= core::DepthCamera::kMaxSize && height >= 1 && height <= core::DepthCamera::kMaxSize) ||
+      std::floor(width) != width || std::floor(height) != height)
+    fail(at, "width and height must be integers in [1, " + std::to_string(core::DepthCamera::kMaxSize) + "]");
+  out->camera = core::DepthCamera::pinhole(
+      number(member(camera, "fx", at), at + ".fx"), number(member(camera, "fy", at), at + ".fy"),
+      number(member(camera, "cx", at), at + ".cx"), number(member(camera, "cy", at), at + ".cy"),
+      static_cast<int>(width), static_cast<int>(height), pose(member(camera, "pose", at), at + ".pose"));
+  const std::string problem = out->camera.validate();
+  if (!problem.empty())
+    fail(at, problem);
+  const json& image = member(object, "image", where);
+  const std::size_t size = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  if (!image.is_array() || image.size() != size)
+    fail(where + ".image", "must be a list of width * height = " + std::to_string(size) + " depths (m)");
+  out->depth.width = out->camera.width;
+  out->depth.height = out->camera.height;
+  out->depth.depth.resize(size);
+  for (std::size_t k = 0; k < size; ++k)
+    out->depth.depth[k] = image[k].is_number() ? image[k].get<float>() : 0.0F;
+  out->has_depth = true;
 }
 
 const char* outcomeName(core::Outcome outcome)
@@ -384,6 +414,8 @@ Problem problemFromJson(const json& input)
   if (input.contains("search"))
     out.search = search(input.at("search"), "search");
   out.trace = boolOr(input, "trace", true, "problem");
+  if (input.contains("depth") && !input.at("depth").is_null())
+    depthInput(input.at("depth"), "depth", &out);
   return out;
 }
 

@@ -11,6 +11,8 @@
 
 #include <string>
 
+#include "physics_mapper/core/depth_camera.h"
+#include "physics_mapper/core/depth_image.h"
 #include "physics_mapper/core/physics_parameters.h"
 #include "physics_mapper/core/scene.h"
 #include "physics_mapper/core/search_parameters.h"
@@ -35,6 +37,12 @@ struct Problem
   core::PhysicsParameters physics;
   core::SearchParameters search;
   bool trace = true;  ///< include the trace (Fig. 4) in the result
+  /** Optional "depth": {"camera": {fx, fy, cx, cy, width, height, pose}, "image": [row-major
+   *  depths in m, 0 or null: no measurement]}; the search then scores every valid
+   *  configuration against it (core::DepthFit). */
+  bool has_depth = false;
+  core::DepthCamera camera;
+  core::DepthImage depth;
 };
 
 /** @brief Parses one problem. @throws JsonInputError naming the field */
