@@ -160,7 +160,8 @@ def flip_problems(scene, models, cycles, seed, records):
         estimates = perception.step()
         hypotheses = [(e.positions, e.orientations, e.probabilities) for e in estimates]
         problem_id = "flips/%s/seed%d/cycle%03d" % (scene.name, seed, cycle)
-        records[problem_id] = {"cycle": cycle}
+        records[problem_id] = {"cycle": cycle, "c1": ([e.positions[0] for e in estimates],
+                                                      [e.orientations[0] for e in estimates])}
         for problem in paired(problem_id, scene, models, hypotheses, search, physics,
                               depth_json(camera, camera.capture())):
             yield problem
@@ -168,12 +169,13 @@ def flip_problems(scene, models, cycles, seed, records):
 
 def flip_run(solver, scene, models, cycles, seed):
     records, pending = {}, {}
-    maps = {"plain": [], "depth": []}
+    maps = {"plain": [], "depth": [], "c1": []}
     for problem, result in solver.solve_many(flip_problems(scene, models, cycles, seed, records)):
         base, kind = problem["id"].rsplit("/", 1)
         pending.setdefault(base, {})[kind] = result
         if len(pending[base]) == 2:
-            records.pop(base)
+            # The perception alone: how far each filter's best particle moves between cycles.
+            maps["c1"].append((True,) + records.pop(base)["c1"])
             for k, r in pending.pop(base).items():
                 positions, orientations = result_positions(r)  # the selection, as the node counts it
                 maps[k].append((bool(r["valid"]), positions, orientations))

@@ -612,15 +612,20 @@ def depth_section(d, live=None):
         "cycles without a valid configuration have no selection and are skipped, as the node's own",
         "\"selection changes\" counter skips them.",
         "",
-        "| scene | seed | cycles | valid maps (no depth / depth) | flips, no depth | flips, depth | largest move cm (no depth / depth) |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
+        "*C_1 moves* is the perception alone: cycles where some filter's best particle moved more than",
+        "5 cm (the demo's filters follow each cycle's 3 cm observation; a selection that follows them",
+        "moves as much, whatever it chooses).",
+        "",
+        "| scene | seed | cycles | valid maps (no depth / depth) | flips, no depth | flips, depth | C_1 moves | largest move cm (no depth / depth / C_1) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for name in ("pyramid", "stack", "table"):
         for run in d["flips"][name]:
-            a, b = run["plain"], run["depth"]
-            lines.append("| %s | %d | %d | %d / %d | %d of %d | %d of %d | %s / %s |" % (
+            a, b, c = run["plain"], run["depth"], run["c1"]
+            lines.append("| %s | %d | %d | %d / %d | %d of %d | %d of %d | %d of %d | %s / %s / %s |" % (
                 name, run["seed"], a["cycles"], a["valid"], b["valid"], a["flips"], a["pairs"], b["flips"], b["pairs"],
-                f(100 * a["largest_move_m"], 1), f(100 * b["largest_move_m"], 1)))
+                c["flips"], c["pairs"], f(100 * a["largest_move_m"], 1), f(100 * b["largest_move_m"], 1),
+                f(100 * c["largest_move_m"], 1)))
     if live:
         lines += [
             "",
