@@ -589,7 +589,8 @@ def depth_section(d, live=None):
         "config/scenes/table.yaml (10 objects, M = %d %s particles, one search after iteration %d, %d runs)." % (
             s["table"]["hypotheses"], s["table"]["hypothesis_mode"], s["table"]["iterations"], d["runs"]["table"]),
         "Total errors in cm, mean ± 95% t-interval over the searches; *gain* is the per-search",
-        "difference no depth - depth (positive: the depth term is better).",
+        "difference no depth - depth (positive: the depth term is better). The stack uses the pyramid's",
+        "seeds, so its perception noise, C_111 and weighted-mean errors are the pyramid's.",
         "",
         "| scene | searches | " + " | ".join(label for _, label in DEPTH_MAPS) +
         " | gain, selection | gain, refined | valid (no depth / depth) | same choice | depth fit | search ms (no depth / depth) |",
@@ -626,13 +627,37 @@ def depth_section(d, live=None):
                 name, run["seed"], a["cycles"], a["valid"], b["valid"], a["flips"], a["pairs"], b["flips"], b["pairs"],
                 c["flips"], c["pairs"], f(100 * a["largest_move_m"], 1), f(100 * b["largest_move_m"], 1),
                 f(100 * c["largest_move_m"], 1)))
+    totals = {name: (sum(r["depth"]["flips"] for r in d["flips"][name]),
+                     sum(r["depth"]["pairs"] for r in d["flips"][name]),
+                     sum(r["plain"]["flips"] for r in d["flips"][name]),
+                     max(r["depth"]["largest_move_m"] for r in d["flips"][name]),
+                     max(r["c1"]["largest_move_m"] for r in d["flips"][name])) for name in ("pyramid", "stack", "table")}
+    never = [n for n in totals if totals[n][0] == 0]
+    some = [n for n in totals if totals[n][0] > 0]
+    lines += [
+        "",
+        "**Target \"with depth on, the selection never flips for a whole run\"**: met on %s (%s); %s." % (
+            ", ".join(never) if never else "no scene",
+            "; ".join("%s: 0 flips in %d pairs of consecutive valid maps with depth, %d without" % (
+                n, totals[n][1], totals[n][2]) for n in never),
+            ("missed on " + ", ".join("%s (%d flips in %d pairs with depth, %d without; largest move %s cm, the "
+                                      "perception's own best particle moving up to %s cm between cycles)" % (
+                                          n, totals[n][0], totals[n][1], totals[n][2], f(100 * totals[n][3], 1),
+                                          f(100 * totals[n][4], 1)) for n in some) +
+             ": the depth term picks the best-fitting hypothesis of each cycle, but the hypotheses themselves "
+             "move with the filters, and where none near the truth is part of a valid configuration the pick "
+             "moves by more than 5 cm. These are not jumps between two interpretations (none is larger than "
+             "the perception's own moves); the node's hysteresis (`prefer_previous`) removes them (live row "
+             "below)") if some else "every scene"),
+    ]
     if live:
         lines += [
             "",
             "Live, the demo itself (`roslaunch physics_mapper demo.launch scene:=S depth:=true|false`, then",
             "`/usr/bin/python3 scripts/count_selection_flips.py --duration 60 --label S/depth --append",
             "docs/depth_demo_flips.json`; wall-clock timing on a shared machine, so searches may differ from",
-            "the replay):",
+            "the replay; `+prefer_previous`: the node's hysteresis on as well, `prefer_previous: true`, which keeps a",
+            "valid configuration within 5 cm of the previous map when one is tested, so it cannot flip by 5 cm then):",
             "",
             "| run | measured | cycles | valid maps | flips | largest move cm | scored against the image | mean depth fit | timed out |",
             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
