@@ -23,6 +23,7 @@ import math
 import numpy as np
 
 from .geometry import compose, primitive_pose, rotation_matrix
+from .scene import parse_pose
 
 
 class DepthCameraSettings(object):
@@ -164,7 +165,6 @@ def scene_shapes(scene, models):
 
     for obj in scene.objects:
         add(generator_primitives(models[obj.model]), obj.position, obj.orientation)
-    from .scene import parse_pose  # here: scene imports geometry, as this module does
     for entry in scene.static_world:
         position, orientation = parse_pose(entry.get("pose", {"position": [0.0, 0.0, 0.0]}), entry["id"])
         primitives = entry["primitives"] if "primitives" in entry else generator_primitives(models[entry["model"]])

@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from physics_mapper_demo.depth_camera import SimulatedDepthCamera
+from physics_mapper_demo.depth_camera import DepthCameraSettings, SimulatedDepthCamera
 from physics_mapper_demo.perception import PerceptionSettings, SimulatedPerception
 from physics_mapper_demo.scene import load_scene
 from physics_mapper_demo.selection_flips import count_flips
@@ -69,7 +69,6 @@ def refined_search(search, time_limit=REFINE_TIME_LIMIT_SEC):
 
 def camera_for(scene, models, seed):
     parameters = scene.node_parameters
-    from physics_mapper_demo.depth_camera import DepthCameraSettings
     return SimulatedDepthCamera(scene, models, DepthCameraSettings(seed=seed),
                                 bool(parameters.get("ground_plane", True)), float(parameters.get("ground_height_m", 0.0)))
 

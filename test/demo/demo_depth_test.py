@@ -8,7 +8,6 @@ camera; and the selection never flips between consecutive valid maps
 (physics_mapper_demo.selection_flips: an object moving more than 5 cm).
 """
 
-import math
 import os
 import sys
 import unittest
