@@ -209,6 +209,7 @@ install(TARGETS ${PROJECT_NAME}_depth_benchmark RUNTIME DESTINATION ${CATKIN_PAC
 # ---------------------------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_ros SHARED
   src/ros/conversions.cpp
+  src/ros/depth_buffer.cpp
   src/ros/depth_conversions.cpp
   src/ros/depth_validation.cpp
   src/ros/drop_counter.cpp
@@ -327,16 +328,21 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/output.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/nodelet.test DEPENDENCIES ${PROJECT_NAME}_nodelet)
   add_rostest(test/ros/depth_service.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/depth_topics.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).
   catkin_run_tests_target(python_unittest demo_perception rosunit-demo_perception.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_perception_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_perception.xml")
+  # The demo's simulated depth camera and the selection flip count, against analytic answers.
+  catkin_run_tests_target(python_unittest demo_depth_camera rosunit-demo_depth_camera.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/depth_camera_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_depth_camera.xml")
   add_rostest(test/demo/simulated_perception.test)
   foreach(scene stack pyramid peg_in_hole sphere_groove table ycb)
     add_rostest(test/demo/demo_scene.test ARGS scene:=${scene} DEPENDENCIES ${PROJECT_NAME}_node)
   endforeach()
   add_rostest(test/demo/replay_bag.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/demo/demo_depth.test DEPENDENCIES ${PROJECT_NAME}_node)
   # The Quick start: roslaunch demo.launch duration:=8 ends by itself and prints the summaries.
   catkin_run_tests_target(python_unittest demo_quick_start rosunit-demo_quick_start.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/quick_start_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_quick_start.xml"
@@ -361,5 +367,9 @@ if(CATKIN_ENABLE_TESTING)
   # A few seeded runs of the pyramid and the sphere through physics_mapper_solve (rosunit XML).
   catkin_run_tests_target(python_unittest evaluation_regression rosunit-evaluation_regression.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evaluation/evaluation_regression_test.py --solver $<TARGET_FILE:${PROJECT_NAME}_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-evaluation_regression.xml"
+    DEPENDENCIES ${PROJECT_NAME}_solve)
+  # The solver's depth term (a problem's "depth"), which evaluate.py --only depth relies on.
+  catkin_run_tests_target(python_unittest depth_evaluation rosunit-depth_evaluation.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evaluation/depth_evaluation_test.py --solver $<TARGET_FILE:${PROJECT_NAME}_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-depth_evaluation.xml"
     DEPENDENCIES ${PROJECT_NAME}_solve)
 endif()
