@@ -332,6 +332,7 @@ int main(int argc, char** argv)
   double paper_budget = 10.0;
   int corpus = 1000;
   bool quick = false;
+  bool meshes_only = false;  // only the mesh rows (mesh_benchmark.cpp)
   std::string json_path;
   std::string peer_path;  // scenes and fast's times for the MuJoCo peer (mujoco_peer.py)
   std::ostringstream peer;
@@ -340,6 +341,8 @@ int main(int argc, char** argv)
     const std::string arg = argv[k];
     if (arg == "--quick")
       quick = true;
+    else if (arg == "--meshes-only")
+      meshes_only = true;
     else if (k + 1 < argc && arg == "--repeats")
       repeats = std::max(1, std::atoi(argv[++k]));
     else if (k + 1 < argc && arg == "--paper-budget")
@@ -353,9 +356,15 @@ int main(int argc, char** argv)
     else
     {
       std::cerr << "usage: " << argv[0]
-                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--json FILE] [--export-peer FILE]\n";
+                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--meshes-only] [--json FILE]"
+                   " [--export-peer FILE]\n";
       return 2;
     }
+  }
+  if (meshes_only)
+  {
+    benchmark::meshRows(quick, std::cout, nullptr);
+    return 0;
   }
   if (quick)
   {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -23,10 +25,28 @@ constexpr int kMaxManifold = 8;
 
 HullLookup g_lookup = nullptr;
 
+/** Vertex k of a hull at a pose: the one expression used everywhere (bit-identical results). */
+inline Eigen::Vector3d placePoint(const Eigen::Matrix3d& r, const Eigen::Vector3d& t, const Eigen::Vector3d& p)
+{
+  return r * p + t;
+}
+
+inline Eigen::Vector3d placeNormal(const Eigen::Matrix3d& r, const Eigen::Vector3d& n)
+{
+  return r * n;
+}
+
+inline double placeOffset(double offset, const Eigen::Vector3d& n, const Eigen::Vector3d& t)
+{
+  return offset + n.dot(t);
+}
+
 /** A hull at a world pose. */
 struct Placed
 {
   const ConvexHull* hull = nullptr;
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> v;
   std::vector<Eigen::Vector3d> n;
   std::vector<double> d;
@@ -36,19 +56,19 @@ struct Placed
   void set(const ConvexHull& h, const Eigen::Isometry3d& pose)
   {
     hull = &h;
-    const Eigen::Matrix3d r = pose.linear();
-    const Eigen::Vector3d t = pose.translation();
+    r = pose.linear();
+    t = pose.translation();
     v.resize(h.vertices.size());
     for (std::size_t k = 0; k < h.vertices.size(); ++k)
-      v[k] = r * h.vertices[k] + t;
+      v[k] = placePoint(r, t, h.vertices[k]);
     n.resize(h.normals.size());
     d.resize(h.normals.size());
     for (std::size_t f = 0; f < h.normals.size(); ++f)
     {
-      n[f] = r * h.normals[f];
-      d[f] = h.offsets[f] + n[f].dot(t);
+      n[f] = placeNormal(r, h.normals[f]);
+      d[f] = placeOffset(h.offsets[f], n[f], t);
     }
-    centre = r * h.centroid + t;
+    centre = placePoint(r, t, h.centroid);
   }
 
   /** Smallest n . v over the vertices. */
@@ -67,12 +87,51 @@ struct FaceQuery
   double separation = -std::numeric_limits<double>::infinity();
 };
 
-/** Largest separation of B from A's face planes. */
-FaceQuery queryFaces(const Placed& a, const Placed& b)
+/** Upper bounds are compared with this slack (m), far above the rounding of the dot products
+ *  (1e-16 m at these scales), so that a pruned feature is certainly beaten. */
+constexpr double kBoundMargin = 1e-9;
+
+/**
+ * Largest separation of B from A's face planes (the first face reaching it); the first positive
+ * one ends the search. With `prune`, faces that cannot reach the maximum are skipped: B's
+ * centre is inside B, so the separation from face f is at most n_f . centre_B - d_f. The face
+ * of largest bound is measured first; a face whose bound is below that measure (less the margin)
+ * can neither be the (first) maximum nor positive, so the face returned is the full loop's.
+ */
+FaceQuery queryFaces(const Placed& a, const Placed& b, bool prune)
 {
   FaceQuery best;
+  if (!prune)
+  {
+    for (std::size_t f = 0; f < a.n.size(); ++f)
+    {
+      const double s = b.lowest(a.n[f]) - a.d[f];
+      if (s > best.separation)
+      {
+        best.separation = s;
+        best.face = static_cast<int>(f);
+        if (s > 0.0)
+          break;
+      }
+    }
+    return best;
+  }
+  thread_local std::vector<double> bound;
+  bound.resize(a.n.size());
+  std::size_t top = 0;
   for (std::size_t f = 0; f < a.n.size(); ++f)
   {
+    bound[f] = a.n[f].dot(b.centre) - a.d[f];
+    if (bound[f] > bound[top])
+      top = f;
+  }
+  if (a.n.empty())
+    return best;
+  const double floor = b.lowest(a.n[top]) - a.d[top] - kBoundMargin;
+  for (std::size_t f = 0; f < a.n.size(); ++f)
+  {
+    if (bound[f] < floor)
+      continue;
     const double s = b.lowest(a.n[f]) - a.d[f];
     if (s > best.separation)
     {
@@ -93,68 +152,233 @@ struct EdgeQuery
   double separation = -std::numeric_limits<double>::infinity();
 };
 
-/* An edge pair of A and B makes a face of the Minkowski difference A - B when the arcs of
- * their Gauss maps, (a, b) for A's adjacent face normals and (c, d) for B's negated ones,
- * cross: c.(b x a) and d.(b x a) of opposite signs, a.(d x c) and b.(d x c) too, and
- * c.(b x a), b.(d x c) of the same sign (both arcs on one hemisphere). */
-EdgeQuery queryEdges(const Placed& a, const Placed& b)
+/** The Gauss-map arc of an edge of B, negated (the Minkowski difference A - B). */
+struct Arc
 {
-  // Gauss-map arcs of B's edges, negated (the Minkowski difference A - B), computed once.
-  struct Arc
+  Eigen::Vector3d c;
+  Eigen::Vector3d d;
+  Eigen::Vector3d dxc;
+};
+
+inline Arc negatedArc(const Placed& b, const ConvexHull::Edge& e)
+{
+  Arc arc;
+  arc.c = -b.n[e.left];
+  arc.d = -b.n[e.right];
+  arc.dxc = arc.d.cross(arc.c);
+  return arc;
+}
+
+/** What the edge loop knows of edge i of A. */
+struct EdgeOfA
+{
+  Eigen::Vector3d pa;
+  Eigen::Vector3d da;
+  Eigen::Vector3d u1;
+  Eigen::Vector3d u2;
+  Eigen::Vector3d bxa;
+};
+
+inline EdgeOfA edgeOfA(const Placed& a, const ConvexHull::Edge& e)
+{
+  EdgeOfA x;
+  x.pa = a.v[e.a];
+  x.da = a.v[e.b] - x.pa;
+  x.u1 = a.n[e.left];
+  x.u2 = a.n[e.right];
+  x.bxa = x.u2.cross(x.u1);
+  return x;
+}
+
+/**
+ * Edge i of A against edge j of B: whether they make a face of the Minkowski difference A - B
+ * (their Gauss-map arcs (u1, u2) and (c, d) cross: c.(b x a) and d.(b x a) of opposite signs,
+ * a.(d x c) and b.(d x c) too, and c.(b x a), b.(d x c) of the same sign, i.e. both arcs on one
+ * hemisphere), and if so the separation along their common normal, kept in `best` when larger.
+ * Returns true when that separation is positive (the shapes are apart).
+ */
+inline bool edgeSeparation(const EdgeOfA& x, const Arc& arc, const Eigen::Vector3d& pb, const Eigen::Vector3d& db,
+                           const Eigen::Vector3d& centre_a, Eigen::Vector3d* axis_out, double* separation)
+{
+  const double cba = arc.c.dot(x.bxa);
+  const double dba = arc.d.dot(x.bxa);
+  if (!(cba * dba < 0.0))
+    return false;
+  const double adc = x.u1.dot(arc.dxc);
+  const double bdc = x.u2.dot(arc.dxc);
+  if (!(adc * bdc < 0.0 && cba * bdc > 0.0))
+    return false;
+  Eigen::Vector3d axis = x.da.cross(db);
+  const double length = axis.norm();
+  if (length < 1e-9 * x.da.norm() * db.norm())
+    return false;  // parallel edges: a face axis covers them
+  axis /= length;
+  if (axis.dot(x.pa - centre_a) < 0.0)
+    axis = -axis;
+  *separation = axis.dot(pb - x.pa);
+  *axis_out = axis;
+  return true;
+}
+
+inline bool edgePair(const Placed& a, const Placed& b, const EdgeOfA& x, const Arc& arc, int i, int j, EdgeQuery* best)
+{
+  const ConvexHull::Edge& eb = b.hull->edges[j];
+  const Eigen::Vector3d& pb = b.v[eb.a];
+  const Eigen::Vector3d db = b.v[eb.b] - pb;
+  Eigen::Vector3d axis;
+  double s = 0.0;
+  if (!edgeSeparation(x, arc, pb, db, a.centre, &axis, &s))
+    return false;
+  if (s > best->separation)
   {
-    Eigen::Vector3d c;
-    Eigen::Vector3d d;
-    Eigen::Vector3d dxc;
+    best->separation = s;
+    best->edge_a = i;
+    best->edge_b = j;
+    best->axis = axis;
+    return s > 0.0;
+  }
+  return false;
+}
+
+/**
+ * Whether the feature that separated A and B before (a face of A, a face of B or an edge pair)
+ * still separates them, computed from the hulls and poses with the very expressions of the
+ * full test (Placed::set, queryFaces, edgePair). When it does, the full test would also find a
+ * positive separation (at that feature or before it) and return no contact, so skipping it
+ * changes nothing. Only the vertices and normals the feature needs are placed.
+ */
+bool stillSeparates(const ConvexHull& a, const Eigen::Isometry3d& pose_a, const ConvexHull& b,
+                    const Eigen::Isometry3d& pose_b, const SeparatingFeature& feature)
+{
+  const Eigen::Matrix3d ra = pose_a.linear();
+  const Eigen::Vector3d ta = pose_a.translation();
+  const Eigen::Matrix3d rb = pose_b.linear();
+  const Eigen::Vector3d tb = pose_b.translation();
+  const auto faceSeparates = [](const ConvexHull& p, const Eigen::Matrix3d& rp, const Eigen::Vector3d& tp, int f,
+                                const ConvexHull& q, const Eigen::Matrix3d& rq, const Eigen::Vector3d& tq)
+  {
+    if (f < 0 || f >= static_cast<int>(p.normals.size()))
+      return false;
+    const Eigen::Vector3d n = placeNormal(rp, p.normals[f]);
+    const double d = placeOffset(p.offsets[f], n, tp);
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& v : q.vertices)
+      lowest = std::min(lowest, n.dot(placePoint(rq, tq, v)));
+    return lowest - d > 0.0;
   };
+  switch (feature.kind)
+  {
+    case SeparatingFeature::Kind::kFaceOfFirst:
+      return faceSeparates(a, ra, ta, feature.first, b, rb, tb);
+    case SeparatingFeature::Kind::kFaceOfSecond:
+      return faceSeparates(b, rb, tb, feature.first, a, ra, ta);
+    case SeparatingFeature::Kind::kEdges:
+    {
+      if (feature.first < 0 || feature.first >= static_cast<int>(a.edges.size()) || feature.second < 0 ||
+          feature.second >= static_cast<int>(b.edges.size()))
+        return false;
+      const ConvexHull::Edge& ea = a.edges[feature.first];
+      const ConvexHull::Edge& eb = b.edges[feature.second];
+      EdgeOfA x;
+      x.pa = placePoint(ra, ta, a.vertices[ea.a]);
+      x.da = placePoint(ra, ta, a.vertices[ea.b]) - x.pa;
+      x.u1 = placeNormal(ra, a.normals[ea.left]);
+      x.u2 = placeNormal(ra, a.normals[ea.right]);
+      x.bxa = x.u2.cross(x.u1);
+      Arc arc;
+      arc.c = -placeNormal(rb, b.normals[eb.left]);
+      arc.d = -placeNormal(rb, b.normals[eb.right]);
+      arc.dxc = arc.d.cross(arc.c);
+      const Eigen::Vector3d pb = placePoint(rb, tb, b.vertices[eb.a]);
+      const Eigen::Vector3d db = placePoint(rb, tb, b.vertices[eb.b]) - pb;
+      Eigen::Vector3d axis;
+      double s = 0.0;
+      return edgeSeparation(x, arc, pb, db, placePoint(ra, ta, a.centroid), &axis, &s) && s > 0.0;
+    }
+    case SeparatingFeature::Kind::kNone:
+      break;
+  }
+  return false;
+}
+
+/**
+ * Whether some normal u on the Gauss-map arc (u1, u2) of an edge through `p` can have
+ * u . (centre - p) >= `limit`. Along the arc u . w is largest at an end unless w's projection on
+ * the arc's plane falls between u1 and u2 (then the maximum is >= 0 >= limit).
+ */
+inline bool arcReaches(const Eigen::Vector3d& u1, const Eigen::Vector3d& u2, const Eigen::Vector3d& p,
+                       const Eigen::Vector3d& centre, double limit)
+{
+  const double k = u1.dot(u2);
+  if (k < -0.999)
+    return true;  // nearly opposite normals: no bound taken
+  const Eigen::Vector3d w = centre - p;
+  const double w1 = w.dot(u1);
+  const double w2 = w.dot(u2);
+  if (w2 >= k * w1 && w1 >= k * w2)
+    return true;  // the maximum is inside the arc, and it is >= 0
+  return std::max(w1, w2) >= limit - kBoundMargin;
+}
+
+/**
+ * Largest separation over the edge pairs that make faces of A - B; the first positive one ends
+ * the search. With `prune` (the result's use is unchanged, bit for bit):
+ * - Bounds. For a pair that makes a face of A - B, the axis u lies on A's arc of edge i and -u
+ *   on B's arc of edge j, and edge i supports A along u, edge j supports B along -u; so the
+ *   separation min_B u.x - max_A u.x is at most u . (centre_B - p_i) and at most
+ *   (-u) . (centre_A - p_j). An edge whose bound stays below `limit` (less a margin) over its
+ *   whole arc is skipped: no pair of it can be positive or exceed `limit`, which is all the
+ *   caller asks of an edge pair (see collideHulls: the edge axis is used only if it beats the
+ *   best face by the tolerance, and the shapes are apart if it is positive).
+ * - Silhouette. The first Gauss-map condition (c.(b x a) and d.(b x a) of opposite signs) is
+ *   read from one product per face of B, n_f.(b x a), instead of two per pair: c = -n_left and
+ *   d = -n_right exactly, so the signs are the same; only B's silhouette edges along A's edge
+ *   are left. Pairs are visited in the full loop's order (i, then j ascending).
+ */
+EdgeQuery queryEdges(const Placed& a, const Placed& b, bool prune, double limit)
+{
   thread_local std::vector<Arc> arcs;
+  thread_local std::vector<double> side;
+  thread_local std::vector<int> kept_b;
   const std::vector<ConvexHull::Edge>& ea = a.hull->edges;
   const std::vector<ConvexHull::Edge>& eb = b.hull->edges;
   arcs.resize(eb.size());
   for (std::size_t j = 0; j < eb.size(); ++j)
-  {
-    arcs[j].c = -b.n[eb[j].left];
-    arcs[j].d = -b.n[eb[j].right];
-    arcs[j].dxc = arcs[j].d.cross(arcs[j].c);
-  }
+    arcs[j] = negatedArc(b, eb[j]);
   EdgeQuery best;
+  if (!prune)
+  {
+    for (std::size_t i = 0; i < ea.size(); ++i)
+    {
+      const EdgeOfA x = edgeOfA(a, ea[i]);
+      for (std::size_t j = 0; j < eb.size(); ++j)
+        if (edgePair(a, b, x, arcs[j], static_cast<int>(i), static_cast<int>(j), &best))
+          return best;
+    }
+    return best;
+  }
+  kept_b.clear();
+  for (std::size_t j = 0; j < eb.size(); ++j)
+    if (arcReaches(b.n[eb[j].left], b.n[eb[j].right], b.v[eb[j].a], a.centre, limit))
+      kept_b.push_back(static_cast<int>(j));
+  if (kept_b.empty())
+    return best;
+  const bool silhouette = 2 * kept_b.size() > b.n.size();
+  side.resize(b.n.size());
   for (std::size_t i = 0; i < ea.size(); ++i)
   {
-    const Eigen::Vector3d& pa = a.v[ea[i].a];
-    const Eigen::Vector3d da = a.v[ea[i].b] - pa;
-    const Eigen::Vector3d& u1 = a.n[ea[i].left];
-    const Eigen::Vector3d& u2 = a.n[ea[i].right];
-    const Eigen::Vector3d bxa = u2.cross(u1);
-    for (std::size_t j = 0; j < eb.size(); ++j)
+    if (!arcReaches(a.n[ea[i].left], a.n[ea[i].right], a.v[ea[i].a], b.centre, limit))
+      continue;
+    const EdgeOfA x = edgeOfA(a, ea[i]);
+    if (silhouette)
+      for (std::size_t f = 0; f < b.n.size(); ++f)
+        side[f] = b.n[f].dot(x.bxa);
+    for (int j : kept_b)
     {
-      // minkowskiFace(u1, u2, c, d) with the cross products hoisted out of the loop.
-      const Arc& arc = arcs[j];
-      const double cba = arc.c.dot(bxa);
-      const double dba = arc.d.dot(bxa);
-      if (!(cba * dba < 0.0))
-        continue;
-      const double adc = u1.dot(arc.dxc);
-      const double bdc = u2.dot(arc.dxc);
-      if (!(adc * bdc < 0.0 && cba * bdc > 0.0))
-        continue;
-      const Eigen::Vector3d& pb = b.v[eb[j].a];
-      const Eigen::Vector3d db = b.v[eb[j].b] - pb;
-      Eigen::Vector3d axis = da.cross(db);
-      const double length = axis.norm();
-      if (length < 1e-9 * da.norm() * db.norm())
-        continue;  // parallel edges: a face axis covers them
-      axis /= length;
-      if (axis.dot(pa - a.centre) < 0.0)
-        axis = -axis;
-      const double s = axis.dot(pb - pa);
-      if (s > best.separation)
-      {
-        best.separation = s;
-        best.edge_a = static_cast<int>(i);
-        best.edge_b = static_cast<int>(j);
-        best.axis = axis;
-        if (s > 0.0)
-          return best;
-      }
+      if (silhouette && !(side[eb[j].left] * side[eb[j].right] < 0.0))
+        continue;  // = !(cba * dba < 0): edgePair would stop at its first test
+      if (edgePair(a, b, x, arcs[j], static_cast<int>(i), j, &best))
+        return best;
     }
   }
   return best;
@@ -363,6 +587,31 @@ int write(const std::vector<HullContact>& contacts, dGeomID o1, dGeomID o2, int 
   return n;
 }
 
+/**
+ * The separating feature last found for the geom pair (o1, o2) with hulls (a, b): a table of
+ * fixed size (no growth however many worlds come and go), a slot taken over by the last pair
+ * that hashes to it. A stale or overwritten entry only costs one test (stillSeparates checks
+ * every index), never a wrong answer.
+ */
+SeparatingFeature& cachedFeature(dGeomID o1, dGeomID o2, const ConvexHull* a, const ConvexHull* b)
+{
+  struct Slot
+  {
+    dGeomID o1 = nullptr;
+    dGeomID o2 = nullptr;
+    const ConvexHull* a = nullptr;
+    const ConvexHull* b = nullptr;
+    SeparatingFeature feature;
+  };
+  constexpr std::size_t kSlots = 4096;
+  thread_local std::vector<Slot> table(kSlots);
+  const std::size_t h = std::hash<const void*>()(o1) * 31u + std::hash<const void*>()(o2);
+  Slot& slot = table[(h ^ (h >> 12)) % kSlots];
+  if (slot.o1 != o1 || slot.o2 != o2 || slot.a != a || slot.b != b)
+    slot = Slot{o1, o2, a, b, SeparatingFeature()};
+  return slot.feature;
+}
+
 /** o1 is convex; o2 any supported class. */
 int collideConvex(dGeomID o1, dGeomID o2, int flags, dContactGeom* contact, int skip)
 {
@@ -386,30 +635,44 @@ int collideConvex(dGeomID o1, dGeomID o2, int flags, dContactGeom* contact, int 
     b = &roundHull(o2, other == dCapsuleClass);
   if (b == nullptr)
     return 0;
-  return write(collideHulls(*a, geomPose(o1), *b, geomPose(o2), capacity), o1, o2, flags, contact, skip);
+  HullQuery query;
+  query.separating_feature = &cachedFeature(o1, o2, a, b);
+  return write(collideHulls(*a, geomPose(o1), *b, geomPose(o2), capacity, query), o1, o2, flags, contact, skip);
 }
 }  // namespace
 
 std::vector<HullContact> collideHulls(const ConvexHull& a, const Eigen::Isometry3d& pose_a, const ConvexHull& b,
-                                      const Eigen::Isometry3d& pose_b, int max_contacts)
+                                      const Eigen::Isometry3d& pose_b, int max_contacts, const HullQuery& query)
 {
+  SeparatingFeature* cache = query.separating_feature;
+  if (cache && cache->kind != SeparatingFeature::Kind::kNone && stillSeparates(a, pose_a, b, pose_b, *cache))
+    return {};
   thread_local Placed pa;
   thread_local Placed pb;
   pa.set(a, pose_a);
   pb.set(b, pose_b);
-  const FaceQuery face_a = queryFaces(pa, pb);
+  const auto separated = [cache](SeparatingFeature::Kind kind, int first, int second)
+  {
+    if (cache)
+      *cache = SeparatingFeature{kind, first, second};
+    return std::vector<HullContact>();
+  };
+  const FaceQuery face_a = queryFaces(pa, pb, query.prune);
   if (face_a.separation > 0.0)
-    return {};
-  const FaceQuery face_b = queryFaces(pb, pa);
+    return separated(SeparatingFeature::Kind::kFaceOfFirst, face_a.face, -1);
+  const FaceQuery face_b = queryFaces(pb, pa, query.prune);
   if (face_b.separation > 0.0)
-    return {};
-  const EdgeQuery edge = queryEdges(pa, pb);
-  if (edge.separation > 0.0)
-    return {};
+    return separated(SeparatingFeature::Kind::kFaceOfSecond, face_b.face, -1);
   const double face_best = std::max(face_a.separation, face_b.separation);
+  // An edge axis matters if it separates (> 0) or beats the best face by the tolerance.
+  const double edge_needed = face_best + kEdgeAbsoluteTolerance + kEdgeRelativeTolerance * std::abs(face_best);
+  const EdgeQuery edge = queryEdges(pa, pb, query.prune, std::min(0.0, edge_needed));
+  if (edge.separation > 0.0)
+    return separated(SeparatingFeature::Kind::kEdges, edge.edge_a, edge.edge_b);
+  if (cache)
+    *cache = SeparatingFeature();
   std::vector<HullContact> contacts;
-  if (edge.edge_a >= 0 &&
-      edge.separation > face_best + kEdgeAbsoluteTolerance + kEdgeRelativeTolerance * std::abs(face_best))
+  if (edge.edge_a >= 0 && edge.separation > edge_needed)
   {
     const ConvexHull::Edge& ea = a.edges[edge.edge_a];
     const ConvexHull::Edge& eb = b.edges[edge.edge_b];

@@ -30,12 +30,41 @@ struct HullContact
   double depth = 0.0;
 };
 
+/** @brief The feature that last separated two hulls (a face of either, or an edge pair). */
+struct SeparatingFeature
+{
+  enum class Kind
+  {
+    kNone,
+    kFaceOfFirst,   ///< face `first` of the first hull
+    kFaceOfSecond,  ///< face `first` of the second hull
+    kEdges          ///< edge `first` of the first hull with edge `second` of the second
+  };
+  Kind kind = Kind::kNone;
+  int first = -1;
+  int second = -1;
+};
+
+/** @brief Options of collideHulls(); neither changes the result, only its cost. */
+struct HullQuery
+{
+  /** Skip faces and edges that provably cannot change the answer (bounds from the other
+   *  hull's centre, B's silhouette along each edge of A); false: every face and every edge
+   *  pair, the plain loops the tests compare with. */
+  bool prune = true;
+  /** If given: tried first (a pair apart stays apart from one step to the next), and updated
+   *  with the feature that separates them now, or kNone when they touch. */
+  SeparatingFeature* separating_feature = nullptr;
+};
+
 /**
  * @brief Contacts between two convex polyhedra at world poses `pose_a` and `pose_b`; empty
- * when they are separated. At most `max_contacts` (>= 1) points.
+ * when they are separated. At most `max_contacts` (>= 1) points. The contacts are the same,
+ * bit for bit, whatever `query` says.
  */
 std::vector<HullContact> collideHulls(const ConvexHull& a, const Eigen::Isometry3d& pose_a, const ConvexHull& b,
-                                      const Eigen::Isometry3d& pose_b, int max_contacts);
+                                      const Eigen::Isometry3d& pose_b, int max_contacts,
+                                      const HullQuery& query = HullQuery());
 
 /** @brief Contact of a convex polyhedron with a sphere (exact); normal towards the hull. */
 std::vector<HullContact> collideHullSphere(const ConvexHull& a, const Eigen::Isometry3d& pose_a,

@@ -194,6 +194,107 @@ TEST(ConvexColliderTest, OverlapDepthOfMeshPartsIsExactWithinAMillimetre)
   RecordProperty("worst_depth_error_m", std::to_string(worst));
 }
 
+namespace
+{
+/** Bitwise equality of two contact lists (positions, normals, depths, order). */
+::testing::AssertionResult sameContacts(const std::vector<HullContact>& x, const std::vector<HullContact>& y)
+{
+  if (x.size() != y.size())
+    return ::testing::AssertionFailure() << x.size() << " contacts against " << y.size();
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if (!(x[k].position == y[k].position && x[k].normal == y[k].normal && x[k].depth == y[k].depth))
+      return ::testing::AssertionFailure()
+             << "contact " << k << " differs: depth " << x[k].depth << " against " << y[k].depth;
+  return ::testing::AssertionSuccess();
+}
+
+/** A random convex part: `count` points in an ellipsoid of half-axes `size` (m). */
+std::shared_ptr<const ConvexHull> randomHull(std::mt19937& rng, int count, const Eigen::Vector3d& size)
+{
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Vector3d> points;
+  while (static_cast<int>(points.size()) < count)
+  {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    if (p.norm() <= 1.0)
+      points.push_back(p.cwiseProduct(size));
+  }
+  return std::make_shared<ConvexHull>(ConvexHull::fromPoints(points));
+}
+}  // namespace
+
+TEST(ConvexColliderTest, PrunedAndCachedQueriesGiveTheFullLoopsContactsBitForBit)
+{
+  // The bounds (faces and edges that cannot change the answer), the silhouette screen of edge
+  // pairs and the separating feature carried over from the previous call must not change a
+  // single bit of the contacts. Random parts of 8-40 points (flat, long and round), at random
+  // poses from deep overlap to apart, resting face on face (ties between coplanar faces), and
+  // on the box hull that replaces ODE boxes.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> points(8, 40);
+  HullQuery full;
+  full.prune = false;
+  int touching = 0;
+  int apart = 0;
+  int edge_contacts = 0;
+  const std::shared_ptr<const ConvexHull> cube = cubeHull(kCube);
+  const ConvexHull box = ConvexHull::box(Eigen::Vector3d(0.3, 0.2, 0.04));
+  for (int trial = 0; trial < 1500; ++trial)
+  {
+    const Eigen::Vector3d size_a(0.02 + 0.08 * std::abs(u(rng)), 0.02 + 0.08 * std::abs(u(rng)),
+                                 0.02 + 0.08 * std::abs(u(rng)));
+    const Eigen::Vector3d size_b(0.02 + 0.08 * std::abs(u(rng)), 0.02 + 0.08 * std::abs(u(rng)),
+                                 0.02 + 0.08 * std::abs(u(rng)));
+    const int kind = trial % 3;
+    std::shared_ptr<const ConvexHull> a = kind == 2 ? cube : randomHull(rng, points(rng), size_a);
+    std::shared_ptr<const ConvexHull> b = randomHull(rng, points(rng), size_b);
+    Eigen::Isometry3d pa = randomPose(rng, 0.05);
+    Eigen::Isometry3d pb = randomPose(rng, 0.12);
+    if (kind == 2)
+    {
+      // Face on face: b's lowest face on the cube's top, sunk by 0-1 mm, small tilts.
+      pa = Eigen::Isometry3d::Identity();
+      pb = Eigen::Isometry3d::Identity();
+      b = std::make_shared<const ConvexHull>(trial % 2 ? *cube : ConvexHull::box(size_b));
+      pb.linear() = Eigen::AngleAxisd(0.002 * u(rng), Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                    Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      double lowest = 0.0;
+      for (const Eigen::Vector3d& v : b->vertices)
+        lowest = std::min(lowest, (pb.linear() * v).z());
+      pb.translation() = Eigen::Vector3d(0.05 * u(rng), 0.05 * u(rng), kHalf - lowest - 0.0005 * (1.0 + u(rng)));
+    }
+    const int contacts = trial % 7 == 0 ? 1 : 8;
+    const std::vector<HullContact> reference = collideHulls(*a, pa, *b, pb, contacts, full);
+    EXPECT_TRUE(sameContacts(collideHulls(*a, pa, *b, pb, contacts), reference)) << "trial " << trial;
+    EXPECT_TRUE(sameContacts(collideHulls(*b, pb, *a, pa, contacts), collideHulls(*b, pb, *a, pa, contacts, full)))
+        << "trial " << trial << ", swapped";
+    EXPECT_TRUE(sameContacts(collideHulls(*a, pa, box, pb, contacts), collideHulls(*a, pa, box, pb, contacts, full)))
+        << "trial " << trial << ", against a box";
+    // The carried-over feature: a few small moves of b, each compared with the full loop.
+    HullQuery cached;
+    SeparatingFeature feature;
+    cached.separating_feature = &feature;
+    Eigen::Isometry3d moving = pb;
+    for (int step = 0; step < 6; ++step)
+    {
+      const std::vector<HullContact> got = collideHulls(*a, pa, *b, moving, contacts, cached);
+      const std::vector<HullContact> want = collideHulls(*a, pa, *b, moving, contacts, full);
+      EXPECT_TRUE(sameContacts(got, want)) << "trial " << trial << ", step " << step;
+      EXPECT_EQ(feature.kind == SeparatingFeature::Kind::kNone, !want.empty()) << "trial " << trial;
+      moving.translation() += 0.003 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    }
+    touching += reference.empty() ? 0 : 1;
+    apart += reference.empty() ? 1 : 0;
+    edge_contacts += reference.size() == 1 ? 1 : 0;
+  }
+  // The corpus covers both outcomes and edge contacts (one point).
+  EXPECT_GT(touching, 600);
+  EXPECT_GT(apart, 300);
+  EXPECT_GT(edge_contacts, 50);
+  std::cout << "touching " << touching << ", apart " << apart << ", single contacts " << edge_contacts << "\n";
+}
+
 TEST(ConvexColliderTest, RotatedMeshCubeCornerDepthIsExact)
 {
   // A cube standing on a corner-edge, 2 cm into another cube's top face.
