@@ -51,6 +51,9 @@ struct Placed
   std::vector<Eigen::Vector3d> n;
   std::vector<double> d;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  static constexpr int kProbes = 7;
+  Eigen::Vector3d probes[kProbes];
+  int probe_count = 1;
 
   /** Places `h` at `pose`, reusing the buffers (no allocation once warm). */
   void set(const ConvexHull& h, const Eigen::Isometry3d& pose)
@@ -69,6 +72,25 @@ struct Placed
       d[f] = placeOffset(h.offsets[f], n[f], t);
     }
     centre = placePoint(r, t, h.centroid);
+    // Probes: points of the hull (its centre and its extreme vertices along the world axes),
+    // from which upper bounds on separations are read (queryFaces, queryEdges).
+    probes[0] = centre;
+    int lo[3] = {0, 0, 0};
+    int hi[3] = {0, 0, 0};
+    for (std::size_t k = 1; k < v.size(); ++k)
+      for (int c = 0; c < 3; ++c)
+      {
+        if (v[k][c] < v[lo[c]][c])
+          lo[c] = static_cast<int>(k);
+        if (v[k][c] > v[hi[c]][c])
+          hi[c] = static_cast<int>(k);
+      }
+    for (int c = 0; c < 3 && !v.empty(); ++c)
+    {
+      probes[1 + 2 * c] = v[lo[c]];
+      probes[2 + 2 * c] = v[hi[c]];
+    }
+    probe_count = v.empty() ? 1 : kProbes;
   }
 
   /** Smallest n . v over the vertices. */
@@ -94,7 +116,8 @@ constexpr double kBoundMargin = 1e-9;
 /**
  * Largest separation of B from A's face planes (the first face reaching it); the first positive
  * one ends the search. With `prune`, faces that cannot reach the maximum are skipped: B's
- * centre is inside B, so the separation from face f is at most n_f . centre_B - d_f. The face
+ * probes (centre, extreme vertices) are points of B, so the separation from face f is at most
+ * min over the probes q of n_f . q - d_f. The face
  * of largest bound is measured first; a face whose bound is below that measure (less the margin)
  * can neither be the (first) maximum nor positive, so the face returned is the full loop's.
  */
@@ -121,7 +144,10 @@ FaceQuery queryFaces(const Placed& a, const Placed& b, bool prune)
   std::size_t top = 0;
   for (std::size_t f = 0; f < a.n.size(); ++f)
   {
-    bound[f] = a.n[f].dot(b.centre) - a.d[f];
+    double lowest = a.n[f].dot(b.probes[0]);
+    for (int k = 1; k < b.probe_count; ++k)
+      lowest = std::min(lowest, a.n[f].dot(b.probes[k]));
+    bound[f] = lowest - a.d[f];
     if (bound[f] > bound[top])
       top = f;
   }
@@ -303,21 +329,27 @@ bool stillSeparates(const ConvexHull& a, const Eigen::Isometry3d& pose_a, const 
 
 /**
  * Whether some normal u on the Gauss-map arc (u1, u2) of an edge through `p` can have
- * u . (centre - p) >= `limit`. Along the arc u . w is largest at an end unless w's projection on
- * the arc's plane falls between u1 and u2 (then the maximum is >= 0 >= limit).
+ * u . (q - p) >= `limit` for every probe q of the other hull. Along the arc u . w is largest at
+ * an end unless w's projection on the arc's plane falls between u1 and u2 (then the maximum is
+ * >= 0 >= limit and that probe bounds nothing).
  */
 inline bool arcReaches(const Eigen::Vector3d& u1, const Eigen::Vector3d& u2, const Eigen::Vector3d& p,
-                       const Eigen::Vector3d& centre, double limit)
+                       const Placed& other, double limit)
 {
   const double k = u1.dot(u2);
   if (k < -0.999)
     return true;  // nearly opposite normals: no bound taken
-  const Eigen::Vector3d w = centre - p;
-  const double w1 = w.dot(u1);
-  const double w2 = w.dot(u2);
-  if (w2 >= k * w1 && w1 >= k * w2)
-    return true;  // the maximum is inside the arc, and it is >= 0
-  return std::max(w1, w2) >= limit - kBoundMargin;
+  for (int m = 0; m < other.probe_count; ++m)
+  {
+    const Eigen::Vector3d w = other.probes[m] - p;
+    const double w1 = w.dot(u1);
+    const double w2 = w.dot(u2);
+    if (w2 >= k * w1 && w1 >= k * w2)
+      continue;  // the maximum is inside the arc, and it is >= 0
+    if (std::max(w1, w2) < limit - kBoundMargin)
+      return false;
+  }
+  return true;
 }
 
 /**
@@ -325,11 +357,11 @@ inline bool arcReaches(const Eigen::Vector3d& u1, const Eigen::Vector3d& u2, con
  * the search. With `prune` (the result's use is unchanged, bit for bit):
  * - Bounds. For a pair that makes a face of A - B, the axis u lies on A's arc of edge i and -u
  *   on B's arc of edge j, and edge i supports A along u, edge j supports B along -u; so the
- *   separation min_B u.x - max_A u.x is at most u . (centre_B - p_i) and at most
- *   (-u) . (centre_A - p_j). An edge whose bound stays below `limit` (less a margin) over its
- *   whole arc is skipped: no pair of it can be positive or exceed `limit`, which is all the
- *   caller asks of an edge pair (see collideHulls: the edge axis is used only if it beats the
- *   best face by the tolerance, and the shapes are apart if it is positive).
+ *   separation min_B u.x - max_A u.x is at most u . (q - p_i) for every point q of B (its
+ *   probes: centre and extreme vertices) and at most (-u) . (q - p_j) for every point q of A.
+ *   An edge whose bound stays below `limit` (less a margin) over its whole arc is skipped: no pair of it can be
+ * positive or exceed `limit`, which is all the caller asks of an edge pair (see collideHulls: the edge axis is used
+ * only if it beats the best face by the tolerance, and the shapes are apart if it is positive).
  * - Silhouette. The first Gauss-map condition (c.(b x a) and d.(b x a) of opposite signs) is
  *   read from one product per face of B, n_f.(b x a), instead of two per pair: c = -n_left and
  *   d = -n_right exactly, so the signs are the same; only B's silhouette edges along A's edge
@@ -359,7 +391,7 @@ EdgeQuery queryEdges(const Placed& a, const Placed& b, bool prune, double limit)
   }
   kept_b.clear();
   for (std::size_t j = 0; j < eb.size(); ++j)
-    if (arcReaches(b.n[eb[j].left], b.n[eb[j].right], b.v[eb[j].a], a.centre, limit))
+    if (arcReaches(b.n[eb[j].left], b.n[eb[j].right], b.v[eb[j].a], a, limit))
       kept_b.push_back(static_cast<int>(j));
   if (kept_b.empty())
     return best;
@@ -367,7 +399,7 @@ EdgeQuery queryEdges(const Placed& a, const Placed& b, bool prune, double limit)
   side.resize(b.n.size());
   for (std::size_t i = 0; i < ea.size(); ++i)
   {
-    if (!arcReaches(a.n[ea[i].left], a.n[ea[i].right], a.v[ea[i].a], b.centre, limit))
+    if (!arcReaches(a.n[ea[i].left], a.n[ea[i].right], a.v[ea[i].a], b, limit))
       continue;
     const EdgeOfA x = edgeOfA(a, ea[i]);
     if (silhouette)
