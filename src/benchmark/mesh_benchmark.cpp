@@ -2,18 +2,19 @@
 
 #include <algorithm>
 #include <chrono>
-#include <random>
-#include <string>
+#include <ctime>
+#include <fstream>
 #include <iomanip>
 #include <memory>
-
-#include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
+#include <string>
 
+#include "../core/convex_collider.h"
 #include "benchmark_scenes.h"
-#include "physics_mapper/mesh/mesh_loader.h"
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/physics_validator.h"
+#include "physics_mapper/mesh/mesh_loader.h"
 
 namespace physics_mapper
 {
@@ -53,15 +54,23 @@ double seconds(Clock::time_point since)
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
+/** CPU time of this process (s): on a shared machine wall time also counts the others. */
+double cpuSeconds()
+{
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 /** Mean time (us) of one pair depth test of cubes 0 and 1, in contact face to face. */
 double pairTestMicros(const core::Scene& scene, int repeats)
 {
   core::PhysicsValidator validator(scene, core::PhysicsParameters());
   double sink = 0.0;
-  const auto start = Clock::now();
+  const double start = cpuSeconds();
   for (int r = 0; r < repeats; ++r)
     sink += validator.pairDepth(0, 0, 1, 0);
-  const double us = 1e6 * seconds(start) / repeats;
+  const double us = 1e6 * (cpuSeconds() - start) / repeats;
   return sink >= 0.0 ? us : -us;
 }
 
@@ -70,28 +79,82 @@ double settleMillis(const core::Scene& scene, int repeats)
 {
   core::PhysicsValidator validator(scene, core::PhysicsParameters());
   const std::vector<int> first(scene.objects.size(), 0);
-  const auto start = Clock::now();
+  const double start = cpuSeconds();
   for (int r = 0; r < repeats; ++r)
     validator.checkStability(first);
-  return 1e3 * seconds(start) / repeats;
+  return 1e3 * (cpuSeconds() - start) / repeats;
 }
 
-/** Median time (ms) of an exhaustive fast search. */
-double searchMillis(const core::Scene& scene, int repeats, core::SearchResult* result, double budget = 60.0)
+/** Median CPU time (ms) of an exhaustive fast search on one core; `wall_ms` its wall time. */
+double searchMillis(const core::Scene& scene, int repeats, core::SearchResult* result, double budget = 60.0,
+                    double* wall_ms = nullptr)
 {
   core::SearchParameters search;
   search.probability_threshold = 0.0;
   search.max_configurations = 0;
   search.time_budget_sec = budget;
-  std::vector<double> times;
+  search.threads = 1;
+  std::vector<std::pair<double, double>> times;
   for (int r = 0; r < repeats; ++r)
   {
     const auto start = Clock::now();
+    const double cpu = cpuSeconds();
     *result = core::ConfigurationSearch(scene, core::PhysicsParameters(), search).run();
-    times.push_back(1e3 * seconds(start));
+    times.emplace_back(1e3 * (cpuSeconds() - cpu), 1e3 * seconds(start));
   }
   std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+  if (wall_ms)
+    *wall_ms = times[times.size() / 2].second;
+  return times[times.size() / 2].first;
+}
+
+/**
+ * Mean CPU time (us) of one collideHulls call over the part pairs of different objects of the
+ * scene's first configuration whose boxes overlap, with `query`; `touching` receives how many
+ * of them are in contact.
+ */
+double hullPairMicros(const core::Scene& scene, const core::HullQuery& query, int repeats, int* touching)
+{
+  struct Part
+  {
+    const core::ConvexHull* hull;
+    Eigen::Isometry3d pose;
+    std::size_t object;
+    Eigen::AlignedBox3d box;
+  };
+  std::vector<Part> parts;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    for (const core::Primitive& p : scene.objects[i].model.primitives)
+    {
+      if (!p.hull)
+        continue;
+      const core::Pose pose = scene.objects[i].hypotheses.front().pose * p.pose;
+      Part part{p.hull.get(), Eigen::Isometry3d::Identity(), i, Eigen::AlignedBox3d()};
+      part.pose.linear() = pose.orientation.toRotationMatrix();
+      part.pose.translation() = pose.position;
+      for (const Eigen::Vector3d& v : p.hull->vertices)
+        part.box.extend(part.pose * v);
+      parts.push_back(part);
+    }
+  std::vector<std::pair<const Part*, const Part*>> pairs;
+  *touching = 0;
+  for (std::size_t a = 0; a < parts.size(); ++a)
+    for (std::size_t b = a + 1; b < parts.size(); ++b)
+      if (parts[a].object != parts[b].object && parts[a].box.intersects(parts[b].box))
+      {
+        pairs.emplace_back(&parts[a], &parts[b]);
+        *touching +=
+            core::collideHulls(*parts[a].hull, parts[a].pose, *parts[b].hull, parts[b].pose, 8).empty() ? 0 : 1;
+      }
+  if (pairs.empty())
+    return 0.0;
+  std::size_t sink = 0;
+  const double start = cpuSeconds();
+  for (int r = 0; r < repeats; ++r)
+    for (const auto& p : pairs)
+      sink += core::collideHulls(*p.first->hull, p.first->pose, *p.second->hull, p.second->pose, 8, query).size();
+  const double us = 1e6 * (cpuSeconds() - start) / (static_cast<double>(repeats) * pairs.size());
+  return sink > 0 ? us : us;
 }
 /**
  * The YCB pile of data/ycb/pile.json (written by scripts/make_ycb_scene.py: settled in ODE) on
@@ -155,7 +218,7 @@ void meshRows(bool quick, std::ostream& out, std::ostream* json)
   const HypothesisNoise noise;
   const core::Scene stack = threeCubes("stack", 1, 1, HypothesisNoise{ 0.0, 0.0 });
   const core::Scene mesh_stack = asMesh(stack);
-  out << "\nMesh cubes (convex hulls, contact manifold) against boxes, one core:\n";
+  out << "\nMesh cubes (convex hulls, contact manifold) against boxes, one core, CPU time:\n";
   const double pair_box = pairTestMicros(stack, repeats);
   const double pair_mesh = pairTestMicros(mesh_stack, repeats);
   out << std::fixed << std::setprecision(2) << "  pair test, cubes face to face: box " << pair_box << " us, convex "
@@ -175,28 +238,59 @@ void meshRows(bool quick, std::ostream& out, std::ostream* json)
   // The YCB pile: 8 objects, M = 5, exhaustive.
   core::Scene ycb;
   double ycb_ms = -1.0;
+  double ycb_wall_ms = -1.0;
+  double ycb_settle_ms = -1.0;
+  double ycb_pair_us = -1.0;
+  double ycb_pair_full_us = -1.0;
   core::SearchResult ycb_result;
   if (ycbPile(PHYSICS_MAPPER_YCB_DIR, 5, 7, &ycb))
   {
-    ycb_ms = searchMillis(ycb, 1, &ycb_result, quick ? 5.0 : 20.0);
     int parts = 0;
     for (const auto& o : ycb.objects)
       parts += static_cast<int>(o.model.primitives.size());
+    // Part pairs of the pile at its first hypotheses: the collider as it runs, and with every
+    // face and edge pair visited (the plain loops).
+    int touching = 0;
+    core::HullQuery plain;
+    plain.prune = false;
+    ycb_pair_us = hullPairMicros(ycb, core::HullQuery(), quick ? 200 : 2000, &touching);
+    ycb_pair_full_us = hullPairMicros(ycb, plain, quick ? 20 : 200, &touching);
+    out << std::setprecision(2) << "  YCB pile part pairs with overlapping boxes (" << touching
+        << " touching): collideHulls " << ycb_pair_us << " us, plain loops " << ycb_pair_full_us << " us\n";
+    ycb_ms = searchMillis(ycb, 1, &ycb_result, quick ? 30.0 : 120.0, &ycb_wall_ms);
     out << std::setprecision(2) << "  YCB pile, " << ycb.objects.size() << " objects (" << parts
-        << " convex parts), M=5 exhaustive (fast): " << ycb_ms << " ms, tested " << ycb_result.configurations_tested
-        << ", simulated " << ycb_result.configurations_simulated << ", valid " << (ycb_result.valid ? "yes" : "no")
-        << ", finished " << (ycb_result.timed_out ? "no (budget)" : "yes")
-        << ", clusters " << ycb_result.clusters << "\n";
+        << " convex parts), M=5 exhaustive (fast, one core): " << ycb_ms << " ms CPU (" << ycb_wall_ms
+        << " ms wall), tested " << ycb_result.configurations_tested << ", simulated "
+        << ycb_result.configurations_simulated << ", valid " << (ycb_result.valid ? "yes" : "no") << ", finished "
+        << (ycb_result.timed_out ? "no (budget)" : "yes") << ", clusters " << ycb_result.clusters << "\n";
+    if (ycb_result.valid)
+    {
+      // One full settle (0.5 s) of the selected pile.
+      core::PhysicsValidator validator(ycb, core::PhysicsParameters());
+      const double start = cpuSeconds();
+      const int runs = quick ? 3 : 10;
+      for (int r = 0; r < runs; ++r)
+        validator.checkStability(ycb_result.selected);
+      ycb_settle_ms = 1e3 * (cpuSeconds() - start) / runs;
+      out << std::setprecision(2) << "  settle of the selected YCB pile (0.5 s, 250 steps): " << ycb_settle_ms
+          << " ms CPU\n";
+    }
   }
   else
   {
     out << "  YCB pile: " << PHYSICS_MAPPER_YCB_DIR << "/pile.json not found (scripts/make_ycb_scene.py)\n";
   }
   if (json)
-    *json << "{\"ycb_ms\": " << ycb_ms << ", \"ycb_tested\": " << ycb_result.configurations_tested << ", \"pair_box_us\": " << pair_box << ", \"pair_convex_us\": " << pair_mesh
-          << ", \"settle_box_ms\": " << settle_box << ", \"settle_convex_ms\": " << settle_mesh
-          << ", \"pyramid_box_ms\": " << search_box << ", \"pyramid_convex_ms\": " << search_mesh
-          << ", \"pyramid_same_selection\": " << (same ? "true" : "false") << "}";
+    *json << "{\"ycb_cpu_ms\": " << ycb_ms << ", \"ycb_wall_ms\": " << ycb_wall_ms
+          << ", \"ycb_tested\": " << ycb_result.configurations_tested
+          << ", \"ycb_simulated\": " << ycb_result.configurations_simulated
+          << ", \"ycb_finished\": " << (ycb_result.timed_out ? "false" : "true")
+          << ", \"ycb_settle_ms\": " << ycb_settle_ms << ", \"ycb_pair_us\": " << ycb_pair_us
+          << ", \"ycb_pair_plain_us\": " << ycb_pair_full_us << ", \"pair_box_us\": " << pair_box
+          << ", \"pair_convex_us\": " << pair_mesh << ", \"settle_box_ms\": " << settle_box
+          << ", \"settle_convex_ms\": " << settle_mesh << ", \"pyramid_box_ms\": " << search_box
+          << ", \"pyramid_convex_ms\": " << search_mesh << ", \"pyramid_same_selection\": " << (same ? "true" : "false")
+          << "}";
 }
 
 }  // namespace benchmark
