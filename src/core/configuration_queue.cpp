@@ -105,6 +105,8 @@ std::uint64_t ConfigurationQueue::hash(const std::uint64_t* words) const
 
 bool ConfigurationQueue::equal(const std::uint64_t* a, const std::uint64_t* b) const
 {
+  if (words_ == 1)
+    return *a == *b;  // up to 64 bits of ranks (e.g. 21 objects of 8 hypotheses): no memcmp call
   return std::memcmp(a, b, words_ * sizeof(std::uint64_t)) == 0;
 }
 
