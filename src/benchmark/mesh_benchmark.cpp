@@ -5,6 +5,7 @@
 #include <ctime>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -209,9 +210,40 @@ bool ycbPile(const std::string& dir, int hypotheses, unsigned seed, core::Scene*
   }
   return true;
 }
+/**
+ * The scene with each convex part replaced by the hull of at most `count` of its vertices
+ * (farthest-point subset, starting from the vertex farthest from the centroid): what a vertex
+ * limit in scripts/prepare_ycb.py would cost and save, without regenerating the files. The
+ * shapes shrink slightly, so the verdicts are not the shipped pile's.
+ */
+core::Scene withFewerVertices(core::Scene scene, std::size_t count)
+{
+  for (core::SceneObject& o : scene.objects)
+    for (core::Primitive& p : o.model.primitives)
+    {
+      if (!p.hull || p.hull->vertices.size() <= count)
+        continue;
+      const std::vector<Eigen::Vector3d>& v = p.hull->vertices;
+      std::vector<double> nearest(v.size(), std::numeric_limits<double>::infinity());
+      std::size_t next = 0;
+      for (std::size_t k = 1; k < v.size(); ++k)
+        if ((v[k] - p.hull->centroid).squaredNorm() > (v[next] - p.hull->centroid).squaredNorm())
+          next = k;
+      std::vector<Eigen::Vector3d> kept;
+      while (kept.size() < count)
+      {
+        kept.push_back(v[next]);
+        for (std::size_t k = 0; k < v.size(); ++k)
+          nearest[k] = std::min(nearest[k], (v[k] - v[next]).squaredNorm());
+        next = static_cast<std::size_t>(std::max_element(nearest.begin(), nearest.end()) - nearest.begin());
+      }
+      p = core::Primitive::convex(std::make_shared<core::ConvexHull>(core::ConvexHull::fromPoints(kept)), p.pose);
+    }
+  return scene;
+}
 }  // namespace
 
-void meshRows(bool quick, std::ostream& out, std::ostream* json)
+void meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_vertices)
 {
   const int repeats = quick ? 2000 : 20000;
   const int settles = quick ? 10 : 50;
@@ -274,6 +306,22 @@ void meshRows(bool quick, std::ostream& out, std::ostream* json)
       ycb_settle_ms = 1e3 * (cpuSeconds() - start) / runs;
       out << std::setprecision(2) << "  settle of the selected YCB pile (0.5 s, 250 steps): " << ycb_settle_ms
           << " ms CPU\n";
+    }
+    if (ycb_max_vertices >= 4)
+    {
+      // What a vertex limit would give (not the shipped files).
+      const core::Scene fewer = withFewerVertices(ycb, static_cast<std::size_t>(ycb_max_vertices));
+      int touching_fewer = 0;
+      const double pair_fewer = hullPairMicros(fewer, core::HullQuery(), quick ? 200 : 2000, &touching_fewer);
+      core::SearchResult fewer_result;
+      double fewer_wall = 0.0;
+      const double fewer_ms = searchMillis(fewer, 1, &fewer_result, quick ? 30.0 : 120.0, &fewer_wall);
+      out << std::setprecision(2) << "  YCB pile, parts cut to " << ycb_max_vertices
+          << " vertices (farthest-point subset, not the shipped files): collideHulls " << pair_fewer << " us ("
+          << touching_fewer << " touching), exhaustive search " << fewer_ms << " ms CPU (" << fewer_wall
+          << " ms wall), tested " << fewer_result.configurations_tested << ", simulated "
+          << fewer_result.configurations_simulated << ", valid " << (fewer_result.valid ? "yes" : "no") << ", finished "
+          << (fewer_result.timed_out ? "no (budget)" : "yes") << "\n";
     }
   }
   else

@@ -13,9 +13,10 @@ namespace benchmark
 /**
  * @brief Prints the cost of a convex-convex pair test and of a 3-cube settle against boxes, and
  * the search time of the report's pyramid with mesh cubes; appends JSON records to `json`
- * (comma-separated objects) when given.
+ * (comma-separated objects) when given. With `ycb_max_vertices` >= 4, the YCB pile is also
+ * searched with every part cut to that many vertices (an estimate for a vertex limit).
  */
-void meshRows(bool quick, std::ostream& out, std::ostream* json);
+void meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_vertices = 0);
 
 }  // namespace benchmark
 }  // namespace physics_mapper

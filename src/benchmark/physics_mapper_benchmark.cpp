@@ -333,6 +333,7 @@ int main(int argc, char** argv)
   int corpus = 1000;
   bool quick = false;
   bool meshes_only = false;  // only the mesh rows (mesh_benchmark.cpp)
+  int ycb_max_vertices = 0;  // also the YCB pile with parts cut to this many vertices
   std::string json_path;
   std::string peer_path;  // scenes and fast's times for the MuJoCo peer (mujoco_peer.py)
   std::ostringstream peer;
@@ -343,6 +344,8 @@ int main(int argc, char** argv)
       quick = true;
     else if (arg == "--meshes-only")
       meshes_only = true;
+    else if (k + 1 < argc && arg == "--ycb-max-vertices")
+      ycb_max_vertices = std::atoi(argv[++k]);
     else if (k + 1 < argc && arg == "--repeats")
       repeats = std::max(1, std::atoi(argv[++k]));
     else if (k + 1 < argc && arg == "--paper-budget")
@@ -356,14 +359,15 @@ int main(int argc, char** argv)
     else
     {
       std::cerr << "usage: " << argv[0]
-                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--meshes-only] [--json FILE]"
+                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--meshes-only] [--ycb-max-vertices N] "
+                   "[--json FILE]"
                    " [--export-peer FILE]\n";
       return 2;
     }
   }
   if (meshes_only)
   {
-    benchmark::meshRows(quick, std::cout, nullptr);
+    benchmark::meshRows(quick, std::cout, nullptr, ycb_max_vertices);
     return 0;
   }
   if (quick)
@@ -526,7 +530,7 @@ int main(int argc, char** argv)
     out << "{\"scenes\": [\n" << peer.str() << "\n]}\n";
   }
   std::ostringstream mesh_json;
-  benchmark::meshRows(quick, std::cout, &mesh_json);
+  benchmark::meshRows(quick, std::cout, &mesh_json, ycb_max_vertices);
 
   if (!json_path.empty())
   {
