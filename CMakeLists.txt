@@ -132,6 +132,8 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/post_search.cpp
   src/core/primitive.cpp
   src/core/primitive_tessellation.cpp
+  src/core/proposal_parameters.cpp
+  src/core/proposing_search.cpp
   src/core/refine_parameters.cpp
   src/core/scaled_probability.cpp
   src/core/scene.cpp

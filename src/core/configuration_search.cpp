@@ -71,7 +71,9 @@ SearchResult ConfigurationSearch::run()
 {
   const Clock::time_point start = Clock::now();
   // The budget is hard (docs/design.md, "Time budget"): every phase below asks this deadline.
-  const Deadline deadline(start, search_.time_budget_sec, search_.should_stop);
+  // The refinement that follows gets its share of the budget (RefineParameters::reservedSec).
+  const Deadline deadline(start, search_.time_budget_sec - search_.refine.reservedSec(search_.time_budget_sec),
+                          search_.should_stop);
   const std::size_t memory_bound =
       static_cast<std::size_t>(std::min(search_.max_search_memory_mb, 1e7) * 1024.0 * 1024.0);
   const ScaledProbability threshold = ScaledProbability::of(search_.probability_threshold);

@@ -68,6 +68,8 @@ constexpr double kTouchingDepth = 0.0005;
 
 /** Overlap below which a start is left to ODE's own contact correction (m). */
 constexpr double kSeparatedDepth = 0.001;
+/** At most this many sweeps of the pairwise relaxation in separate(). */
+constexpr int kSeparateSweeps = 30;
 
 bool finitePose(const Pose& p)
 {
@@ -145,40 +147,36 @@ bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<do
   return separation.separated && stability.stable && !stability.cut;
 }
 
-std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses)
+std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const std::vector<bool>& fixed)
 {
-  // Objects are placed from the lowest up; each one that overlaps the static world or an
-  // object placed before it by more than kSeparatedDepth is moved by the shortest shift along
-  // +-x, +-y or +z that clears them (never down: gravity will bring it there). Two cubes side by
-  // side are moved apart, a cube sunk into its support is lifted, and deep overlaps are not
-  // left to the contact solver, which may eject an object sideways.
+  // A projection onto the separated set that moves every object as little as it can:
+  //   1. each object out of the static world, upwards;
+  //   2. pairwise relaxation: every pair overlapping by more than kSeparatedDepth is cleared
+  //      along the shortest of +-x, +-y (both objects move half the way: two cubes side by side
+  //      part symmetrically, a row of them spreads by a few mm) or up (only the upper object
+  //      moves: gravity brings it back), sweeping until no pair overlaps or kSeparateSweeps;
+  //   3. each object, lowest first, lowered onto whatever is below it.
+  // Placing objects one at a time instead (each shifted clear of those placed before) lifted a
+  // cube whose two neighbours left less than its width between them onto their tops: the
+  // interlocked 10- and 20-cube pyramids then fell apart (docs/design.md, "Refined poses").
+  // Deep overlaps are not left to the contact solver, which may eject an object sideways.
   const int n = static_cast<int>(poses.size());
-  std::vector<int> order(n);
-  for (int i = 0; i < n; ++i)
-    order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&poses](int a, int b) { return poses[a].position.z() < poses[b].position.z(); });
   std::vector<Pose> out = poses;
-  std::vector<int> placed;
-  const std::vector<Eigen::Vector3d> directions = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
-                                                   -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
-                                                   -Eigen::Vector3d::UnitY()};
-  // The shortest shift along one of `candidates` after which `depth` is at most
+  // The shortest shift of `pose` along one of `candidates` after which `depth` is at most
   // kSeparatedDepth: grown until clear, then bisected to within 0.1 mm.
-  const auto shortestShift =
-      [&](int i, const std::function<double(const Pose&)>& depth, const std::vector<Eigen::Vector3d>& candidates)
+  const auto shortestShift = [&](const Pose& pose, double reach, const std::function<double(const Pose&)>& depth,
+                                 const std::vector<Eigen::Vector3d>& candidates, Eigen::Vector3d* direction)
   {
-    const double d0 = depth(out[i]);
-    Eigen::Vector3d best_shift = Eigen::Vector3d::Zero();
-    if (d0 <= kSeparatedDepth)
-      return best_shift;
-    const double reach = 4.0 * std::max(radius_[i], 1e-3);
+    const double d0 = depth(pose);
     double best = std::numeric_limits<double>::infinity();
+    *direction = Eigen::Vector3d::Zero();
+    if (d0 <= kSeparatedDepth)
+      return 0.0;
     for (const Eigen::Vector3d& u : candidates)
     {
       double lo = 0.0;
       double hi = d0;
-      while (hi <= reach && hi < best && depth(Pose(out[i].position + hi * u, out[i].orientation)) > kSeparatedDepth)
+      while (hi <= reach && hi < best && depth(Pose(pose.position + hi * u, pose.orientation)) > kSeparatedDepth)
       {
         lo = hi;
         hi *= 2.0;
@@ -188,57 +186,128 @@ std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses)
       while (hi - lo > 1e-4)
       {
         const double mid = 0.5 * (lo + hi);
-        (depth(Pose(out[i].position + mid * u, out[i].orientation)) > kSeparatedDepth ? lo : hi) = mid;
+        (depth(Pose(pose.position + mid * u, pose.orientation)) > kSeparatedDepth ? lo : hi) = mid;
       }
       best = hi;
-      best_shift = hi * u;
+      *direction = u;
     }
-    return best_shift;
+    return std::isfinite(best) ? best : 0.0;
   };
+  const auto reachOf = [&](int i) { return 4.0 * std::max(radius_[i], 1e-3); };
+  const auto static_depth = [&](int i, const Pose& p)
+  {
+    world_->placeObject(i, p);
+    return world_->staticDepth(i, nullptr);
+  };
+  // 1. Out of the static world.
+  for (int i = 0; i < n; ++i)
+  {
+    Eigen::Vector3d u;
+    if (!fixed[i])
+      out[i].position +=
+          shortestShift(
+              out[i], reachOf(i), [&](const Pose& p) { return static_depth(i, p); }, {Eigen::Vector3d::UnitZ()}, &u) *
+          Eigen::Vector3d::UnitZ();
+    world_->placeObject(i, out[i]);
+  }
+  // 2. Pairwise relaxation.
+  const std::vector<Eigen::Vector3d> directions = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
+                                                   -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                                   -Eigen::Vector3d::UnitY()};
+  for (int sweep = 0; sweep < kSeparateSweeps; ++sweep)
+  {
+    bool overlapping = false;
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b)
+      {
+        if (fixed[a] && fixed[b])
+          continue;
+        if ((out[a].position - out[b].position).norm() > radius_[a] + radius_[b])
+          continue;
+        world_->placeObject(a, out[a]);
+        world_->placeObject(b, out[b]);
+        if (world_->objectDepth(a, b) <= kSeparatedDepth)
+          continue;
+        overlapping = true;
+        const int upper = out[a].position.z() >= out[b].position.z() ? a : b;
+        const int lower = upper == a ? b : a;
+        // The shift of the upper object relative to the lower one that clears the pair alone.
+        const auto pair_depth = [&](const Pose& p)
+        {
+          world_->placeObject(upper, p);
+          return world_->objectDepth(upper, lower);
+        };
+        Eigen::Vector3d u;
+        const double s = shortestShift(
+            out[upper], reachOf(upper), pair_depth,
+            fixed[upper] ? std::vector<Eigen::Vector3d>(directions.begin() + 1, directions.end()) : directions, &u);
+        world_->placeObject(upper, out[upper]);
+        if (s <= 0.0)
+          continue;
+        double share_upper = u.z() > 0.5 ? 1.0 : 0.5;  // up: only the upper one moves
+        if (fixed[upper])
+          share_upper = 0.0;
+        else if (fixed[lower])
+          share_upper = 1.0;
+        // A small margin beyond the bisection's bound, so that the sweep converges.
+        const double shift = s + 1e-4;
+        out[upper].position += share_upper * shift * u;
+        out[lower].position -= (1.0 - share_upper) * shift * u;
+        world_->placeObject(upper, out[upper]);
+        world_->placeObject(lower, out[lower]);
+      }
+    if (!overlapping)
+      break;
+  }
+  // 3. Down onto whatever is below (lowest first, so that nothing falls from a height onto
+  // supports that are falling too); the shifts of step 2 may also have pushed one into a wall.
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i)
+    order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&out](int a, int b) { return out[a].position.z() < out[b].position.z(); });
+  std::vector<int> placed;
   for (int i : order)
   {
-    // First out of the static world, upwards; then clear of the objects below, along the
-    // shortest axis (a horizontal shift keeps a flat support clear).
-    const auto static_depth = [&](const Pose& p)
-    {
-      world_->placeObject(i, p);
-      return world_->staticDepth(i, nullptr);
-    };
     const auto depth = [&](const Pose& p)
     {
-      double d = static_depth(p);
+      double d = static_depth(i, p);
       for (int j : placed)
         d = std::max(d, world_->objectDepth(i, j));
       return d;
     };
-    out[i].position += shortestShift(i, static_depth, {Eigen::Vector3d::UnitZ()});
-    out[i].position += shortestShift(i, depth, directions);
-    // Then down onto whatever is below (the objects placed before it are already there), so
-    // that nothing falls from a height onto supports that are falling too.
-    const double resting_depth = depth(out[i]);
-    if (resting_depth <= kSeparatedDepth)
+    if (fixed[i])
     {
-      // A side contact already there does not stop the descent: only a deeper one does.
-      const double reach = 4.0 * std::max(radius_[i], 1e-3);
-      const double stop = std::max(kTouchingDepth, resting_depth + kTouchingDepth);
-      const auto touching = [&](double h)
-      { return depth(Pose(out[i].position - h * Eigen::Vector3d::UnitZ(), out[i].orientation)) > stop; };
-      double lo = 0.0;
-      double hi = 1e-3;
-      while (hi <= reach && !touching(hi))
+      world_->placeObject(i, out[i]);
+      placed.push_back(i);
+      continue;
+    }
+    Eigen::Vector3d u;
+    out[i].position +=
+        shortestShift(
+            out[i], reachOf(i), [&](const Pose& p) { return static_depth(i, p); }, {Eigen::Vector3d::UnitZ()}, &u) *
+        Eigen::Vector3d::UnitZ();
+    // A side contact already there does not stop the descent: only a deeper one does.
+    const double resting_depth = depth(out[i]);
+    const double reach = reachOf(i);
+    const double stop = std::max(kTouchingDepth, resting_depth + kTouchingDepth);
+    const auto touching = [&](double h)
+    { return depth(Pose(out[i].position - h * Eigen::Vector3d::UnitZ(), out[i].orientation)) > stop; };
+    double lo = 0.0;
+    double hi = 1e-3;
+    while (hi <= reach && !touching(hi))
+    {
+      lo = hi;
+      hi *= 2.0;
+    }
+    if (hi <= reach)
+    {
+      while (hi - lo > 1e-4)
       {
-        lo = hi;
-        hi *= 2.0;
+        const double mid = 0.5 * (lo + hi);
+        (touching(mid) ? hi : lo) = mid;
       }
-      if (hi <= reach)
-      {
-        while (hi - lo > 1e-4)
-        {
-          const double mid = 0.5 * (lo + hi);
-          (touching(mid) ? hi : lo) = mid;
-        }
-        out[i].position.z() -= lo;
-      }
+      out[i].position.z() -= lo;
     }
     world_->placeObject(i, out[i]);
     placed.push_back(i);
@@ -340,7 +409,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
   const auto descend = [&](const std::vector<Pose>& from, std::vector<Pose>* rested, std::vector<Pose>* refined)
   {
     // 2. At rest: overlaps removed, hovering objects lowered, then settled.
-    std::vector<Pose> separated = separate(from);
+    std::vector<Pose> separated = separate(from, report.anchored);
     anchor(&separated);
     if (!rest(separated, rested))
       *rested = from;
@@ -472,7 +541,8 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
   std::vector<Candidate> rests;
   rests.push_back(Candidate{&refined, passesBothTests(refined, nullptr, nullptr, out_of_time), fell(refined)});
   if (!refined_means.empty())
-    rests.push_back(Candidate{&refined_means, passesBothTests(refined_means, nullptr, nullptr, out_of_time), fell(refined_means)});
+    rests.push_back(
+        Candidate{&refined_means, passesBothTests(refined_means, nullptr, nullptr, out_of_time), fell(refined_means)});
   const Candidate* best = nullptr;
   for (const Candidate& c : rests)
     if (c.valid && !c.fallen && (!best || objective(*c.poses, targets, true) < objective(*best->poses, targets, true)))

@@ -1,5 +1,6 @@
 #include "physics_mapper/core/refine_parameters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -28,6 +29,13 @@ std::string RefineParameters::validate() const
   else if (bad(convergence_m, 0.0, 1.0))
     out << "refine_convergence_m is " << convergence_m << ", must be in [0, 1] m";
   return out.str();
+}
+
+double RefineParameters::reservedSec(double time_budget_sec) const
+{
+  if (!enabled || !(time_budget_sec > 0.0))
+    return 0.0;
+  return std::min(2.0 * time_limit_sec, 0.25 * time_budget_sec);
 }
 
 std::string toString(RefineTarget target)

@@ -22,8 +22,10 @@ std::string SearchParameters::validate() const
     out << "threads is " << threads << ", must be in [0, 64] (0: the machine's cores, at most " << kMaxThreads << ")";
   else if (!std::isfinite(min_depth_fit) || min_depth_fit < 0.0 || min_depth_fit > 1.0)
     out << "min_depth_fit is " << min_depth_fit << ", must be in [0, 1]";
-  else
+  else if (!refine.validate().empty())
     out << refine.validate();
+  else
+    out << propose.validate();
   return out.str();
 }
 

@@ -161,6 +161,44 @@ TEST(PoseRefinerTest, HypothesesAroundTheTruthRefineToIt)
         << scene.objects[i].id << " (" << r.refine_outcome << ")";
 }
 
+TEST(PoseRefinerTest, ARowOfOverlappingCubesSpreadsInsteadOfStacking)
+{
+  // Three 20 cm cubes in a row, each overlapping its neighbour by 1 cm; the middle one a
+  // millimetre higher. Placing the cubes one at a time, lowest first, left the middle one a
+  // gap of 18 cm between its neighbours and lifted it onto their tops (a cube of the 10-cube
+  // pyramid ended 20 cm up and the rows above fell). The pairwise separation spreads the row.
+  const std::vector<Pose> start = {at(-0.19, 0, 0.1), at(0, 0, 0.101), at(0.19, 0, 0.1)};
+  const Scene scene = InputCheck::sanitise(test::cubesScene(start));
+  PhysicsParameters physics = perceptionPhysics();
+  physics.penetration_threshold_m = 0.005;  // the 1 cm overlaps are not valid as they are
+  PoseRefiner refiner(scene, physics, RefineParameters());
+  std::vector<PoseDistribution> targets(3);
+  for (int i = 0; i < 3; ++i)
+    PoseDistribution::of({Hypothesis(start[i], 1.0)}, {1.0}, &targets[i]);
+  const PoseRefiner::Report report = refiner.refine(start, targets, 30.0);
+  ASSERT_TRUE(report.valid) << report.outcome;
+  for (int i = 0; i < 3; ++i)
+  {
+    EXPECT_NEAR(report.poses[i].position.z(), 0.1, 0.003) << i << " (" << report.outcome << ")";
+    EXPECT_LE((report.poses[i].position - start[i].position).head<2>().norm(), 0.02) << i;
+  }
+}
+
+TEST(PoseRefinerTest, ASearchThatUsesItsBudgetLeavesTheRefinementItsShare)
+{
+  // A search that cannot finish in its budget: before, it used all of it and the refinement
+  // had "no time left" (every 20-cube pyramid search of the scaling protocol).
+  const Scene scene = test::randomColumnScene(7, 6, 8);
+  SearchParameters s = withRefinement();
+  s.time_budget_sec = 1.0;
+  s.refine.time_limit_sec = 0.1;
+  const SearchResult r = ConfigurationSearch(scene, perceptionPhysics(), s).run();
+  ASSERT_TRUE(r.timed_out) << "the search must use its whole share for this test";
+  EXPECT_EQ(r.refined_poses.size(), scene.objects.size()) << r.refine_outcome;
+  EXPECT_NE(r.refine_outcome, "no time left");
+  EXPECT_LE(r.elapsed_sec, s.time_budget_sec + 0.5);
+}
+
 TEST(PoseRefinerTest, OffDisabledAndBadParametersRefused)
 {
   SearchParameters s = withRefinement();

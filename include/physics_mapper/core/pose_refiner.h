@@ -5,9 +5,9 @@
  */
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
-#include <functional>
 #include <vector>
 
 #include "physics_mapper/core/physics_parameters.h"
@@ -93,8 +93,9 @@ class PoseRefiner
   /** @brief objective(), plus the height's squared Mahalanobis distance when `with_height`. */
   double objective(const std::vector<Pose>& poses, const std::vector<PoseDistribution>& targets,
                    bool with_height) const;
-  /** @brief `poses` with deep overlaps removed by the shortest axis shift, lowest object first. */
-  std::vector<Pose> separate(const std::vector<Pose>& poses);
+  /** @brief `poses` with deep overlaps removed by pairwise shortest axis shifts (objects in
+   *  `fixed` never move), then each object lowered onto what is below it. */
+  std::vector<Pose> separate(const std::vector<Pose>& poses, const std::vector<bool>& fixed);
 
   Scene scene_;
   PhysicsParameters physics_;

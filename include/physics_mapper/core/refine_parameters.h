@@ -46,6 +46,12 @@ struct RefineParameters
 
   /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
   std::string validate() const;
+
+  /** @brief Time (s) the search leaves of `time_budget_sec` for the refinement when enabled:
+   *  its whole bound (twice time_limit_sec), at most a quarter of the budget; 0 when off. A
+   *  search that used its whole budget left none (the 20-cube pyramids then had no
+   *  refinement at all). */
+  double reservedSec(double time_budget_sec) const;
 };
 
 std::string toString(RefineTarget target);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "physics_mapper/core/proposal_parameters.h"
 #include "physics_mapper/core/refine_parameters.h"
 
 namespace physics_mapper
@@ -84,6 +85,8 @@ struct SearchParameters
   double min_depth_fit = 0.0;
   /** The refinement after the search (PoseRefiner); its time comes out of time_budget_sec. */
   RefineParameters refine;
+  /** Hypotheses the search proposes itself (ProposingSearch; ConfigurationSearch ignores it). */
+  ProposalParameters propose;
 
   /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
   std::string validate() const;
