@@ -22,6 +22,7 @@
   <arg name="num_hypotheses" default="" doc="hypotheses per object (M); empty: the scene's or 5"/>
   <arg name="num_particles" default="" doc="particles per object; empty: the scene's or 1000"/>
   <arg name="cycles" default="0" doc="perception cycles before the hypotheses stop (the last map stays); 0: no limit"/>
+  <arg name="feedback" default="false" doc="true: the perception's filters take the node's result back (physics_mapper_demo/feedback.py)"/>
   <arg name="debug" default="false" doc="true: DEBUG log level of the node"/>
   <arg name="node_output" default="log" doc="output of the node: log (the console view is the screen) or screen"/>
 
@@ -41,6 +42,7 @@
     <param name="frame_id" value="$(arg frame)"/>
     <param name="rate_hz" value="$(arg rate)"/>
     <param name="max_cycles" value="$(arg cycles)"/>
+    <param name="feedback" value="$(arg feedback)"/>
     <param if="$(eval arg('seed') != '')" name="seed" value="$(arg seed)"/>
     <param if="$(eval arg('num_hypotheses') != '')" name="num_hypotheses" value="$(arg num_hypotheses)"/>
     <param if="$(eval arg('num_particles') != '')" name="num_particles" value="$(arg num_particles)"/>

@@ -31,6 +31,7 @@ Parameters (private)
 """
 
 import math
+import threading
 import os
 import sys
 
@@ -90,7 +91,31 @@ class SimulatedPerceptionNode(object):
         rospy.loginfo("simulated_perception: scene '%s' (%d objects: %s), %d particles, M = %d, seed %d, %.2f Hz",
                       self.scene.name, len(self.scene.objects), ", ".join(self.scene.object_ids),
                       self.settings.num_particles, self.settings.num_hypotheses, self.settings.seed, self.rate_hz)
+        self.feedback = None
+        if rospy.get_param("~feedback", False):
+            self.start_feedback()
         self.timer = rospy.Timer(rospy.Duration(1.0 / self.rate_hz), self.cycle)
+
+    def start_feedback(self):
+        """The loop closed (physics_mapper_demo.feedback): the node's results reweight and re-seed
+        the filters. ~feedback_result_topic, ~feedback_floor, ~feedback_reseed_fraction, ..."""
+        from physics_mapper.msg import ConfigurationResult
+        from physics_mapper_demo.feedback import FeedbackLoop, FeedbackSettings
+        values = {k: rospy.get_param("~feedback_" + k) for k in FeedbackSettings.FIELDS if rospy.has_param("~feedback_" + k)}
+        self.feedback = FeedbackLoop(self.perception, FeedbackSettings(**values), self.settings.seed)
+        self.feedback_lock = threading.Lock()
+        rospy.Subscriber(rospy.get_param("~feedback_result_topic", "/physics_mapper/result"), ConfigurationResult,
+                         self.on_result, queue_size=5)
+
+    def on_result(self, r):
+        posteriors = [list(p.probabilities) for p in r.posteriors]
+        refined = [([p.position.x, p.position.y, p.position.z],
+                    [p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w]) for p in r.refined_poses]
+        with self.feedback_lock:
+            done = self.feedback.on_result(r.header.stamp.to_nsec(), list(r.object_ids), posteriors, refined,
+                                           r.refined_valid)
+        if done is not None:
+            rospy.logdebug("simulated_perception: feedback %s", done)
 
     def fail(self, message):
         rospy.logfatal("simulated_perception: %s", message)
@@ -141,7 +166,12 @@ class SimulatedPerceptionNode(object):
         if self.max_cycles and self.cycles >= self.max_cycles:
             return
         stamp = rospy.Time.now()
-        estimates = self.perception.step()
+        if self.feedback is not None:
+            with self.feedback_lock:
+                estimates = self.perception.step()
+                self.feedback.remember(stamp.to_nsec(), estimates)
+        else:
+            estimates = self.perception.step()
         for publisher, estimate in zip(self.publishers, estimates):
             msg = ObjectHypotheses(header=self.header(stamp), object_id=estimate.object_id, model=estimate.model)
             msg.hypotheses = [

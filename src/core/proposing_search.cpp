@@ -152,7 +152,8 @@ SearchResult ProposingSearch::run()
     plain.time_budget_sec = std::max(1e-3, search_.time_budget_sec - spent);
   }
   SearchResult result = ConfigurationSearch(scene_, physics_, plain).run();
-  result.proposed_hypotheses = proposed;
+  if (search_.propose.any())
+    result.proposed_hypotheses = proposed;
   result.elapsed_sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
   return result;
 }

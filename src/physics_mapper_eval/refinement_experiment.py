@@ -10,6 +10,7 @@ import time
 import numpy as np
 
 from physics_mapper_demo.errors import configuration_error
+from physics_mapper_demo.feedback import FeedbackSettings, apply_feedback
 from physics_mapper_demo.perception import PerceptionSettings, SimulatedPerception
 from physics_mapper_demo.scene import load_scene
 
@@ -103,7 +104,10 @@ def row(record, result):
     # selection (or fallback).
     shown = result["refined_poses"] and result["refined_valid"]
     refined = result_positions(result, "refined_poses") if shown else result_positions(result)
+    # The refinement's target: each object's prior-weighted mean of the hypotheses it is given.
+    target = (np.array([np.average(h[0], axis=0, weights=h[2]) for h in hyps]), means[1])
     return {"run": record["run"], "iteration": record["iteration"], "n": record.get("n", len(scene.objects)),
+            "target": total_cm(target[0], target[1], scene),
             "c1": total_cm(c1[0], c1[1], scene), "mean": total_cm(means[0], means[1], scene),
             "selection": total_cm(*result_positions(result), scene=scene),
             "posterior": total_cm(*result_positions(result, "posterior_means"), scene=scene),
@@ -119,6 +123,7 @@ def summarise(rows):
     out = {"searches": len(rows)}
     for key, _ in MAPS:
         out[key] = mean_ci([r[key] for r in rows])
+    out["target"] = mean_ci([r["target"] for r in rows])
     out["difference_mean"] = mean_ci([r["mean"] - r["refined"] for r in rows])
     out["difference_c1"] = mean_ci([r["c1"] - r["refined"] for r in rows])
     out["selection_valid"] = float(np.mean([r["valid"] for r in rows]))
@@ -142,14 +147,76 @@ def run_rows(solver, generator, records):
     return rows
 
 
+def shown_positions(result):
+    """The map the node shows: the refined poses when they pass both tests, else the selection."""
+    if result["refined_poses"] and result["refined_valid"]:
+        return result_positions(result, "refined_poses")
+    return result_positions(result)
+
+
+#: The demo's feedback defaults (physics_mapper_demo.feedback), used by the closed loop here.
+FEEDBACK = FeedbackSettings()
+
+
+def closed_loop(solver, scene, models, settings):
+    """The pyramid protocol with the loop closed: after each search the filters are reweighted by
+    the physics posterior and re-seeded around the refined poses (the demo's feedback module,
+    the same filters and seeds), then observe again. One search at a time: each depends on the
+    previous result. @return rows (run, iteration, c1, mean, refined) in cm."""
+    s = dict(settings)
+    s["search"] = refine_search(settings["search"])
+    rows = []
+    for run in range(s["runs"]):
+        seed = s["seed"] + run
+        perception = SimulatedPerception(scene, pyramid_experiment.perception_settings(seed, s))
+        pick = np.random.default_rng([seed, 1])
+        feedback_rng = np.random.default_rng([seed, 2])
+        for iteration in range(s["iterations"]):
+            perception.step()
+            hyps = scene_hypotheses(perception, s["hypotheses"], s["hypothesis_mode"], pick)
+            problem = scene_problem("refine/closed/run%02d/it%02d" % (run, iteration + 1), scene, models, hyps,
+                                    s["search"], physics={"penetration_threshold_m": s["penetration_threshold_m"]})
+            result = solver.solve(problem)
+            means = [pf.mean() for pf in perception.filters]
+            rows.append({"run": run, "iteration": iteration + 1,
+                         "c1": total_cm(np.array([h[0][0] for h in hyps]), np.array([h[1][0] for h in hyps]), scene),
+                         "mean": total_cm(np.array([m[0] for m in means]), np.array([m[1] for m in means]), scene),
+                         "refined": total_cm(*shown_positions(result), scene=scene),
+                         "refined_valid": bool(result["refined_valid"])})
+            refined = [(p["position"], p["orientation"]) for p in result["refined_poses"]]
+            apply_feedback(perception.filters, [(h[0], h[2]) for h in hyps], result["posterior_probabilities"],
+                           refined, bool(result["refined_valid"]), FEEDBACK, feedback_rng)
+    return rows
+
+
+def summarise_closed(rows):
+    its = sorted({r["iteration"] for r in rows})
+
+    def block(rs):
+        return {"searches": len(rs), "c1": mean_ci([r["c1"] for r in rs]), "mean": mean_ci([r["mean"] for r in rs]),
+                "refined": mean_ci([r["refined"] for r in rs]),
+                "refined_valid": float(np.mean([r["refined_valid"] for r in rs]))}
+
+    return {"overall": block(rows), "per_iteration": [dict(block([r for r in rows if r["iteration"] == it]),
+                                                           iteration=it) for it in its]}
+
+
+#: The proposals measured (SearchParameters::propose), on the pyramid protocol and the sphere's,
+#: over their first PROPOSAL_RUNS runs (the machine's time: the settled proposals search twice).
+PROPOSALS = (("mean", ["mean"]), ("settled", ["settled"]))
+PROPOSAL_RUNS = 10
+
+
 def run(solver, models, settings):
     """settings: the profile's whole dict (this experiment reuses the others' protocols)."""
     started = time.time()
-    out = {"experiments": {}}
+    out = {"experiments": {}, "proposal_runs": PROPOSAL_RUNS, "feedback_reseed_fraction": FEEDBACK.reseed_fraction}
+    kept = {}
     for name in ("pyramid", "stack"):
         records = {}
         scene = load_scene(name, models)
         rows = run_rows(solver, pyramid_problems(scene, models, settings["pyramid"], records), records)
+        kept[name] = rows
         its = sorted({r["iteration"] for r in rows})
         out["experiments"][name] = {"overall": summarise(rows),
                                     "per_iteration": [dict(summarise([r for r in rows if r["iteration"] == it]),
@@ -159,10 +226,29 @@ def run(solver, models, settings):
     rows = run_rows(solver, sphere_problems(load_scene("sphere_groove", models), models, sphere, sphere["variants"][0],
                                             records), records)
     out["experiments"]["sphere_groove"] = {"overall": summarise(rows), "variant": sphere["variants"][0]["name"]}
+    kept["sphere_groove"] = rows
     records = {}
     rows = run_rows(solver, scaling_problems(models, settings["scaling"], records), records)
     out["experiments"]["scaling"] = {"by_n": [dict(summarise([r for r in rows if r["n"] == n]), n=n)
                                               for n in sorted({r["n"] for r in rows})]}
+    # The loop closed (feedback), on the pyramid's protocol and seeds.
+    out["experiments"]["closed_loop"] = summarise_closed(
+        closed_loop(solver, load_scene("pyramid", models), models, settings["pyramid"]))
+    # Proposed hypotheses, on the pyramid's protocol (the first proposal_runs runs) and the sphere's.
+    out["experiments"]["proposals"] = {"none": {k: summarise([r for r in kept[k] if r["run"] < PROPOSAL_RUNS])
+                                                for k in ("pyramid", "sphere_groove")}}
+    for label, names in PROPOSALS:
+        py = dict(settings["pyramid"])
+        py["runs"] = min(py["runs"], PROPOSAL_RUNS)
+        py["search"] = dict(py["search"], propose_hypotheses=names)
+        records = {}
+        rows = run_rows(solver, pyramid_problems(load_scene("pyramid", models), models, py, records), records)
+        sp = dict(sphere, runs=min(sphere["runs"], PROPOSAL_RUNS))
+        sp["search"] = dict(sphere["search"], propose_hypotheses=names)
+        records = {}
+        sphere_rows = run_rows(solver, sphere_problems(load_scene("sphere_groove", models), models, sp,
+                                                       sp["variants"][0], records), records)
+        out["experiments"]["proposals"][label] = {"pyramid": summarise(rows), "sphere_groove": summarise(sphere_rows)}
     out["wall_sec"] = time.time() - started
     out["settings"] = {"pyramid_runs": settings["pyramid"]["runs"], "scaling_runs": settings["scaling"]["runs"]}
     return out
@@ -179,6 +265,10 @@ def plot(summary, path):
         its = [p["iteration"] for p in per]
         for key, label in MAPS:
             ax.plot(its, [p[key][0] for p in per], styles[key], ms=3, label=label)
+        if name == "pyramid" and "closed_loop" in summary["experiments"]:
+            closed = summary["experiments"]["closed_loop"]["per_iteration"]
+            ax.plot([p["iteration"] for p in closed], [p["refined"][0] for p in closed], "c--x", ms=3,
+                    label="closed loop (refined map, feedback)")
         ax.set_xlabel("particle filter iteration")
         ax.set_ylabel("total error (cm)")
         ax.set_title(name)

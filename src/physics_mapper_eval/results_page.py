@@ -317,17 +317,18 @@ def scaling_section(sc, png):
     return lines
 
 
-def _refine_row(label, r):
-    return "| %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %.0f / %.0f |" % (
-        label, r["searches"], ci(r["c1"]), ci(r["mean"]), ci(r["selection"]), ci(r["posterior"]), ci(r["refined"]),
+def _refine_row(label, r, closed=None):
+    return "| %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %.0f / %.0f |" % (
+        label, r["searches"], ci(r["c1"]), ci(r["mean"]), ci(r["target"]) if "target" in r else "-",
+        ci(r["selection"]), ci(r["posterior"]), ci(r["refined"]), ci(closed["refined"]) if closed else "-",
         ci(r["difference_mean"]), pct(r["selection_valid"]), pct(r["refined_valid"]), pct(r["posterior_defined"]),
         r["refine_ms"], r["search_ms"])
 
 
 REFINE_HEADER = [
-    "| | searches | C_1 | weighted means | selection | posterior mean | refined | means - refined | "
-    "selection valid | refined valid | posterior defined | refine / search ms |",
-    "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    "| | searches | C_1 | weighted means | hypotheses' mean | selection | posterior mean | refined | closed loop | "
+    "means - refined | selection valid | refined valid | posterior defined | refine / search ms |",
+    "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
 ]
 
 
@@ -347,18 +348,25 @@ def refine_section(rf, png):
         "mean*: the physics-posterior-weighted mean of the hypotheses (ObjectPosterior.mean; the prior-weighted",
         "mean where no valid configuration was tested); *refined*: `refined_poses`. *Valid*: passes both",
         "tests (for the refined map, verified by the validator after refining). Refinement time is part of",
-        "each search's answer time; \"search ms\" is the rest.",
+        "each search's answer time; \"search ms\" is the rest. *Hypotheses' mean*: each object's",
+        "prior-weighted mean of the M hypotheses the core is given, the refinement's target. *Closed loop*:",
+        "the pyramid protocol again with the perception's filters fed the result after every search",
+        "(physics_mapper_demo/feedback.py: particles reweighted by the physics posterior of their nearest",
+        "hypothesis, %d%% of them re-seeded around the refined poses when valid), its refined map." %
+        round(100 * rf.get("feedback_reseed_fraction", 0.2)),
         "",
         "![refined](%s)" % png,
         "",
     ] + REFINE_HEADER
+    closed = ex.get("closed_loop")
     for name in ("pyramid", "stack", "sphere_groove"):
-        lines.append(_refine_row(name.replace("_", " "), ex[name]["overall"]))
+        lines.append(_refine_row(name.replace("_", " "), ex[name]["overall"],
+                                 closed["overall"] if closed and name == "pyramid" else None))
     for g in ex["scaling"]["by_n"]:
         lines.append(_refine_row("scaling N = %d" % g["n"], g))
     lines += ["", "Per iteration (pyramid):", ""] + REFINE_HEADER
-    for p in ex["pyramid"]["per_iteration"]:
-        lines.append(_refine_row("iteration %d" % p["iteration"], p))
+    for k, p in enumerate(ex["pyramid"]["per_iteration"]):
+        lines.append(_refine_row("iteration %d" % p["iteration"], p, closed["per_iteration"][k] if closed else None))
     lines += ["", "Per iteration (stack):", ""] + REFINE_HEADER
     for p in ex["stack"]["per_iteration"]:
         lines.append(_refine_row("iteration %d" % p["iteration"], p))
@@ -381,24 +389,56 @@ def refine_section(rf, png):
             "%s %d" % (k, v) for k, v in sorted(py["outcomes"].items(), key=lambda kv: -kv[1])),
         "",
     ]
+    if closed:
+        last = closed["per_iteration"][-1]
+        base = ex["pyramid"]["per_iteration"][-1]
+        lines += [
+            "**The loop closed (pyramid).** At iteration %d the closed loop's refined map has a total error of %s cm, "
+            "C_111 without feedback %s cm: %s%% below it (target: at least 30%%, %s). With feedback the filters' "
+            "own estimates change too: at iteration %d their C_111 is %s cm and their weighted means %s cm "
+            "(without feedback %s and %s cm); the closed loop's refined map is valid in %s of its searches." % (
+                last["iteration"], ci(last["refined"]), ci(base["c1"]),
+                f(100.0 * (1.0 - last["refined"][0] / base["c1"][0])),
+                _word(last["refined"][0] <= 0.7 * base["c1"][0], "met", "missed"), last["iteration"],
+                ci(last["c1"]), ci(last["mean"]), f(base["c1"][0]), f(base["mean"][0]),
+                pct(closed["overall"]["refined_valid"])),
+            "",
+        ]
+    proposals = ex.get("proposals")
+    if proposals:
+        lines += ["**Proposed hypotheses** (`propose_hypotheses`; the first %d runs of the pyramid and sphere "
+                  "protocols, refinement on). *mean*: each object's prior-weighted mean added with the probability "
+                  "of its most probable hypothesis; *settled*: a first pass with half the budget, then the settled "
+                  "poses of its 3 most probable collision-free but unstable configurations added with half the "
+                  "probability of the hypothesis each settled from, and a second search. *none*: the same runs "
+                  "without proposals." % rf.get("proposal_runs", 10), "",
+                  "| proposals | scene | searches | selection | refined | selection valid | refined valid | "
+                  "search ms |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+        for label in sorted(proposals):
+            for scene_name, r in sorted(proposals[label].items()):
+                lines.append("| %s | %s | %d | %s | %s | %s | %s | %.0f |" % (
+                    label, scene_name.replace("_", " "), r["searches"], ci(r["selection"]), ci(r["refined"]),
+                    pct(r["selection_valid"]), pct(r["refined_valid"]), r["search_ms"]))
+        lines.append("")
     missed = [g for g in ex["scaling"]["by_n"] if not (g["difference_mean"][0] - g["difference_mean"][1] > 0 and
                                                        g["refined_valid"] >= 0.95)]
     if missed:
         lines += [
-            "**Scaling scenes: the same targets missed** for %s: %s. Why: the refinement's target is "
-            "the weighted mean of the M hypotheses the core is given (here 5 per object, the best particle "
-            "and 4 drawn), whereas the filters' weighted means average all 1000 particles of each filter; "
-            "and where the refinement finds no valid configuration (e.g. the interlocked 2-D pyramids of 10 and "
-            "20 cubes: in a trial run of pyramids_20 one cube sliding off its supports brought others down) the refined map is "
-            "the selection. %s" % (
+            "**Scaling scenes: the same targets missed** for %s: %s. Why, measured per search: the "
+            "refinement's target is the prior-weighted mean of the M hypotheses the core is given (here 5 per "
+            "object, the best particle and 4 drawn in proportion to their weights, sent with those weights), and "
+            "that mean is itself %s cm worse than the filters' weighted means over all 1000 particles (column "
+            "*hypotheses' mean*); the physics gains %s cm on it (hypotheses' mean - refined), not enough to close "
+            "that gap. The core cannot see the particles it is not sent: a perception that sends its weighted "
+            "mean as a hypothesis, or the closed loop, is the remedy. Where the refinement found no valid "
+            "configuration the map is the selection (%s)." % (
                 ", ".join("N = %d" % g["n"] for g in missed),
                 "; ".join("N = %d: refined %s vs means %s cm (difference %s), valid %s" % (
                     g["n"], f(g["refined"][0]), f(g["mean"][0]), ci(g["difference_mean"]), pct(g["refined_valid"]))
                     for g in missed),
-                _word(all(g["refined"][0] < g["selection"][0] and g["refined"][0] < g["c1"][0]
-                          for g in ex["scaling"]["by_n"]),
-                      "The refined map is still more accurate than the selection and than C_1 at every N.",
-                      "")),
+                ", ".join("N = %d: %s" % (g["n"], f(g["target"][0] - g["mean"][0])) for g in missed),
+                ", ".join("N = %d: %s" % (g["n"], f(g["target"][0] - g["refined"][0])) for g in missed),
+                ", ".join("N = %d: %s of the searches" % (g["n"], pct(1.0 - g["refined_valid"])) for g in missed)),
             "",
         ]
     return lines

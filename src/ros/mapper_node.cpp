@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "physics_mapper/core/configuration_search.h"
+#include "physics_mapper/core/proposing_search.h"
 #include "physics_mapper/core/input_error.h"
 #include "physics_mapper/ros/conversions.h"
 #include "physics_mapper/ros/depth_conversions.h"
@@ -768,7 +769,12 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     const TransformLookup lookup =
         [this, &p](const std::string& target, const std::string& source, const ros::Time& stamp)
     { return lookupTransform(target, source, stamp, p.transform_timeout_sec); };
-    const core::Scene scene = converter.convert(msg, lookup);
+    const core::Scene converted = converter.convert(msg, lookup);
+    // Proposed hypotheses (core ProposingSearch): the means before anything reads the scene;
+    // the settled ones need a second pass, so not with a depth request (its fit indexes the
+    // scene as it was before the search).
+    core::Scene scene =
+        p.search.propose.mean ? core::ProposingSearch::withMeans(converted, p.search.propose) : converted;
     // A request's depth image, if any, is the search's data term (docs/design.md, "Depth fit").
     const ValidateConfiguration::Request* depth_request = options.request;
     core::SearchParameters search_parameters = p.search;
@@ -776,8 +782,23 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
         depth_request ? depthFitFromMsgs(scene, depth_request->depth, depth_request->camera_info, p.world_frame, lookup,
                                          core::DepthFitParameters(), &search_parameters)
                       : nullptr;
-    core::ConfigurationSearch search(scene, p.physics, search_parameters);
-    core::SearchResult found = search.run();
+    core::SearchResult found;
+    if (p.search.propose.settled && !depth_request)
+    {
+      search_parameters.propose.mean = false;  // added above
+      core::ProposingSearch search(scene, p.physics, search_parameters);
+      found = search.run();
+      scene = search.scene();
+    }
+    else
+      found = core::ConfigurationSearch(scene, p.physics, search_parameters).run();
+    if (p.search.propose.any())
+    {
+      found.proposed_hypotheses.clear();
+      for (std::size_t i = 0; i < scene.objects.size() && i < converted.objects.size(); ++i)
+        found.proposed_hypotheses.push_back(
+            static_cast<int>(scene.objects[i].hypotheses.size() - converted.objects[i].hypotheses.size()));
+    }
     const SearchWorker::StopReason reason = stop != nullptr ? stop->reason() : SearchWorker::StopReason::kNone;
     if (shuttingDown() || reason == SearchWorker::StopReason::kReconfigured ||
         reason == SearchWorker::StopReason::kShutdown)

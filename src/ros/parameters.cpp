@@ -762,6 +762,18 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
     p.search.refine.time_limit_sec = toNumber(value, ns + "refine_time_limit_sec");
   if (get("show_refined_poses"))
     p.show_refined_poses = toBool(value, ns + "show_refined_poses");
+  if (get("propose_hypotheses"))
+  {
+    // Hypotheses the search proposes itself (core ProposingSearch): a list of mean, settled.
+    if (value.getType() != XmlRpcValue::TypeArray)
+      throw ParameterError(ns + "propose_hypotheses", "must be a list of mean, settled; got " + typeName(value));
+    std::vector<std::string> names;
+    for (int k = 0; k < value.size(); ++k)
+      names.push_back(toString(value[k], ns + "propose_hypotheses[" + std::to_string(k) + "]"));
+    std::string bad;
+    if (!core::parseProposals(names, &p.search.propose, &bad))
+      throw ParameterError(ns + "propose_hypotheses", "has '" + bad + "', allowed: mean, settled");
+  }
   if (get("penetration_threshold_m"))
     p.physics.penetration_threshold_m = toNumber(value, ns + "penetration_threshold_m");
   if (get("jitter_threshold"))

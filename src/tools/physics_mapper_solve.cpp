@@ -13,7 +13,7 @@
 #include <iostream>
 #include <string>
 
-#include "physics_mapper/core/configuration_search.h"
+#include "physics_mapper/core/proposing_search.h"
 #include "physics_mapper/core/input_error.h"
 #include "scene_json.h"
 
@@ -38,7 +38,8 @@ int main(int argc, char** argv)
       if (input.is_object() && input.contains("id"))
         id = input.at("id").is_string() ? input.at("id").get<std::string>() : input.at("id").dump();
       const physics_mapper::tools::Problem problem = physics_mapper::tools::problemFromJson(input);
-      physics_mapper::core::ConfigurationSearch search(problem.scene, problem.physics, problem.search);
+      // With proposals the result indexes the hypotheses sent followed by the proposals.
+      physics_mapper::core::ProposingSearch search(problem.scene, problem.physics, problem.search);
       out = physics_mapper::tools::resultToJson(problem.id, search.run(), problem.trace);
     }
     catch (const std::exception& e)  // JSON parse, JsonInputError, core InputError

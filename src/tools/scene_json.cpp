@@ -334,6 +334,19 @@ core::SearchParameters search(const json& object, const std::string& where)
     fail(where + ".strategy", "must be fast or paper");
   out.normalise_probabilities = boolOr(object, "normalise_probabilities", out.normalise_probabilities, where);
   refineFromJson(object, where, &out.refine);
+  if (object.contains("propose_hypotheses"))
+  {
+    std::vector<std::string> names;
+    std::string bad = "not a list of strings";
+    const json& list = object.at("propose_hypotheses");
+    bool ok = list.is_array();
+    for (std::size_t k = 0; ok && k < list.size(); ++k)
+      ok = list[k].is_string() && (names.push_back(list[k].get<std::string>()), true);
+    if (!ok || !core::parseProposals(names, &out.propose, &bad))
+      fail(where + ".propose_hypotheses", "must be a list of mean, settled (" + bad + ")");
+    out.propose.mean_share = numberOr(object, "propose_mean_share", out.propose.mean_share, where);
+    out.propose.settled_share = numberOr(object, "propose_settled_share", out.propose.settled_share, where);
+  }
   const std::string problem = out.validate();
   if (!problem.empty())
     fail(where, problem);
@@ -426,7 +439,8 @@ json resultToJson(const std::string& id, const core::SearchResult& r, bool trace
            {"refined_valid", r.refined_valid},
            {"refine_outcome", r.refine_outcome},
            {"refine_iterations", r.refine_iterations},
-           {"refine_elapsed_sec", r.refine_elapsed_sec}};
+           {"refine_elapsed_sec", r.refine_elapsed_sec},
+           {"proposed_hypotheses", r.proposed_hypotheses}};
   if (trace)
   {
     json nodes = json::array();
