@@ -43,6 +43,11 @@ refine_time_limit_sec: 0.5
 # tf and the map markers show the refined poses when they are valid (else the selection).
 # Default: true.
 show_refined_poses: true
+# Hypotheses the search adds itself: a list of mean (each object's weighted-mean pose, with
+# the probability of its most probable hypothesis) and settled (the rest poses of collision-free
+# but unstable configurations of a first pass, half the probability of their origin; a second
+# pass searches again). Default: [] (docs/results.md, "Proposed hypotheses").
+propose_hypotheses: []
 
 # --- Physics (Sec. III-B) ---
 # Volume separation: deepest allowed overlap of two volumes (m), > 0. Default: 0.005.

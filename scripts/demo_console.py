@@ -5,7 +5,7 @@ For every ConfigurationResult it prints the hypothesis chosen for each object (r
 report's configuration code such as C_544), the jitter, the search time and the error against
 ground truth of the chosen configuration, of its settled poses and of the most probable
 configuration C_111 (every object's rank-0 hypothesis, taken from the hypothesis topics with the
-result's stamp). After ~duration_sec (wall time) it prints a total and exits, so that a launch
+result's stamp), and of the refined map (refined_poses) when refined_valid. After ~duration_sec (wall time) it prints a total and exits, so that a launch
 file can mark it required and end by itself.
 
 Subscribed topics
@@ -68,7 +68,7 @@ class DemoConsole(object):
         self.hypotheses = {}  # object id -> list of ObjectHypotheses, oldest first
         self.searches = 0
         self.status_counts = {}
-        self.totals = []  # (chosen total, C_111 total, settled total) of searches with errors
+        self.totals = []  # (chosen, C_111, settled, refined total) of searches with errors
         self.elapsed = []
         self.max_searches = int(rospy.get_param("~max_searches", 0))
         self.duration = float(rospy.get_param("~duration_sec", 0.0))
@@ -160,27 +160,33 @@ class DemoConsole(object):
         if len(r.settled_poses) == n:
             settled = configuration_error([position(p) for p in r.settled_poses],
                                           [orientation(p) for p in r.settled_poses], true_p, true_q)
+        # The refined map (the core's refined_poses), when they pass both tests (what tf then shows).
+        refined = None
+        if r.refined_valid and len(r.refined_poses) == n:
+            refined = configuration_error([position(p) for p in r.refined_poses],
+                                          [orientation(p) for p in r.refined_poses], true_p, true_q)
         best = None
         if c111 is not None:
             best = configuration_error([position(p) for p in c111], [orientation(p) for p in c111], true_p, true_q)
         jitter = list(r.object_jitter) if len(r.object_jitter) == n else [float("nan")] * n
-        lines.append("  %-14s %5s %10s %12s %12s %12s" % ("object", "rank", "jitter mm", "chosen cm", "settled cm",
-                                                          "C_111 cm"))
+        lines.append("  %-14s %5s %10s %12s %12s %12s %12s" % ("object", "rank", "jitter mm", "chosen cm", "settled cm",
+                                                               "C_111 cm", "refined cm"))
 
         def cm(error, k):
             return "%12.2f" % (100.0 * error.position_errors[k]) if error is not None else "%12s" % "-"
 
         for k, object_id in enumerate(r.object_ids):
-            lines.append("  %-14s %5d %10.1f %s %s %s" % (object_id, ranks[k], 1000.0 * jitter[k], cm(chosen, k),
-                                                           cm(settled, k), cm(best, k)))
+            lines.append("  %-14s %5d %10.1f %s %s %s %s" % (object_id, ranks[k], 1000.0 * jitter[k], cm(chosen, k),
+                                                              cm(settled, k), cm(best, k), cm(refined, k)))
 
         def total(error):
             return "%12.2f" % (100.0 * error.total) if error is not None else "%12s" % "-"
 
-        lines.append("  %-14s %5s %10.1f %s %s %s" % ("total", "", 1000.0 * r.jitter, total(chosen), total(settled),
-                                                       total(best)))
+        lines.append("  %-14s %5s %10.1f %s %s %s %s" % ("total", "", 1000.0 * r.jitter, total(chosen), total(settled),
+                                                          total(best), total(refined)))
         if best is not None:
-            self.totals.append((chosen.total, best.total, settled.total if settled is not None else float("nan")))
+            self.totals.append((chosen.total, best.total, settled.total if settled is not None else float("nan"),
+                                refined.total if refined is not None else float("nan")))
         return lines
 
     def final_summary(self):
@@ -192,9 +198,13 @@ class DemoConsole(object):
                 lines.append("  search time: mean %.3f s, max %.3f s" % (np.mean(self.elapsed), np.max(self.elapsed)))
             if self.totals:
                 t = np.array(self.totals)
+                def nanmean(column):
+                    return 100 * np.nanmean(column) if not np.all(np.isnan(column)) else float("nan")
+
                 lines.append("  mean total configuration error over %d searches: chosen %.2f cm, settled %.2f cm, "
-                             "C_111 %.2f cm" % (len(t), 100 * np.mean(t[:, 0]), 100 * np.nanmean(t[:, 2])
-                                                if not np.all(np.isnan(t[:, 2])) else float("nan"), 100 * np.mean(t[:, 1])))
+                             "C_111 %.2f cm, refined %.2f cm (over the %d with valid refined poses)" % (
+                                 len(t), 100 * np.mean(t[:, 0]), nanmean(t[:, 2]), 100 * np.mean(t[:, 1]),
+                                 nanmean(t[:, 3]), int(np.sum(~np.isnan(t[:, 3])))))
         print("\n".join(lines), flush=True)
 
     def wait(self):

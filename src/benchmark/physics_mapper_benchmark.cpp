@@ -299,6 +299,9 @@ void refinementRows(const std::vector<Case>& cases, int repeats)
             << std::left << std::setw(22) << "scene" << std::right << std::setw(11) << "search ms" << std::setw(11)
             << "refine ms" << std::setw(8) << "ratio" << std::setw(7) << "iters" << std::setw(9) << "refined"
             << "  outcome\n";
+  bool report_ok = true;
+  double worst_ratio = 0.0;
+  std::string worst;
   for (const Case& c : cases)
   {
     SearchParameters search;
@@ -322,7 +325,21 @@ void refinementRows(const std::vector<Case>& cases, int repeats)
               << std::setw(11) << s << std::setw(11) << f << std::setw(8) << f / std::max(s, 1e-6) << std::setw(7)
               << r.refine_iterations << std::setw(9) << (r.refined_valid ? "valid" : "invalid") << "  "
               << r.refine_outcome << "\n";
+    // The report's scenes: its stack and pyramid, and the sphere in the groove.
+    if (c.name.compare(0, 6, "report") == 0 || c.name == "sphere in groove")
+    {
+      report_ok = report_ok && f <= s;
+      if (f / std::max(s, 1e-6) > worst_ratio)
+      {
+        worst_ratio = f / std::max(s, 1e-6);
+        worst = c.name;
+      }
+    }
   }
+  std::cout << "Refinement at most the search's time on the report's scenes (report stack, report pyramid, sphere "
+               "in groove): "
+            << (report_ok ? "yes" : "no") << " (largest refine / search " << std::setprecision(2) << worst_ratio << ", "
+            << worst << ")\n";
 }
 }  // namespace
 

@@ -108,6 +108,7 @@ TEST(ParametersLoading, DefaultYamlMatchesTheStructDefaults)
   EXPECT_DOUBLE_EQ(loaded.max_rate_hz, defaults.max_rate_hz);
   EXPECT_DOUBLE_EQ(loaded.transform_timeout_sec, defaults.transform_timeout_sec);
   EXPECT_EQ(loaded.ground_plane, defaults.ground_plane);
+  EXPECT_FALSE(loaded.search.propose.mean || loaded.search.propose.settled);
   // The shipped models, including the two generated static compounds.
   for (const char* name : {"cube_20cm", "cube_10cm", "sphere_5cm", "peg", "can", "square_hole_block", "v_groove"})
   {
@@ -171,6 +172,13 @@ TEST(ParametersLoading, BadValuesNameTheirFullKey)
   ros::param::set("~bad_threshold/jitter_threshold", 0.0);
   error = loadError("bad_threshold");
   EXPECT_NE(error.find(ns + "/bad_threshold/jitter_threshold"), std::string::npos) << error;
+  ros::param::set("~bad_propose/propose_hypotheses", std::vector<std::string>{"mean", "median"});
+  error = loadError("bad_propose");
+  EXPECT_NE(error.find(ns + "/bad_propose/propose_hypotheses"), std::string::npos) << error;
+  EXPECT_NE(error.find("median"), std::string::npos) << error;
+  ros::param::set("~good_propose/propose_hypotheses", std::vector<std::string>{"mean", "settled"});
+  const NodeParameters proposing = loadParameters(ros::NodeHandle("~good_propose"));
+  EXPECT_TRUE(proposing.search.propose.mean && proposing.search.propose.settled);
 }
 
 }  // namespace
