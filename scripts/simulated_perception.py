@@ -115,7 +115,7 @@ class SimulatedPerceptionNode(object):
             done = self.feedback.on_result(r.header.stamp.to_nsec(), list(r.object_ids), posteriors, refined,
                                            r.refined_valid)
         if done is not None:
-            rospy.logdebug("simulated_perception: feedback %s", done)
+            rospy.loginfo_once("simulated_perception: feedback from the node's results (first: %s)" % done)
 
     def fail(self, message):
         rospy.logfatal("simulated_perception: %s", message)

@@ -367,6 +367,50 @@ class SceneTest(unittest.TestCase):
                 os.unlink(f.name)
 
 
+class FeedbackTest(unittest.TestCase):
+    """physics_mapper_demo.feedback: the physics posterior reweights the particles nearest each
+    hypothesis by posterior / prior, and a fraction is re-seeded around valid refined poses."""
+
+    def filter_with_two_modes(self):
+        pf = ParticleFilter(NoiseModel(0.01, 0.01), np.random.default_rng(3), num_particles=200)
+        pf.update(np.zeros(3), IDENTITY)
+        pf.positions[:100] = [0.0, 0.0, 0.0]
+        pf.positions[100:] = [0.1, 0.0, 0.0]
+        pf.log_weights = np.zeros(200)
+        return pf
+
+    def test_posterior_reweights_nearest_particles(self):
+        from physics_mapper_demo.feedback import reweight
+        pf = self.filter_with_two_modes()
+        # Equal priors; the physics says hypothesis 1 (at x = 0.1) is the valid one.
+        self.assertTrue(reweight(pf, [[0.0, 0.0, 0.0], [0.1, 0.0, 0.0]], [0.5, 0.5], [0.0, 1.0], 0.1))
+        w = pf.weights
+        self.assertAlmostEqual(np.sum(w[100:]) / np.sum(w[:100]), 10.0, places=9)  # the floor, 0.1
+        # No posterior (no valid configuration tested): nothing changes.
+        before = pf.log_weights.copy()
+        self.assertFalse(reweight(pf, [[0.0, 0.0, 0.0], [0.1, 0.0, 0.0]], [0.5, 0.5], [], 0.1))
+        np.testing.assert_array_equal(pf.log_weights, before)
+
+    def test_reseed_moves_the_lowest_weights_to_the_refined_pose(self):
+        from physics_mapper_demo.feedback import FeedbackLoop, FeedbackSettings
+        pf = self.filter_with_two_modes()
+        pf.log_weights[:100] = -5.0  # the mode at x = 0 is the unlikely one
+        perception = type("P", (), {})()
+        perception.scene = type("S", (), {"objects": [type("O", (), {"object_id": "a"})()]})()
+        perception.filters = [pf]
+        loop = FeedbackLoop(perception, FeedbackSettings(reseed_fraction=0.25), seed=1)
+        estimate = type("E", (), {"object_id": "a", "positions": [[0.0, 0.0, 0.0], [0.1, 0.0, 0.0]],
+                                  "probabilities": [0.5, 0.5]})()
+        loop.remember(7, [estimate])
+        self.assertIsNone(loop.on_result(8, ["a"], [[]], [], False))  # another stamp: nothing
+        done = loop.on_result(7, ["a"], [[0.5, 0.5]], [([0.05, 0.2, 0.0], [0.0, 0.0, 0.0, 1.0])], True)
+        self.assertEqual(done["reseeded"], 50)
+        near = np.linalg.norm(pf.positions - [0.05, 0.2, 0.0], axis=1) < 0.03
+        self.assertEqual(int(np.sum(near)), 50)
+        self.assertTrue(np.all(near[:50]))  # the lowest-weight ones were replaced
+        self.assertTrue(np.all(np.isfinite(pf.log_weights)))
+
+
 if __name__ == "__main__":
     if "--text" in sys.argv:
         unittest.main(argv=[sys.argv[0]], verbosity=2)
