@@ -396,12 +396,17 @@ def refine_section(rf, png):
             "**The loop closed (pyramid).** At iteration %d the closed loop's refined map has a total error of %s cm, "
             "C_111 without feedback %s cm: %s%% below it (target: at least 30%%, %s). With feedback the filters' "
             "own estimates change too: at iteration %d their C_111 is %s cm and their weighted means %s cm "
-            "(without feedback %s and %s cm); the closed loop's refined map is valid in %s of its searches." % (
+            "(without feedback %s and %s cm); the closed loop's refined map is valid in %s of its searches. "
+            "Most of that gain is the refinement's own: without feedback the refined map is at %s cm at "
+            "iteration %d, and over all searches the closed loop's refined map is at %s cm against %s cm "
+            "without feedback (the difference is within the intervals): with these settings the feedback "
+            "changes the filters' own estimates little (the C_111 and weighted means above)." % (
                 last["iteration"], ci(last["refined"]), ci(base["c1"]),
                 f(100.0 * (1.0 - last["refined"][0] / base["c1"][0])),
                 _word(last["refined"][0] <= 0.7 * base["c1"][0], "met", "missed"), last["iteration"],
                 ci(last["c1"]), ci(last["mean"]), f(base["c1"][0]), f(base["mean"][0]),
-                pct(closed["overall"]["refined_valid"])),
+                pct(closed["overall"]["refined_valid"]), ci(base["refined"]), last["iteration"],
+                ci(closed["overall"]["refined"]), ci(ex["pyramid"]["overall"]["refined"])),
             "",
         ]
     proposals = ex.get("proposals")
@@ -419,6 +424,24 @@ def refine_section(rf, png):
                 lines.append("| %s | %s | %d | %s | %s | %s | %s | %.0f |" % (
                     label, scene_name.replace("_", " "), r["searches"], ci(r["selection"]), ci(r["refined"]),
                     pct(r["selection_valid"]), pct(r["refined_valid"]), r["search_ms"]))
+        if all(k in proposals for k in ("none", "mean", "settled")):
+            n, m, t = proposals["none"], proposals["mean"], proposals["settled"]
+            lines += ["", "Read: on the pyramid, *mean* changes the refined map by %s cm (%s vs %s) and *settled* "
+                      "by %s cm (%s vs %s; its selection is valid in %s instead of %s of the searches, but a "
+                      "settled selection already rests, so the refinement keeps it rather than pulling it "
+                      "towards the hypotheses' mean: outcomes %s); on the sphere groove *settled* lowers the "
+                      "selection's error from %s to %s cm and the refined map's from %s to %s cm. Both stay off "
+                      "by default: neither helps on every protocol, and *settled* costs a second search "
+                      "(search ms)." % (
+                          f(m["pyramid"]["refined"][0] - n["pyramid"]["refined"][0]), f(m["pyramid"]["refined"][0]),
+                          f(n["pyramid"]["refined"][0]),
+                          f(t["pyramid"]["refined"][0] - n["pyramid"]["refined"][0]), f(t["pyramid"]["refined"][0]),
+                          f(n["pyramid"]["refined"][0]), pct(t["pyramid"]["selection_valid"]),
+                          pct(n["pyramid"]["selection_valid"]),
+                          ", ".join("%s %d" % kv for kv in sorted(t["pyramid"]["outcomes"].items(),
+                                                                  key=lambda kv: -kv[1])),
+                          f(n["sphere_groove"]["selection"][0]), f(t["sphere_groove"]["selection"][0]),
+                          f(n["sphere_groove"]["refined"][0]), f(t["sphere_groove"]["refined"][0]))]
         lines.append("")
     missed = [g for g in ex["scaling"]["by_n"] if not (g["difference_mean"][0] - g["difference_mean"][1] > 0 and
                                                        g["refined_valid"] >= 0.95)]
@@ -429,16 +452,23 @@ def refine_section(rf, png):
             "object, the best particle and 4 drawn in proportion to their weights, sent with those weights), and "
             "that mean is itself %s cm worse than the filters' weighted means over all 1000 particles (column "
             "*hypotheses' mean*); the physics gains %s cm on it (hypotheses' mean - refined), not enough to close "
-            "that gap. The core cannot see the particles it is not sent: a perception that sends its weighted "
-            "mean as a hypothesis, or the closed loop, is the remedy. Where the refinement found no valid "
-            "configuration the map is the selection (%s)." % (
+            "that gap. The core cannot see the particles it is not sent (a perception that sends its weighted "
+            "mean as one more hypothesis would give it that information; not measured here). Where the "
+            "refinement found no valid configuration the map is the selection (%s); the refinement's time "
+            "limit inside the 10 s budget (a quarter of it is left to the refinement) ended %s. Before the "
+            "pairwise separation and the budget share (docs/design.md, \"Refined poses\") the same run gave "
+            "-7.32 ± 4.24 cm at N = 10 and -12.06 ± 5.30 cm at N = 20, valid in 77%% and 70%%: a cube lifted "
+            "onto its neighbours brought the 10- and 20-cube pyramids down, and 20-cube searches that used "
+            "the whole budget were not refined." % (
                 ", ".join("N = %d" % g["n"] for g in missed),
                 "; ".join("N = %d: refined %s vs means %s cm (difference %s), valid %s" % (
                     g["n"], f(g["refined"][0]), f(g["mean"][0]), ci(g["difference_mean"]), pct(g["refined_valid"]))
                     for g in missed),
                 ", ".join("N = %d: %s" % (g["n"], f(g["target"][0] - g["mean"][0])) for g in missed),
                 ", ".join("N = %d: %s" % (g["n"], f(g["target"][0] - g["refined"][0])) for g in missed),
-                ", ".join("N = %d: %s of the searches" % (g["n"], pct(1.0 - g["refined_valid"])) for g in missed)),
+                ", ".join("N = %d: %s of the searches" % (g["n"], pct(1.0 - g["refined_valid"])) for g in missed),
+                ", ".join("N = %d: %d of %d" % (g["n"], sum(v for k, v in g["outcomes"].items() if "time limit" in k),
+                                                g["searches"]) for g in missed)),
             "",
         ]
     return lines
