@@ -47,9 +47,11 @@ class QuickStartTest(unittest.TestCase):
         searches = re.findall(r"^\[search (\d+)\] (SUCCESS|NO_VALID_CONFIGURATION)", self.output, re.M)
         self.assertGreaterEqual(len(searches), 3, self.output[-3000:])
         self.assertEqual([int(n) for n, _ in searches], list(range(1, len(searches) + 1)))
-        # Each object's row: rank, jitter and the chosen / settled / C_111 errors in cm.
+        # Each object's row: rank, jitter and the chosen / settled / C_111 errors in cm, then the
+        # refined map's ("-" when its poses are not valid).
         for name in ("cube_left", "cube_right", "cube_top"):
-            rows = re.findall(r"^  %s +(\d) +[\d.]+ +([\d.]+) +([\d.]+) +([\d.]+)$" % name, self.output, re.M)
+            rows = re.findall(r"^  %s +(\d) +[\d.]+ +([\d.]+) +([\d.]+) +([\d.]+) +(?:[\d.]+|-)$" % name, self.output,
+                              re.M)
             self.assertGreaterEqual(len(rows), 2, name)
             for rank, chosen, settled, best in rows:
                 self.assertLess(int(rank), 5)
