@@ -16,6 +16,7 @@
 
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/depth_fit.h"
+#include "physics_mapper/core/proposing_search.h"
 #include "physics_mapper/core/input_error.h"
 #include "scene_json.h"
 
@@ -48,8 +49,10 @@ int main(int argc, char** argv)
         fit.reset(new physics_mapper::core::DepthFit(problem.scene, problem.camera, problem.depth));
         parameters.configuration_scorer = fit->scorer();
       }
-      physics_mapper::core::ConfigurationSearch search(problem.scene, problem.physics, parameters);
-      const physics_mapper::core::SearchResult result = search.run();
+      // With proposals (no depth) the result indexes the hypotheses sent followed by the proposals.
+      const physics_mapper::core::SearchResult result =
+          fit ? physics_mapper::core::ConfigurationSearch(problem.scene, problem.physics, parameters).run()
+              : physics_mapper::core::ProposingSearch(problem.scene, problem.physics, parameters).run();
       out = physics_mapper::tools::resultToJson(problem.id, result, problem.trace);
       out["depth_fit"] = -1.0;
       if (fit && !result.selected.empty())

@@ -76,6 +76,7 @@ void resultFields(Result& r, Visitor& v)
   v("refine_outcome", r.refine_outcome);
   v("refine_iterations", r.refine_iterations);
   v("refine_elapsed_sec", r.refine_elapsed_sec);
+  v("proposed_hypotheses", r.proposed_hypotheses);
 }
 }  // namespace core
 }  // namespace physics_mapper
