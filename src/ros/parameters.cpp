@@ -354,11 +354,12 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
   if (get("propose_hypotheses"))
   {
     // Hypotheses the search proposes itself (core ProposingSearch): a list of mean, settled.
-    if (value.getType() != XmlRpcValue::TypeArray)
-      throw ParameterError(ns + "propose_hypotheses", "must be a list of mean, settled; got " + typeName(value));
+    const core::Value list = schema([&] { return valueFromXmlRpc(value, ns + "propose_hypotheses"); });
+    if (!list.isList())
+      throw ParameterError(ns + "propose_hypotheses", "must be a list of mean, settled; got " + list.typeName());
     std::vector<std::string> names;
-    for (int k = 0; k < value.size(); ++k)
-      names.push_back(toString(value[k], ns + "propose_hypotheses[" + std::to_string(k) + "]"));
+    for (const core::Value& name : list.elements())
+      names.push_back(schema([&] { return name.asString(); }));
     std::string bad;
     if (!core::parseProposals(names, &p.search.propose, &bad))
       throw ParameterError(ns + "propose_hypotheses", "has '" + bad + "', allowed: mean, settled");
