@@ -4,6 +4,9 @@ uint8 COLLISION=2
 uint8 UNSTABLE=3
 # Valid, but its depth fit is below min_depth_fit: contradicted by the depth image.
 uint8 MISMATCH=4
+# Its settle was stopped at the jitter bound: its jitter already exceeded that of a valid
+# configuration found before, so it cannot be selected; whether it is valid is not known.
+uint8 BOUNDED=5
 # 0-based rank of each object's hypothesis by decreasing probability (the report's code ijk
 # minus one per digit), in the order of ConfigurationResult.object_ids. With the `fast`
 # strategy the scene is split into independent clusters and each node is a configuration of

@@ -7,8 +7,10 @@ same run), checks every configuration the way a user would in an afternoon: volu
 from MuJoCo's contacts (deepest penetration against the same threshold), then every
 collision-free configuration stepped for the whole settle time (no early stop), unstable when
 an object's jitter (translation + angle x bounding radius, the core's length) exceeds the
-jitter threshold at any step. Prints the peer's time and the ratio peer / fast per scene, and
-whether the peer's least-jitter valid configuration is the one `fast` selected.
+jitter threshold at any step; the jitter ranked is the core's, each object's peak over the
+settle, summed. Prints the peer's time and the ratio peer / fast per scene, in wall time and in
+CPU time (time.process_time against the benchmark's getrusage figure), and whether the peer's
+least-jitter valid configuration is the one `fast` selected.
 
 MuJoCo is not a dependency of the package: when `import mujoco` fails the script creates its
 own virtual environment (--venv, default ~/.cache/physics_mapper_peer_venv), installs mujoco
@@ -82,17 +84,18 @@ def brute_force(scene, mujoco, numpy):
             continue
         simulated += 1
         stable = True
+        peak = [0.0] * n
         for _ in range(steps):
             mujoco.mj_step(model, data)
             for i in range(n):
                 p = data.qpos[7 * i:7 * i + 3]
                 q = data.qpos[7 * i + 3:7 * i + 7]
                 j = math.dist(p, start[i][0]) + angle(q, start[i][1]) * radius
+                peak[i] = max(peak[i], j)
                 if j > scene["jitter_threshold"]:
                     stable = False
         if stable:
-            total = sum(math.dist(data.qpos[7 * i:7 * i + 3], start[i][0]) +
-                        angle(data.qpos[7 * i + 3:7 * i + 7], start[i][1]) * radius for i in range(n))
+            total = sum(peak)
             if best is None or total < best[0]:
                 best = (total, list(configuration))
     return checked, simulated, best
@@ -109,18 +112,24 @@ def main():
     import numpy
     with open(args.peer_json) as f:
         scenes = json.load(f)["scenes"]
-    print("%-16s %9s %9s %9s %8s %12s" % ("scene", "fast ms", "peer ms", "peer/fast", "sims", "same choice"))
+    print("%-22s %9s %9s %9s %9s %9s %9s %6s %12s" % ("scene", "fast ms", "peer ms", "peer/fast", "fast cpu",
+                                                     "peer cpu", "cpu p/f", "sims", "same choice"))
     for scene in scenes:
         times = []
+        cpu = []
         for _ in range(max(1, args.repeats)):
             t0 = time.perf_counter()
+            c0 = time.process_time()
             checked, simulated, best = brute_force(scene, mujoco, numpy)
             times.append(1000.0 * (time.perf_counter() - t0))
+            cpu.append(1000.0 * (time.process_time() - c0))
         peer_ms = sorted(times)[len(times) // 2]
+        peer_cpu = sorted(cpu)[len(cpu) // 2]
+        fast_cpu = scene.get("fast_cpu_ms", scene["fast_ms"])
         same = best is not None and best[1] == scene["fast_selected"]
-        print("%-16s %9.2f %9.2f %9.1f %8d %12s" % (scene["name"], scene["fast_ms"], peer_ms,
-                                                    peer_ms / scene["fast_ms"], simulated,
-                                                    "yes" if same else "no"))
+        print("%-22s %9.2f %9.2f %9.1f %9.2f %9.2f %9.1f %6d %12s" % (
+            scene["name"], scene["fast_ms"], peer_ms, peer_ms / scene["fast_ms"], fast_cpu, peer_cpu,
+            peer_cpu / fast_cpu, simulated, "yes" if same else "no"))
 
 
 if __name__ == "__main__":

@@ -10,6 +10,9 @@
  *                                 [--json FILE] [--export-peer FILE]
  * `--export-peer FILE` writes the report's scenes for the MuJoCo peer, mujoco_peer.py.
  */
+#include <ode/ode.h>
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -21,8 +24,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <ode/ode.h>
 
 #include "benchmark_scenes.h"
 #include "mesh_benchmark.h"
@@ -46,32 +47,51 @@ struct Case
 struct Run
 {
   double median_ms = 0.0;
+  double cpu_ms = 0.0;  ///< median CPU time (this process and its waited-for workers)
   SearchResult result;
 };
 
-Run measure(const Case& c, Strategy strategy, double budget, int repeats, bool early_verdicts = true, int threads = 0)
+/** CPU time used so far by this process and by its children that have been waited for (the
+ *  cluster workers), in ms: on a shared machine the figure that the other loads disturb least. */
+double cpuMs()
+{
+  const auto ms = [](const timeval& t) { return 1e3 * static_cast<double>(t.tv_sec) + 1e-3 * t.tv_usec; };
+  rusage self{}, children{};
+  getrusage(RUSAGE_SELF, &self);
+  getrusage(RUSAGE_CHILDREN, &children);
+  return ms(self.ru_utime) + ms(self.ru_stime) + ms(children.ru_utime) + ms(children.ru_stime);
+}
+
+Run measure(const Case& c, Strategy strategy, double budget, int repeats, bool early_verdicts = true, int threads = 0,
+            bool jitter_bound = true)
 {
   SearchParameters search;
   search.threads = threads;
   search.strategy = strategy;
   search.early_verdicts = early_verdicts;
+  search.jitter_bound = jitter_bound;
   search.max_search_memory_mb = 0.0;  // the figures are about speed; memory is bounded elsewhere
   search.probability_threshold = c.threshold;
   search.time_budget_sec = budget;
   search.max_configurations = 0;
   search.refine.enabled = false;  // the search alone; refinement is measured apart (refinementRows)
   std::vector<double> times;
+  std::vector<double> cpu;
   Run run;
   for (int r = 0; r < repeats; ++r)
   {
+    const double cpu0 = cpuMs();
     const auto start = std::chrono::steady_clock::now();
     run.result = core::ConfigurationSearch(c.scene, core::PhysicsParameters(), search).run();
     times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    cpu.push_back(cpuMs() - cpu0);
     if (run.result.timed_out)
       break;  // a search cut by its budget takes the budget every time
   }
   std::sort(times.begin(), times.end());
+  std::sort(cpu.begin(), cpu.end());
   run.median_ms = times[times.size() / 2];
+  run.cpu_ms = cpu[cpu.size() / 2];
   return run;
 }
 
@@ -84,7 +104,7 @@ std::string peerScene(const Case& c, const Run& fast)
       << ", \"friction\": 0.8, \"penetration_threshold_m\": " << physics.penetration_threshold_m
       << ", \"jitter_threshold\": " << physics.jitter_threshold << ", \"settle_time_sec\": " << physics.settle_time_sec
       << ", \"time_step_sec\": " << physics.time_step_sec << ", \"fast_ms\": " << fast.median_ms
-      << ", \"fast_selected\": [";
+      << ", \"fast_cpu_ms\": " << fast.cpu_ms << ", \"fast_selected\": [";
   for (std::size_t i = 0; i < fast.result.selected.size(); ++i)
     out << (i ? ", " : "") << fast.result.selected[i];
   out << "], \"objects\": [";
@@ -105,24 +125,89 @@ std::string peerScene(const Case& c, const Run& fast)
   return out.str();
 }
 
-/** Same selection and, entry by entry, the same configurations with the same verdicts. */
+/** The jitter of each cluster's selected part in a result: its valid trace entry. */
+std::vector<double> selectedJitters(const SearchResult& r)
+{
+  std::vector<double> out;
+  for (const core::TraceEntry& e : r.trace)
+  {
+    if (e.outcome != core::Outcome::kValid)
+      continue;
+    bool same = true;
+    for (std::size_t i = 0; i < e.ranks.size() && same; ++i)
+      same = e.ranks[i] < 0 || e.ranks[i] == r.selected_ranks[i];
+    if (!same)
+      continue;
+    if (out.size() <= static_cast<std::size_t>(e.cluster))
+      out.resize(e.cluster + 1, -1.0);
+    if (out[e.cluster] < 0.0)
+      out[e.cluster] = e.jitter;
+  }
+  return out;
+}
+
+/**
+ * `a` against the full-settle search `b` (no early verdict, no jitter bound): the same selection
+ * with the same jitter, bit for bit, and entry by entry the same configurations with the same
+ * verdicts; an entry `a` stopped at the jitter bound is one the full settle finds unstable or
+ * valid with at least the selection's jitter (and at least the bound's lower bound), so it could
+ * not have been selected.
+ */
 bool sameVerdicts(const SearchResult& a, const SearchResult& b)
 {
   if (a.selected != b.selected || a.valid != b.valid || a.trace.size() != b.trace.size())
     return false;
+  if (a.valid && a.jitter != b.jitter)
+    return false;
+  const std::vector<double> chosen = selectedJitters(b);
   for (std::size_t k = 0; k < a.trace.size(); ++k)
-    if (a.trace[k].ranks != b.trace[k].ranks || a.trace[k].cluster != b.trace[k].cluster ||
-        a.trace[k].outcome != b.trace[k].outcome)
+  {
+    const core::TraceEntry& x = a.trace[k];
+    const core::TraceEntry& y = b.trace[k];
+    if (x.ranks != y.ranks || x.cluster != y.cluster)
       return false;
+    if (x.outcome != core::Outcome::kBounded)
+    {
+      if (x.outcome != y.outcome)
+        return false;
+      continue;
+    }
+    if (y.outcome == core::Outcome::kUnstable)
+      continue;
+    const bool worse = y.outcome == core::Outcome::kValid && static_cast<std::size_t>(y.cluster) < chosen.size() &&
+                       y.jitter >= chosen[y.cluster] && y.jitter >= x.jitter;
+    if (!worse)
+      return false;
+  }
   return true;
 }
 
+/** `fast` against `paper` on one cluster: the same configurations in the same order with the same
+ *  outcomes, except that one `fast` stopped at the jitter bound is unstable or valid for `paper`. */
 bool sameTraceOrder(const SearchResult& a, const SearchResult& b)
 {
   if (a.trace.size() != b.trace.size())
     return false;
   for (std::size_t k = 0; k < a.trace.size(); ++k)
-    if (a.trace[k].ranks != b.trace[k].ranks || a.trace[k].outcome != b.trace[k].outcome)
+  {
+    const core::Outcome x = a.trace[k].outcome;
+    const core::Outcome y = b.trace[k].outcome;
+    if (a.trace[k].ranks != b.trace[k].ranks)
+      return false;
+    if (x != y && !(x == core::Outcome::kBounded && (y == core::Outcome::kUnstable || y == core::Outcome::kValid)))
+      return false;
+  }
+  return true;
+}
+
+/** Bit-identical searches (one core against several): same selection, jitter and trace. */
+bool identical(const SearchResult& a, const SearchResult& b)
+{
+  if (a.selected != b.selected || a.valid != b.valid || a.jitter != b.jitter || a.trace.size() != b.trace.size())
+    return false;
+  for (std::size_t k = 0; k < a.trace.size(); ++k)
+    if (a.trace[k].ranks != b.trace[k].ranks || a.trace[k].cluster != b.trace[k].cluster ||
+        a.trace[k].outcome != b.trace[k].outcome || a.trace[k].jitter != b.trace[k].jitter)
       return false;
   return true;
 }
@@ -332,6 +417,10 @@ int main(int argc, char** argv)
   double paper_budget = 10.0;
   int corpus = 1000;
   bool quick = false;
+  bool pyramid_only = false;  // only the perception-noise pyramid (for profiling)
+  int pyramid_seeds = 0;      // 0: 20, or 3 with --quick
+  bool pyramid_bound = true;  // --no-bound: the pyramid's fast search without the jitter bound
+  bool pyramid_check = true;  // --no-check: skip its full-settle reference (profiling only)
   std::string json_path;
   std::string peer_path;  // scenes and fast's times for the MuJoCo peer (mujoco_peer.py)
   std::ostringstream peer;
@@ -340,6 +429,14 @@ int main(int argc, char** argv)
     const std::string arg = argv[k];
     if (arg == "--quick")
       quick = true;
+    else if (arg == "--pyramid-only")
+      pyramid_only = true;
+    else if (arg == "--no-bound")
+      pyramid_bound = false;
+    else if (arg == "--no-check")
+      pyramid_check = false;
+    else if (k + 1 < argc && arg == "--pyramid-seeds")
+      pyramid_seeds = std::max(1, std::atoi(argv[++k]));
     else if (k + 1 < argc && arg == "--repeats")
       repeats = std::max(1, std::atoi(argv[++k]));
     else if (k + 1 < argc && arg == "--paper-budget")
@@ -353,7 +450,8 @@ int main(int argc, char** argv)
     else
     {
       std::cerr << "usage: " << argv[0]
-                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--json FILE] [--export-peer FILE]\n";
+                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--json FILE] [--export-peer FILE]"
+                   " [--pyramid-only] [--pyramid-seeds S] [--no-bound] [--no-check]\n";
       return 2;
     }
   }
@@ -383,12 +481,16 @@ int main(int argc, char** argv)
             << std::setw(8) << "T" << std::setw(7) << "strat" << std::setw(11) << "median ms" << std::setw(10)
             << "tested" << std::setw(8) << "sims" << std::setw(9) << "comp." << std::setw(9) << "coll." << std::setw(5)
             << "done" << std::setw(9) << "J (m)" << std::setw(6) << "valid" << std::setw(9) << "paper/f" << std::setw(7)
-            << "agree" << std::setw(6) << "=full" << std::setw(10) << "1-core ms" << "\n";
+            << "agree" << std::setw(6) << "=full" << std::setw(10) << "1-core ms" << std::setw(9) << "cpu ms"
+            << std::setw(8) << "cpu p/f" << std::setw(7) << "bound"
+            << "\n";
   bool all_agree = true;
   bool all_full = true;
   std::size_t free_falls = 0;
   for (const Case& c : cases)
   {
+    if (pyramid_only)
+      break;
     const Run fast = measure(c, Strategy::kFast, 60.0, repeats);
     if (c.name.compare(0, 6, "report") == 0)
       peer << (peer.tellp() > 0 ? ",\n" : "") << peerScene(c, fast);
@@ -396,11 +498,11 @@ int main(int argc, char** argv)
     // The full-settle search: `fast` with every settle run for settle_time_sec (no early
     // verdict), which finishes where `paper` does not. Every speed-up must keep its selection
     // and its verdicts.
-    const Run full = measure(c, Strategy::kFast, 600.0, 1, false);
+    const Run full = measure(c, Strategy::kFast, 600.0, 1, false, 0, false);
     // One core: the same search in this process alone (threads 1), bit-identical by design.
     const Run single = measure(c, Strategy::kFast, 60.0, repeats, true, 1);
-    const bool single_same = !single.result.timed_out && sameVerdicts(single.result, fast.result) &&
-                             single.result.jitter == fast.result.jitter;
+    const bool single_same =
+        !single.result.timed_out && identical(single.result, fast.result) && single.result.jitter == fast.result.jitter;
     all_full = all_full && single_same;
     const bool full_same = !fast.result.timed_out && !full.result.timed_out && sameVerdicts(fast.result, full.result);
     all_full = all_full && full_same;
@@ -416,21 +518,22 @@ int main(int argc, char** argv)
       all_agree = all_agree && same;
     }
     const double ratio = paper.median_ms / std::max(fast.median_ms, 1e-6);
+    const double cpu_ratio = paper.cpu_ms / std::max(fast.cpu_ms, 1e-6);
     for (const Run* r : {&paper, &fast})
     {
       const bool is_fast = r == &fast;
       const SearchResult& s = r->result;
       std::cout << std::left << std::setw(22) << c.name << std::right << std::setw(4) << c.scene.objects.size()
                 << std::setw(4) << c.scene.objects.front().hypotheses.size() << std::setw(8) << std::defaultfloat
-                << c.threshold
-                << std::setw(7) << (is_fast ? "fast" : "paper") << std::setw(11) << std::fixed << std::setprecision(2)
-                << r->median_ms << std::setw(10) << s.configurations_tested << std::setw(8)
+                << c.threshold << std::setw(7) << (is_fast ? "fast" : "paper") << std::setw(11) << std::fixed
+                << std::setprecision(2) << r->median_ms << std::setw(10) << s.configurations_tested << std::setw(8)
                 << s.configurations_simulated << std::setw(9) << s.component_simulations << std::setw(9)
                 << s.collision_tests << std::setw(5) << (s.timed_out ? "no" : "yes") << std::setw(9)
                 << std::setprecision(4) << s.jitter << std::setw(6) << (s.valid ? "yes" : "no") << std::setw(9)
                 << std::setprecision(1) << (is_fast ? ratio : 1.0) << std::setw(7) << (is_fast ? agree : "")
                 << std::setw(6) << (is_fast ? (full_same ? "yes" : "NO") : "") << std::setw(10) << std::setprecision(2)
-                << (is_fast ? single.median_ms : 0.0) << "\n";
+                << (is_fast ? single.median_ms : 0.0) << std::setw(9) << r->cpu_ms << std::setw(8)
+                << std::setprecision(1) << (is_fast ? cpu_ratio : 1.0) << std::setw(7) << s.rejected_bounded << "\n";
       records << (records.tellp() > 0 ? ",\n" : "") << "  {\"scene\": " << json(c.name)
               << ", \"objects\": " << c.scene.objects.size()
               << ", \"hypotheses\": " << c.scene.objects.front().hypotheses.size() << ", \"threshold\": " << c.threshold
@@ -442,8 +545,10 @@ int main(int argc, char** argv)
               << ", \"valid\": " << (s.valid ? "true" : "false") << ", \"ratio_paper_over_fast\": " << ratio
               << ", \"agree\": " << json(agree)
               << ", \"same_as_full_settle\": " << (is_fast ? (full_same ? "true" : "false") : "null")
-              << ", \"full_settle_ms\": " << full.median_ms << ", \"one_core_ms\": " << single.median_ms << ", \"free_fall_verdicts\": " << s.free_fall_verdicts
-              << "}";
+              << ", \"full_settle_ms\": " << full.median_ms << ", \"one_core_ms\": " << single.median_ms
+              << ", \"cpu_ms\": " << r->cpu_ms << ", \"ratio_cpu_paper_over_fast\": " << cpu_ratio
+              << ", \"one_core_cpu_ms\": " << single.cpu_ms << ", \"bounded\": " << s.rejected_bounded
+              << ", \"free_fall_verdicts\": " << s.free_fall_verdicts << "}";
     }
   }
 
@@ -456,8 +561,8 @@ int main(int argc, char** argv)
     benchmark::HypothesisNoise wide;
     wide.position_sigma_m = 0.02;
     wide.yaw_sigma_rad = 0.0175;
-    const int seeds = quick ? 3 : 20;
-    double sum_ms = 0.0, max_ms = 0.0, sims = 0.0;
+    const int seeds = pyramid_seeds > 0 ? pyramid_seeds : quick ? 3 : 20;
+    double sum_ms = 0.0, max_ms = 0.0, sims = 0.0, sum_cpu = 0.0, max_cpu = 0.0, bounded = 0.0, steps = 0.0;
     bool pyramid_same = true;
     for (int seed = 1; seed <= seeds; ++seed)
     {
@@ -465,24 +570,46 @@ int main(int argc, char** argv)
       SearchParameters search;
       search.max_configurations = 0;
       search.time_budget_sec = 60.0;
+      search.refine.enabled = false;
+      search.jitter_bound = pyramid_bound;
+      const double cpu0 = cpuMs();
       const auto t0 = std::chrono::steady_clock::now();
       const SearchResult fast = core::ConfigurationSearch(scene, physics, search).run();
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const double cpu = cpuMs() - cpu0;
       search.early_verdicts = false;
-      const SearchResult full = core::ConfigurationSearch(scene, physics, search).run();
-      pyramid_same = pyramid_same && !fast.timed_out && sameVerdicts(fast, full);
+      search.jitter_bound = false;
+      if (pyramid_check)
+      {
+        const SearchResult full = core::ConfigurationSearch(scene, physics, search).run();
+        pyramid_same = pyramid_same && !fast.timed_out && sameVerdicts(fast, full);
+      }
       sum_ms += ms;
       max_ms = std::max(max_ms, ms);
+      sum_cpu += cpu;
+      max_cpu = std::max(max_cpu, cpu);
       sims += static_cast<double>(fast.configurations_simulated);
+      bounded += static_cast<double>(fast.rejected_bounded);
+      steps += static_cast<double>(fast.simulated_steps);
     }
     all_full = all_full && pyramid_same;
     std::cout << std::fixed << std::setprecision(1) << "\nPyramid, 10 hypotheses per cube, 2 cm threshold (" << seeds
-              << " seeds, 1000 configurations each): mean " << sum_ms / seeds << " ms, max " << max_ms << " ms, "
-              << sims / seeds << " simulated on average; same selection and verdicts as the full-settle search: "
-              << (pyramid_same ? "yes" : "NO") << "\n";
+              << " seeds, 1000 configurations each): mean " << sum_ms / seeds << " ms, max " << max_ms
+              << " ms (CPU: mean " << sum_cpu / seeds << " ms, max " << max_cpu << " ms), " << sims / seeds
+              << " simulated and " << bounded / seeds << " stopped at the jitter bound on average, " << steps / seeds
+              << " integration steps; same selection and verdicts as the "
+              << "full-settle search: "
+              << (!pyramid_check ? "not checked"
+                  : pyramid_same ? "yes"
+                                 : "NO")
+              << "\n";
     records << ",\n  {\"scene\": \"pyramid M=10 2cm\", \"seeds\": " << seeds << ", \"mean_ms\": " << sum_ms / seeds
-            << ", \"max_ms\": " << max_ms << ", \"same_as_full_settle\": " << (pyramid_same ? "true" : "false") << "}";
+            << ", \"max_ms\": " << max_ms << ", \"mean_cpu_ms\": " << sum_cpu / seeds << ", \"max_cpu_ms\": " << max_cpu
+            << ", \"bounded\": " << bounded / seeds
+            << ", \"same_as_full_settle\": " << (pyramid_same ? "true" : "false") << "}";
   }
+  if (pyramid_only)
+    return all_full ? 0 : 1;
   refinementRows(cases, repeats);
 
   // Stability throughput on the 3-cube pyramid and agreement of the early verdicts.

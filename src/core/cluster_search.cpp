@@ -27,6 +27,16 @@ namespace
  *  re-simulated in full before min_jitter chooses (docs/performance.md). */
 constexpr double kRefineMargin = 0.001;
 constexpr std::size_t kMaxRefined = 4;
+/** The jitter bound stops a settle only once its sum of peak jitters exceeds the incumbent's by
+ *  this much (m): far above the rounding of sums taken in different orders (about 1e-17 m for
+ *  the sums here), far below any physical difference, so a configuration stopped at the bound
+ *  has a larger total peak jitter than the incumbent, exactly (docs/performance.md). */
+constexpr double kBoundMargin = 1e-9;
+/** While the search runs, a configuration accepted at rest (its jitter then a lower bound of the
+ *  full settle's) bounds the others at that jitter plus this much (m); whatever it is, the end
+ *  of the search makes the bound exact. On the 2 cm pyramids of the benchmark 0 took the fewest
+ *  steps (2439 per search, against 2466 for 0.1 mm, 2614 for 0.3 mm and 3214 for 1 mm). */
+constexpr double kBoundSlack = 0.0;
 /** Bounding boxes used to skip pairs that cannot touch are grown by this much (m), so that
  *  they always contain ODE's own boxes despite rounding. */
 constexpr double kBoxSlack = 1e-4;
@@ -199,9 +209,13 @@ public:
   }
 
   /** @return the combined report; `simulated` says whether any component was simulated. A cut
-   *  settle (limits.stop) is returned at once and not remembered. */
+   *  settle (limits.stop) is returned at once and not remembered. With a finite
+   *  limits.jitter_bound, a configuration whose components' peak jitters already sum to more
+   *  than the bound is returned `bounded` (its total_peak_jitter a lower bound) as soon as that
+   *  is known; a component stopped at the bound is remembered with that lower bound, which stays
+   *  conclusive since the search's bound only decreases. */
   StabilityReport check(const std::vector<int>& configuration, const SettleLimits& limits, bool* simulated,
-                        SearchResult& result)
+                        SearchResult& result, bool full_settle = false)
   {
     const int n = static_cast<int>(configuration.size());
     *simulated = false;
@@ -209,7 +223,9 @@ public:
     {
       *simulated = true;
       ++result.component_simulations;
-      return validator_.checkStability(configuration, {}, early_, limits);
+      const StabilityReport report = validator_.checkStability(configuration, {}, early_, limits);
+      result.simulated_steps += static_cast<std::size_t>(report.steps);
+      return report;
     }
     std::vector<BoundingBox> boxes(n);
     for (int i = 0; i < n; ++i)
@@ -221,8 +237,11 @@ public:
     for (int i = 0; i < n; ++i)
       total.settled_poses[i] = validator_.scene().objects[i].hypotheses[configuration[i]].pose;
     double worst = -1.0;
-    for (const std::vector<int>& component : InteractionGraph::components(boxes, margin_))
+    const std::vector<std::vector<int>> components = InteractionGraph::components(boxes, margin_);
+    double known = 0.0;  // sum of the peak jitters of the components done so far
+    for (std::size_t k = 0; k < components.size(); ++k)
     {
+      const std::vector<int>& component = components[k];
       std::vector<int> key;
       key.reserve(2 * component.size());
       for (int i : component)
@@ -231,6 +250,25 @@ public:
         key.push_back(configuration[i]);
       }
       auto it = memo_.find(key);
+      if (it != memo_.end() && full_settle && it->second.accepted_early)
+      {
+        // Accepted at rest: its full settle is asked for now.
+        bytes_ -= it->second.bytes;
+        memo_.erase(it);
+        it = memo_.end();
+      }
+      if (it != memo_.end() && it->second.bounded)
+      {
+        if (it->second.lower + known > limits.jitter_bound)
+        {
+          ++result.stability_cache_hits;
+          return bounded(total, known + it->second.lower);
+        }
+        // Stopped at a higher bound than today's is not conclusive: simulate again.
+        bytes_ -= it->second.bytes;
+        memo_.erase(it);
+        it = memo_.end();
+      }
       double drop = 0.0;
       if (it == memo_.end() && early_ && component.size() == 1 && free_fall_.falls(boxes[component[0]], &drop))
       {
@@ -245,18 +283,25 @@ public:
         fallen.position.z() -= drop;
         part.settled.push_back(fallen);
         ++result.free_fall_verdicts;
-        bytes_ += kNodeBytes + key.capacity() * sizeof(int) + 4 * kBlockOverhead + 2 * sizeof(double) + sizeof(Pose);
+        part.bytes = kNodeBytes + key.capacity() * sizeof(int) + 4 * kBlockOverhead + 2 * sizeof(double) + sizeof(Pose);
+        bytes_ += part.bytes;
         it = memo_.emplace(key, std::move(part)).first;
       }
       else if (it == memo_.end())
       {
         *simulated = true;
         ++result.component_simulations;
-        const StabilityReport full = validator_.checkStability(configuration, component, early_, limits);
+        SettleLimits component_limits = limits;
+        component_limits.jitter_bound = limits.jitter_bound - known;
+        const StabilityReport full = validator_.checkStability(configuration, component, early_, component_limits);
+        result.simulated_steps += static_cast<std::size_t>(full.steps);
         if (full.cut)
           return full;
         Part part;
         part.stable = full.stable;
+        part.bounded = full.bounded;
+        part.lower = full.total_peak_jitter;
+        part.accepted_early = full.stable && full.early_stop;
         part.diverged = full.diverged;
         part.early_stop = full.early_stop;
         for (int i : component)
@@ -265,9 +310,12 @@ public:
           part.peak.push_back(full.peak_jitter[i]);
           part.settled.push_back(full.settled_poses[i]);
         }
-        bytes_ += kNodeBytes + key.capacity() * sizeof(int) + 4 * kBlockOverhead +
-                  part.jitter.capacity() * sizeof(double) * 2 + part.settled.capacity() * sizeof(Pose);
+        part.bytes = kNodeBytes + key.capacity() * sizeof(int) + 4 * kBlockOverhead +
+                     part.jitter.capacity() * sizeof(double) * 2 + part.settled.capacity() * sizeof(Pose);
+        bytes_ += part.bytes;
         it = memo_.emplace(key, std::move(part)).first;
+        if (it->second.bounded)
+          return bounded(total, known + it->second.lower);
       }
       else
         ++result.stability_cache_hits;
@@ -279,7 +327,7 @@ public:
         total.peak_jitter[i] = part.peak[m];
         total.settled_poses[i] = part.settled[m];
         total.total_jitter += part.jitter[m];
-        total.total_peak_jitter += part.peak[m];
+        known += part.peak[m];
         if (part.jitter[m] > worst)
         {
           worst = part.jitter[m];
@@ -293,7 +341,15 @@ public:
         total.stable = false;
         break;  // one unstable component makes the configuration unstable
       }
+      // Components left to simulate, and already more jitter than the bound: it cannot be
+      // selected, whatever they do (with none left the verdict is known: valid).
+      if (k + 1 < components.size() && known > limits.jitter_bound)
+        return bounded(total, known);
     }
+    // The ranked jitter: the sum of the peaks in object order, as checkStability sums it for a
+    // whole configuration.
+    for (int i = 0; i < n; ++i)
+      total.total_peak_jitter += total.peak_jitter[i];
     return total;
   }
 
@@ -301,6 +357,10 @@ private:
   struct Part
   {
     bool stable = true;
+    bool bounded = false;         ///< stopped at the jitter bound; `lower` is its sum of peaks then
+    bool accepted_early = false;  ///< stable, accepted at rest before settle_time_sec
+    double lower = 0.0;
+    std::size_t bytes = 0;  ///< counted in bytes_
     bool diverged = false;
     bool early_stop = false;
     std::vector<double> jitter;  ///< per object of the component, in its order
@@ -309,6 +369,15 @@ private:
   };
   /** A std::map node: three pointers, colour, key and value, and the allocator's header. */
   static constexpr std::size_t kNodeBytes = 32 + sizeof(std::vector<int>) + sizeof(Part) + kBlockOverhead;
+
+  /** A configuration stopped at the jitter bound: `lower` bounds its total peak jitter. */
+  static StabilityReport bounded(StabilityReport total, double lower)
+  {
+    total.stable = false;
+    total.bounded = true;
+    total.total_peak_jitter = lower;
+    return total;
+  }
 
   PhysicsValidator& validator_;
   double margin_;
@@ -356,6 +425,14 @@ SearchResult ClusterSearch::run(const Limits& limits)
   const int n = order.objectCount();
   const bool fast = search_.strategy == Strategy::kFast;
   const bool early = fast && search_.early_verdicts;
+  // The jitter bound (docs/performance.md): where the selection is the least total peak jitter,
+  // a settle stops once its peaks sum to more than the incumbent's. Every settle not stopped
+  // then runs in full (no acceptance at rest), so the incumbent's jitter is the full settle's
+  // and nothing needs confirming afterwards.
+  const bool ranks_by_jitter = search_.selection == Selection::kMinJitter ||
+                               (search_.selection == Selection::kBestFit && !search_.configuration_scorer);
+  const bool bound = fast && search_.jitter_bound && ranks_by_jitter;
+  const bool accept_early = early && !bound;
   CollisionCache cache;
   std::unique_ptr<Separation> separation_test;
   if (fast)
@@ -378,7 +455,17 @@ SearchResult ClusterSearch::run(const Limits& limits)
     std::vector<int> ranks;
     double jitter;
     std::size_t trace_index;
+    bool confirmed = false;  ///< `jitter` is the full settle's (else a lower bound of it)
+    bool refuted = false;    ///< its full settle was unstable or stopped at the bound
   };
+  // The jitter bound: the reference every settle is bounded by (see kBoundSlack), and for each
+  // configuration stopped at the bound, its trace entry and the reference it was stopped at.
+  double bound_ref = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<std::size_t, double>> stopped;
+  // The best candidate whose settle ran in full during the search (index in `valid`), and its report.
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  std::size_t settled_best = kNone;
+  StabilityReport settled_best_report;
   std::vector<Candidate> valid;
   StabilityReport incumbent;
   bool have_incumbent = false;
@@ -445,11 +532,12 @@ SearchResult ClusterSearch::run(const Limits& limits)
   {
     StabilityReport full = validator.checkStability(order.indices(c.ranks), {}, false, settle_limits);
     ++result.component_simulations;
+    result.simulated_steps += static_cast<std::size_t>(full.steps);
     if (full.cut)
       return -1;
     TraceEntry& e = result.trace[c.trace_index];
-    e.jitter = full.total_jitter;
-    c.jitter = full.total_jitter;
+    e.jitter = full.total_peak_jitter;
+    c.jitter = full.total_peak_jitter;
     if (!full.stable)
     {
       e.outcome = Outcome::kUnstable;
@@ -457,7 +545,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
                  metres(full.peak_jitter[full.worst_object]) + " (full settle)";
       return 0;
     }
-    e.detail = "valid, jitter " + metres(full.total_jitter);
+    e.detail = "valid, jitter " + metres(full.total_peak_jitter);
     *full_out = std::move(full);
     return 1;
   };
@@ -539,11 +627,13 @@ SearchResult ClusterSearch::run(const Limits& limits)
     }
 
     StabilityReport stability;
+    settle_limits.jitter_bound = bound ? bound_ref + kBoundMargin : std::numeric_limits<double>::infinity();
     if (fast)
       stability = memo.check(configuration, settle_limits, &entry.simulated, result);
     else
     {
       stability = validator.checkStability(configuration, {}, false, settle_limits);
+      result.simulated_steps += static_cast<std::size_t>(stability.steps);
       entry.simulated = true;
       ++result.component_simulations;
     }
@@ -558,7 +648,18 @@ SearchResult ClusterSearch::run(const Limits& limits)
     ++result.configurations_tested;
     if (entry.simulated)
       ++result.configurations_simulated;
-    entry.jitter = stability.total_jitter;
+    entry.jitter = stability.total_peak_jitter;
+    if (stability.bounded)
+    {
+      // It cannot be selected, whatever its verdict: its jitter already exceeds the incumbent's.
+      entry.outcome = Outcome::kBounded;
+      entry.detail = "stopped at the jitter bound: jitter above " + metres(stability.total_peak_jitter);
+      stopped.emplace_back(result.trace.size(), bound_ref);
+      ++result.rejected_bounded;
+      trace_bytes += traceEntryBytes(entry);
+      result.trace.push_back(std::move(entry));
+      continue;
+    }
     if (!stability.stable)
     {
       entry.outcome = Outcome::kUnstable;
@@ -589,11 +690,20 @@ SearchResult ClusterSearch::run(const Limits& limits)
       }
     }
     entry.outcome = Outcome::kValid;
-    entry.detail = "valid, jitter " + metres(stability.total_jitter);
+    entry.detail = "valid, jitter " + metres(stability.total_peak_jitter);
     const double fit = entry.depth_fit;
     trace_bytes += traceEntryBytes(entry);
     result.trace.push_back(std::move(entry));
-    valid.push_back(Candidate{ranks, stability.total_jitter, result.trace.size() - 1});
+    valid.push_back(Candidate{ranks, stability.total_peak_jitter, result.trace.size() - 1, !stability.early_stop});
+    if (bound)
+    {
+      bound_ref = std::min(bound_ref, stability.total_peak_jitter + (stability.early_stop ? kBoundSlack : 0.0));
+      if (valid.back().confirmed && (settled_best == kNone || valid.back().jitter < valid[settled_best].jitter))
+      {
+        settled_best = valid.size() - 1;
+        settled_best_report = stability;
+      }
+    }
     fits.push_back(fit);
     candidate_bytes += ranks.capacity() * sizeof(int) + kBlockOverhead;
     if (!have_incumbent || better(valid.size() - 1, incumbent_index))
@@ -606,7 +716,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
     {
       // The first valid configuration taken from the queue is the most probable valid one; an
       // early acceptance is confirmed by the full settle first, so the choice is the report's.
-      if (!early)
+      if (!accept_early)
         break;
       StabilityReport full;
       const int confirmed = confirm(valid.back(), &full);
@@ -640,7 +750,151 @@ SearchResult ClusterSearch::run(const Limits& limits)
   // candidate selected if none was confirmed.
   const Candidate* best = nullptr;
   StabilityReport best_full;
-  if (early && by_fit && !valid.empty())
+  if (bound)
+  {
+    // The jitter bound made exact (docs/performance.md, "The jitter bound"). A candidate accepted
+    // at rest is known by a lower bound of its full-settle jitter: candidates are settled in full
+    // in increasing order of it while it is below the best full-settle jitter found. Then every
+    // configuration stopped at a reference below that best is settled again, bounded by the
+    // best, and so on until neither is left: each configuration left stopped has a jitter above
+    // the selection's, and the selection is the least full-settle jitter, ties to the earlier.
+    const auto ahead = [&valid](std::size_t a, std::size_t b)
+    {
+      return valid[a].jitter < valid[b].jitter ||
+             (valid[a].jitter == valid[b].jitter && valid[a].trace_index < valid[b].trace_index);
+    };
+    std::size_t best_k = settled_best;
+    best_full = std::move(settled_best_report);
+    bool cut = false;
+    const auto unstableDetail = [&](const StabilityReport& r, const std::string& suffix)
+    {
+      return r.diverged ? std::string("unstable: simulation diverged")
+                        : "unstable: " + validator.scene().objects[r.worst_object].id + " moved " +
+                              metres(r.peak_jitter[r.worst_object]) + suffix;
+    };
+    bool again = true;
+    while (again && !cut)
+    {
+      again = false;
+      for (;;)
+      {
+        std::size_t next = kNone;
+        for (std::size_t k = 0; k < valid.size(); ++k)
+          if (!valid[k].confirmed && !valid[k].refuted && (next == kNone || ahead(k, next)))
+            next = k;
+        if (next == kNone || (best_k != kNone && !ahead(next, best_k)))
+          break;
+        SettleLimits full_limits = settle_limits;
+        full_limits.accept_at_rest = false;
+        full_limits.jitter_bound =
+            best_k != kNone ? valid[best_k].jitter + kBoundMargin : std::numeric_limits<double>::infinity();
+        bool simulated = false;
+        StabilityReport full = memo.check(order.indices(valid[next].ranks), full_limits, &simulated, result, true);
+        if (full.cut)
+        {
+          cut = true;
+          break;
+        }
+        TraceEntry& e = result.trace[valid[next].trace_index];
+        if (full.bounded)
+        {
+          valid[next].refuted = true;  // its full settle has more jitter than the best: not selectable
+          continue;
+        }
+        if (!full.stable)
+        {
+          valid[next].refuted = true;
+          e.outcome = Outcome::kUnstable;
+          e.detail = unstableDetail(full, " (full settle)");
+          continue;
+        }
+        valid[next].confirmed = true;
+        valid[next].jitter = full.total_peak_jitter;
+        e.jitter = full.total_peak_jitter;
+        e.detail = "valid, jitter " + metres(full.total_peak_jitter);
+        if (best_k == kNone || ahead(next, best_k))
+        {
+          best_k = next;
+          best_full = std::move(full);
+        }
+      }
+      const double best_jitter = best_k != kNone ? valid[best_k].jitter : std::numeric_limits<double>::infinity();
+      for (std::size_t m = 0; m < stopped.size() && !cut; ++m)
+      {
+        // Stopped above ref + margin: its full-settle jitter exceeds ref, so ref >= best is safe.
+        if (stopped[m].first == kNone || stopped[m].second >= best_jitter)
+          continue;
+        TraceEntry& e = result.trace[stopped[m].first];
+        SettleLimits limits_again = settle_limits;
+        limits_again.jitter_bound = best_jitter + kBoundMargin;
+        bool simulated = false;
+        const std::vector<int> configuration = order.indices(e.ranks);
+        StabilityReport again_report = memo.check(configuration, limits_again, &simulated, result);
+        if (again_report.cut)
+        {
+          cut = true;
+          break;
+        }
+        e.simulated = e.simulated || simulated;
+        e.jitter = again_report.total_peak_jitter;
+        if (again_report.bounded)
+        {
+          e.detail = "stopped at the jitter bound: jitter above " + metres(again_report.total_peak_jitter);
+          stopped[m].second = best_jitter;
+          continue;
+        }
+        const std::size_t index = stopped[m].first;
+        stopped[m].first = kNone;
+        if (!again_report.stable)
+        {
+          e.outcome = Outcome::kUnstable;
+          e.detail = unstableDetail(again_report, "");
+          continue;
+        }
+        if (scorer)
+        {
+          e.depth_fit = scorer(ids, configuration);
+          if (e.depth_fit < search_.min_depth_fit)
+          {
+            e.outcome = Outcome::kMismatch;
+            std::ostringstream detail;
+            detail << "mismatch: depth fit " << std::fixed << std::setprecision(3) << e.depth_fit
+                   << " below min_depth_fit " << search_.min_depth_fit;
+            e.detail = detail.str();
+            continue;
+          }
+        }
+        e.outcome = Outcome::kValid;
+        e.detail = "valid, jitter " + metres(again_report.total_peak_jitter);
+        valid.push_back(Candidate{e.ranks, again_report.total_peak_jitter, index, !again_report.early_stop});
+        fits.push_back(e.depth_fit);
+        if (valid.back().confirmed && (best_k == kNone || ahead(valid.size() - 1, best_k)))
+        {
+          best_k = valid.size() - 1;
+          best_full = std::move(again_report);
+        }
+        again = true;
+      }
+    }
+    if (cut)
+    {
+      note(result,
+           "the time budget ran out while the jitter bound was made exact: the selection is the least "
+           "full-settle jitter confirmed so far");
+      if (deadline.cancelled())
+        result.cancelled = true;
+      else
+        result.timed_out = true;
+    }
+    if (best_k != kNone)
+      best = &valid[best_k];
+    else if (cut && have_incumbent && !valid[incumbent_index].refuted)
+    {
+      best = &valid[incumbent_index];
+      best_full = incumbent;
+    }
+  }
+  else if (accept_early && by_fit && !valid.empty())
   {
     // Best depth fit, ties by jitter, then the earlier; an early acceptance must survive the
     // full settle, else the next one is taken.
@@ -677,7 +931,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
       }
     }
   }
-  else if (early && search_.selection != Selection::kMaxProbability && !valid.empty())
+  else if (accept_early && search_.selection != Selection::kMaxProbability && !valid.empty())
   {
     std::vector<std::size_t> by_jitter(valid.size());
     for (std::size_t k = 0; k < valid.size(); ++k)
@@ -727,8 +981,12 @@ SearchResult ClusterSearch::run(const Limits& limits)
   }
   // Counts and fallback from the final trace (a confirmation may have turned valid to unstable).
   result.rejected_unstable = 0;
+  result.rejected_bounded = 0;
+  result.rejected_mismatch = 0;
   for (const TraceEntry& e : result.trace)
   {
+    result.rejected_bounded += e.outcome == Outcome::kBounded ? 1 : 0;
+    result.rejected_mismatch += e.outcome == Outcome::kMismatch ? 1 : 0;
     if (e.outcome != Outcome::kUnstable)
       continue;
     ++result.rejected_unstable;
@@ -759,7 +1017,14 @@ SearchResult ClusterSearch::run(const Limits& limits)
     if (chosen.cut)
       note(result, "the fallback's rest poses are where its settle was cut by the time budget");
   }
-  if (!chosen.settled_poses.empty())
+  if (!chosen.settled_poses.empty() && best)
+  {
+    // The jitter the selection ranks (docs/design.md): each object's peak over the settle.
+    result.jitter = chosen.total_peak_jitter;
+    result.object_jitter = chosen.peak_jitter;
+    result.settled_poses = chosen.settled_poses;
+  }
+  else if (!chosen.settled_poses.empty())
   {
     result.jitter = chosen.total_jitter;
     result.object_jitter = chosen.jitter;

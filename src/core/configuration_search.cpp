@@ -247,6 +247,8 @@ SearchResult ConfigurationSearch::run()
     result.component_simulations += part.component_simulations;
     result.stability_cache_hits += part.stability_cache_hits;
     result.free_fall_verdicts += part.free_fall_verdicts;
+    result.rejected_bounded += part.rejected_bounded;
+    result.simulated_steps += part.simulated_steps;
     result.timed_out = result.timed_out || part.timed_out;
     result.node_limit_reached = result.node_limit_reached || part.node_limit_reached;
     // Unexplored mass in the global sense: each cluster's leftover times the other clusters'

@@ -173,8 +173,9 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
       report.cut = true;
       return false;
     }
-    const bool check_rest = early_verdicts && step % window == 0;
+    const bool check_rest = early_verdicts && limits.accept_at_rest && step % window == 0;
     bool at_rest = step >= min_steps;
+    double peak_sum = 0.0;
     for (int i = 0; i < n; ++i)
     {
       if (!active[i])
@@ -182,6 +183,7 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
       const Pose now = world_->objectPose(i);
       const double moved = jitter(i, start[i], now);
       peak[i] = std::max(peak[i], moved);
+      peak_sum += peak[i];
       if (early_verdicts && moved > threshold)
       {
         report.early_stop = true;
@@ -201,6 +203,13 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
       report.early_stop = true;
       return false;
     }
+    // The jitter bound: the sum of peaks never decreases, so this configuration's total peak
+    // jitter at the end of the full settle would exceed the bound too (docs/performance.md).
+    if (peak_sum > limits.jitter_bound)
+    {
+      report.bounded = true;
+      return false;
+    }
     return true;
   };
   report.steps = world_->settle(start, active, steps, &report.settled_poses, &report.diverged, observer);
@@ -208,7 +217,7 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
   measure(start, active, &report);
   for (int i = 0; i < n; ++i)
     report.total_peak_jitter += active[i] ? report.peak_jitter[i] : 0.0;
-  if (report.cut)
+  if (report.cut || report.bounded)
     report.stable = false;
   return report;
 }

@@ -183,7 +183,7 @@ std::string SearchResultCodec::encode(const SearchResult& r)
   }
   for (std::size_t v : {r.configurations_tested, r.configurations_simulated, r.rejected_collision, r.rejected_unstable,
                         r.collision_tests, r.cache_hits, r.component_simulations, r.stability_cache_hits, r.clusters,
-                        r.peak_memory_bytes, r.free_fall_verdicts})
+                        r.peak_memory_bytes, r.free_fall_verdicts, r.rejected_bounded, r.simulated_steps})
     w.raw(static_cast<std::uint64_t>(v));
   w.raw(r.elapsed_sec);
   w.raw(static_cast<char>(r.timed_out));
@@ -217,9 +217,10 @@ bool SearchResultCodec::decode(const std::string& bytes, SearchResult* out)
     e.cluster = cluster;
     r.trace.push_back(std::move(e));
   }
-  for (std::size_t* v : {&r.configurations_tested, &r.configurations_simulated, &r.rejected_collision,
-                         &r.rejected_unstable, &r.collision_tests, &r.cache_hits, &r.component_simulations,
-                         &r.stability_cache_hits, &r.clusters, &r.peak_memory_bytes, &r.free_fall_verdicts})
+  for (std::size_t* v :
+       {&r.configurations_tested, &r.configurations_simulated, &r.rejected_collision, &r.rejected_unstable,
+        &r.collision_tests, &r.cache_hits, &r.component_simulations, &r.stability_cache_hits, &r.clusters,
+        &r.peak_memory_bytes, &r.free_fall_verdicts, &r.rejected_bounded, &r.simulated_steps})
   {
     std::uint64_t count = 0;
     ok = ok && in.raw(&count);

@@ -79,6 +79,7 @@ std::string outcome(const TraceEntry& e)
       break;
     case Outcome::kUnstable:
     case Outcome::kMismatch:
+    case Outcome::kBounded:
       out << "Invalid (" << e.detail << ")";
       break;
   }

@@ -352,6 +352,8 @@ const char* outcomeName(core::Outcome outcome)
       return "unstable";
     case core::Outcome::kMismatch:
       return "mismatch";
+    case core::Outcome::kBounded:
+      return "bounded";
   }
   return "unknown";
 }

@@ -82,7 +82,7 @@ BruteForce bruteForce(const Scene& scene)
     {
       const StabilityReport s = validator.checkStability(c);
       ok = s.stable;
-      j = s.total_jitter;
+      j = s.total_peak_jitter;
     }
     out.valid[c] = ok;
     out.jitter[c] = j;

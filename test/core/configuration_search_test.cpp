@@ -46,6 +46,7 @@ SearchParameters unlimited(Strategy strategy = Strategy::kFast, Selection select
   p.decompose = false;
   p.memoise_stability = false;
   p.early_verdicts = false;
+  p.jitter_bound = false;
   return p;
 }
 
@@ -722,9 +723,9 @@ TEST(ConfigurationSearchTest, SelectedPosesAreTheHypothesesAndTheirFullSettle)
       {
         EXPECT_EQ(r.poses[i].position, validator.scene().objects[i].hypotheses[r.selected[i]].pose.position);
         EXPECT_EQ(r.settled_poses[i].position, full.settled_poses[i].position) << "object " << i;
-        EXPECT_EQ(r.object_jitter[i], full.jitter[i]) << "object " << i;
+        EXPECT_EQ(r.object_jitter[i], full.peak_jitter[i]) << "object " << i;
       }
-      EXPECT_EQ(r.jitter, full.total_jitter);
+      EXPECT_EQ(r.jitter, full.total_peak_jitter);
       const ReferenceOrder order(scene);
       EXPECT_NEAR(r.probability, order.p(r.selected_ranks), 1e-12 * order.p(r.selected_ranks));
     }
@@ -987,9 +988,9 @@ TEST(ConfigurationSearchTest, DefaultSearchReportsTheSelectionFromTheFullSettle)
       for (std::size_t i = 0; i < full.settled_poses.size(); ++i)
       {
         EXPECT_LT((r.settled_poses[i].position - full.settled_poses[i].position).norm(), 1e-9) << "object " << i;
-        EXPECT_NEAR(r.object_jitter[i], full.jitter[i], 1e-9) << "object " << i;
+        EXPECT_NEAR(r.object_jitter[i], full.peak_jitter[i], 1e-9) << "object " << i;
       }
-      EXPECT_NEAR(r.jitter, full.total_jitter, 1e-9);
+      EXPECT_NEAR(r.jitter, full.total_peak_jitter, 1e-9);
     }
   }
 }

@@ -338,7 +338,7 @@ inline Verdict referenceVerdict(PhysicsValidator& validator, const std::vector<i
   }
   const StabilityReport stability = validator.checkStability(configuration);
   verdict.stable = stability.stable;
-  verdict.jitter = stability.total_jitter;
+  verdict.jitter = stability.total_peak_jitter;  // the jitter min_jitter ranks
   return verdict;
 }
 

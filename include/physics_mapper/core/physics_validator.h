@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -24,6 +25,15 @@ struct SettleLimits
 {
   /** Asked after every step; true cuts the settle (StabilityReport::cut). May be empty. */
   std::function<bool()> stop;
+  /** The jitter bound (docs/performance.md, "The jitter bound"): the settle stops as soon as
+   *  the sum over the simulated objects of their peak jitters exceeds this (m), and reports
+   *  StabilityReport::bounded. The sum only grows during a settle, so the full settle's
+   *  total_peak_jitter would exceed it too. Infinite: no bound. */
+  double jitter_bound = std::numeric_limits<double>::infinity();
+  /** With early verdicts: accept at rest before settle_time_sec. Off, only the exact early
+   *  stops remain (an object beyond the threshold, the jitter bound): a settle that is not
+   *  stopped runs the full settle_time_sec and its verdict and jitter are the full settle's. */
+  bool accept_at_rest = true;
 };
 
 /**

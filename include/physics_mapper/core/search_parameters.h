@@ -56,6 +56,14 @@ struct SearchParameters
   bool decompose = true;
   /** `fast` only: remember the stability verdict of each contact component. */
   bool memoise_stability = true;
+  /** `fast` with min_jitter (or best_fit without a scorer) only: the jitter bound
+   *  (docs/performance.md). Once a valid incumbent of total jitter J* is known, a settle whose
+   *  peak jitters sum to more than J* stops: it cannot be selected, and is traced as
+   *  Outcome::kBounded with no verdict. The selection and its jitter are bit-identical to the
+   *  search without the bound; configurations not stopped keep the full settle's verdict. Off
+   *  (the default): every collision-free configuration gets a verdict, as the physics posterior
+   *  and prefer_previous need. */
+  bool jitter_bound = false;
   /** Divide each object's probabilities by their sum before the search (off: as given). */
   bool normalise_probabilities = false;
   /** Bound on the memory the search itself holds (MB = 2^20 bytes): its queue, the set of

@@ -20,7 +20,10 @@ enum class Outcome
   kValid = 1,
   kCollision = 2,
   kUnstable = 3,
-  kMismatch = 4  ///< valid, but its depth fit is below SearchParameters::min_depth_fit
+  kMismatch = 4,  ///< valid, but its depth fit is below SearchParameters::min_depth_fit
+  /** Its settle was stopped at the jitter bound (SearchParameters::jitter_bound): its jitter
+   *  already exceeded the incumbent's, so it cannot be selected; valid or unstable is unknown. */
+  kBounded = 5
 };
 
 /** @brief One configuration taken from the queue, in the order taken (a node of Fig. 4). */
@@ -88,6 +91,10 @@ struct SearchResult
   /** configuration_scorer's score of the selection (of the whole configuration); -1 without. */
   double depth_fit = -1.0;
   std::size_t rejected_mismatch = 0;  ///< valid but below min_depth_fit
+  /** Settles stopped at the jitter bound (Outcome::kBounded). */
+  std::size_t rejected_bounded = 0;
+  /** Integration steps run by the stability tests (all settles, confirmations included). */
+  std::size_t simulated_steps = 0;
 
   // After the search (PostSearch): the physics posterior and the refined poses.
   /** Per object, indexed like its hypotheses as given: p(h | valid) (PhysicsPosterior); empty

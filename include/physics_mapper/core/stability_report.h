@@ -30,8 +30,12 @@ struct StabilityReport
   /** SettleLimits::stop ended the settle (a time budget): there is no verdict, `stable` is
    *  false and nothing else in the report is meaningful. */
   bool cut = false;
-  /** Sum over the simulated objects of their peak jitter. */
+  /** Sum over the simulated objects of their peak jitter: the jitter min_jitter ranks (it only
+   *  grows during a settle, which makes the jitter bound exact). */
   double total_peak_jitter = 0.0;
+  /** SettleLimits::jitter_bound stopped the settle: total_peak_jitter already exceeds the bound
+   *  (a lower bound of the full settle's), `stable` is false and the verdict is unknown. */
+  bool bounded = false;
 };
 
 }  // namespace core
