@@ -86,11 +86,17 @@ void ConfigurationQueue::pack(const std::vector<int>& ranks, std::uint64_t* out)
 
 std::uint64_t ConfigurationQueue::hash(const std::uint64_t* words) const
 {
+  // Each word through MurmurHash3's 64-bit finaliser, whose every output bit depends on every
+  // input bit. Keys are packed from the most significant bit, so a hash whose low bits (the
+  // table's index) depended only on a word's low bits sent every small scene's keys to one slot.
   std::uint64_t h = 0x9e3779b97f4a7c15ULL;
   for (std::size_t k = 0; k < words_; ++k)
   {
-    h ^= words[k] + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    h ^= words[k];
+    h ^= h >> 33;
     h *= 0xff51afd7ed558ccdULL;
+    h ^= h >> 33;
+    h *= 0xc4ceb9fe1a85ec53ULL;
     h ^= h >> 33;
   }
   return h;
@@ -140,6 +146,7 @@ bool ConfigurationQueue::push(const ScaledProbability& probability, const std::v
   std::size_t s = h & mask;
   while (table_[s] != kEmpty)
   {
+    ++probes_;
     if (equal(key(table_[s]), scratch_.data()))
       return false;
     s = (s + 1) & mask;

@@ -100,6 +100,30 @@ TEST(ConfigurationQueueTest, OneHypothesisEachIsOneConfiguration)
   EXPECT_EQ(queue.size(), 1u);
 }
 
+TEST(ConfigurationQueueTest, KeysOfASmallSceneSpreadOverTheTable)
+{
+  // 10 x 10 x 10 configurations (12 bits at the top of one word), each pushed by the search as
+  // the child of up to 3 parents: a hash that sent them all to one slot compared about n^2 / 2
+  // keys (about 500,000 here) instead of about one per push.
+  for (const std::vector<int>& counts : {std::vector<int>{10, 10, 10}, std::vector<int>{5, 5, 5, 5, 5}})
+  {
+    ConfigurationQueue queue(counts);
+    std::size_t pushes = 0;
+    std::vector<int> ranks(counts.size(), 0);
+    for (;;)
+    {
+      for (int twice = 0; twice < 2; ++twice, ++pushes)
+        queue.push(ScaledProbability::of(1.0), ranks);
+      std::size_t i = 0;
+      while (i < ranks.size() && ++ranks[i] == counts[i])
+        ranks[i++] = 0;
+      if (i == ranks.size())
+        break;
+    }
+    EXPECT_LT(queue.probes(), 3 * pushes) << counts.size() << " objects";
+  }
+}
+
 TEST(ConfigurationQueueTest, CompactAndAccounted)
 {
   ConfigurationQueue queue(std::vector<int>(200, 10));

@@ -50,6 +50,12 @@ public:
   {
     return keys_;
   }
+  /** @brief Occupied table slots compared by push() so far (the cost of the set of queued
+   *  configurations: about one per push with a well-spread hash). */
+  std::size_t probes() const
+  {
+    return probes_;
+  }
   /** @brief The first in priority order. */
   ScaledProbability topProbability() const
   {
@@ -95,6 +101,7 @@ private:
   std::vector<std::uint64_t> scratch_;
   std::vector<Entry> heap_;
   std::vector<std::uint32_t> table_;  ///< key id per slot, kEmpty when free
+  std::size_t probes_ = 0;
 };
 
 }  // namespace core
