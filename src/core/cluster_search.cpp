@@ -426,9 +426,8 @@ SearchResult ClusterSearch::run(const Limits& limits)
   const bool fast = search_.strategy == Strategy::kFast;
   const bool early = fast && search_.early_verdicts;
   // The jitter bound (docs/performance.md): where the selection is the least total peak jitter,
-  // a settle stops once its peaks sum to more than the incumbent's. Every settle not stopped
-  // then runs in full (no acceptance at rest), so the incumbent's jitter is the full settle's
-  // and nothing needs confirming afterwards.
+  // a settle stops once its peaks sum to more than a candidate's; the end of the search makes it
+  // exact (candidates accepted at rest are settled in full, stops below the best settled again).
   const bool ranks_by_jitter = search_.selection == Selection::kMinJitter ||
                                (search_.selection == Selection::kBestFit && !search_.configuration_scorer);
   const bool bound = fast && search_.jitter_bound && ranks_by_jitter;
@@ -498,7 +497,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
   {
     return fixed_bytes + queue.bytes() + cache.bytes() + memo.bytes() + trace_bytes +
            result.trace.capacity() * sizeof(TraceEntry) + candidate_bytes + valid.capacity() * sizeof(Candidate) +
-           fits.capacity() * sizeof(double) +
+           fits.capacity() * sizeof(double) + stopped.capacity() * sizeof(stopped[0]) +
            static_cast<std::size_t>(n) * (2 * sizeof(double) + sizeof(Pose));
   };
   // What one more configuration can add: its children, its cache entries and memo parts, its
@@ -513,6 +512,8 @@ SearchResult ClusterSearch::run(const Limits& limits)
       extra += 2 * std::max<std::size_t>(result.trace.capacity(), 1) * sizeof(TraceEntry);
     if (valid.size() == valid.capacity())
       extra += 2 * std::max<std::size_t>(valid.capacity(), 1) * sizeof(Candidate);
+    if (stopped.size() == stopped.capacity())
+      extra += 2 * std::max<std::size_t>(stopped.capacity(), 1) * sizeof(stopped[0]);
     return extra;
   };
   const auto stopFor = [&](const std::string& reason)
@@ -549,6 +550,56 @@ SearchResult ClusterSearch::run(const Limits& limits)
     *full_out = std::move(full);
     return 1;
   };
+
+  if (bound)
+  {
+    // A first reference for the jitter bound, so that the settles before the best configuration
+    // is met stop early too (the bound's exactness does not depend on it: see the end of the
+    // search). The configuration in which each object, from the lowest up, takes the hypothesis
+    // whose box rests closest to what is below it (the ground, or the boxes already placed that
+    // it overlaps in x and y); if it is collision-free, its settle (remembered by the memo for
+    // when the search reaches it) bounds the others from the start.
+    const Scene& sane = validator.scene();
+    std::vector<int> by_height(n);
+    for (int i = 0; i < n; ++i)
+      by_height[i] = i;
+    const auto lowest = [&](int i)
+    { return BoundingBox::of(sane.objects[i].model, sane.objects[i].hypotheses.front().pose).min.z(); };
+    std::stable_sort(by_height.begin(), by_height.end(), [&](int a, int b) { return lowest(a) < lowest(b); });
+    std::vector<int> seed(n, 0);
+    std::vector<BoundingBox> placed;
+    for (int i : by_height)
+    {
+      double best_gap = std::numeric_limits<double>::infinity();
+      BoundingBox best_box;
+      for (std::size_t h = 0; h < sane.objects[i].hypotheses.size(); ++h)
+      {
+        const BoundingBox box = BoundingBox::of(sane.objects[i].model, sane.objects[i].hypotheses[h].pose);
+        double support =
+            sane.static_world.ground_plane ? sane.static_world.ground_height : -std::numeric_limits<double>::infinity();
+        const double middle = 0.5 * (box.min.z() + box.max.z());
+        for (const BoundingBox& below : placed)
+          if (below.max.z() <= middle && below.min.x() < box.max.x() && box.min.x() < below.max.x() &&
+              below.min.y() < box.max.y() && box.min.y() < below.max.y())
+            support = std::max(support, below.max.z());
+        const double gap = std::abs(box.min.z() - support);
+        if (gap < best_gap)
+        {
+          best_gap = gap;
+          best_box = box;
+          seed[i] = static_cast<int>(h);
+        }
+      }
+      placed.push_back(best_box);
+    }
+    if (separation_test->check(seed, physics_.penetration_threshold_m, result).separated)
+    {
+      bool simulated = false;
+      const StabilityReport first = memo.check(seed, settle_limits, &simulated, result);
+      if (!first.cut && first.stable)
+        bound_ref = first.total_peak_jitter + (first.early_stop ? kBoundSlack : 0.0);
+    }
+  }
 
   std::vector<int> ranks;
   while (!queue.empty())
@@ -651,7 +702,8 @@ SearchResult ClusterSearch::run(const Limits& limits)
     entry.jitter = stability.total_peak_jitter;
     if (stability.bounded)
     {
-      // It cannot be selected, whatever its verdict: its jitter already exceeds the incumbent's.
+      // Its jitter already exceeds a candidate's (checked again at the end if that one was a lower
+      // bound): it cannot be selected, whatever its verdict.
       entry.outcome = Outcome::kBounded;
       entry.detail = "stopped at the jitter bound: jitter above " + metres(stability.total_peak_jitter);
       stopped.emplace_back(result.trace.size(), bound_ref);
