@@ -28,6 +28,14 @@ selection: min_jitter
 strategy: fast
 # Divide each object's probabilities by their sum before searching. Default: false.
 normalise_probabilities: false
+# The jitter bound (docs/performance.md): once a valid configuration of total jitter J* is
+# known, a settle whose objects' peak jitters sum to more than J* stops early (outcome BOUNDED
+# in the trace, no verdict: it cannot be selected). The selection and its jitter are
+# bit-identical to the search without it, at a fraction of the integration steps. Bounded
+# configurations are left out of the physics posterior (their mass is neither valid nor
+# rejected: posteriors are exact only with the bound off). Off for a live search under
+# prefer_previous, which needs the verdicts. Default: true.
+jitter_bound: true
 
 # --- Refinement after the search (docs/design.md, "Physics posterior and refined poses") ---
 # Move the selection (or the fallback) off the hypothesis grid: nearest the hypotheses'

@@ -218,13 +218,15 @@ const char* SearchResultSerialiser::outcomeName(Outcome outcome)
       return "unstable";
     case Outcome::kMismatch:
       return "mismatch";
+    case Outcome::kBounded:
+      return "bounded";
   }
   return "unknown";
 }
 
 bool SearchResultSerialiser::parseOutcome(const std::string& name, Outcome* outcome)
 {
-  for (Outcome candidate : {Outcome::kValid, Outcome::kCollision, Outcome::kUnstable, Outcome::kMismatch})
+  for (Outcome candidate : {Outcome::kValid, Outcome::kCollision, Outcome::kUnstable, Outcome::kMismatch, Outcome::kBounded})
   {
     if (name == outcomeName(candidate))
     {

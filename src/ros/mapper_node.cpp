@@ -972,6 +972,10 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     // A request's depth image, if any, is the search's data term (docs/design.md, "Depth fit").
     const ValidateConfiguration::Request* depth_request = options.request;
     core::SearchParameters search_parameters = p.search;
+    // prefer_previous looks for the previous map among the valid configurations of the trace: a
+    // configuration stopped at the jitter bound has no verdict, so the bound is off under it.
+    if (options.live && p.prefer_previous)
+      search_parameters.jitter_bound = false;
     std::unique_ptr<core::DepthFit> fit;
     sensor_msgs::CameraInfo depth_info;  // header: the image's
     std::string depth_problem;

@@ -331,6 +331,11 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
   }
   if (get("normalise_probabilities"))
     p.search.normalise_probabilities = toBool(value, ns + "normalise_probabilities");
+  // The node bounds jitter by default (docs/performance.md, "The jitter bound"): same selection,
+  // far fewer integration steps; MapperNode turns it off for a search under prefer_previous.
+  p.search.jitter_bound = true;
+  if (get("jitter_bound"))
+    p.search.jitter_bound = toBool(value, ns + "jitter_bound");
   // Refinement after the search (core PoseRefiner).
   if (get("refine"))
     p.search.refine.enabled = toBool(value, ns + "refine");

@@ -217,6 +217,7 @@ core::SearchParameters search(const json& object, const std::string& where)
       (!object.at("strategy").is_string() || !core::parseStrategy(object.at("strategy"), &out.strategy)))
     fail(where + ".strategy", "must be fast or paper");
   out.normalise_probabilities = boolOr(object, "normalise_probabilities", out.normalise_probabilities, where);
+  out.jitter_bound = boolOr(object, "jitter_bound", out.jitter_bound, where);
   out.min_depth_fit = numberOr(object, "min_depth_fit", out.min_depth_fit, where);
   refineFromJson(object, where, &out.refine);
   if (object.contains("propose_hypotheses"))

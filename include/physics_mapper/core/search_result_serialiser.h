@@ -36,7 +36,7 @@ class SearchResultSerialiser
    */
   static SearchResult fromValue(const Value& value);
 
-  /** @brief "valid", "collision", "unstable" or "mismatch". */
+  /** @brief "valid", "collision", "unstable", "mismatch" or "bounded". */
   static const char* outcomeName(Outcome outcome);
   /** @return false if `name` is not an outcomeName() */
   static bool parseOutcome(const std::string& name, Outcome* outcome);

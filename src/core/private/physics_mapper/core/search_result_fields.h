@@ -64,6 +64,8 @@ void resultFields(Result& r, Visitor& v)
   v("peak_memory_bytes", r.peak_memory_bytes);
   v("unchecked", r.unchecked);
   v("free_fall_verdicts", r.free_fall_verdicts);
+  v("rejected_bounded", r.rejected_bounded);
+  v("simulated_steps", r.simulated_steps);
   v("depth_fit", r.depth_fit);
   v("rejected_mismatch", r.rejected_mismatch);
   v("posterior_probabilities", r.posterior_probabilities);
