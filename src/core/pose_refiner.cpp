@@ -123,6 +123,16 @@ double PoseRefiner::objective(const std::vector<Pose>& poses, const std::vector<
 bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<double>* jitter,
                                   std::vector<bool>* colliding, const std::function<bool()>& stop) const
 {
+  if (stop && stop())
+  {
+    // Out of time before it starts: no verdict (building the validator of a 1000-object scene
+    // alone took longer than the refinement's limit).
+    if (jitter)
+      jitter->assign(poses.size(), std::numeric_limits<double>::infinity());
+    if (colliding)
+      colliding->assign(poses.size(), true);
+    return false;
+  }
   // The same validator, the same two tests as the search (Sec. III-B), full settle.
   PhysicsValidator validator(sceneAt(scene_, poses), physics_);
   const std::vector<int> configuration(poses.size(), 0);
@@ -269,10 +279,16 @@ std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const st
   std::vector<int> placed;
   for (int i : order)
   {
+    // Only objects within reach can touch it on its way down (a 1000-cube scene asked every
+    // placed object: 500,000 pair tests per descent step, well past the time limit).
+    std::vector<int> near;
+    for (int j : placed)
+      if ((out[i].position - out[j].position).norm() <= radius_[i] + radius_[j] + reachOf(i))
+        near.push_back(j);
     const auto depth = [&](const Pose& p)
     {
       double d = static_depth(i, p);
-      for (int j : placed)
+      for (int j : near)
         d = std::max(d, world_->objectDepth(i, j));
       return d;
     };
@@ -368,16 +384,24 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
   };
   const double dt = physics_.time_step_sec;
   const int window = std::max(1, static_cast<int>(std::lround(kRestWindowSec / dt)));
-  // Settle to rest, with as many steps as the time left allows (at least one window).
+  // Settle to rest, with as many steps as the time left allows (at least one window), never
+  // past the refinement's hard bound (a window of a 1000-cube scene took 0.25 s: the refinement
+  // ran 0.7 s with a 0.125 s limit).
   const auto rest = [&](const std::vector<Pose>& from, std::vector<Pose>* to)
   {
+    if (out_of_time())
+    {
+      *to = from;
+      anchor(to);
+      return false;
+    }
     int steps = static_cast<int>(std::ceil(physics_.rest_time_sec / dt - 1e-9));
     const double left = time_limit_sec - elapsed();
     if (sec_per_step > 0.0)
       steps = std::min(steps, static_cast<int>(std::max(0.0, left) / sec_per_step));
     steps = std::max(steps, window);
     bool diverged = false;
-    world_->settleToRest(from, steps, window, kRestTolerance, radius_, to, &diverged);
+    world_->settleToRest(from, steps, window, kRestTolerance, radius_, to, &diverged, out_of_time);
     anchor(to);
     return !diverged;
   };

@@ -265,8 +265,8 @@ TEST(SearchLimitsTest, ThousandTouchingCubesAnswerWithinTwoSecondsAtAOneSecondBu
   search.time_budget_sec = 1.0;
   double seconds = 0.0;
   const SearchResult r = timedSearch(scene, PhysicsParameters(), search, &seconds);
-  std::printf("[          ] answered in %.2f s, %zu tested; unchecked: %s\n", seconds, r.configurations_tested,
-              r.unchecked.c_str());
+  std::printf("[          ] answered in %.2f s, %zu tested (refinement %.2f s: %s); unchecked: %s\n", seconds,
+              r.configurations_tested, r.refine_elapsed_sec, r.refine_outcome.c_str(), r.unchecked.c_str());
   EXPECT_LE(seconds, 2.0);
   EXPECT_TRUE(r.timed_out);
   EXPECT_FALSE(r.unchecked.empty()) << "the answer says what the budget left unchecked";
