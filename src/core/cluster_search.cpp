@@ -50,6 +50,22 @@ std::string metres(double v)
   return out.str();
 }
 
+/** Scores a collision-free, stable configuration against the depth image (docs/design.md,
+ *  "Depth fit"); below min_depth_fit the entry becomes a MISMATCH. @return whether it did. */
+bool scoreAgainstDepth(const ConfigurationScorer& scorer, double min_depth_fit, const std::vector<std::string>& ids,
+                       const std::vector<int>& configuration, TraceEntry* entry)
+{
+  entry->depth_fit = scorer(ids, configuration);
+  if (entry->depth_fit >= min_depth_fit)
+    return false;
+  entry->outcome = Outcome::kMismatch;
+  std::ostringstream detail;
+  detail << "mismatch: depth fit " << std::fixed << std::setprecision(3) << entry->depth_fit << " below min_depth_fit "
+         << min_depth_fit;
+  entry->detail = detail.str();
+  return true;
+}
+
 std::size_t stringBytes(const std::string& s)
 {
   return s.capacity() > 15 ? s.capacity() + 1 + kBlockOverhead : 0;
@@ -727,14 +743,8 @@ SearchResult ClusterSearch::run(const Limits& limits)
 
     if (scorer)
     {
-      entry.depth_fit = scorer(ids, configuration);
-      if (entry.depth_fit < search_.min_depth_fit)
+      if (scoreAgainstDepth(scorer, search_.min_depth_fit, ids, configuration, &entry))
       {
-        entry.outcome = Outcome::kMismatch;
-        std::ostringstream detail;
-        detail << "mismatch: depth fit " << std::fixed << std::setprecision(3) << entry.depth_fit
-               << " below min_depth_fit " << search_.min_depth_fit;
-        entry.detail = detail.str();
         ++result.rejected_mismatch;
         trace_bytes += traceEntryBytes(entry);
         result.trace.push_back(std::move(entry));
@@ -905,16 +915,8 @@ SearchResult ClusterSearch::run(const Limits& limits)
         }
         if (scorer)
         {
-          e.depth_fit = scorer(ids, configuration);
-          if (e.depth_fit < search_.min_depth_fit)
-          {
-            e.outcome = Outcome::kMismatch;
-            std::ostringstream detail;
-            detail << "mismatch: depth fit " << std::fixed << std::setprecision(3) << e.depth_fit
-                   << " below min_depth_fit " << search_.min_depth_fit;
-            e.detail = detail.str();
+          if (scoreAgainstDepth(scorer, search_.min_depth_fit, ids, configuration, &e))
             continue;
-          }
         }
         e.outcome = Outcome::kValid;
         e.detail = "valid, jitter " + metres(again_report.total_peak_jitter);
