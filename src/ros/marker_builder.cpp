@@ -399,8 +399,10 @@ std::vector<std::vector<MarkerBuilder::HypothesisOutcome>> MarkerBuilder::hypoth
     {
       outcome = HypothesisOutcome::kValid;
     }
-    else if (entry.outcome == core::Outcome::kUnstable)
+    else if (entry.outcome == core::Outcome::kUnstable || entry.outcome == core::Outcome::kBounded)
     {
+      // A configuration stopped at the jitter bound was collision-free with no verdict: at least
+      // as far as an unstable one got.
       outcome = HypothesisOutcome::kUnstable;
     }
     for (std::size_t i = 0; i < entry.ranks.size(); ++i)

@@ -129,6 +129,20 @@ TEST_F(MarkerBuilderTest, HypothesisOutcomesFollowTheTrace)
   EXPECT_EQ(outcomes[1][1], O::kSelected);   // rank 2 of b, valid and selected
 }
 
+TEST_F(MarkerBuilderTest, ABoundedConfigurationCountsAsCollisionFree)
+{
+  // Rank 1 of b (as sent 0) was only in a collision; in a configuration stopped at the jitter bound it was
+  // collision-free (no verdict), drawn like an unstable one, not in the collision colour.
+  core::TraceEntry bounded;
+  bounded.ranks = {0, 1};
+  bounded.outcome = core::Outcome::kBounded;
+  result_.trace.push_back(bounded);
+  const auto outcomes = MarkerBuilder::hypothesisOutcomes(scene_, result_);
+  using O = MarkerBuilder::HypothesisOutcome;
+  EXPECT_EQ(outcomes[1][0], O::kUnstable);
+  EXPECT_EQ(outcomes[0][0], O::kSelected);
+}
+
 TEST_F(MarkerBuilderTest, EveryHypothesisIsDrawnTranslucent)
 {
   const visualization_msgs::MarkerArray array = MarkerBuilder("map").hypothesisMarkers(scene_, result_, stamp_);

@@ -85,8 +85,8 @@ class MarkerBuilder
 
   /**
    * @brief Per object and hypothesis (index as sent): kSelected for the selection, else the best
-   * outcome among the tested configurations containing it (valid > unstable > collision), else
-   * kUntested.
+   * outcome among the tested configurations containing it (valid > unstable > collision; one
+   * stopped at the jitter bound counts as unstable: collision-free, no verdict), else kUntested.
    */
   static std::vector<std::vector<HypothesisOutcome>> hypothesisOutcomes(const core::Scene& scene,
                                                                         const core::SearchResult& result);
