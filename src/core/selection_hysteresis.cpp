@@ -129,8 +129,9 @@ bool SelectionHysteresis::apply(const Scene& scene, const PhysicsParameters& phy
   result->selected_ranks = ranks;
   result->selected = indices;
   result->probability = order.configurationProbability(ranks).value();
-  result->jitter = settle.total_jitter;
-  result->object_jitter = settle.jitter;
+  // The jitter the search ranks and reports for a selection (docs/design.md): the peaks.
+  result->jitter = settle.total_peak_jitter;
+  result->object_jitter = settle.peak_jitter;
   result->settled_poses = settle.settled_poses;
   for (int i = 0; i < n; ++i)
     result->poses[i] = sane.objects[i].hypotheses[indices[i]].pose;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "physics_mapper/core/configuration_search.h"
+#include "physics_mapper/core/physics_validator.h"
 #include "test_scenes.h"
 
 namespace physics_mapper
@@ -69,6 +70,9 @@ TEST(SelectionHysteresisTest, KeepsThePreviousPoseWhenItIsStillValid)
   EXPECT_GT(result.jitter, chosen_jitter);
   EXPECT_NEAR(result.settled_poses[0].position.z(), test::kHalf, 0.002);
   EXPECT_NEAR(result.object_jitter[0], result.jitter, 1e-12);
+  // The kept selection reports the jitter a selection is ranked by: its full settle's peaks.
+  const StabilityReport settle = PhysicsValidator(scene, PhysicsParameters()).checkStability(result.selected);
+  EXPECT_EQ(result.jitter, settle.total_peak_jitter);
 }
 
 TEST(SelectionHysteresisTest, KeepsTheChoiceWhenItIsThePreviousOrNothingIsNearIt)
