@@ -59,12 +59,14 @@ def run(solver, models, settings):
         scene = record["scene"]
         hyps = record["hypotheses"]
         c1 = (np.array([h[0][0] for h in hyps]), np.array([h[1][0] for h in hyps]))
-        root = result["trace"][0]
+        # A search cut by its wall-clock budget before its first test (possible on a loaded
+        # machine) has an empty trace: C_1's verdict is then unknown, counted as neither.
+        root = result["trace"][0] if result["trace"] else {"outcome": "unknown"}
         rows.append({"n": record["n"], "scene": scene.name, "run": record["run"],
                      "c1_total": total_cm(c1[0], c1[1], scene),
                      "physics_total": total_cm(*result_positions(result, "poses"), scene=scene),
                      "settled_total": total_cm(*result_positions(result, "settled_poses"), scene=scene),
-                     "c1_impossible": root["outcome"] != "valid", "c1_collision": root["outcome"] == "collision",
+                     "c1_impossible": root["outcome"] not in ("valid", "unknown"), "c1_collision": root["outcome"] == "collision",
                      "valid": result["valid"], "fallback": result["fallback"],
                      "tested": result["configurations_tested"], "elapsed_sec": result["elapsed_sec"],
                      "timed_out": result["timed_out"], "node_limit": result["node_limit_reached"]})
