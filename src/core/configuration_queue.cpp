@@ -99,13 +99,6 @@ std::uint64_t ConfigurationQueue::hash(const std::uint64_t* words) const
     h *= 0xc4ceb9fe1a85ec53ULL;
     h ^= h >> 33;
   }
-  // Final avalanche (MurmurHash3's fmix64): keys are packed from the high bits, and without it
-  // the table index (the low bits) ignored the top ranks, so keys differing only there shared
-  // a slot and linear probing walked long runs (docs/performance.md, YCB pile).
-  h *= 0xc4ceb9fe1a85ec53ULL;
-  h ^= h >> 29;
-  h *= 0xff51afd7ed558ccdULL;
-  h ^= h >> 32;
   return h;
 }
 
