@@ -34,7 +34,8 @@ normalise_probabilities: false
 # bit-identical to the search without it, at a fraction of the integration steps. Bounded
 # configurations are left out of the physics posterior (their mass is neither valid nor
 # rejected: posteriors are exact only with the bound off). Off for a live search under
-# prefer_previous, which needs the verdicts. Default: true.
+# prefer_previous, which needs the verdicts. Also settable at run time (dynamic_reconfigure,
+# cfg/PhysicsMapper.cfg). Default: true.
 jitter_bound: true
 
 # --- Refinement after the search (docs/design.md, "Physics posterior and refined poses") ---

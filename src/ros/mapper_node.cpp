@@ -50,6 +50,7 @@ void toConfig(const NodeParameters& p, PhysicsMapperConfig* config)
   config->selection = core::toString(p.search.selection);
   config->min_depth_fit = p.search.min_depth_fit;
   config->strategy = core::toString(p.search.strategy);
+  config->jitter_bound = p.search.jitter_bound;
 }
 
 /** @brief One numeric field of PhysicsMapperConfig, for naming what a client changed. */
@@ -91,6 +92,10 @@ std::vector<std::string> changedFields(const PhysicsMapperConfig& before, const 
   if (before.strategy != after.strategy)
   {
     changed.push_back("strategy = '" + after.strategy + "'");
+  }
+  if (before.jitter_bound != after.jitter_bound)
+  {
+    changed.push_back(std::string("jitter_bound = ") + (after.jitter_bound ? "true" : "false"));
   }
   return changed;
 }
@@ -148,6 +153,7 @@ std::string fromConfig(const PhysicsMapperConfig& config, NodeParameters* p)
   {
     return "strategy '" + config.strategy + "' must be fast or paper";
   }
+  p->search.jitter_bound = config.jitter_bound;
   return p->validate("");
 }
 }  // namespace

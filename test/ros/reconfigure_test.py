@@ -4,7 +4,7 @@
 A value the node refuses comes back in the reply as the value in force, and the warning on
 /rosout names the parameter that was set with its value; a value the node accepts at start-up
 (time_budget_sec 1000) is not clamped; a value beyond the range is clamped by dynamic_reconfigure
-and the node says so.
+and the node says so. jitter_bound can be switched off and on, and the next search obeys it.
 """
 import threading
 import time
@@ -14,6 +14,11 @@ import dynamic_reconfigure.client
 import rospy
 import rostest
 from rosgraph_msgs.msg import Log
+
+from physics_mapper.msg import SearchNode
+from physics_mapper.srv import ValidateConfiguration, ValidateConfigurationRequest
+
+import scenes
 
 NODE = '/physics_mapper'
 
@@ -66,6 +71,35 @@ class ReconfigureTest(unittest.TestCase):
         warning = self.wait_log(Log.WARN, 'time_budget_sec = 3600', 'clamps a value beyond it')
         self.assertIsNotNone(warning, 'no warning about the clamp: %s' % [m.msg for m in self.logs])
         self.client.update_configuration({'time_budget_sec': 1.0})
+
+    def outcomes(self):
+        """Trace outcomes (configuration code -> outcome) of a two-cube stack whose second
+        hypotheses hover 5 and 10 mm above their supports: valid, but jittering more than C_11,
+        which rests exactly and is tested first (so the bound stops their settles)."""
+        stack = scenes.scene([
+            scenes.obj('bottom', 'cube_20cm', [((0.0, 0.0, 0.1), 0.6), ((0.0, 0.0, 0.105), 0.4)]),
+            scenes.obj('top', 'cube_20cm', [((0.0, 0.0, 0.3), 0.6), ((0.0, 0.0, 0.31), 0.4)]),
+        ])
+        rospy.wait_for_service(NODE + '/validate_configuration', 30.0)
+        proxy = rospy.ServiceProxy(NODE + '/validate_configuration', ValidateConfiguration)
+        result = proxy(ValidateConfigurationRequest(scene=stack, return_trace=True)).result
+        self.assertTrue(result.valid, result.message)
+        self.assertEqual(list(result.selected), [0, 0])
+        return {tuple(n.ranks): n.outcome for n in result.trace}
+
+    def test_d_jitter_bound_is_switched_live(self):
+        self.assertTrue(self.client.get_configuration(timeout=10.0)['jitter_bound'])
+        bounded = self.outcomes()
+        self.assertEqual(bounded[(0, 1)], SearchNode.BOUNDED, bounded)
+        reply = self.client.update_configuration({'jitter_bound': False})
+        self.assertFalse(reply['jitter_bound'])
+        self.assertIsNotNone(self.wait_log(Log.INFO, 'reconfigured', 'jitter_bound = false'))
+        full = self.outcomes()
+        self.assertNotIn(SearchNode.BOUNDED, full.values(), full)
+        self.assertEqual(full[(0, 1)], SearchNode.VALID, full)
+        self.assertEqual(full[(1, 1)], SearchNode.VALID, full)
+        self.assertTrue(self.client.update_configuration({'jitter_bound': True})['jitter_bound'])
+        self.assertEqual(self.outcomes()[(0, 1)], SearchNode.BOUNDED)
 
 
 if __name__ == '__main__':
