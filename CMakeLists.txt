@@ -339,6 +339,10 @@ if(CATKIN_ENABLE_TESTING)
   # The demo's simulated depth camera and the selection flip count, against analytic answers.
   catkin_run_tests_target(python_unittest demo_depth_camera rosunit-demo_depth_camera.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/depth_camera_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_depth_camera.xml")
+  # The ycb scene's perception and search settings give a valid map in most cycles (solver, ~30 s).
+  catkin_run_tests_target(python_unittest demo_ycb_scene rosunit-demo_ycb_scene.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/demo/ycb_scene_test.py --solver $<TARGET_FILE:${PROJECT_NAME}_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_ycb_scene.xml"
+    DEPENDENCIES ${PROJECT_NAME}_solve)
   add_rostest(test/demo/simulated_perception.test)
   foreach(scene stack pyramid peg_in_hole sphere_groove table ycb)
     add_rostest(test/demo/demo_scene.test ARGS scene:=${scene} DEPENDENCIES ${PROJECT_NAME}_node)

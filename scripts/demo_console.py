@@ -63,6 +63,8 @@ class DemoConsole(object):
         self.status_counts = {}
         self.totals = []  # (chosen, C_111, settled, refined total) of searches with errors
         self.elapsed = []
+        self.refined_valid = 0  # searches whose refined poses pass both tests
+        self.refined_fallbacks = 0  # of them, NO_VALID_CONFIGURATION ones (the map shows them)
         self.max_searches = int(rospy.get_param("~max_searches", 0))
         self.duration = float(rospy.get_param("~duration_sec", 0.0))
         if self.duration < 0 or self.max_searches < 0:
@@ -119,6 +121,9 @@ class DemoConsole(object):
         status = STATUS_NAMES.get(r.status, "status %d" % r.status)
         self.status_counts[status] = self.status_counts.get(status, 0) + 1
         self.elapsed.append(r.elapsed_sec)
+        if r.refined_valid:
+            self.refined_valid += 1
+            self.refined_fallbacks += r.status == ConfigurationResult.NO_VALID_CONFIGURATION
         head = "[search %d] %s%s: %d configurations tested (%d simulated), %.3f s%s" % (
             self.searches, status, " (valid)" if r.valid else "", r.configurations_tested, r.configurations_simulated,
             r.elapsed_sec, ", timed out" if r.timed_out else "")
@@ -191,6 +196,10 @@ class DemoConsole(object):
                                                                   (": " + counts) if counts else "")]
             if self.elapsed:
                 lines.append("  search time: mean %.3f s, max %.3f s" % (np.mean(self.elapsed), np.max(self.elapsed)))
+                fallbacks = self.status_counts.get("NO_VALID_CONFIGURATION", 0)
+                lines.append("  refined poses valid in %d of %d searches (%d of the %d NO_VALID_CONFIGURATION, whose "
+                             "map then shows them)" % (self.refined_valid, self.searches, self.refined_fallbacks,
+                                                       fallbacks))
             if self.totals:
                 t = np.array(self.totals)
                 def nanmean(column):

@@ -19,6 +19,9 @@ import yaml
 HERE = os.path.dirname(os.path.abspath(__file__))
 PACKAGE = os.path.dirname(HERE)
 TABLE_TOP = 0.40  # m, upper face of the table top
+# Perception noise of the scene (m per axis): a pose estimator refined on an RGB-D cloud of a
+# pile at arm's length, a few mm (docs/demo.md, "The ycb scene", measures 1 cm against 3 mm).
+PILE_POSITION_SIGMA_M = 0.003
 # Display colours, roughly the objects' own.
 COLORS = {
     "003_cracker_box": [0.85, 0.2, 0.15], "004_sugar_box": [0.95, 0.85, 0.4], "005_tomato_soup_can": [0.8, 0.1, 0.1],
@@ -102,10 +105,12 @@ def main():
     scene = {
         "object_models": models,
         "object_topics": [t["topic"] for t in truth],
+        "sync": "stamp",
+        "max_rate_hz": 1.0,
         "static_world": [{"id": "table", "pose": {"position": [0.0, 0.0, 0.0]}, "primitives": TABLE}],
         "ground_truth": {
             "description": "Eight YCB objects dropped into a pile on a table and settled in ODE",
-            "perception": {"position_sigma_m": [0.01, 0.01, 0.01]},
+            "perception": {"position_sigma_m": [PILE_POSITION_SIGMA_M] * 3},
             "objects": truth,
         },
     }
@@ -121,7 +126,13 @@ def main():
               "# Written by scripts/make_ycb_scene.py (seed %d); the models are meshes of convex parts\n"
               "# ({type: mesh}, see config/default.yaml). Read like config/scenes/table.yaml: every\n"
               "# top-level key but ground_truth is a node parameter; ground_truth feeds the simulated\n"
-              "# perception. Settled pile valid when written: %s.\n" % (args.seed, check.get("valid")))
+              "# perception. Settled pile valid when written: %s.\n"
+              "# sync: stamp: one search per perception cycle with all eight objects of that cycle;\n"
+              "# max_rate_hz 1: at most one per second, so that the 2 Hz perception does not stop each\n"
+              "# search after 0.5 s of its 1 s budget (and before its refinement).\n"
+              "# ground_truth.perception: %g m per axis, a pose estimator refined on the pile's RGB-D\n"
+              "# cloud; with 1 cm almost no combination of the touching objects is valid (docs/demo.md,\n"
+              "# \"The ycb scene\").\n" % (args.seed, check.get("valid"), PILE_POSITION_SIGMA_M))
     with open(args.output, "w") as f:
         f.write(header)
         yaml.safe_dump(scene, f, default_flow_style=None, sort_keys=False, width=110)

@@ -4,6 +4,12 @@
 # ({type: mesh}, see config/default.yaml). Read like config/scenes/table.yaml: every
 # top-level key but ground_truth is a node parameter; ground_truth feeds the simulated
 # perception. Settled pile valid when written: True.
+# sync: stamp: one search per perception cycle with all eight objects of that cycle;
+# max_rate_hz 1: at most one per second, so that the 2 Hz perception does not stop each
+# search after 0.5 s of its 1 s budget (and before its refinement).
+# ground_truth.perception: 0.003 m per axis, a pose estimator refined on the pile's RGB-D
+# cloud; with 1 cm almost no combination of the touching objects is valid (docs/demo.md,
+# "The ycb scene").
 object_models:
   ycb_cracker_box:
     mass: 0.411
@@ -55,6 +61,8 @@ object_models:
     - {type: mesh, resource: 'package://physics_mapper/data/ycb/005_tomato_soup_can.obj'}
 object_topics: [/perception/cracker_box, /perception/bowl, /perception/mustard_bottle, /perception/mug, /perception/sugar_box,
   /perception/banana, /perception/potted_meat_can, /perception/tomato_soup_can]
+sync: stamp
+max_rate_hz: 1.0
 static_world:
 - id: table
   pose:
@@ -78,7 +86,7 @@ static_world:
 ground_truth:
   description: Eight YCB objects dropped into a pile on a table and settled in ODE
   perception:
-    position_sigma_m: [0.01, 0.01, 0.01]
+    position_sigma_m: [0.003, 0.003, 0.003]
   objects:
   - id: cracker_box
     model: ycb_cracker_box

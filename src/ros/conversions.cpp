@@ -341,6 +341,10 @@ core::SearchResult shownResult(const core::SearchResult& result, bool show_refin
   const bool refined = show_refined && result.refined_valid && result.refined_poses.size() == result.poses.size();
   shown.poses = refined ? result.refined_poses : result.poses;
   shown.settled_poses = refined ? result.refined_poses : result.settled_poses;
+  // The poses shown are the refined ones, which pass both tests (a valid map for the markers,
+  // also when the selection is a fallback).
+  shown.fallback = result.fallback;
+  shown.refined_valid = refined;
   return shown;
 }
 

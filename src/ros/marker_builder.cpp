@@ -220,13 +220,16 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
     addConvexHulls(object.primitives, object.pose, "static/" + object.id + "/convex_hulls", stamp, &array);
   }
   const std::size_t count = std::min(scene.objects.size(), result.poses.size());
+  // A fallback whose refined poses pass both tests is a valid map (shownResult shows them).
+  const bool refined_fallback = !result.valid && result.refined_valid;
+  const bool valid_map = result.valid || refined_fallback;
   for (std::size_t i = 0; i < count; ++i)
   {
     const core::SceneObject& object = scene.objects[i];
     const std::string& id = i < object_ids.size() ? object_ids[i] : object.id;
     const core::Pose& pose = result.poses[i];
     // A fallback (no valid configuration) is drawn in one warning colour, not the model's.
-    const std_msgs::ColorRGBA color = result.valid ? modelColor(object.model, 1.0F) : rgba(0.45F, 0.1F, 0.9F, 0.8F);
+    const std_msgs::ColorRGBA color = valid_map ? modelColor(object.model, 1.0F) : rgba(0.45F, 0.1F, 0.9F, 0.8F);
     addShapes(object.model.primitives, pose, id, 0, color, stamp, &array);
     addConvexHulls(object.model.primitives, pose, id + "/convex_hulls", stamp, &array);
 
@@ -263,7 +266,11 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
     {
       text << std::fixed << std::setprecision(3) << " (settles " << distance << " m away)";
     }
-    if (!result.valid)
+    if (refined_fallback)
+    {
+      text << " refined";
+    }
+    else if (!result.valid)
     {
       text << " FALLBACK";
     }
@@ -285,8 +292,10 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
     }
     status.pose.position.z = top + kLabelClearance + 3.0 * kLabelTextHeight;
     status.scale.z = 1.5 * kLabelTextHeight;
-    status.color = rgba(0.45F, 0.1F, 0.9F, 1.0F);
-    status.text = "NO VALID CONFIGURATION: fallback shown (most probable collision-free one tested)";
+    status.color = refined_fallback ? rgba(1.0F, 1.0F, 1.0F, 1.0F) : rgba(0.45F, 0.1F, 0.9F, 1.0F);
+    status.text = refined_fallback
+                      ? "NO VALID HYPOTHESIS COMBINATION: refined poses shown (they pass both tests)"
+                      : "NO VALID CONFIGURATION: fallback shown (most probable collision-free one tested)";
     array.markers.push_back(status);
   }
   return array;

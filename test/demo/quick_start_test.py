@@ -63,6 +63,13 @@ class QuickStartTest(unittest.TestCase):
         self.assertIsNotNone(match, self.output[-3000:])
         self.assertGreaterEqual(int(match.group(1)), 3)
         self.assertIn("mean total configuration error over", self.output)
+        refined = re.search(r"^  refined poses valid in (\d+) of (\d+) searches \((\d+) of the (\d+) "
+                            r"NO_VALID_CONFIGURATION", self.output, re.M)
+        self.assertIsNotNone(refined, self.output[-3000:])
+        valid, searches, fallbacks_refined, fallbacks = (int(g) for g in refined.groups())
+        self.assertEqual(searches, int(match.group(1)))
+        self.assertLessEqual(valid, searches)
+        self.assertLessEqual(fallbacks_refined, min(valid, fallbacks))
 
 
 if __name__ == "__main__":

@@ -1,9 +1,11 @@
 // A fallback map (no valid configuration) is drawn apart from a valid one: a warning colour
-// instead of the model's, "FALLBACK" in each label and a status text (no roscore needed).
+// instead of the model's, "FALLBACK" in each label and a status text (no roscore needed); a
+// fallback whose refined poses pass both tests, shown by shownResult, is drawn as a valid map.
 #include <gtest/gtest.h>
 
 #include <string>
 
+#include "physics_mapper/ros/conversions.h"
 #include "physics_mapper/ros/marker_builder.h"
 
 namespace physics_mapper
@@ -16,6 +18,7 @@ struct Maps
 {
   visualization_msgs::MarkerArray valid;
   visualization_msgs::MarkerArray fallback;
+  visualization_msgs::MarkerArray refined_fallback;  ///< a fallback whose refined poses are valid
 };
 
 Maps build()
@@ -39,6 +42,10 @@ Maps build()
   result.valid = false;
   result.fallback = true;
   maps.fallback = builder.mapMarkers(scene, result, {"cube"}, ros::Time(1.0));
+  // What shownResult hands over for it: the refined poses, flagged valid.
+  result.refined_poses = {core::Pose::fromXyzRpy(1.0, 2.0, 0.1, 0, 0, 0)};
+  result.refined_valid = true;
+  maps.refined_fallback = builder.mapMarkers(scene, shownResult(result, true), {"cube"}, ros::Time(1.0));
   return maps;
 }
 
@@ -74,6 +81,30 @@ TEST(MarkerFallbackTest, AFallbackIsDrawnApartAndSaidInTheLabelAndAStatusText)
   EXPECT_NEAR(status->pose.position.y, 2.0, 1e-9);
   EXPECT_GT(status->pose.position.z, 0.2 + 0.1);
   EXPECT_DOUBLE_EQ(status->pose.orientation.w, 1.0);
+}
+
+TEST(MarkerFallbackTest, AFallbackWithValidRefinedPosesIsDrawnAsAValidMap)
+{
+  const Maps maps = build();
+  const Marker* cube = find(maps.refined_fallback, "cube");
+  ASSERT_NE(cube, nullptr);
+  EXPECT_FLOAT_EQ(cube->color.b, 0.3F);  // the model's colour
+  const std::string label = find(maps.refined_fallback, "cube/label")->text;
+  EXPECT_EQ(label.find("FALLBACK"), std::string::npos) << label;
+  EXPECT_NE(label.find("refined"), std::string::npos) << label;
+  const Marker* status = find(maps.refined_fallback, "status");
+  ASSERT_NE(status, nullptr);
+  EXPECT_NE(status->text.find("refined poses shown"), std::string::npos) << status->text;
+  // Without show_refined_poses the same result is the fallback as before.
+  core::SearchResult result;
+  result.valid = false;
+  result.fallback = true;
+  result.refined_valid = true;
+  result.selected = {0};
+  result.poses = {core::Pose::fromXyzRpy(1.0, 2.0, 0.1, 0, 0, 0)};
+  result.refined_poses = result.poses;
+  EXPECT_FALSE(shownResult(result, false).refined_valid);
+  EXPECT_TRUE(shownResult(result, true).refined_valid);
 }
 
 }  // namespace

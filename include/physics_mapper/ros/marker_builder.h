@@ -75,6 +75,10 @@ class MarkerBuilder
    * @brief The selected configuration: each object's primitives in its model colour at the
    * selected pose, a text label with its id (and "settled" offset when it moved), and a
    * translucent ghost at the settled pose where it differs; plus the static objects in grey.
+   * A fallback (`!result.valid`) is drawn in a warning colour with "FALLBACK" labels and a
+   * status text, unless `result.refined_valid`: then `result.poses` are taken to be the refined
+   * poses, which pass both tests (shownResult puts them there), and are drawn as a valid map,
+   * in model colours, labelled "refined", with a status text saying so.
    */
   visualization_msgs::MarkerArray mapMarkers(const core::Scene& scene, const core::SearchResult& result,
                                              const std::vector<std::string>& object_ids, const ros::Time& stamp) const;
