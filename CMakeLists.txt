@@ -339,6 +339,9 @@ if(CATKIN_ENABLE_TESTING)
   # The demo's simulated depth camera and the selection flip count, against analytic answers.
   catkin_run_tests_target(python_unittest demo_depth_camera rosunit-demo_depth_camera.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/depth_camera_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_depth_camera.xml")
+  # The optional tools' own virtual environment (physics_mapper_demo.private_venv), no network.
+  catkin_run_tests_target(python_unittest demo_private_venv rosunit-demo_private_venv.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/demo/private_venv_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_private_venv.xml")
   # The ycb scene's perception and search settings give a valid map in most cycles (solver, ~30 s).
   catkin_run_tests_target(python_unittest demo_ycb_scene rosunit-demo_ycb_scene.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/demo/ycb_scene_test.py --solver $<TARGET_FILE:${PROJECT_NAME}_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_ycb_scene.xml"

@@ -16,30 +16,15 @@ Usage: convex_decompose.py INPUT OUTPUT.obj [--threshold 0.05] [--max-parts 32]
 
 import argparse
 import os
-import subprocess
 import sys
-import venv
 
-DEFAULT_VENV = os.path.join(os.path.expanduser("~"), ".cache", "physics_mapper", "convex_decompose_venv")
+# physics_mapper_demo from a sourced workspace, else from this source tree's src/.
+sys.path.append(os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "src"))
+from physics_mapper_demo.private_venv import default_venv, ensure_environment  # noqa: E402
+
+DEFAULT_VENV = default_venv("convex_decompose")
+MODULES = ["coacd", "trimesh"]
 PACKAGES = ["coacd", "trimesh"]
-
-
-def ensure_environment(venv_dir):
-    """Re-executes this script inside a virtual environment that has CoACD and trimesh."""
-    try:
-        import coacd  # noqa: F401
-        import trimesh  # noqa: F401
-        return
-    except ImportError:
-        pass
-    python = os.path.join(venv_dir, "bin", "python")
-    if os.path.realpath(sys.prefix) == os.path.realpath(venv_dir):
-        sys.exit("convex_decompose: %s lacks %s; remove it and run again" % (venv_dir, " ".join(PACKAGES)))
-    if not os.path.exists(python):
-        print("convex_decompose: creating %s with %s (once)" % (venv_dir, " ".join(PACKAGES)), file=sys.stderr)
-        venv.create(venv_dir, with_pip=True)
-        subprocess.check_call([python, "-m", "pip", "install", "--quiet"] + PACKAGES)
-    os.execv(python, [python, os.path.abspath(__file__)] + sys.argv[1:])
 
 
 def decompose(args):
@@ -80,7 +65,7 @@ def main():
                         help="at most this many hull vertices per part (physics_mapper accepts 1024; default 64)")
     parser.add_argument("--venv", default=DEFAULT_VENV, help="virtual environment for CoACD (default %(default)s)")
     args = parser.parse_args()
-    ensure_environment(args.venv)
+    ensure_environment("convex_decompose", args.venv, MODULES, PACKAGES, __file__, sys.argv[1:])
     decompose(args)
 
 

@@ -23,25 +23,12 @@ import itertools
 import json
 import math
 import os
-import subprocess
 import sys
 import time
 
-
-def ensure_mujoco(venv):
-    try:
-        import mujoco  # noqa: F401
-        import numpy  # noqa: F401
-        return
-    except ImportError:
-        pass
-    python = os.path.join(venv, "bin", "python")
-    if os.path.realpath(sys.executable) == os.path.realpath(python):
-        sys.exit("mujoco is not importable even in %s" % venv)
-    if not os.path.exists(python):
-        subprocess.check_call([sys.executable, "-m", "venv", venv])
-        subprocess.check_call([python, "-m", "pip", "install", "-q", "mujoco", "numpy"])
-    os.execv(python, [python] + sys.argv)
+# physics_mapper_demo from a sourced workspace, else from this source tree's src/.
+sys.path.append(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from physics_mapper_demo.private_venv import ensure_environment  # noqa: E402
 
 
 def model_xml(scene):
@@ -107,7 +94,7 @@ def main():
     parser.add_argument("--venv", default=os.path.expanduser("~/.cache/physics_mapper_peer_venv"))
     parser.add_argument("--repeats", type=int, default=1)
     args = parser.parse_args()
-    ensure_mujoco(args.venv)
+    ensure_environment("mujoco_peer", args.venv, ["mujoco", "numpy"], ["mujoco", "numpy"], __file__, sys.argv[1:])
     import mujoco
     import numpy
     with open(args.peer_json) as f:
