@@ -10,21 +10,17 @@ expects searches. Run alone: /usr/bin/python3 test/demo/demo_after_replay_test.p
 
 import os
 import re
-import socket
 import subprocess
 import sys
 import time
 import unittest
 
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+from launch_run import free_port, run_until_exit  # noqa: E402
+
 DURATION_SEC = 6
 #: Generous bound for roslaunch to start, run DURATION_SEC and shut down; hitting it is a failure.
 END_WITHIN_SEC = 90
-
-
-def free_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 class DemoAfterReplayTest(unittest.TestCase):
@@ -42,13 +38,7 @@ class DemoAfterReplayTest(unittest.TestCase):
                     raise RuntimeError("rosmaster on port %d did not start" % port)
                 time.sleep(0.2)
             command = ["roslaunch", "physics_mapper", "demo.launch", "scene:=pyramid", "duration:=%d" % DURATION_SEC]
-            try:
-                done = subprocess.run(command, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                      stderr=subprocess.STDOUT, universal_newlines=True, timeout=END_WITHIN_SEC)
-                cls.returncode, cls.output, cls.ended = done.returncode, done.stdout, True
-            except subprocess.TimeoutExpired as e:
-                out = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
-                cls.returncode, cls.output, cls.ended = None, out, False
+            cls.returncode, cls.output, cls.ended = run_until_exit(command, env, END_WITHIN_SEC)
             cls.use_sim_time = subprocess.run(["rosparam", "get", "/use_sim_time"], env=env, stdout=subprocess.PIPE,
                                               universal_newlines=True).stdout.strip()
         finally:

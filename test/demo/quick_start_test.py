@@ -8,20 +8,15 @@ beforehand. Run alone: /usr/bin/python3 test/demo/quick_start_test.py --text
 
 import os
 import re
-import socket
-import subprocess
 import sys
 import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
+from launch_run import free_port, run_until_exit  # noqa: E402
 
 DURATION_SEC = 8
 #: Generous bound for roslaunch to start, run DURATION_SEC and shut down; hitting it is a failure.
 END_WITHIN_SEC = 120
-
-
-def free_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 class QuickStartTest(unittest.TestCase):
@@ -31,13 +26,7 @@ class QuickStartTest(unittest.TestCase):
         env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port)
         command = ["roslaunch", "-p", str(port), "physics_mapper", "demo.launch", "scene:=pyramid",
                    "duration:=%d" % DURATION_SEC]
-        try:
-            done = subprocess.run(command, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                  stderr=subprocess.STDOUT, universal_newlines=True, timeout=END_WITHIN_SEC)
-            cls.returncode, cls.output, cls.ended = done.returncode, done.stdout, True
-        except subprocess.TimeoutExpired as e:
-            out = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
-            cls.returncode, cls.output, cls.ended = None, out, False
+        cls.returncode, cls.output, cls.ended = run_until_exit(command, env, END_WITHIN_SEC)
 
     def test_ends_by_itself_cleanly(self):
         self.assertTrue(self.ended, "the demo did not end within %d s:\n%s" % (END_WITHIN_SEC, self.output[-3000:]))
