@@ -380,11 +380,15 @@ Agreement reportScenes(int seeds)
 /** Time the refinement adds after the `fast` search (median over repeats), per case. */
 void refinementRows(const std::vector<Case>& cases, int repeats)
 {
-  std::cout << "\nRefinement after the fast search (median ms over " << repeats << " runs):\n"
+  // Wall time from the result (refine_elapsed_sec, the rest of elapsed_sec); CPU time of this
+  // process: the search with refinement on minus the same (deterministic) search with it off.
+  std::cout << "\nRefinement after the fast search (median over " << repeats << " runs; cpu: refine on minus off):\n"
             << std::left << std::setw(22) << "scene" << std::right << std::setw(11) << "search ms" << std::setw(11)
-            << "refine ms" << std::setw(8) << "ratio" << std::setw(7) << "iters" << std::setw(9) << "refined"
+            << "refine ms" << std::setw(8) << "ratio" << std::setw(12) << "search cpu" << std::setw(12)
+            << "refine cpu" << std::setw(7) << "iters" << std::setw(9) << "refined"
             << "  outcome\n";
   bool report_ok = true;
+  bool report_cpu_ok = true;
   double worst_ratio = 0.0;
   std::string worst;
   for (const Case& c : cases)
@@ -393,27 +397,40 @@ void refinementRows(const std::vector<Case>& cases, int repeats)
     search.probability_threshold = c.threshold;
     search.time_budget_sec = 60.0;
     search.max_configurations = 0;
+    SearchParameters off = search;
+    off.refine.enabled = false;
     std::vector<double> search_ms;
     std::vector<double> refine_ms;
+    std::vector<double> search_cpu;
+    std::vector<double> refine_cpu;
     SearchResult r;
     for (int k = 0; k < repeats; ++k)
     {
+      const double cpu0 = cpuMs();
+      core::ConfigurationSearch(c.scene, core::PhysicsParameters(), off).run();
+      const double cpu1 = cpuMs();
       r = core::ConfigurationSearch(c.scene, core::PhysicsParameters(), search).run();
+      const double cpu2 = cpuMs();
       refine_ms.push_back(1000.0 * r.refine_elapsed_sec);
       search_ms.push_back(1000.0 * (r.elapsed_sec - r.refine_elapsed_sec));
+      search_cpu.push_back(cpu1 - cpu0);
+      refine_cpu.push_back(std::max(0.0, (cpu2 - cpu1) - (cpu1 - cpu0)));
     }
-    std::sort(search_ms.begin(), search_ms.end());
-    std::sort(refine_ms.begin(), refine_ms.end());
+    for (std::vector<double>* v : {&search_ms, &refine_ms, &search_cpu, &refine_cpu})
+      std::sort(v->begin(), v->end());
     const double s = search_ms[search_ms.size() / 2];
     const double f = refine_ms[refine_ms.size() / 2];
+    const double sc = search_cpu[search_cpu.size() / 2];
+    const double fc = refine_cpu[refine_cpu.size() / 2];
     std::cout << std::left << std::setw(22) << c.name << std::right << std::fixed << std::setprecision(2)
-              << std::setw(11) << s << std::setw(11) << f << std::setw(8) << f / std::max(s, 1e-6) << std::setw(7)
-              << r.refine_iterations << std::setw(9) << (r.refined_valid ? "valid" : "invalid") << "  "
-              << r.refine_outcome << "\n";
+              << std::setw(11) << s << std::setw(11) << f << std::setw(8) << f / std::max(s, 1e-6) << std::setw(12)
+              << sc << std::setw(12) << fc << std::setw(7) << r.refine_iterations << std::setw(9)
+              << (r.refined_valid ? "valid" : "invalid") << "  " << r.refine_outcome << "\n";
     // The report's scenes: its stack and pyramid, and the sphere in the groove.
     if (c.name.compare(0, 6, "report") == 0 || c.name == "sphere in groove")
     {
       report_ok = report_ok && f <= s;
+      report_cpu_ok = report_cpu_ok && fc <= sc;
       if (f / std::max(s, 1e-6) > worst_ratio)
       {
         worst_ratio = f / std::max(s, 1e-6);
@@ -424,7 +441,7 @@ void refinementRows(const std::vector<Case>& cases, int repeats)
   std::cout << "Refinement at most the search's time on the report's scenes (report stack, report pyramid, sphere "
                "in groove): "
             << (report_ok ? "yes" : "no") << " (largest refine / search " << std::setprecision(2) << worst_ratio << ", "
-            << worst << ")\n";
+            << worst << "); in CPU time: " << (report_cpu_ok ? "yes" : "no") << "\n";
 }
 }  // namespace
 
@@ -437,6 +454,7 @@ int main(int argc, char** argv)
   bool meshes_only = false;  // only the mesh rows (mesh_benchmark.cpp)
   int ycb_max_vertices = 0;  // also the YCB pile with parts cut to this many vertices
   bool pyramid_only = false;  // only the perception-noise pyramid (for profiling)
+  bool refine_only = false;   // only the refinement rows of the report's scenes
   int pyramid_seeds = 0;      // 0: 20, or 3 with --quick
   bool pyramid_bound = true;  // --no-bound: the pyramid's fast search without the jitter bound
   bool pyramid_check = true;  // --no-check: skip its full-settle reference (profiling only)
@@ -454,6 +472,8 @@ int main(int argc, char** argv)
       ycb_max_vertices = std::atoi(argv[++k]);
     else if (arg == "--pyramid-only")
       pyramid_only = true;
+    else if (arg == "--refine-only")
+      refine_only = true;
     else if (arg == "--no-bound")
       pyramid_bound = false;
     else if (arg == "--no-check")
@@ -474,7 +494,8 @@ int main(int argc, char** argv)
     {
       std::cerr << "usage: " << argv[0]
                 << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--meshes-only] [--ycb-max-vertices N] "
-                   "[--json FILE] [--export-peer FILE] [--pyramid-only] [--pyramid-seeds S] [--no-bound] [--no-check]\n";
+                   "[--json FILE] [--export-peer FILE] [--pyramid-only] [--pyramid-seeds S] [--no-bound] [--no-check] "
+                   "[--refine-only]\n";
       return 2;
     }
   }
@@ -504,6 +525,11 @@ int main(int argc, char** argv)
                        benchmark::tabletop(n, m, 100 + n, noise), 0.0});
     }
 
+  if (refine_only)
+  {
+    refinementRows(std::vector<Case>(cases.begin(), cases.begin() + 3), repeats);
+    return 0;
+  }
   std::ostringstream records;
   std::cout << std::left << std::setw(22) << "scene" << std::right << std::setw(4) << "N" << std::setw(4) << "M"
             << std::setw(8) << "T" << std::setw(7) << "strat" << std::setw(11) << "median ms" << std::setw(10)

@@ -123,6 +123,13 @@ double PoseRefiner::objective(const std::vector<Pose>& poses, const std::vector<
 bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<double>* jitter,
                                   std::vector<bool>* colliding, const std::function<bool()>& stop) const
 {
+  return passesBothTests(poses, jitter, colliding, stop, false);
+}
+
+bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<double>* jitter,
+                                  std::vector<bool>* colliding, const std::function<bool()>& stop,
+                                  bool early_verdicts) const
+{
   if (stop && stop())
   {
     // Out of time before it starts: no verdict (building the validator of a 1000-object scene
@@ -151,7 +158,19 @@ bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<do
     return false;
   SettleLimits limits;
   limits.stop = stop;
-  const StabilityReport stability = validator.checkStability(configuration, {}, false, limits);
+  StabilityReport stability = validator.checkStability(configuration, {}, early_verdicts, limits);
+  if (jitter && early_verdicts && stability.early_stop && !stability.stable && !stability.cut)
+  {
+    // Rejected early: the settle stopped at the first object beyond the threshold, so the
+    // others' peaks are lower bounds. They are exact enough only when no object could be
+    // anchored anyway (each collides or has already moved more than kAnchorTolerance);
+    // otherwise the full settle decides.
+    bool anchorable = false;
+    for (std::size_t i = 0; i < poses.size(); ++i)
+      anchorable = anchorable || (!(colliding && (*colliding)[i]) && stability.peak_jitter[i] <= kAnchorTolerance);
+    if (anchorable)
+      stability = validator.checkStability(configuration, {}, false, limits);
+  }
   if (jitter)
     *jitter = stability.peak_jitter;
   return separation.separated && stability.stable && !stability.cut;
@@ -354,7 +373,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
   // 1. Which objects already rest where they are: they are never moved.
   std::vector<double> start_jitter;
   std::vector<bool> start_colliding;
-  const bool start_valid = passesBothTests(start, &start_jitter, &start_colliding, out_of_time);
+  const bool start_valid = passesBothTests(start, &start_jitter, &start_colliding, out_of_time, true);
   const double settle_steps = std::ceil(physics_.settle_time_sec / physics_.time_step_sec);
   double sec_per_step = elapsed() / std::max(1.0, settle_steps);
   report.anchored.assign(n, false);
@@ -446,6 +465,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     std::vector<bool> frozen(n, false);
     std::vector<std::vector<Pose>> history{x};
     std::size_t iterations = 0;
+    bool converged = false;  // the last short settle moved nothing: the pulls are balanced at rest
     while (iterations < parameters_.max_iterations)
     {
       if (elapsed() > time_limit_sec)
@@ -516,14 +536,19 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
       ++iterations;
       steps_run += static_cast<std::size_t>(short_steps);
       if (moved < parameters_.convergence_m)
+      {
+        converged = true;
         break;
+      }
     }
     if (steps_run > 0)
       sec_per_step = (elapsed() - pull_began) / static_cast<double>(steps_run);
 
     report.iterations += iterations;
-    // 4. Where the pulled configuration comes to rest.
-    if (!rest(x, refined))
+    // 4. Where the pulled configuration comes to rest. Already there when the pull ended on a
+    // short settle that moved nothing (the pulls balanced by contacts): settling it again would
+    // only repeat the rest test.
+    if (converged || !rest(x, refined))
       *refined = x;
   };
 
@@ -556,33 +581,33 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     }
     return false;
   };
-  struct Candidate
-  {
-    const std::vector<Pose>* poses;
-    bool valid;
-    bool fallen;
-  };
-  std::vector<Candidate> rests;
-  rests.push_back(Candidate{&refined, passesBothTests(refined, nullptr, nullptr, out_of_time), fell(refined)});
+  // The candidates in order of distance; only until the first valid one that did not fall is
+  // found is each tested (the one chosen is the same as when testing all: the nearest valid).
+  // The verdicts are the search's own early verdicts: each candidate is already at rest.
+  std::vector<const std::vector<Pose>*> order{&refined};
   if (!refined_means.empty())
-    rests.push_back(
-        Candidate{&refined_means, passesBothTests(refined_means, nullptr, nullptr, out_of_time), fell(refined_means)});
-  const Candidate* best = nullptr;
-  for (const Candidate& c : rests)
-    if (c.valid && !c.fallen && (!best || objective(*c.poses, targets, true) < objective(*best->poses, targets, true)))
-      best = &c;
-  if (best && (!start_valid || objective(*best->poses, targets) <= report.objective_start))
-    return finish(*best->poses, true, "refined");
+    order.push_back(&refined_means);
+  std::stable_sort(order.begin(), order.end(), [&](const std::vector<Pose>* a, const std::vector<Pose>* b)
+                   { return objective(*a, targets, true) < objective(*b, targets, true); });
+  const std::vector<Pose>* best = nullptr;
+  for (const std::vector<Pose>* c : order)
+    if (!fell(*c) && passesBothTests(*c, nullptr, nullptr, out_of_time, true))
+    {
+      best = c;
+      break;
+    }
+  if (best && (!start_valid || objective(*best, targets) <= report.objective_start))
+    return finish(*best, true, "refined");
   if (start_valid)
     return finish(start, true, "start kept (closer)");
-  if (!fell(rested) && passesBothTests(rested, nullptr, nullptr, out_of_time))
+  if (!fell(rested) && passesBothTests(rested, nullptr, nullptr, out_of_time, true))
     return finish(rested, true, "rest of start");
   // Nothing passes (a configuration in which an object fell off its support passes the tests
   // but is no estimate of the scene): the rest configuration nearest the targets, not valid.
   const std::vector<Pose>* nearest = &rested;
-  for (const Candidate& c : rests)
-    if (objective(*c.poses, targets, true) < objective(*nearest, targets, true))
-      nearest = c.poses;
+  for (const std::vector<Pose>* c : order)
+    if (objective(*c, targets, true) < objective(*nearest, targets, true))
+      nearest = c;
   return finish(*nearest, false, "not valid");
 }
 

@@ -35,7 +35,9 @@ class OdeWorld;
  *   3. each iteration moves every free object a fraction of its metric-weighted offset to the
  *      target (x, y and yaw), then a short settle lets contacts and gravity project the
  *      configuration back (pushing, supporting, toppling);
- *   4. a final settle to rest, then the validator's own two tests decide `valid`.
+ *   4. a final settle to rest (skipped when the last short settle moved nothing), then the
+ *      validator's own two tests, with the search's early verdicts, decide `valid`; the
+ *      candidates are tested nearest first, and only until one passes.
  * This runs from the selection and from the targets' means. Among the valid candidates (the two
  * refined configurations, the start when valid, the start at rest) the one of least distance is
  * returned; a candidate in which an object ended far below its target (it fell off a support)
@@ -48,7 +50,7 @@ class PoseRefiner
   struct Report
   {
     std::vector<Pose> poses;     ///< refined pose per object
-    bool valid = false;          ///< `poses` pass both tests (PhysicsValidator, full settle)
+    bool valid = false;          ///< `poses` pass both tests (PhysicsValidator, early verdicts)
     std::vector<bool> anchored;  ///< kept exactly at its start pose
     std::size_t iterations = 0;
     double objective_start = 0.0;  ///< sum of squared Mahalanobis distances of the start
@@ -90,6 +92,11 @@ class PoseRefiner
                        std::vector<bool>* colliding = nullptr, const std::function<bool()>& stop = {}) const;
 
  private:
+  /** @brief passesBothTests(); with `early_verdicts` the stability test is the search's own
+   *  (PhysicsValidator's early verdicts: accepted at rest, rejected beyond the threshold). A
+   *  start rejected early whose objects might still be anchored gets the full settle. */
+  bool passesBothTests(const std::vector<Pose>& poses, std::vector<double>* jitter, std::vector<bool>* colliding,
+                       const std::function<bool()>& stop, bool early_verdicts) const;
   /** @brief objective(), plus the height's squared Mahalanobis distance when `with_height`. */
   double objective(const std::vector<Pose>& poses, const std::vector<PoseDistribution>& targets,
                    bool with_height) const;
