@@ -130,6 +130,7 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/pixel_grid.cpp
   src/core/pose.cpp
   src/core/pose_distribution.cpp
+  src/core/pose_estimate.cpp
   src/core/pose_refiner.cpp
   src/core/post_search.cpp
   src/core/primitive.cpp

@@ -1,5 +1,7 @@
 #include "physics_mapper/core/input_check.h"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -203,7 +205,46 @@ Scene InputCheck::sanitise(const Scene& scene)
         throw InputError(id, hi, "probability", "is negative (" + number(p) + ")");
       so.hypotheses[h].pose = checkPose(o.hypotheses[h].pose, id, hi, "pose");
     }
+    if (o.estimate.size() > 1)
+      throw InputError(id, -1, "estimate",
+                       "has " + std::to_string(o.estimate.size()) + " entries, at most 1 (one distribution per object)");
+    for (PoseEstimate& e : so.estimate)
+      e = checkEstimate(e, id);
   }
+  return out;
+}
+
+PoseEstimate InputCheck::checkEstimate(const PoseEstimate& estimate, const std::string& object)
+{
+  // Every value is checked before Eigen's eigen-solver or the refinement sees it.
+  PoseEstimate out = estimate;
+  out.mean = checkPose(estimate.mean, object, -1, "estimate[0].pose");
+  const Eigen::Matrix<double, 6, 6>& c = estimate.covariance;
+  const std::string field = "estimate[0].covariance";
+  double largest = 0.0;
+  for (int r = 0; r < 6; ++r)
+    for (int k = 0; k < 6; ++k)
+    {
+      const std::string at = field + "[" + std::to_string(6 * r + k) + "]";
+      if (!std::isfinite(c(r, k)))
+        throw InputError(object, -1, at, "is not finite (" + number(c(r, k)) + ")");
+      if (std::abs(c(r, k)) > kMaxCovariance)
+        throw InputError(object, -1, at, "is " + number(c(r, k)) + ", |value| must be <= " + number(kMaxCovariance));
+      largest = std::max(largest, std::abs(c(r, k)));
+    }
+  const double tolerance = 1e-9 * std::max(1.0, largest);
+  for (int r = 0; r < 6; ++r)
+    for (int k = r + 1; k < 6; ++k)
+      if (std::abs(c(r, k) - c(k, r)) > tolerance)
+        throw InputError(object, -1, field,
+                         "is not symmetric (entries " + std::to_string(6 * r + k) + " and " +
+                             std::to_string(6 * k + r) + ": " + number(c(r, k)) + " and " + number(c(k, r)) + ")");
+  const Eigen::Matrix<double, 6, 6> symmetric = 0.5 * (c + c.transpose());
+  const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(symmetric).eigenvalues()(0);
+  if (smallest < -tolerance)
+    throw InputError(object, -1, field,
+                     "is not positive semi-definite (smallest eigenvalue " + number(smallest) + ")");
+  out.covariance = symmetric;
   return out;
 }
 

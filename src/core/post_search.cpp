@@ -53,11 +53,18 @@ void PostSearch::complete(const Scene& scene, const PhysicsParameters& physics, 
     return;
   }
   // Each object's target: its hypotheses weighted by the prior, or by the physics posterior
-  // where the object's cluster had a valid configuration.
+  // where the object's cluster had a valid configuration. An estimate sent with the object (the
+  // estimator's own mean and covariance) replaces the prior's moments of the few hypotheses.
   std::vector<PoseDistribution> targets(n);
   for (std::size_t i = 0; i < n; ++i)
   {
     const std::vector<Hypothesis>& h = scene.objects[i].hypotheses;
+    const bool posterior = refine.target == RefineTarget::kPosterior && !result->posterior_probabilities[i].empty();
+    if (refine.use_estimate && !posterior && !scene.objects[i].estimate.empty())
+    {
+      targets[i] = scene.objects[i].estimate.front().distribution();
+      continue;
+    }
     std::vector<double> weights;
     if (refine.target == RefineTarget::kPosterior && !result->posterior_probabilities[i].empty())
       weights = result->posterior_probabilities[i];

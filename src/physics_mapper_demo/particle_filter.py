@@ -213,3 +213,22 @@ class ParticleFilter(object):
         position = np.sum(self.positions * w[:, None], axis=0)
         q = self.orientations * np.where(self.orientations.dot(self.orientations[np.argmax(w)]) < 0, -1.0, 1.0)[:, None]
         return position, normalise_quaternion(np.sum(q * w[:, None], axis=0))
+
+    def covariance(self):
+        """Weighted 6x6 covariance of the particles about :meth:`mean`, in REP-103 order as
+        geometry_msgs/PoseWithCovariance carries it: x, y, z (m), then the rotation vectors
+        ``log(q_k * mean^-1)`` about the fixed (world) axes (rad). Row-major 6x6 array."""
+        w = self.weights
+        position, orientation = self.mean()
+        dp = self.positions - position
+        r = quaternion_multiply(self.orientations, quaternion_conjugate(orientation))
+        r = r * np.where(r[:, 3] < 0, -1.0, 1.0)[:, None]  # q and -q: the shorter way round
+        dr = rotation_vector_from_quaternion(r)
+        d = np.concatenate([dp, dr], axis=1)
+        c = (d * w[:, None]).T.dot(d)
+        return 0.5 * (c + c.T)
+
+    def estimate(self):
+        """(mean position, mean quaternion, 6x6 covariance): the filter's own distribution."""
+        position, orientation = self.mean()
+        return position, orientation, self.covariance()

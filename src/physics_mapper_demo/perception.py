@@ -66,7 +66,7 @@ class PerceptionSettings(object):
 class ObjectEstimate(object):
     """One object's hypotheses after a step: best first."""
 
-    def __init__(self, object_id, model, positions, orientations, probabilities, observation):
+    def __init__(self, object_id, model, positions, orientations, probabilities, observation, distribution=None):
         self.object_id = object_id
         self.model = model
         self.positions = positions
@@ -74,6 +74,9 @@ class ObjectEstimate(object):
         self.probabilities = probabilities
         #: The noisy observation (position, quaternion) of this step.
         self.observation = observation
+        #: The filter's own (mean position, mean quaternion, 6x6 covariance) over all its
+        #: particles (ParticleFilter.estimate), sent as ObjectHypotheses.estimate.
+        self.distribution = distribution
 
 
 class SimulatedPerception(object):
@@ -106,6 +109,7 @@ class SimulatedPerception(object):
             positions, orientations, weights = pf.best(int(self.settings.num_hypotheses))
             if self.settings.normalise_hypotheses:
                 weights = weights / np.sum(weights)
-            estimates.append(ObjectEstimate(obj.object_id, obj.model, positions, orientations, weights, observed))
+            estimates.append(ObjectEstimate(obj.object_id, obj.model, positions, orientations, weights, observed,
+                                            pf.estimate()))
         self.iterations += 1
         return estimates

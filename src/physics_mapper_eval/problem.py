@@ -45,15 +45,27 @@ def hypotheses_json(positions, orientations, probabilities):
             for p, q, w in zip(np.asarray(positions), np.asarray(orientations), np.asarray(probabilities))]
 
 
-def scene_problem(problem_id, scene, models, hypotheses, search, physics=None, trace=False):
+def estimate_json(position, orientation, covariance):
+    """An object's ``estimate`` list (geometry_msgs/PoseWithCovariance: 36 values row-major,
+    REP-103 order) from a filter's mean position, mean quaternion [x, y, z, w] and 6x6 covariance."""
+    return [{"position": [float(v) for v in position], "orientation": [float(v) for v in orientation],
+             "covariance": [float(v) for v in np.asarray(covariance, dtype=float).reshape(36)]}]
+
+
+def scene_problem(problem_id, scene, models, hypotheses, search, physics=None, trace=False, estimates=None):
     """One problem: ``hypotheses`` is a list, per scene object, of (positions, orientations,
-    probabilities); ``search`` the SearchParameters fields to set."""
+    probabilities); ``search`` the SearchParameters fields to set; ``estimates`` optionally, per
+    object, the filter's (mean position, mean quaternion, 6x6 covariance)."""
     if len(hypotheses) != len(scene.objects):
         raise ValueError("%d hypothesis sets for %d objects" % (len(hypotheses), len(scene.objects)))
+    if estimates is not None and len(estimates) != len(scene.objects):
+        raise ValueError("%d estimates for %d objects" % (len(estimates), len(scene.objects)))
     objects = []
-    for obj, (positions, orientations, probabilities) in zip(scene.objects, hypotheses):
+    for i, (obj, (positions, orientations, probabilities)) in enumerate(zip(scene.objects, hypotheses)):
         objects.append({"id": obj.object_id, "model": obj.model,
                         "hypotheses": hypotheses_json(positions, orientations, probabilities)})
+        if estimates is not None:
+            objects[-1]["estimate"] = estimate_json(*estimates[i])
     merged = dict(PHYSICS)
     merged.update(physics or {})
     static_world = {"ground_plane": True, "ground_height_m": 0.0, "objects": copy.deepcopy(list(scene.static_world))}

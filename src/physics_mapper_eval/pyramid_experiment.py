@@ -40,8 +40,11 @@ def problems(scene, models, settings, records):
             resamples = float(np.mean([pf.resamples for pf in perception.filters]))
             records[problem_id] = {"run": run, "iteration": iteration + 1, "hypotheses": hypotheses, "means": means,
                                    "resamples": resamples}
+            # With send_estimate, each filter's own mean and covariance go with its hypotheses.
+            estimates = [pf.estimate() for pf in perception.filters] if settings.get("send_estimate") else None
             yield scene_problem(problem_id, scene, models, hypotheses, settings["search"],
-                                physics={"penetration_threshold_m": settings["penetration_threshold_m"]})
+                                physics={"penetration_threshold_m": settings["penetration_threshold_m"]},
+                                estimates=estimates)
 
 
 def errors_cm(positions, orientations, scene):

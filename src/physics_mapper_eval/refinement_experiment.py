@@ -5,6 +5,7 @@ core's refinement on; per search we compare the total error of C_1, the filters'
 means, the physics selection, the physics-posterior mean and the refined map, and count how
 often the map output passes both tests."""
 
+import copy
 import time
 
 import numpy as np
@@ -42,6 +43,11 @@ def refine_search(search):
     return out
 
 
+def estimates_of(perception, settings):
+    """Each filter's own (mean, covariance) when the protocol sends them (send_estimate), else None."""
+    return [pf.estimate() for pf in perception.filters] if settings.get("send_estimate") else None
+
+
 def sphere_problems(scene, models, settings, variant, records):
     """The sphere protocol (sphere_experiment) with the filter's mean recorded too."""
     for run in range(settings["runs"]):
@@ -57,7 +63,8 @@ def sphere_problems(scene, models, settings, variant, records):
             records[problem_id] = {"run": run, "iteration": iteration + 1, "hypotheses": hypotheses,
                                    "means": [pf.mean() for pf in perception.filters], "scene": scene}
             problem = scene_problem(problem_id, scene, models, hypotheses, refine_search(settings["search"]),
-                                    physics={"penetration_threshold_m": variant["penetration_threshold_m"]})
+                                    physics={"penetration_threshold_m": variant["penetration_threshold_m"]},
+                                    estimates=estimates_of(perception, settings))
             sphere_experiment.lengthen_groove(problem, settings["groove_length_m"])
             yield problem
 
@@ -83,7 +90,8 @@ def scaling_problems(models, settings, records):
                 records[problem_id] = {"n": n, "run": run, "iteration": settings["iterations"], "hypotheses": hypotheses,
                                        "means": [pf.mean() for pf in perception.filters], "scene": scene}
                 yield scene_problem(problem_id, scene, models, hypotheses, search,
-                                    physics={"penetration_threshold_m": settings["penetration_threshold_m"]})
+                                    physics={"penetration_threshold_m": settings["penetration_threshold_m"]},
+                                    estimates=estimates_of(perception, settings))
 
 
 def pyramid_problems(scene, models, settings, records):
@@ -175,7 +183,8 @@ def closed_loop(solver, scene, models, settings):
             perception.step()
             hyps = scene_hypotheses(perception, s["hypotheses"], s["hypothesis_mode"], pick)
             problem = scene_problem("refine/closed/run%02d/it%02d" % (run, iteration + 1), scene, models, hyps,
-                                    s["search"], physics={"penetration_threshold_m": s["penetration_threshold_m"]})
+                                    s["search"], physics={"penetration_threshold_m": s["penetration_threshold_m"]},
+                                    estimates=estimates_of(perception, s))
             result = solver.solve(problem)
             means = [pf.mean() for pf in perception.filters]
             rows.append({"run": run, "iteration": iteration + 1,
@@ -207,10 +216,20 @@ PROPOSALS = (("mean", ["mean"]), ("settled", ["settled"]))
 PROPOSAL_RUNS = 10
 
 
+#: The perception sends each filter's own mean and covariance with its hypotheses (the
+#: ObjectHypotheses.estimate the demo publishes); the refinement's target. The same protocols
+#: without it are rerun for the comparison (``no_estimate``).
+SEND_ESTIMATE = True
+
+
 def run(solver, models, settings):
     """settings: the profile's whole dict (this experiment reuses the others' protocols)."""
     started = time.time()
-    out = {"experiments": {}, "proposal_runs": PROPOSAL_RUNS, "feedback_reseed_fraction": FEEDBACK.reseed_fraction}
+    settings = copy.deepcopy(settings)
+    for key in ("pyramid", "sphere", "scaling"):
+        settings[key]["send_estimate"] = SEND_ESTIMATE
+    out = {"experiments": {}, "proposal_runs": PROPOSAL_RUNS, "feedback_reseed_fraction": FEEDBACK.reseed_fraction,
+           "send_estimate": SEND_ESTIMATE}
     kept = {}
     for name in ("pyramid", "stack"):
         records = {}
@@ -249,6 +268,22 @@ def run(solver, models, settings):
         sphere_rows = run_rows(solver, sphere_problems(load_scene("sphere_groove", models), models, sp,
                                                        sp["variants"][0], records), records)
         out["experiments"]["proposals"][label] = {"pyramid": summarise(rows), "sphere_groove": summarise(sphere_rows)}
+    # The same protocols with the hypotheses alone (no estimate): the pyramid's first
+    # proposal_runs runs, the sphere's and the scaling scenes' all; beside them the runs above.
+    plain = {key: dict(settings[key], send_estimate=not SEND_ESTIMATE) for key in ("pyramid", "sphere", "scaling")}
+    plain["pyramid"]["runs"] = min(plain["pyramid"]["runs"], PROPOSAL_RUNS)
+    records = {}
+    rows = run_rows(solver, pyramid_problems(load_scene("pyramid", models), models, plain["pyramid"], records), records)
+    records = {}
+    sphere_rows = run_rows(solver, sphere_problems(load_scene("sphere_groove", models), models, plain["sphere"],
+                                                   plain["sphere"]["variants"][0], records), records)
+    records = {}
+    scaling_rows = run_rows(solver, scaling_problems(models, plain["scaling"], records), records)
+    out["experiments"]["no_estimate"] = {
+        "pyramid": summarise(rows), "pyramid_same_runs": summarise([r for r in kept["pyramid"] if r["run"] < PROPOSAL_RUNS]),
+        "sphere_groove": summarise(sphere_rows),
+        "scaling": [dict(summarise([r for r in scaling_rows if r["n"] == n]), n=n)
+                    for n in sorted({r["n"] for r in scaling_rows})]}
     out["wall_sec"] = time.time() - started
     out["settings"] = {"pyramid_runs": settings["pyramid"]["runs"], "scaling_runs": settings["scaling"]["runs"]}
     return out

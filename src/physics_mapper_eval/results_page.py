@@ -348,7 +348,10 @@ def refine_section(rf, png):
         "mean where no valid configuration was tested); *refined*: `refined_poses`. *Valid*: passes both",
         "tests (for the refined map, verified by the validator after refining). Refinement time is part of",
         "each search's answer time; \"search ms\" is the rest. *Hypotheses' mean*: each object's",
-        "prior-weighted mean of the M hypotheses the core is given, the refinement's target. *Closed loop*:",
+        "prior-weighted mean of the M hypotheses the core is given. %s *Closed loop*:" % (
+            "Each object is sent with its filter's own weighted mean and covariance over all its particles "
+            "(`ObjectHypotheses.estimate`), the refinement's target; the same protocols without it follow "
+            "below." if rf.get("send_estimate") else "That mean is the refinement's target (no estimate sent)."),
         "the pyramid protocol again with the perception's filters fed the result after every search",
         "(physics_mapper_demo/feedback.py: particles reweighted by the physics posterior of their nearest",
         "hypothesis, %d%% of them re-seeded around the refined poses when valid), its refined map." %
@@ -442,29 +445,66 @@ def refine_section(rf, png):
                           f(n["sphere_groove"]["selection"][0]), f(t["sphere_groove"]["selection"][0]),
                           f(n["sphere_groove"]["refined"][0]), f(t["sphere_groove"]["refined"][0]))]
         lines.append("")
-    missed = [g for g in ex["scaling"]["by_n"] if not (g["difference_mean"][0] - g["difference_mean"][1] > 0 and
-                                                       g["refined_valid"] >= 0.95)]
+    sp = ex["sphere_groove"]["overall"]
+    lines += ["**Refinement time on the sphere groove**: mean %.1f ms after a search of %.1f ms (max %.1f ms): %s "
+              "(the benchmark's refinement rows measure it on the report's scenes; docs/design.md, \"Refined "
+              "poses\")." % (sp["refine_ms"], sp["search_ms"], sp["refine_ms_max"],
+                              _word(sp["refine_ms"] <= sp["search_ms"], "at most the search's",
+                                    "more than the search's, whose five to ten rolling spheres are rejected "
+                                    "within a few hundred steps, while the refinement lets the sphere roll to "
+                                    "rest from the selection and from the target")), ""]
+    scaling_met = [g for g in ex["scaling"]["by_n"] if g["difference_mean"][0] - g["difference_mean"][1] > 0 and
+                   g["refined_valid"] >= 0.95]
+    if rf.get("send_estimate") and scaling_met:
+        lines += ["**Scaling scenes: targets met** for %s: %s." % (
+            ", ".join("N = %d" % g["n"] for g in scaling_met),
+            "; ".join("N = %d: refined %s vs means %s cm (difference %s, lower end %s), valid %s" % (
+                g["n"], f(g["refined"][0]), f(g["mean"][0]), ci(g["difference_mean"]),
+                f(g["difference_mean"][0] - g["difference_mean"][1]), pct(g["refined_valid"])) for g in scaling_met)),
+            ""]
+    plain = ex.get("no_estimate")
+    if plain:
+        lines += ["**Without the estimate** (the hypotheses alone, their prior-weighted moments the target; the "
+                  "pyramid's first %d runs, the sphere's and the scaling scenes' all; *with* is the same runs "
+                  "above):" % rf.get("proposal_runs", 10), "",
+                  "| | searches | weighted means | hypotheses' mean | refined without | refined with | means - refined "
+                  "without | means - refined with | refined valid without / with | refine ms without / with |",
+                  "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+        pairs = [("pyramid", plain["pyramid"], plain.get("pyramid_same_runs")),
+                 ("sphere groove", plain["sphere_groove"], ex["sphere_groove"]["overall"])]
+        pairs += [("scaling N = %d" % g["n"], g, w) for g, w in zip(plain["scaling"], ex["scaling"]["by_n"])]
+        for label, a, b in pairs:
+            lines.append("| %s | %d | %s | %s | %s | %s | %s | %s | %s / %s | %.0f / %.0f |" % (
+                label, a["searches"], ci(a["mean"]), ci(a["target"]), ci(a["refined"]), ci(b["refined"]) if b else "-",
+                ci(a["difference_mean"]), ci(b["difference_mean"]) if b else "-", pct(a["refined_valid"]),
+                pct(b["refined_valid"]) if b else "-", a["refine_ms"], b["refine_ms"] if b else 0.0))
+        lines.append("")
+    missed = [g for g in (plain["scaling"] if plain else ex["scaling"]["by_n"])
+              if not (g["difference_mean"][0] - g["difference_mean"][1] > 0 and g["refined_valid"] >= 0.95)]
     if missed:
         lines += [
-            "**Scaling scenes: the same targets missed** for %s: %s. Why, measured per search: the "
+            "**Scaling scenes%s: the same targets missed** for %s: %s. Why, measured per search: the "
             "refinement's target is the prior-weighted mean of the M hypotheses the core is given (here 5 per "
             "object, the best particle and 4 drawn in proportion to their weights, sent with those weights), and "
             "that mean is itself %s cm worse than the filters' weighted means over all 1000 particles (column "
             "*hypotheses' mean*); the physics gains %s cm on it (hypotheses' mean - refined), not enough to close "
-            "that gap. The core cannot see the particles it is not sent (a perception that sends its weighted "
-            "mean as one more hypothesis would give it that information; not measured here). Where the "
+            "that gap. The core cannot see the particles it is not sent: %s. Where the "
             "refinement found no valid configuration the map is the selection (%s); the refinement's time "
             "limit inside the 10 s budget (a quarter of it is left to the refinement) ended %s. Before the "
             "pairwise separation and the budget share (docs/design.md, \"Refined poses\") the same run gave "
             "-7.32 ± 4.24 cm at N = 10 and -12.06 ± 5.30 cm at N = 20, valid in 77%% and 70%%: a cube lifted "
             "onto its neighbours brought the 10- and 20-cube pyramids down, and 20-cube searches that used "
             "the whole budget were not refined." % (
+                " without the estimate" if plain else "",
                 ", ".join("N = %d" % g["n"] for g in missed),
                 "; ".join("N = %d: refined %s vs means %s cm (difference %s), valid %s" % (
                     g["n"], f(g["refined"][0]), f(g["mean"][0]), ci(g["difference_mean"]), pct(g["refined_valid"]))
                     for g in missed),
                 ", ".join("N = %d: %s" % (g["n"], f(g["target"][0] - g["mean"][0])) for g in missed),
                 ", ".join("N = %d: %s" % (g["n"], f(g["target"][0] - g["refined"][0])) for g in missed),
+                "the estimate sent with each object (`ObjectHypotheses.estimate`, the table above) gives it that "
+                "information" if plain else "a perception that sends its filter's mean and covariance "
+                "(`ObjectHypotheses.estimate`) gives it that information",
                 ", ".join("N = %d: %s of the searches" % (g["n"], pct(1.0 - g["refined_valid"])) for g in missed),
                 ", ".join("N = %d: %d of %d" % (g["n"], sum(v for k, v in g["outcomes"].items() if "time limit" in k),
                                                 g["searches"]) for g in missed)),

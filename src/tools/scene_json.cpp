@@ -161,6 +161,25 @@ core::SceneObject sceneObject(const json& object, const core::ModelLibrary& mode
     const std::string at = where + ".hypotheses[" + std::to_string(k) + "]";
     out.hypotheses.emplace_back(pose(hypotheses[k], at), numberOr(hypotheses[k], "probability", 1.0, at));
   }
+  // Optional: the estimator's own distribution, as geometry_msgs/PoseWithCovariance (a list of
+  // at most one; the core checks the values, and the length).
+  if (object.contains("estimate"))
+  {
+    const json& estimate = object.at("estimate");
+    if (!estimate.is_array())
+      fail(where + ".estimate", "must be a list (of at most one {position, orientation, covariance})");
+    for (std::size_t k = 0; k < estimate.size(); ++k)
+    {
+      const std::string at = where + ".estimate[" + std::to_string(k) + "]";
+      core::PoseEstimate e;
+      e.mean = pose(estimate[k], at);
+      const std::vector<double> c = numbers(member(estimate[k], "covariance", at), 36, 36, at + ".covariance");
+      for (int r = 0; r < 6; ++r)
+        for (int q = 0; q < 6; ++q)
+          e.covariance(r, q) = c[6 * r + q];
+      out.estimate.push_back(e);
+    }
+  }
   return out;
 }
 
@@ -187,6 +206,7 @@ core::PhysicsParameters physics(const json& object, const std::string& where)
 void refineFromJson(const json& object, const std::string& where, core::RefineParameters* out)
 {
   out->enabled = boolOr(object, "refine", out->enabled, where);
+  out->use_estimate = boolOr(object, "refine_use_estimate", out->use_estimate, where);
   if (object.contains("refine_target") && (!object.at("refine_target").is_string() ||
                                            !core::parseRefineTarget(object.at("refine_target"), &out->target)))
     fail(where + ".refine_target", "must be prior or posterior");

@@ -28,7 +28,16 @@ using test::at;
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
-/** @brief A valid scene: cube_a (3 hypotheses), cube_b (2) and the hole block. */
+/** @brief An estimate at `mean` with 1 cm and 0.01 rad standard deviations, no correlation. */
+PoseEstimate estimateAt(const Pose& mean)
+{
+  PoseEstimate e;
+  e.mean = mean;
+  e.covariance.diagonal() << 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4;
+  return e;
+}
+
+/** @brief A valid scene: cube_a (3 hypotheses), cube_b (2, and an estimate) and the hole block. */
 Scene baseScene()
 {
   Scene scene;
@@ -37,6 +46,7 @@ Scene baseScene()
       "cube_a", { Hypothesis(at(1, 0, 0.1), 0.5), Hypothesis(at(1, 0.5, 0.1), 0.3), Hypothesis(at(1, 1, 0.1), 0.2) }));
   scene.objects.push_back(
       test::cubeObject("cube_b", { Hypothesis(at(2, 0, 0.1), 0.6), Hypothesis(at(2, 1, 0.1), 0.4) }));
+  scene.objects.back().estimate.push_back(estimateAt(at(2, 0.4, 0.1)));
   return scene;
 }
 
@@ -115,6 +125,32 @@ std::vector<BadInput> badInputs()
     { "static object beyond 1 km",
       [](Scene* s) { s->static_world.objects[0].pose.position.x() = 5000.0; }, "hole_block", -1, "pose" },
     { "NaN ground height", [](Scene* s) { s->static_world.ground_height = kNan; }, "*", -1, "ground" },
+    // The estimator's own distribution (SceneObject::estimate).
+    { "two estimates",
+      [](Scene* s) { s->objects[1].estimate.assign(2, estimateAt(s->objects[1].hypotheses[0].pose)); }, "cube_b", -1,
+      "estimate" },
+    { "NaN estimate position",
+      [](Scene* s) { s->objects[1].estimate.front().mean.position.x() = kNan; }, "cube_b", -1,
+      "estimate[0].pose.position.x" },
+    { "zero estimate quaternion",
+      [](Scene* s) { s->objects[1].estimate.front().mean.orientation = Eigen::Quaterniond(0, 0, 0, 0); }, "cube_b",
+      -1, "estimate[0].pose.orientation" },
+    { "NaN estimate covariance", [](Scene* s) { s->objects[1].estimate.front().covariance(4, 4) = kNan; }, "cube_b",
+      -1, "estimate[0].covariance[28]" },
+    { "Inf estimate covariance", [](Scene* s) { s->objects[1].estimate.front().covariance(0, 1) = kInf; }, "cube_b",
+      -1, "estimate[0].covariance[1]" },
+    { "asymmetric estimate covariance",
+      [](Scene* s) { s->objects[1].estimate.front().covariance(0, 1) = 1e-4; }, "cube_b", -1,
+      "estimate[0].covariance" },
+    { "indefinite estimate covariance",
+      [](Scene* s)
+      {
+        Eigen::Matrix<double, 6, 6>& c = s->objects[1].estimate.front().covariance;
+        c(0, 1) = c(1, 0) = 2e-4;  // |off-diagonal| above sqrt(1e-4 * 1e-4)
+      },
+      "cube_b", -1, "estimate[0].covariance" },
+    { "negative estimate variance", [](Scene* s) { s->objects[1].estimate.front().covariance(2, 2) = -1e-3; },
+      "cube_b", -1, "estimate[0].covariance" },
   };
 }
 
@@ -138,6 +174,25 @@ TEST(InputCheckTest, BaseSceneIsAccepted)
 {
   EXPECT_NO_THROW(InputCheck::sanitise(baseScene()));
   EXPECT_NO_THROW(PhysicsValidator(baseScene(), PhysicsParameters()));
+}
+
+TEST(InputCheckTest, EstimateIsSanitised)
+{
+  // A nearly unit quaternion is normalised, a covariance symmetric to rounding is made exactly
+  // symmetric, a zero (degenerate) covariance is positive semi-definite.
+  Scene scene = baseScene();
+  scene.objects[1].estimate.front().mean.orientation = Eigen::Quaterniond(1.004, 0, 0, 0);
+  scene.objects[1].estimate.front().covariance(0, 1) = 1e-6;
+  scene.objects[1].estimate.front().covariance(1, 0) = 1e-6 + 1e-15;
+  const Scene out = InputCheck::sanitise(scene);
+  ASSERT_EQ(out.objects[1].estimate.size(), 1u);
+  EXPECT_NEAR(out.objects[1].estimate.front().mean.orientation.norm(), 1.0, 1e-12);
+  const Eigen::Matrix<double, 6, 6>& c = out.objects[1].estimate.front().covariance;
+  EXPECT_EQ(c(0, 1), c(1, 0));
+  scene.objects[1].estimate.front().covariance.setZero();
+  EXPECT_NO_THROW(InputCheck::sanitise(scene));
+  scene.objects[1].estimate.clear();
+  EXPECT_NO_THROW(InputCheck::sanitise(scene));
 }
 
 TEST(InputCheckTest, EveryBadValueIsNamed)

@@ -161,6 +161,34 @@ TEST(PoseRefinerTest, HypothesesAroundTheTruthRefineToIt)
         << scene.objects[i].id << " (" << r.refine_outcome << ")";
 }
 
+TEST(PoseRefinerTest, AnEstimateSentWithTheObjectIsItsTarget)
+{
+  // A cube whose two hypotheses hover 1 cm above the ground at x = 3 and 4 cm (valid, but not
+  // at rest: the refinement may move it). Its estimator's own mean is at x = 0 (1 cm standard
+  // deviation): with the estimate the cube is refined to within 5 mm of it, without it (or with
+  // use_estimate off) to the hypotheses' weighted mean, 3.6 cm away.
+  Scene scene;
+  scene.objects.push_back(test::cubeObject("cube", {Hypothesis(at(0.03, 0.0, 0.11), 0.4),
+                                                    Hypothesis(at(0.04, 0.0, 0.11), 0.6)}));
+  PoseEstimate estimate;
+  estimate.mean = at(0.0, 0.0, 0.1);
+  estimate.covariance.diagonal() << 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4;
+  const auto refinedX = [](const Scene& s, bool use_estimate)
+  {
+    SearchParameters p = withRefinement();
+    p.refine.use_estimate = use_estimate;
+    const SearchResult r = ConfigurationSearch(s, perceptionPhysics(), p).run();
+    EXPECT_TRUE(r.refined_valid) << r.refine_outcome;
+    EXPECT_EQ(r.refine_outcome, "refined");
+    return r.refined_poses.empty() ? 1.0 : r.refined_poses[0].position.x();
+  };
+  const double without = refinedX(scene, true);
+  EXPECT_NEAR(without, 0.036, 0.005);
+  scene.objects[0].estimate.push_back(estimate);
+  EXPECT_NEAR(refinedX(scene, true), 0.0, 0.005);
+  EXPECT_NEAR(refinedX(scene, false), without, 1e-9);
+}
+
 TEST(PoseRefinerTest, ARowOfOverlappingCubesSpreadsInsteadOfStacking)
 {
   // Three 20 cm cubes in a row, each overlapping its neighbour by 1 cm; the middle one a

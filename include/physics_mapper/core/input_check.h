@@ -61,6 +61,14 @@ public:
    */
   static Pose checkPose(const Pose& pose, const std::string& object, int hypothesis, const std::string& field);
 
+  /** Largest |entry| of an estimate's covariance (m^2, rad^2). */
+  static constexpr double kMaxCovariance = 1e6;
+  /**
+   * @brief Checks an object's estimate (SceneObject::estimate): its pose as checkPose, its
+   * covariance finite, within kMaxCovariance, symmetric and positive semi-definite. Returns it
+   * with a normalised quaternion. Fields are named "estimate[0].pose", "estimate[0].covariance".
+   */
+  static PoseEstimate checkEstimate(const PoseEstimate& estimate, const std::string& object);
   /** @brief Throws unless `value` is finite and in [min, max]. */
   static void checkRange(double value, double min, double max, const std::string& object, int hypothesis,
                          const std::string& field);

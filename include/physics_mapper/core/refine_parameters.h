@@ -24,6 +24,9 @@ struct RefineParameters
   /** Refine the selection (or the fallback) after the search. */
   bool enabled = true;
   RefineTarget target = RefineTarget::kPrior;
+  /** With the prior target: an object's estimate (SceneObject::estimate), when sent, is its
+   *  target instead of its hypotheses' weighted moments. */
+  bool use_estimate = true;
   /** At most this many pull-and-settle iterations. */
   std::size_t max_iterations = 40;
   /** Wall time (s) of the refinement's iterations; its verdicts may take as long again. It never

@@ -9,6 +9,7 @@
 
 #include "physics_mapper/core/hypothesis.h"
 #include "physics_mapper/core/object_model.h"
+#include "physics_mapper/core/pose_estimate.h"
 #include "physics_mapper/core/static_world.h"
 
 namespace physics_mapper
@@ -21,6 +22,10 @@ struct SceneObject
   std::string id;  ///< unique instance name
   ObjectModel model;
   std::vector<Hypothesis> hypotheses;  ///< in the order given (not necessarily sorted)
+  /** At most one: the estimator's own mean and covariance (e.g. over all of a particle
+   *  filter's particles, not only the hypotheses sent). When present, the refinement's target
+   *  instead of the hypotheses' weighted moments (RefineParameters::use_estimate). */
+  std::vector<PoseEstimate> estimate;
 };
 
 /** @brief Everything the search needs. Poses are in the world frame, gravity along -z. */
