@@ -44,6 +44,10 @@ refine: true
 # Weights of each object's target distribution: prior (the hypotheses' probabilities) |
 # posterior (the physics posterior where defined). Default: prior.
 refine_target: prior
+# With refine_target prior: an object sent with an estimate (ObjectHypotheses.estimate, its
+# estimator's own mean and covariance) is pulled towards that instead of its hypotheses' moments.
+# Default: true (docs/results.md, "Without the estimate").
+refine_use_estimate: true
 # Most pull-and-settle iterations, >= 0. Default: 40.
 refine_max_iterations: 40
 # Wall time of the refinement's iterations (s), in [0, 3600]; its verdicts may take as long

@@ -20,3 +20,9 @@ PoseHypothesis[] hypotheses
 shape_msgs/Mesh[] meshes
 # One pose per mesh, in the object frame (same length as `meshes`).
 geometry_msgs/Pose[] mesh_poses
+# Optional (length 0 or 1): the estimator's own distribution of the pose, for example a particle
+# filter's weighted mean and covariance over all its particles (not only the hypotheses sent),
+# in header.frame_id; covariance in REP-103 order (x, y, z, rotation about the fixed x, y, z
+# axes). When given it is the refinement's target (refine_use_estimate) instead of the
+# hypotheses' weighted mean and covariance.
+geometry_msgs/PoseWithCovariance[] estimate

@@ -23,6 +23,8 @@ Parameters (private)
   ~frame_id (string, default "map"): frame of the published poses.
   ~rate_hz (double, default 1.0, > 0): perception cycles per second.
   ~max_cycles (int, default 0 = unlimited): stop publishing hypotheses after this many cycles.
+  ~send_estimate (bool, default true): send each filter's weighted mean and covariance over all its
+      particles as ObjectHypotheses.estimate (the refinement's target).
   ~seed, ~num_particles, ~num_hypotheses, ~position_sigma_m, ~rotation_sigma_rad,
   ~diffusion_position_m, ~diffusion_rotation_rad, ~resample_threshold, ~initial_spread,
   ~normalise_hypotheses: see physics_mapper_demo.perception.PerceptionSettings (docs/demo.md).
@@ -45,7 +47,8 @@ import sys
 
 import rospkg  # noqa: E402
 import rospy  # noqa: E402
-from geometry_msgs.msg import Point, Pose  # noqa: E402
+import numpy as np  # noqa: E402
+from geometry_msgs.msg import Point, Pose, PoseWithCovariance  # noqa: E402
 from shape_msgs.msg import SolidPrimitive  # noqa: E402
 from std_msgs.msg import ColorRGBA, Header  # noqa: E402
 from visualization_msgs.msg import Marker, MarkerArray  # noqa: E402
@@ -153,6 +156,8 @@ class SimulatedPerceptionNode(object):
             return self.fail("%s must be a non-empty frame id without a leading '/', got '%s'" %
                              (rospy.resolve_name("~frame_id"), self.frame_id))
         self.rate_hz = float(rospy.get_param("~rate_hz", 1.0))
+        # ObjectHypotheses.estimate: each filter's weighted mean and covariance (the refinement's target).
+        self.send_estimate = bool(rospy.get_param("~send_estimate", True))
         if not (math.isfinite(self.rate_hz) and self.rate_hz > 0.0):
             return self.fail("%s must be > 0, got %s" % (rospy.resolve_name("~rate_hz"), self.rate_hz))
         self.max_cycles = int(rospy.get_param("~max_cycles", 0))
@@ -193,6 +198,11 @@ class SimulatedPerceptionNode(object):
                 PoseHypothesis(pose=to_pose(p, q), probability=float(w))
                 for p, q, w in zip(estimate.positions, estimate.orientations, estimate.probabilities)
             ]
+            if self.send_estimate and estimate.distribution is not None:
+                # The filter's own weighted mean and covariance over all its particles.
+                position, orientation, covariance = estimate.distribution
+                msg.estimate = [PoseWithCovariance(pose=to_pose(position, orientation),
+                                                   covariance=[float(v) for v in np.reshape(covariance, 36)])]
             publisher.publish(msg)
         self.truth_pub.publish(self.ground_truth(stamp))
         self.cycles += 1

@@ -345,6 +345,8 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
     if (!core::parseRefineTarget(text, &p.search.refine.target))
       throw ParameterError(ns + "refine_target", "is '" + text + "', must be prior or posterior");
   }
+  if (get("refine_use_estimate"))
+    p.search.refine.use_estimate = toBool(value, ns + "refine_use_estimate");
   if (get("refine_max_iterations"))
   {
     const int count = toInt(value, ns + "refine_max_iterations");

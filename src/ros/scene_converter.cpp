@@ -306,6 +306,34 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
   {
     throw InputError(name, -1, "hypotheses.probability", "are all 0: every configuration would have p(C) = 0");
   }
+  // The estimator's own distribution (optional, at most one): every value checked here, before
+  // Eigen sees it.
+  if (msg.estimate.size() > 1)
+  {
+    throw InputError(name, -1, "estimate",
+                     "has " + std::to_string(msg.estimate.size()) + " entries, at most 1 (one distribution per object)");
+  }
+  const bool estimate = !msg.estimate.empty();
+  core::Pose local_estimate;
+  Eigen::Matrix<double, 6, 6> local_covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  if (estimate)
+  {
+    local_estimate = poseFromMsgChecked(msg.estimate[0].pose, name, -1, "estimate[0].pose");
+    for (std::size_t k = 0; k < 36; ++k)
+    {
+      const double c = msg.estimate[0].covariance[k];
+      if (!std::isfinite(c))
+      {
+        throw InputError(name, -1, "estimate[0].covariance[" + std::to_string(k) + "]",
+                         "is " + formatNumber(c) + ", must be finite");
+      }
+      local_covariance(k / 6, k % 6) = c;
+    }
+    // Symmetry and definiteness as sent, before the frame turns them.
+    core::PoseEstimate as_sent;
+    as_sent.covariance = local_covariance;
+    InputCheck::checkEstimate(as_sent, name);
+  }
   // Only now is the frame looked up: bad values are reported before a missing transform.
   const core::Pose world_from_frame =
       lookupChecked(frame, name, msg.header.frame_id.empty() ? "header.frame_id (and the scene's)" : "header.frame_id",
@@ -316,6 +344,20 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
     core::Pose world = world_from_frame * local[k];
     world.orientation.normalize();
     object.hypotheses.emplace_back(world, msg.hypotheses[k].probability);
+  }
+  if (estimate)
+  {
+    // Into the world frame: the mean as the hypotheses, the covariance's position and rotation
+    // blocks (fixed axes) turned by the frame's rotation; then the core's checks (symmetric,
+    // positive semi-definite).
+    core::PoseEstimate e;
+    e.mean = world_from_frame * local_estimate;
+    e.mean.orientation.normalize();
+    Eigen::Matrix<double, 6, 6> turn = Eigen::Matrix<double, 6, 6>::Zero();
+    turn.topLeftCorner<3, 3>() = world_from_frame.orientation.normalized().toRotationMatrix();
+    turn.bottomRightCorner<3, 3>() = turn.topLeftCorner<3, 3>();
+    e.covariance = turn * local_covariance * turn.transpose();
+    object.estimate.push_back(InputCheck::checkEstimate(e, name));
   }
   return object;
 }

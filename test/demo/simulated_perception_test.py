@@ -8,6 +8,8 @@ import os
 import sys
 import unittest
 
+import numpy
+
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
 
@@ -72,6 +74,19 @@ class SimulatedPerceptionTest(unittest.TestCase):
                     d = [h.pose.position.x - obj.position[0], h.pose.position.y - obj.position[1],
                          h.pose.position.z - obj.position[2]]
                     self.assertLess(sum(v * v for v in d) ** 0.5, 0.3, obj.object_id)
+                # The filter's own mean and covariance (~send_estimate, default true): near the
+                # truth, a symmetric positive semi-definite covariance with centimetre variances.
+                self.assertEqual(len(msg.estimate), 1, obj.topic)
+                e = msg.estimate[0]
+                self.assertTrue(finite_pose(e.pose))
+                self.assertLess(quaternion_norm_error(e.pose), 1e-6)
+                d = [e.pose.position.x - obj.position[0], e.pose.position.y - obj.position[1],
+                     e.pose.position.z - obj.position[2]]
+                self.assertLess(sum(v * v for v in d) ** 0.5, 0.3, obj.object_id)
+                c = numpy.reshape(e.covariance, (6, 6))
+                self.assertTrue(numpy.allclose(c, c.T))
+                self.assertGreaterEqual(numpy.linalg.eigvalsh(c).min(), -1e-12)
+                self.assertTrue(all(0.0 < c[k, k] < 0.1 ** 2 for k in range(3)), c.diagonal())
 
     def test_stamps_are_current_increasing_and_shared_by_a_cycle(self):
         stamp_sets = []

@@ -59,6 +59,21 @@ class EvaluationRegressionTest(unittest.TestCase):
         self.assertLess(s["refined"][0], s["selection"][0],
                         "refined %.2f cm >= selection %.2f cm" % (s["refined"][0], s["selection"][0]))
 
+    def test_scaling_refined_with_estimate_beats_the_filters_means(self):
+        # The 10-cube scaling scenes (quick profile: 2 runs of each), each object sent with its
+        # filter's mean and covariance: the refined map beats the filters' own weighted means in
+        # every search's mean (without the estimate it did not: 5 of 1000 particles are sent).
+        records = {}
+        settings = dict(self.settings["scaling"], send_estimate=True)
+        problems = (p for p in refinement_experiment.scaling_problems(self.models, settings, records)
+                    if records[p["id"]]["n"] == 10 or records.pop(p["id"]) is None)
+        rows = refinement_experiment.run_rows(self.solver, problems, records)
+        s = refinement_experiment.summarise(rows)
+        self.assertGreater(s["searches"], 0)
+        self.assertEqual(s["refined_valid"], 1.0)
+        self.assertGreater(s["difference_mean"][0], 0.0,
+                           "refined %.2f cm >= means %.2f cm" % (s["refined"][0], s["mean"][0]))
+
     def test_settled_sphere_better_than_c1(self):
         result = sphere_experiment.run(self.solver, self.models, self.settings["sphere"])
         main = result["variants"][0]

@@ -11,7 +11,7 @@ import unittest
 
 import rospy
 import rostest
-from geometry_msgs.msg import Pose
+from geometry_msgs.msg import Pose, PoseWithCovariance
 from shape_msgs.msg import SolidPrimitive
 
 import scenes
@@ -128,8 +128,32 @@ def cone(request):
     request.scene.objects[2].shape_poses = [scenes.pose(0, 0, 0)]
 
 
+def set_estimate(obj, count=1, position=(0.0, 0.0, 0.1), orientation=(0, 0, 0, 1), covariance=None):
+    """ObjectHypotheses.estimate of object `obj`: `count` copies of one PoseWithCovariance."""
+    def spoil(request):
+        c = [0.0] * 36
+        for k in range(6):
+            c[7 * k] = 1e-4
+        for k, v in (covariance or {}).items():
+            c[k] = v
+        e = PoseWithCovariance(pose=scenes.pose(*position, q=orientation), covariance=c)
+        request.scene.objects[obj].estimate = [e] * count
+    return spoil
+
+
 # name, spoiler, status, words the message must contain
 BAD_INPUTS = [
+    ('two estimates', set_estimate(1, count=2), INVALID, ['cube_1', 'estimate', 'at most 1']),
+    ('NaN estimate position', set_estimate(1, position=(NAN, 0, 0.1)), INVALID,
+     ['cube_1', 'estimate[0].pose.position.x']),
+    ('zero estimate quaternion', set_estimate(1, orientation=(0, 0, 0, 0)), INVALID,
+     ['cube_1', 'estimate[0].pose.orientation']),
+    ('infinite estimate covariance', set_estimate(2, covariance={35: INF}), INVALID,
+     ['cube_2', 'estimate[0].covariance[35]']),
+    ('asymmetric estimate covariance', set_estimate(2, covariance={1: 5e-5}), INVALID,
+     ['cube_2', 'estimate[0].covariance', 'symmetric']),
+    ('indefinite estimate covariance', set_estimate(0, covariance={14: -1e-3}), INVALID,
+     ['cube_0', 'estimate[0].covariance', 'positive semi-definite']),
     ('NaN position', set_position(1, 2, 'z', NAN), INVALID, ['cube_1', 'hypothesis 2', 'position.z']),
     ('infinite position', set_position(0, 1, 'x', INF), INVALID, ['cube_0', 'hypothesis 1', 'position.x']),
     ('huge position', set_position(0, 0, 'y', 1e7), INVALID, ['cube_0', 'hypothesis 0', 'position.y']),

@@ -166,6 +166,79 @@ TEST_F(SceneConverterTest, InlineShapesAndMass)
   EXPECT_DOUBLE_EQ(scene.objects[2].model.mass, 0.25);
 }
 
+/** @brief An estimate at `pose` with 1 cm and 0.01 rad standard deviations, no correlation. */
+geometry_msgs::PoseWithCovariance estimateAt(const geometry_msgs::Pose& pose)
+{
+  geometry_msgs::PoseWithCovariance e;
+  e.pose = pose;
+  for (int k = 0; k < 6; ++k)
+  {
+    e.covariance[7 * k] = 1e-4;
+  }
+  return e;
+}
+
+TEST_F(SceneConverterTest, EstimateIsCarriedIntoTheWorldFrame)
+{
+  // In the camera frame (yaw 90 degrees, 1 m up): x variance 4e-4 becomes the world's y variance,
+  // roll's becomes pitch's.
+  scene_.header.frame_id = "camera";
+  geometry_msgs::PoseWithCovariance e = estimateAt(at(1.0, 0.0, -0.9));
+  e.covariance[0] = 4e-4;
+  e.covariance[21] = 9e-4;
+  scene_.objects[0].estimate = {e};
+  const core::Scene scene = SceneConverter(models_, world_, "map").convert(scene_, cameraLookup());
+  ASSERT_EQ(scene.objects[0].estimate.size(), 1U);
+  EXPECT_TRUE(scene.objects[1].estimate.empty());
+  const core::PoseEstimate& w = scene.objects[0].estimate[0];
+  EXPECT_NEAR(w.mean.position.y(), 1.0, 1e-12);
+  EXPECT_NEAR(w.mean.position.z(), 0.1, 1e-12);
+  EXPECT_NEAR(w.covariance(1, 1), 4e-4, 1e-12);
+  EXPECT_NEAR(w.covariance(0, 0), 1e-4, 1e-12);
+  EXPECT_NEAR(w.covariance(4, 4), 9e-4, 1e-12);
+  EXPECT_NEAR(w.covariance(3, 3), 1e-4, 1e-12);
+}
+
+TEST_F(SceneConverterTest, RejectsABadEstimateNamingObjectAndField)
+{
+  SceneHypotheses s = scene_;
+  s.objects[1].estimate = {estimateAt(at(0, 0, 0.3)), estimateAt(at(0, 0, 0.3))};
+  core::InputError e = errorOf(s);
+  EXPECT_EQ(e.object(), "b");
+  EXPECT_EQ(e.field(), "estimate");
+
+  s = scene_;
+  s.objects[1].estimate = {estimateAt(at(0, 0, 0.3))};
+  s.objects[1].estimate[0].pose.position.x = std::numeric_limits<double>::quiet_NaN();
+  e = errorOf(s);
+  EXPECT_EQ(e.object(), "b");
+  EXPECT_EQ(e.field(), "estimate[0].pose.position.x");
+
+  s = scene_;
+  s.objects[1].estimate = {estimateAt(at(0, 0, 0.3))};
+  s.objects[1].estimate[0].pose.orientation.w = 0.0;
+  EXPECT_EQ(errorOf(s).field(), "estimate[0].pose.orientation");
+
+  s = scene_;
+  s.objects[1].estimate = {estimateAt(at(0, 0, 0.3))};
+  s.objects[1].estimate[0].covariance[35] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(errorOf(s).field(), "estimate[0].covariance[35]");
+
+  s = scene_;
+  s.objects[1].estimate = {estimateAt(at(0, 0, 0.3))};
+  s.objects[1].estimate[0].covariance[1] = 5e-5;  // [6] stays 0
+  e = errorOf(s);
+  EXPECT_EQ(e.field(), "estimate[0].covariance");
+  EXPECT_NE(std::string(e.what()).find("symmetric"), std::string::npos);
+
+  s = scene_;
+  s.objects[1].estimate = {estimateAt(at(0, 0, 0.3))};
+  s.objects[1].estimate[0].covariance[14] = -1e-3;  // z variance
+  e = errorOf(s);
+  EXPECT_EQ(e.field(), "estimate[0].covariance");
+  EXPECT_NE(std::string(e.what()).find("positive semi-definite"), std::string::npos);
+}
+
 TEST_F(SceneConverterTest, RejectsBadInputNamingObjectHypothesisAndField)
 {
   SceneHypotheses s = scene_;
