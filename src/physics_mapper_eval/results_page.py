@@ -431,7 +431,7 @@ def refine_section(rf, png):
             lines += ["", "Read: on the pyramid, *mean* changes the refined map by %s cm (%s vs %s) and *settled* "
                       "by %s cm (%s vs %s; its selection is valid in %s instead of %s of the searches, but a "
                       "settled selection already rests, so the refinement keeps it rather than pulling it "
-                      "towards the hypotheses' mean: outcomes %s); on the sphere groove *settled* lowers the "
+                      "towards its target: outcomes %s); on the sphere groove *settled* changes the "
                       "selection's error from %s to %s cm and the refined map's from %s to %s cm. Both stay off "
                       "by default: neither helps on every protocol, and *settled* costs a second search "
                       "(search ms)." % (
