@@ -109,6 +109,8 @@ TEST(ParametersLoading, DefaultYamlMatchesTheStructDefaults)
   EXPECT_DOUBLE_EQ(loaded.transform_timeout_sec, defaults.transform_timeout_sec);
   EXPECT_EQ(loaded.ground_plane, defaults.ground_plane);
   EXPECT_FALSE(loaded.search.propose.mean || loaded.search.propose.settled);
+  EXPECT_EQ(loaded.search.refine.use_estimate, defaults.search.refine.use_estimate);
+  EXPECT_TRUE(loaded.search.refine.use_estimate);
   // The shipped models, including the two generated static compounds.
   for (const char* name : {"cube_20cm", "cube_10cm", "sphere_5cm", "peg", "can", "square_hole_block", "v_groove"})
   {
