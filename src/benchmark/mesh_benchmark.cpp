@@ -86,15 +86,17 @@ double settleMillis(const core::Scene& scene, int repeats)
   return 1e3 * (cpuSeconds() - start) / repeats;
 }
 
-/** Median CPU time (ms) of an exhaustive fast search on one core; `wall_ms` its wall time. */
+/** Median CPU time (ms) of an exhaustive fast search on one core; `wall_ms` its wall time. With
+ *  `jitter_bound` (the node's default, docs/performance.md item 10) settles stop at the bound. */
 double searchMillis(const core::Scene& scene, int repeats, core::SearchResult* result, double budget = 60.0,
-                    double* wall_ms = nullptr)
+                    double* wall_ms = nullptr, bool jitter_bound = false)
 {
   core::SearchParameters search;
   search.probability_threshold = 0.0;
   search.max_configurations = 0;
   search.time_budget_sec = budget;
   search.threads = 1;
+  search.jitter_bound = jitter_bound;
   std::vector<std::pair<double, double>> times;
   for (int r = 0; r < repeats; ++r)
   {
@@ -109,6 +111,66 @@ double searchMillis(const core::Scene& scene, int repeats, core::SearchResult* r
   return times[times.size() / 2].first;
 }
 
+/** FNV-1a, 64 bits, over `size` bytes. */
+void mix(std::uint64_t* h, const void* data, std::size_t size)
+{
+  const unsigned char* p = static_cast<const unsigned char*>(data);
+  for (std::size_t k = 0; k < size; ++k)
+  {
+    *h ^= p[k];
+    *h *= 0x100000001b3ULL;
+  }
+}
+
+template <class T>
+void mixValue(std::uint64_t* h, const T& v)
+{
+  mix(h, &v, sizeof(v));
+}
+
+}  // namespace
+
+std::uint64_t searchDigest(const core::SearchResult& r)
+{
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  mixValue(&h, r.valid);
+  mixValue(&h, r.jitter);
+  mixValue(&h, r.probability);
+  for (int s : r.selected)
+    mixValue(&h, s);
+  for (double j : r.object_jitter)
+    mixValue(&h, j);
+  for (const core::Pose& p : r.settled_poses)
+  {
+    mix(&h, p.position.data(), 3 * sizeof(double));
+    mix(&h, p.orientation.coeffs().data(), 4 * sizeof(double));
+  }
+  const std::size_t counts[] = { r.configurations_tested, r.configurations_simulated, r.rejected_collision,
+                                 r.rejected_unstable, r.rejected_bounded, r.collision_tests, r.cache_hits,
+                                 r.component_simulations, r.stability_cache_hits, r.free_fall_verdicts,
+                                 r.simulated_steps, r.trace.size() };
+  mix(&h, counts, sizeof(counts));
+  mixValue(&h, r.unexplored_probability);
+  for (const core::TraceEntry& e : r.trace)
+  {
+    for (int k : e.ranks)
+      mixValue(&h, k);
+    mixValue(&h, e.probability);
+    mixValue(&h, e.log_probability);
+    mixValue(&h, static_cast<int>(e.outcome));
+    mixValue(&h, e.jitter);
+    mixValue(&h, e.expanded);
+    mixValue(&h, e.simulated);
+    mixValue(&h, e.cluster);
+    mixValue(&h, e.depth_fit);
+    mix(&h, e.detail.data(), e.detail.size());
+    mixValue(&h, e.detail.size());
+  }
+  return h;
+}
+
+namespace
+{
 /**
  * Mean CPU time (us) of one collideHulls call over the part pairs of different objects of the
  * scene's first configuration whose boxes overlap, with `query`; `touching` receives how many
@@ -241,10 +303,87 @@ core::Scene withFewerVertices(core::Scene scene, std::size_t count)
     }
   return scene;
 }
+
+void printYcb(std::ostream& out, const char* label, const core::Scene& ycb, int parts, double cpu_ms, double wall_ms,
+              const core::SearchResult& r)
+{
+  out << std::fixed << std::setprecision(2) << "  YCB pile, " << ycb.objects.size() << " objects (" << parts
+      << " convex parts), M=5 exhaustive (fast, one core, " << label << "): " << cpu_ms << " ms CPU (" << wall_ms
+      << " ms wall), tested " << r.configurations_tested << ", simulated " << r.configurations_simulated
+      << ", bounded " << r.rejected_bounded << ", steps " << r.simulated_steps << ", valid "
+      << (r.valid ? "yes" : "no") << ", finished " << (r.timed_out ? "no (budget)" : "yes") << ", clusters "
+      << r.clusters << ", digest " << std::hex << searchDigest(r) << std::dec << "\n";
+}
+
+/** The YCB pile's searches (see meshRows); false if the bound's search is not the other's. */
+bool ycbSearches(const core::Scene& ycb, int parts, bool quick, std::ostream& out, YcbRuns runs,
+                 core::SearchResult* bound_result, double* bound_ms, double* bound_wall_ms, double* free_ms,
+                 double* free_wall_ms)
+{
+  // As the node runs it (search.jitter_bound: true, exact), then without the bound (the core's
+  // default: every configuration gets a verdict). The digests cover the whole result: the
+  // selection, its jitter and settled poses, every counter and every trace entry, bit for bit.
+  const double budget = quick ? 30.0 : 120.0;
+  core::SearchResult free;
+  if (runs != YcbRuns::kNoBound)
+  {
+    *bound_ms = searchMillis(ycb, 1, bound_result, budget, bound_wall_ms, true);
+    printYcb(out, "jitter bound", ycb, parts, *bound_ms, *bound_wall_ms, *bound_result);
+  }
+  if (runs != YcbRuns::kBound)
+  {
+    *free_ms = searchMillis(ycb, 1, &free, budget, free_wall_ms, false);
+    printYcb(out, "no bound", ycb, parts, *free_ms, *free_wall_ms, free);
+  }
+  if (runs == YcbRuns::kBound || runs == YcbRuns::kNoBound)
+    return true;
+  // The bound is exact: the same selection, jitter and settled poses, the same configurations in
+  // the same order, the same verdict wherever the bound did not stop the settle.
+  const core::SearchResult& a = *bound_result;
+  bool same = a.selected == free.selected && a.valid == free.valid && a.jitter == free.jitter &&
+              a.settled_poses.size() == free.settled_poses.size() && a.trace.size() == free.trace.size() &&
+              !a.timed_out && !free.timed_out;
+  for (std::size_t k = 0; same && k < a.settled_poses.size(); ++k)
+    same = a.settled_poses[k].position == free.settled_poses[k].position &&
+           a.settled_poses[k].orientation.coeffs() == free.settled_poses[k].orientation.coeffs();
+  for (std::size_t k = 0; same && k < a.trace.size(); ++k)
+  {
+    const core::TraceEntry& x = a.trace[k];
+    const core::TraceEntry& y = free.trace[k];
+    same = x.ranks == y.ranks &&
+           (x.outcome == y.outcome || (x.outcome == core::Outcome::kBounded &&
+                                       (y.outcome == core::Outcome::kUnstable || y.outcome == core::Outcome::kValid)));
+  }
+  out << "  YCB pile, the bound's search against the one without: " << (same ? "the same" : "NOT THE SAME")
+      << " selection, jitter, settled poses and verdicts\n";
+  return same;
+}
 }  // namespace
 
-void meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_vertices)
+bool meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_vertices, YcbRuns ycb_runs)
 {
+  core::Scene ycb;
+  int parts = 0;
+  const bool have_ycb = ycbPile(PHYSICS_MAPPER_YCB_DIR, 5, 7, &ycb);
+  if (have_ycb)
+    for (const auto& o : ycb.objects)
+      parts += static_cast<int>(o.model.primitives.size());
+  double ycb_ms = -1.0;
+  double ycb_wall_ms = -1.0;
+  double ycb_free_ms = -1.0;
+  double ycb_free_wall_ms = -1.0;
+  core::SearchResult ycb_result;
+  if (ycb_runs != YcbRuns::kAll)
+  {
+    if (!have_ycb)
+    {
+      out << "  YCB pile: " << PHYSICS_MAPPER_YCB_DIR << "/pile.json not found\n";
+      return false;
+    }
+    return ycbSearches(ycb, parts, quick, out, ycb_runs, &ycb_result, &ycb_ms, &ycb_wall_ms, &ycb_free_ms,
+                       &ycb_free_wall_ms);
+  }
+  bool agree = true;
   const int repeats = quick ? 2000 : 20000;
   const int settles = quick ? 10 : 50;
   const HypothesisNoise noise;
@@ -268,18 +407,11 @@ void meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_ver
   out << std::setprecision(2) << "  report pyramid M=5 exhaustive (fast): box " << search_box << " ms, convex "
       << search_mesh << " ms, same selection: " << (same ? "yes" : "NO") << "\n";
   // The YCB pile: 8 objects, M = 5, exhaustive.
-  core::Scene ycb;
-  double ycb_ms = -1.0;
-  double ycb_wall_ms = -1.0;
   double ycb_settle_ms = -1.0;
   double ycb_pair_us = -1.0;
   double ycb_pair_full_us = -1.0;
-  core::SearchResult ycb_result;
-  if (ycbPile(PHYSICS_MAPPER_YCB_DIR, 5, 7, &ycb))
+  if (have_ycb)
   {
-    int parts = 0;
-    for (const auto& o : ycb.objects)
-      parts += static_cast<int>(o.model.primitives.size());
     // Part pairs of the pile at its first hypotheses: the collider as it runs, and with every
     // face and edge pair visited (the plain loops).
     int touching = 0;
@@ -289,12 +421,9 @@ void meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_ver
     ycb_pair_full_us = hullPairMicros(ycb, plain, quick ? 20 : 200, &touching);
     out << std::setprecision(2) << "  YCB pile part pairs with overlapping boxes (" << touching
         << " touching): collideHulls " << ycb_pair_us << " us, plain loops " << ycb_pair_full_us << " us\n";
-    ycb_ms = searchMillis(ycb, 1, &ycb_result, quick ? 30.0 : 120.0, &ycb_wall_ms);
-    out << std::setprecision(2) << "  YCB pile, " << ycb.objects.size() << " objects (" << parts
-        << " convex parts), M=5 exhaustive (fast, one core): " << ycb_ms << " ms CPU (" << ycb_wall_ms
-        << " ms wall), tested " << ycb_result.configurations_tested << ", simulated "
-        << ycb_result.configurations_simulated << ", valid " << (ycb_result.valid ? "yes" : "no") << ", finished "
-        << (ycb_result.timed_out ? "no (budget)" : "yes") << ", clusters " << ycb_result.clusters << "\n";
+    agree = ycbSearches(ycb, parts, quick, out, YcbRuns::kAll, &ycb_result, &ycb_ms, &ycb_wall_ms, &ycb_free_ms,
+                        &ycb_free_wall_ms) &&
+            agree;
     if (ycb_result.valid)
     {
       // One full settle (0.5 s) of the selected pile.
@@ -330,6 +459,7 @@ void meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_ver
   }
   if (json)
     *json << "{\"ycb_cpu_ms\": " << ycb_ms << ", \"ycb_wall_ms\": " << ycb_wall_ms
+          << ", \"ycb_no_bound_cpu_ms\": " << ycb_free_ms << ", \"ycb_no_bound_wall_ms\": " << ycb_free_wall_ms
           << ", \"ycb_tested\": " << ycb_result.configurations_tested
           << ", \"ycb_simulated\": " << ycb_result.configurations_simulated
           << ", \"ycb_finished\": " << (ycb_result.timed_out ? "false" : "true")
@@ -339,6 +469,7 @@ void meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_ver
           << ", \"settle_convex_ms\": " << settle_mesh << ", \"pyramid_box_ms\": " << search_box
           << ", \"pyramid_convex_ms\": " << search_mesh << ", \"pyramid_same_selection\": " << (same ? "true" : "false")
           << "}";
+  return agree;
 }
 
 }  // namespace benchmark

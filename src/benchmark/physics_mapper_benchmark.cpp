@@ -435,6 +435,8 @@ int main(int argc, char** argv)
   int corpus = 1000;
   bool quick = false;
   bool meshes_only = false;  // only the mesh rows (mesh_benchmark.cpp)
+  bool ycb_only = false;     // only the YCB pile's exhaustive searches (with --no-bound / --bound-only: one)
+  bool bound_only = false;
   int ycb_max_vertices = 0;  // also the YCB pile with parts cut to this many vertices
   bool pyramid_only = false;  // only the perception-noise pyramid (for profiling)
   int pyramid_seeds = 0;      // 0: 20, or 3 with --quick
@@ -450,6 +452,10 @@ int main(int argc, char** argv)
       quick = true;
     else if (arg == "--meshes-only")
       meshes_only = true;
+    else if (arg == "--ycb-only")
+      ycb_only = true;
+    else if (arg == "--bound-only")
+      bound_only = true;
     else if (k + 1 < argc && arg == "--ycb-max-vertices")
       ycb_max_vertices = std::atoi(argv[++k]);
     else if (arg == "--pyramid-only")
@@ -474,15 +480,20 @@ int main(int argc, char** argv)
     {
       std::cerr << "usage: " << argv[0]
                 << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--meshes-only] [--ycb-max-vertices N] "
-                   "[--json FILE] [--export-peer FILE] [--pyramid-only] [--pyramid-seeds S] [--no-bound] [--no-check]\n";
+                   "[--json FILE] [--export-peer FILE] [--pyramid-only] [--pyramid-seeds S] [--no-bound] [--no-check] "
+                   "[--ycb-only [--bound-only | --no-bound]]\n";
       return 2;
     }
   }
-  if (meshes_only)
+  if (ycb_only)
   {
-    benchmark::meshRows(quick, std::cout, nullptr, ycb_max_vertices);
-    return 0;
+    const benchmark::YcbRuns runs = bound_only       ? benchmark::YcbRuns::kBound :
+                                    !pyramid_bound ? benchmark::YcbRuns::kNoBound :
+                                                     benchmark::YcbRuns::kBoth;
+    return benchmark::meshRows(quick, std::cout, nullptr, 0, runs) ? 0 : 1;
   }
+  if (meshes_only)
+    return benchmark::meshRows(quick, std::cout, nullptr, ycb_max_vertices) ? 0 : 1;
   if (quick)
   {
     repeats = 1;
@@ -672,7 +683,7 @@ int main(int argc, char** argv)
     out << "{\"scenes\": [\n" << peer.str() << "\n]}\n";
   }
   std::ostringstream mesh_json;
-  benchmark::meshRows(quick, std::cout, &mesh_json, ycb_max_vertices);
+  const bool meshes_agree = benchmark::meshRows(quick, std::cout, &mesh_json, ycb_max_vertices);
 
   if (!json_path.empty())
   {
@@ -688,5 +699,5 @@ int main(int argc, char** argv)
   // Non-zero on any disagreement: with `paper`, with the full-settle search, or of an early
   // verdict with the full settle on the corpora.
   const bool corpora = random.agree == random.total && report.agree == report.total;
-  return all_agree && all_full && corpora ? 0 : 1;
+  return all_agree && all_full && corpora && meshes_agree ? 0 : 1;
 }
