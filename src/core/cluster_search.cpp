@@ -659,8 +659,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
         if (ranks[i] + 1 >= order.hypothesisCount(i))
           continue;
         ++child[i];
-        const ScaledProbability p = order.configurationProbability(child);
-        queue.push(p, child);
+        queue.push(child, [&] { return order.configurationProbability(child); });  // p(C) only if new
         --child[i];
       }
     }

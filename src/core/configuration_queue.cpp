@@ -14,6 +14,10 @@ constexpr std::uint32_t kEmpty = std::numeric_limits<std::uint32_t>::max();
 constexpr std::size_t kMaxKeys = kEmpty - 16;
 constexpr std::size_t kChunkWords = std::size_t(1) << 15;  // 256 KB chunks
 constexpr std::size_t kInitialSlots = 1024;
+/** The key of no configuration: keys under 64 bits end with a zero bit (packed from the top). */
+constexpr std::uint64_t kEmptyKey = ~std::uint64_t(0);
+/** Largest configuration space held as a bitmap (2 MB). */
+constexpr std::uint64_t kBitmapConfigurations = std::uint64_t(1) << 24;
 
 int widthOf(int count)
 {
@@ -32,7 +36,7 @@ std::size_t slotsFor(std::size_t keys)
 }
 }  // namespace
 
-ConfigurationQueue::ConfigurationQueue(const std::vector<int>& hypothesis_counts)
+ConfigurationQueue::ConfigurationQueue(const std::vector<int>& hypothesis_counts, Set set)
 {
   std::size_t total = 0;
   for (int m : hypothesis_counts)
@@ -43,7 +47,22 @@ ConfigurationQueue::ConfigurationQueue(const std::vector<int>& hypothesis_counts
   words_ = std::max<std::size_t>(1, (total + 63) / 64);
   keys_per_chunk_ = std::max<std::size_t>(1, kChunkWords / words_);
   scratch_.assign(words_, 0);
-  table_.assign(kInitialSlots, kEmpty);
+  inline_ = total < 64;
+  // The mixed-radix number of a configuration: object 0 most significant.
+  std::uint64_t space = 1;
+  for (std::size_t i = hypothesis_counts.size(); i-- > 0 && space <= kBitmapConfigurations;)
+  {
+    strides_.insert(strides_.begin(), space);
+    space *= static_cast<std::uint64_t>(std::max(hypothesis_counts[i], 1));
+  }
+  if (set == Set::kAuto && inline_ && space <= kBitmapConfigurations)
+    bitmap_.assign(static_cast<std::size_t>((space + 63) / 64), 0);
+  else if (inline_)
+    inline_table_.assign(kInitialSlots, kEmptyKey);
+  else
+    table_.assign(kInitialSlots, kEmpty);
+  if (bitmap_.empty())
+    strides_.clear();
 }
 
 const std::uint64_t* ConfigurationQueue::key(std::uint32_t id) const
@@ -111,8 +130,23 @@ bool ConfigurationQueue::equal(const std::uint64_t* a, const std::uint64_t* b) c
 
 void ConfigurationQueue::rehash(std::size_t slots)
 {
-  std::vector<std::uint32_t> table(slots, kEmpty);
   const std::size_t mask = slots - 1;
+  if (inline_)
+  {
+    std::vector<std::uint64_t> table(slots, kEmptyKey);
+    for (std::uint64_t k : inline_table_)
+    {
+      if (k == kEmptyKey)
+        continue;
+      std::size_t s = hash(&k) & mask;
+      while (table[s] != kEmptyKey)
+        s = (s + 1) & mask;
+      table[s] = k;
+    }
+    inline_table_.swap(table);
+    return;
+  }
+  std::vector<std::uint32_t> table(slots, kEmpty);
   for (std::uint32_t id : table_)
   {
     if (id == kEmpty)
@@ -130,6 +164,8 @@ bool ConfigurationQueue::LowerPriority::operator()(const Entry& a, const Entry& 
   if (a.probability != b.probability)
     return a.probability < b.probability;
   // Lower priority: the larger ranks (lexicographically), i.e. the larger packed key.
+  if (queue->inline_)
+    return a.key > b.key;
   const std::uint64_t* ka = queue->key(a.key);
   const std::uint64_t* kb = queue->key(b.key);
   for (std::size_t k = 0; k < queue->words_; ++k)
@@ -138,10 +174,40 @@ bool ConfigurationQueue::LowerPriority::operator()(const Entry& a, const Entry& 
   return false;
 }
 
-bool ConfigurationQueue::push(const ScaledProbability& probability, const std::vector<int>& ranks)
+bool ConfigurationQueue::insert(const std::vector<int>& ranks)
 {
   pack(ranks, scratch_.data());
+  if (!bitmap_.empty())
+  {
+    std::uint64_t index = 0;
+    for (std::size_t i = 0; i < strides_.size(); ++i)
+      index += strides_[i] * static_cast<std::uint64_t>(ranks[i]);
+    std::uint64_t& word = bitmap_[index / 64];
+    const std::uint64_t bit = std::uint64_t(1) << (index % 64);
+    if (word & bit)
+      return false;
+    word |= bit;
+    ++keys_;
+    return true;
+  }
   const std::uint64_t h = hash(scratch_.data());
+  if (inline_)
+  {
+    if (2 * (keys_ + 1) > inline_table_.size())
+      rehash(slotsFor(keys_ + 1));
+    const std::size_t mask = inline_table_.size() - 1;
+    std::size_t s = h & mask;
+    while (inline_table_[s] != kEmptyKey)
+    {
+      ++probes_;
+      if (inline_table_[s] == scratch_[0])
+        return false;
+      s = (s + 1) & mask;
+    }
+    inline_table_[s] = scratch_[0];
+    ++keys_;
+    return true;
+  }
   if (2 * (keys_ + 1) > table_.size())
     rehash(slotsFor(keys_ + 1));
   const std::size_t mask = table_.size() - 1;
@@ -157,9 +223,13 @@ bool ConfigurationQueue::push(const ScaledProbability& probability, const std::v
   std::uint64_t* stored = allocate(&id);
   std::copy(scratch_.begin(), scratch_.end(), stored);
   table_[s] = id;
-  heap_.push_back(Entry{probability, id});
-  std::push_heap(heap_.begin(), heap_.end(), LowerPriority{this});
   return true;
+}
+
+void ConfigurationQueue::enqueue(const ScaledProbability& probability)
+{
+  heap_.push_back(Entry{probability, inline_ ? scratch_[0] : static_cast<std::uint64_t>(keys_ - 1)});
+  std::push_heap(heap_.begin(), heap_.end(), LowerPriority{this});
 }
 
 void ConfigurationQueue::pop(ScaledProbability* probability, std::vector<int>* ranks)
@@ -168,7 +238,7 @@ void ConfigurationQueue::pop(ScaledProbability* probability, std::vector<int>* r
   const Entry e = heap_.back();
   heap_.pop_back();
   *probability = e.probability;
-  const std::uint64_t* words = key(e.key);
+  const std::uint64_t* words = inline_ ? &e.key : key(static_cast<std::uint32_t>(e.key));
   ranks->assign(bits_.size(), 0);
   std::size_t pos = 0;
   for (std::size_t i = 0; i < bits_.size(); ++i)
@@ -201,12 +271,21 @@ double ConfigurationQueue::remainingProbability() const
 std::size_t ConfigurationQueue::bytes() const
 {
   return chunks_.size() * keys_per_chunk_ * words_ * sizeof(std::uint64_t) + chunks_.capacity() * sizeof(chunks_[0]) +
-         heap_.capacity() * sizeof(Entry) + table_.capacity() * sizeof(std::uint32_t);
+         heap_.capacity() * sizeof(Entry) + table_.capacity() * sizeof(std::uint32_t) +
+         (inline_table_.capacity() + bitmap_.capacity() + strides_.capacity()) * sizeof(std::uint64_t);
 }
 
 std::size_t ConfigurationQueue::growthBytes(std::size_t count) const
 {
   std::size_t extra = 0;
+  if (inline_)
+  {
+    if (heap_.size() + count > heap_.capacity())
+      extra += std::max(2 * heap_.capacity(), heap_.size() + count) * sizeof(Entry);
+    if (bitmap_.empty() && 2 * (keys_ + count) > inline_table_.size())
+      extra += slotsFor(keys_ + count) * sizeof(std::uint64_t);
+    return extra;
+  }
   const std::size_t chunks = (keys_ + count + keys_per_chunk_ - 1) / keys_per_chunk_;
   if (chunks > chunks_.size())
     extra += (chunks - chunks_.size()) * keys_per_chunk_ * words_ * sizeof(std::uint64_t);

@@ -20,11 +20,6 @@ ScaledProbability ScaledProbability::of(double p)
   return ScaledProbability(p, 0);
 }
 
-ScaledProbability ScaledProbability::operator*(const ScaledProbability& other) const
-{
-  return ScaledProbability(mantissa_ * other.mantissa_, exponent_ + other.exponent_);
-}
-
 ScaledProbability ScaledProbability::operator/(const ScaledProbability& other) const
 {
   if (other.isZero())

@@ -4,7 +4,9 @@
  */
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "physics_mapper/core/hypothesis_order.h"
@@ -112,6 +114,66 @@ TEST(HypothesisOrderTest, LongProductsDoNotUnderflow)
   EXPECT_NEAR(log_root, 400 * std::log(1e-3), 1e-9);
   EXPECT_LT(order.logProbability(child), log_root) << "still ordered where the product is 0";
   EXPECT_NEAR(log_root - order.logProbability(child), std::log(2.0), 1e-9);
+}
+
+TEST(HypothesisOrderTest, ConfigurationProbabilityIsTheSortedProductBitForBit)
+{
+  // The reference: the factors sorted, multiplied one by one from 1 = 0.5 * 2^1, each product
+  // of mantissas renormalised with std::frexp (the definition the search's order relies on).
+  std::mt19937 rng(21);
+  for (int trial = 0; trial < 300; ++trial)
+  {
+    const int n = 1 + static_cast<int>(rng() % 40);  // over and under the small-buffer size
+    Scene scene;
+    for (int i = 0; i < n; ++i)
+    {
+      SceneObject o;
+      o.id = "o" + std::to_string(i);
+      const int m = 1 + static_cast<int>(rng() % 6);
+      for (int k = 0; k < m; ++k)
+      {
+        // Few distinct values (many ties), random ones, tiny ones and zeros.
+        const int kind = static_cast<int>(rng() % 4);
+        double p = kind == 0 ? 0.25 * static_cast<double>(1 + rng() % 4) :
+                   kind == 1 ? std::uniform_real_distribution<double>(0.0, 1.0)(rng) :
+                   kind == 2 ? std::ldexp(1.0 + 1e-3 * static_cast<double>(rng() % 1000), -300) :
+                               (trial % 10 == 0 ? 0.0 : 0.5);
+        o.hypotheses.emplace_back(Pose(), p);
+      }
+      scene.objects.push_back(o);
+    }
+    const bool normalise = trial % 2 == 0;
+    const HypothesisOrder order(scene, normalise);
+    for (int c = 0; c < 20; ++c)
+    {
+      std::vector<int> ranks(n);
+      std::vector<double> factors(n);
+      for (int i = 0; i < n; ++i)
+      {
+        ranks[i] = static_cast<int>(rng() % static_cast<unsigned>(order.hypothesisCount(i)));
+        factors[i] = order.probability(i, ranks[i]);
+      }
+      std::sort(factors.begin(), factors.end());
+      double mantissa = 0.5;
+      long exponent = 1;
+      for (double f : factors)
+      {
+        int fe = 0;
+        const double fm = std::frexp(f, &fe);
+        int e = 0;
+        mantissa = std::frexp(mantissa * fm, &e);
+        exponent = mantissa == 0.0 ? 0 : exponent + fe + e;
+      }
+      const ScaledProbability got = order.configurationProbability(ranks);
+      const double expected_log =
+          mantissa == 0.0 ? -std::numeric_limits<double>::infinity() :
+                            std::log(mantissa) + static_cast<double>(exponent) * std::log(2.0);
+      ASSERT_EQ(got.log(), expected_log) << "trial " << trial;
+      ASSERT_EQ(got.isZero(), mantissa == 0.0);
+      if (exponent > -1000)
+        ASSERT_EQ(got.value(), std::ldexp(mantissa, static_cast<int>(exponent))) << "trial " << trial;
+    }
+  }
 }
 
 }  // namespace

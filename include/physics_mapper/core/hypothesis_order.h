@@ -41,6 +41,7 @@ public:
 private:
   std::vector<std::vector<int>> index_;
   std::vector<std::vector<double>> probability_;
+  std::vector<std::vector<ScaledProbability>> scaled_;  ///< ScaledProbability::of(probability_)
 
 };
 

@@ -23,7 +23,20 @@ public:
   /** @param p a finite number >= 0 */
   static ScaledProbability of(double p);
 
-  ScaledProbability operator*(const ScaledProbability& other) const;
+  /** The mantissas' product renormalised as std::frexp does it: for the product of two
+   *  normalised mantissas, in [0.25, 1), frexp is at most a doubling, done here inline; other
+   *  values (a zero factor, non-finite ones) take the general constructor. Bit for bit the
+   *  same as ScaledProbability(mantissa * mantissa, exponent + exponent). */
+  ScaledProbability operator*(const ScaledProbability& other) const
+  {
+    const double m = mantissa_ * other.mantissa_;
+    const long e = exponent_ + other.exponent_;
+    if (m >= 0.5 && m < 1.0)
+      return ScaledProbability(m, e, Normalised());
+    if (m >= 0.25 && m < 0.5)
+      return ScaledProbability(2.0 * m, e - 1, Normalised());
+    return ScaledProbability(m, e);
+  }
   ScaledProbability operator/(const ScaledProbability& other) const;
   bool operator<(const ScaledProbability& other) const;
   bool operator==(const ScaledProbability& other) const
@@ -41,6 +54,13 @@ public:
 
 private:
   ScaledProbability(double mantissa, long exponent);
+  struct Normalised
+  {
+  };
+  /** `mantissa` already in [0.5, 1). */
+  ScaledProbability(double mantissa, long exponent, Normalised) : mantissa_(mantissa), exponent_(exponent)
+  {
+  }
 
   double mantissa_ = 0.5;  ///< 1 = 0.5 * 2^1
   long exponent_ = 1;

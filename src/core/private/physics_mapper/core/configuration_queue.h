@@ -32,11 +32,32 @@ namespace core
 class ConfigurationQueue
 {
 public:
+  /** How the set of everything ever queued is held (kAuto: the bitmap where the space is small). */
+  enum class Set
+  {
+    kAuto,
+    kHashed,  ///< the open-addressing table, whatever the space (tests)
+  };
+
   /** @param hypothesis_counts M_i per object (each >= 1) */
-  explicit ConfigurationQueue(const std::vector<int>& hypothesis_counts);
+  explicit ConfigurationQueue(const std::vector<int>& hypothesis_counts, Set set = Set::kAuto);
 
   /** @brief Queues `ranks` unless it was ever queued before; true if queued. */
-  bool push(const ScaledProbability& probability, const std::vector<int>& ranks);
+  bool push(const ScaledProbability& probability, const std::vector<int>& ranks)
+  {
+    return push(ranks, [&probability] { return probability; });
+  }
+  /** @brief As above, with p(C) computed by `probability()` only when `ranks` is new (a child is
+   *  usually queued already: in an exhaustive search every configuration but the root is
+   *  offered once per object whose rank is not 0). */
+  template <class Probability>
+  bool push(const std::vector<int>& ranks, const Probability& probability)
+  {
+    if (!insert(ranks))
+      return false;
+    enqueue(probability());
+    return true;
+  }
   bool empty() const
   {
     return heap_.empty();
@@ -51,7 +72,7 @@ public:
     return keys_;
   }
   /** @brief Occupied table slots compared by push() so far (the cost of the set of queued
-   *  configurations: about one per push with a well-spread hash). */
+   *  configurations: about one per push with a well-spread hash; none with the bitmap). */
   std::size_t probes() const
   {
     return probes_;
@@ -73,12 +94,17 @@ public:
   std::size_t growthBytes(std::size_t count) const;
   /** @brief More configurations than key ids can name would be queued. */
   bool full(std::size_t count) const;
+  /** @brief The set is the bitmap (see the class). */
+  bool bitmap() const
+  {
+    return !bitmap_.empty();
+  }
 
 private:
   struct Entry
   {
     ScaledProbability probability;
-    std::uint32_t key;
+    std::uint64_t key;  ///< the packed key itself (keys under 64 bits), else its arena id
   };
   struct LowerPriority
   {
@@ -92,6 +118,10 @@ private:
   std::uint64_t hash(const std::uint64_t* words) const;
   bool equal(const std::uint64_t* a, const std::uint64_t* b) const;
   void rehash(std::size_t slots);
+  /** Packs `ranks` into scratch_ and adds it to the set; false if it was there. */
+  bool insert(const std::vector<int>& ranks);
+  /** Heap entry for the key in scratch_ (arena-held keys: stored first). */
+  void enqueue(const ScaledProbability& probability);
 
   std::vector<int> bits_;  ///< field width per object
   std::size_t words_ = 1;  ///< 64-bit words per key
@@ -100,7 +130,11 @@ private:
   std::size_t keys_ = 0;
   std::vector<std::uint64_t> scratch_;
   std::vector<Entry> heap_;
-  std::vector<std::uint32_t> table_;  ///< key id per slot, kEmpty when free
+  std::vector<std::uint32_t> table_;  ///< key id per slot, kEmpty when free (arena keys)
+  bool inline_ = false;               ///< keys under 64 bits: held in the entries, no arena
+  std::vector<std::uint64_t> inline_table_;  ///< keys per slot, kEmptyKey when free (inline keys)
+  std::vector<std::uint64_t> bitmap_;  ///< bit per configuration's mixed-radix number, or empty
+  std::vector<std::uint64_t> strides_;  ///< mixed-radix weight per object (bitmap)
   std::size_t probes_ = 0;
 };
 
