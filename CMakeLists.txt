@@ -144,6 +144,7 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/search_result_serialiser.cpp
   src/core/selection_hysteresis.cpp
   src/core/static_world.cpp
+  src/core/trace_text.cpp
   src/core/value.cpp
 )
 target_include_directories(${PROJECT_NAME}_core BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})

@@ -16,6 +16,7 @@
 #include "physics_mapper/core/hypothesis_order.h"
 #include "physics_mapper/core/interaction_graph.h"
 #include "physics_mapper/core/physics_validator.h"
+#include "physics_mapper/core/trace_text.h"
 
 namespace physics_mapper
 {
@@ -42,13 +43,6 @@ constexpr double kBoundSlack = 0.0;
 constexpr double kBoxSlack = 1e-4;
 /** Allocator overhead counted per heap block (bytes). */
 constexpr std::size_t kBlockOverhead = 16;
-
-std::string metres(double v)
-{
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(4) << v << " m";
-  return out.str();
-}
 
 /** Scores a collision-free, stable configuration against the depth image (docs/design.md,
  *  "Depth fit"); below min_depth_fit the entry becomes a MISMATCH. @return whether it did. */

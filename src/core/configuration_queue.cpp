@@ -159,15 +159,11 @@ void ConfigurationQueue::rehash(std::size_t slots)
   table_.swap(table);
 }
 
-bool ConfigurationQueue::LowerPriority::operator()(const Entry& a, const Entry& b) const
+bool ConfigurationQueue::LowerPriority::arenaKeyGreater(const Entry& a, const Entry& b) const
 {
-  if (a.probability != b.probability)
-    return a.probability < b.probability;
   // Lower priority: the larger ranks (lexicographically), i.e. the larger packed key.
-  if (queue->inline_)
-    return a.key > b.key;
-  const std::uint64_t* ka = queue->key(a.key);
-  const std::uint64_t* kb = queue->key(b.key);
+  const std::uint64_t* ka = queue->key(static_cast<std::uint32_t>(a.key));
+  const std::uint64_t* kb = queue->key(static_cast<std::uint32_t>(b.key));
   for (std::size_t k = 0; k < queue->words_; ++k)
     if (ka[k] != kb[k])
       return ka[k] > kb[k];
@@ -176,7 +172,6 @@ bool ConfigurationQueue::LowerPriority::operator()(const Entry& a, const Entry& 
 
 bool ConfigurationQueue::insert(const std::vector<int>& ranks)
 {
-  pack(ranks, scratch_.data());
   if (!bitmap_.empty())
   {
     std::uint64_t index = 0;
@@ -188,8 +183,10 @@ bool ConfigurationQueue::insert(const std::vector<int>& ranks)
       return false;
     word |= bit;
     ++keys_;
+    pack(ranks, scratch_.data());
     return true;
   }
+  pack(ranks, scratch_.data());
   const std::uint64_t h = hash(scratch_.data());
   if (inline_)
   {

@@ -27,15 +27,6 @@ ScaledProbability ScaledProbability::operator/(const ScaledProbability& other) c
   return ScaledProbability(mantissa_ / other.mantissa_, exponent_ - other.exponent_);
 }
 
-bool ScaledProbability::operator<(const ScaledProbability& other) const
-{
-  if (isZero() || other.isZero())
-    return isZero() && !other.isZero();
-  if (exponent_ != other.exponent_)
-    return exponent_ < other.exponent_;
-  return mantissa_ < other.mantissa_;
-}
-
 double ScaledProbability::value() const
 {
   return std::ldexp(mantissa_, static_cast<int>(std::max<long>(exponent_, std::numeric_limits<int>::min() / 2)));

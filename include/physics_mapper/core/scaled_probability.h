@@ -38,7 +38,14 @@ public:
     return ScaledProbability(m, e);
   }
   ScaledProbability operator/(const ScaledProbability& other) const;
-  bool operator<(const ScaledProbability& other) const;
+  bool operator<(const ScaledProbability& other) const
+  {
+    if (isZero() || other.isZero())
+      return isZero() && !other.isZero();
+    if (exponent_ != other.exponent_)
+      return exponent_ < other.exponent_;
+    return mantissa_ < other.mantissa_;
+  }
   bool operator==(const ScaledProbability& other) const
   {
     return mantissa_ == other.mantissa_ && exponent_ == other.exponent_;

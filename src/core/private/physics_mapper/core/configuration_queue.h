@@ -109,7 +109,15 @@ private:
   struct LowerPriority
   {
     const ConfigurationQueue* queue;
-    bool operator()(const Entry& a, const Entry& b) const;
+    bool operator()(const Entry& a, const Entry& b) const
+    {
+      if (a.probability != b.probability)
+        return a.probability < b.probability;
+      if (queue->inline_)
+        return a.key > b.key;  // the larger ranks (lexicographically): the larger packed key
+      return arenaKeyGreater(a, b);
+    }
+    bool arenaKeyGreater(const Entry& a, const Entry& b) const;
   };
 
   const std::uint64_t* key(std::uint32_t id) const;
