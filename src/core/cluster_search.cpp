@@ -677,9 +677,8 @@ SearchResult ClusterSearch::run(const Limits& limits)
       ++result.configurations_tested;
       const PairDepth& p = separation.first;
       entry.outcome = Outcome::kCollision;
-      entry.detail = "collision " + validator.scene().objects[p.first].id + "/" +
-                     (p.second >= 0 ? validator.scene().objects[p.second].id : p.static_id) + " depth " +
-                     metres(p.depth);
+      entry.detail = collisionDetail(validator.scene().objects[p.first].id,
+                                     p.second >= 0 ? validator.scene().objects[p.second].id : p.static_id, p.depth);
       ++result.rejected_collision;
       trace_bytes += traceEntryBytes(entry);
       result.trace.push_back(std::move(entry));

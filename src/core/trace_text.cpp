@@ -1,8 +1,10 @@
 #include "physics_mapper/core/trace_text.h"
 
 #include <clocale>
+#include <cmath>
 #include <cstdio>
 #include <iomanip>
+#include <limits>
 #include <locale.h>
 #include <sstream>
 
@@ -12,6 +14,32 @@ namespace core
 {
 std::string metres(double v)
 {
+  // |v| < 1e14: v * 10^4 is exact in x87's 64-bit mantissa (53 + 10 bits: 10^4 = 2^4 * 625),
+  // so rounding it to an integer in the current rounding mode (ties to even by default) is
+  // printf's correctly rounded "%.4f", digit for digit; the sign is kept as printf keeps it
+  // (-0.00001 is "-0.0000").
+  static_assert(std::numeric_limits<long double>::digits >= 64, "needs 64-bit long double mantissas");
+  if (std::isfinite(v) && std::fabs(v) < 1e14)
+  {
+    const long double scaled = std::nearbyint(static_cast<long double>(std::fabs(v)) * 10000.0L);
+    unsigned long long units = static_cast<unsigned long long>(scaled);
+    char buffer[32];
+    char* end = buffer + sizeof buffer;
+    char* p = end;
+    *--p = 'm';
+    *--p = ' ';
+    for (int k = 0; k < 4; ++k, units /= 10)
+      *--p = static_cast<char>('0' + units % 10);
+    *--p = '.';
+    do
+    {
+      *--p = static_cast<char>('0' + units % 10);
+      units /= 10;
+    } while (units > 0);
+    if (std::signbit(v))
+      *--p = '-';
+    return std::string(p, end);
+  }
   // printf's decimal point follows LC_NUMERIC: format under the "C" locale, as the stream does.
   static const locale_t c_numeric = newlocale(LC_NUMERIC_MASK, "C", static_cast<locale_t>(0));
   char buffer[48];
@@ -28,6 +56,15 @@ std::string metres(double v)
   out.imbue(std::locale::classic());
   out << std::fixed << std::setprecision(4) << v << " m";
   return out.str();
+}
+
+std::string collisionDetail(const std::string& first, const std::string& second, double depth)
+{
+  const std::string depth_text = metres(depth);
+  std::string out;
+  out.reserve(10 + first.size() + 1 + second.size() + 7 + depth_text.size());
+  out.append("collision ").append(first).append("/").append(second).append(" depth ").append(depth_text);
+  return out;
 }
 
 }  // namespace core

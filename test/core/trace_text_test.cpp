@@ -45,9 +45,30 @@ TEST(TraceTextTest, MetresAreTheStreamsCharacters)
     values.push_back(std::nextafter(half, 0.0));
     values.push_back(std::nextafter(half, 1.0));
   }
+  for (int k = -3000; k < 3000; ++k)  // exact binary ties of the fourth decimal: 0.03125 is "0.0312"
+  {
+    values.push_back(static_cast<double>(k) / 32.0);
+    values.push_back(static_cast<double>(k) / 1024.0);
+    values.push_back(static_cast<double>(k) / 65536.0);
+  }
+  values.push_back(99999999999999.99);  // just under the digit-by-digit range
+  values.push_back(1e14);
+  values.push_back(std::nextafter(1e14, 0.0));
   for (double v : values)
     ASSERT_EQ(metres(v), byStream(v)) << std::hexfloat << v;
   EXPECT_EQ(metres(0.0312), "0.0312 m");
+  EXPECT_EQ(metres(0.03125), "0.0312 m");
+  EXPECT_EQ(metres(0.09375), "0.0938 m");
+  EXPECT_EQ(metres(-0.00001), "-0.0000 m");
+}
+
+TEST(TraceTextTest, CollisionDetailIsTheConcatenation)
+{
+  const std::string a = "003_cracker_box";
+  const std::string b = "table";
+  for (double depth : {0.0, 0.03125, 0.0123456, 1e20})
+    EXPECT_EQ(collisionDetail(a, b, depth), "collision " + a + "/" + b + " depth " + byStream(depth));
+  EXPECT_EQ(collisionDetail("a", "b", 0.001), "collision a/b depth 0.0010 m");
 }
 
 TEST(TraceTextTest, MetresIgnoreTheCLocalesDecimalPoint)

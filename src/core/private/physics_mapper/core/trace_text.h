@@ -20,5 +20,9 @@ namespace core
  */
 std::string metres(double v);
 
+/** @brief "collision <first>/<second> depth <metres(depth)>", the detail of a trace entry rejected
+ *  for a colliding pair, built with one allocation. */
+std::string collisionDetail(const std::string& first, const std::string& second, double depth);
+
 }  // namespace core
 }  // namespace physics_mapper
