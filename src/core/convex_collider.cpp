@@ -375,11 +375,11 @@ EdgeQuery queryEdges(const Placed& a, const Placed& b, bool prune, double limit)
   const std::vector<ConvexHull::Edge>& ea = a.hull->edges;
   const std::vector<ConvexHull::Edge>& eb = b.hull->edges;
   arcs.resize(eb.size());
-  for (std::size_t j = 0; j < eb.size(); ++j)
-    arcs[j] = negatedArc(b, eb[j]);
   EdgeQuery best;
   if (!prune)
   {
+    for (std::size_t j = 0; j < eb.size(); ++j)
+      arcs[j] = negatedArc(b, eb[j]);
     for (std::size_t i = 0; i < ea.size(); ++i)
     {
       const EdgeOfA x = edgeOfA(a, ea[i]);
@@ -392,7 +392,10 @@ EdgeQuery queryEdges(const Placed& a, const Placed& b, bool prune, double limit)
   kept_b.clear();
   for (std::size_t j = 0; j < eb.size(); ++j)
     if (arcReaches(b.n[eb[j].left], b.n[eb[j].right], b.v[eb[j].a], a, limit))
+    {
       kept_b.push_back(static_cast<int>(j));
+      arcs[j] = negatedArc(b, eb[j]);  // only the kept edges' arcs are read below
+    }
   if (kept_b.empty())
     return best;
   const bool silhouette = 2 * kept_b.size() > b.n.size();
