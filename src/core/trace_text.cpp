@@ -1,6 +1,7 @@
 #include "physics_mapper/core/trace_text.h"
 
 #include <clocale>
+#include <cfenv>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -15,14 +16,17 @@ namespace core
 std::string metres(double v)
 {
   // |v| < 1e14: v * 10^4 is exact in x87's 64-bit mantissa (53 + 10 bits: 10^4 = 2^4 * 625),
-  // so rounding it to an integer in the current rounding mode (ties to even by default) is
-  // printf's correctly rounded "%.4f", digit for digit; the sign is kept as printf keeps it
-  // (-0.00001 is "-0.0000").
+  // so rounding it to the nearest integer, ties to even, is printf's correctly rounded "%.4f"
+  // in the default rounding mode (other modes: snprintf), digit for digit; the sign is kept as
+  // printf keeps it (-0.00001 is "-0.0000").
   static_assert(std::numeric_limits<long double>::digits >= 64, "needs 64-bit long double mantissas");
-  if (std::isfinite(v) && std::fabs(v) < 1e14)
+  if (std::isfinite(v) && std::fabs(v) < 1e14 && std::fegetround() == FE_TONEAREST)
   {
-    const long double scaled = std::nearbyint(static_cast<long double>(std::fabs(v)) * 10000.0L);
-    unsigned long long units = static_cast<unsigned long long>(scaled);
+    const long double scaled = static_cast<long double>(std::fabs(v)) * 10000.0L;
+    unsigned long long units = static_cast<unsigned long long>(scaled);  // truncated, exact
+    const long double fraction = scaled - static_cast<long double>(units);  // exact
+    if (fraction > 0.5L || (fraction == 0.5L && (units & 1ULL)))
+      ++units;  // to nearest, ties to even
     char buffer[32];
     char* end = buffer + sizeof buffer;
     char* p = end;
