@@ -26,16 +26,28 @@ std::uint64_t CollisionCache::staticKey(int i, int a)
   return (static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint64_t>(a);
 }
 
+const CollisionCache::Entry* CollisionCache::lookup(const std::unordered_map<std::uint64_t, Entry>& map,
+                                                    std::array<Slot, kSlots>& slots, std::uint64_t key)
+{
+  Slot& slot = slots[static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> 54) % kSlots];
+  if (slot.key == key && slot.entry)
+    return slot.entry;
+  const auto it = map.find(key);
+  if (it == map.end())
+    return nullptr;
+  slot.key = key;
+  slot.entry = &it->second;
+  return slot.entry;
+}
+
 const CollisionCache::Entry* CollisionCache::findPair(int i, int a, int j, int b) const
 {
-  const auto it = pairs_.find(pairKey(i, a, j, b));
-  return it == pairs_.end() ? nullptr : &it->second;
+  return lookup(pairs_, pair_slots_, pairKey(i, a, j, b));
 }
 
 const CollisionCache::Entry* CollisionCache::findStatic(int i, int a) const
 {
-  const auto it = statics_.find(staticKey(i, a));
-  return it == statics_.end() ? nullptr : &it->second;
+  return lookup(statics_, static_slots_, staticKey(i, a));
 }
 
 void CollisionCache::storePair(int i, int a, int j, int b, double depth)
@@ -56,7 +68,8 @@ constexpr std::size_t kNodeBytes = sizeof(std::pair<const std::uint64_t, Collisi
 
 std::size_t CollisionCache::bytes() const
 {
-  return (pairs_.bucket_count() + statics_.bucket_count()) * sizeof(void*) + size() * kNodeBytes;
+  return (pairs_.bucket_count() + statics_.bucket_count()) * sizeof(void*) + size() * kNodeBytes +
+         sizeof(pair_slots_) + sizeof(static_slots_);
 }
 
 std::size_t CollisionCache::growthBytes(std::size_t count) const
@@ -73,6 +86,8 @@ void CollisionCache::clear()
 {
   pairs_.clear();
   statics_.clear();
+  pair_slots_.fill(Slot());
+  static_slots_.fill(Slot());
 }
 
 }  // namespace core

@@ -8,6 +8,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <string>
 #include <tuple>
 
 #include "physics_mapper/core/collision_cache.h"
@@ -157,6 +158,57 @@ TEST(CollisionCacheTest, NoKeyCollisionsAcrossTheAllowedRanges)
     EXPECT_EQ(found->depth, entry.second);
     EXPECT_EQ(found->static_id, "s" + std::to_string(entry.first.first));
   }
+}
+
+TEST(CollisionCacheTest, LookupsThroughTheSlotTableAgreeWithAMap)
+{
+  // Far more keys than the table in front of the maps has slots, looked up in random order and
+  // overwritten: every answer is the map's (a slot never answers for another key, nor with a
+  // stale value), and nothing is found after clear().
+  CollisionCache cache;
+  std::map<std::tuple<int, int, int, int>, double> pairs;
+  std::map<std::pair<int, int>, std::string> statics;
+  std::mt19937 rng(17);
+  for (int k = 0; k < 60000; ++k)
+  {
+    const int i = static_cast<int>(rng() % 40);
+    const int a = static_cast<int>(rng() % 30);
+    const int j = static_cast<int>(rng() % 40);
+    const int b = static_cast<int>(rng() % 30);
+    const auto key = i < j ? std::make_tuple(i, a, j, b) : std::make_tuple(j, b, i, a);
+    const CollisionCache::Entry* found = cache.findPair(i, a, j, b);
+    const auto expected = pairs.find(key);
+    if (expected == pairs.end())
+      ASSERT_EQ(found, nullptr);
+    else
+    {
+      ASSERT_NE(found, nullptr);
+      ASSERT_EQ(found->depth, expected->second);
+    }
+    if (rng() % 3 == 0)
+    {
+      const double depth = 1e-3 * static_cast<double>(k);
+      cache.storePair(i, a, j, b, depth);
+      pairs[key] = depth;
+    }
+    const CollisionCache::Entry* s = cache.findStatic(i, a);
+    const auto expected_static = statics.find({i, a});
+    ASSERT_EQ(s != nullptr, expected_static != statics.end());
+    if (s)
+      ASSERT_EQ(s->static_id, expected_static->second);
+    if (rng() % 5 == 0)
+    {
+      const std::string id = "part" + std::to_string(k);
+      cache.storeStatic(i, a, 0.0, id);
+      statics[{i, a}] = id;
+    }
+  }
+  cache.clear();
+  for (const auto& p : pairs)
+    ASSERT_EQ(cache.findPair(std::get<0>(p.first), std::get<1>(p.first), std::get<2>(p.first), std::get<3>(p.first)),
+              nullptr);
+  for (const auto& p : statics)
+    ASSERT_EQ(cache.findStatic(p.first.first, p.first.second), nullptr);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
  */
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <unordered_map>
@@ -42,8 +43,23 @@ private:
   static std::uint64_t pairKey(int i, int a, int j, int b);
   static std::uint64_t staticKey(int i, int a);
 
+  /** A direct-mapped table in front of each map: the last entry found per slot, by its key.
+   *  Nodes of an unordered_map never move and entries are only removed by clear(), so a slot's
+   *  pointer stays the map's own entry; a search asks for the same few hundred pairs hundreds
+   *  of thousands of times, and a slot answers without the map's modulo and chain. */
+  struct Slot
+  {
+    std::uint64_t key = ~std::uint64_t(0);
+    const Entry* entry = nullptr;
+  };
+  static constexpr std::size_t kSlots = 1024;
+  static const Entry* lookup(const std::unordered_map<std::uint64_t, Entry>& map, std::array<Slot, kSlots>& slots,
+                             std::uint64_t key);
+
   std::unordered_map<std::uint64_t, Entry> pairs_;
   std::unordered_map<std::uint64_t, Entry> statics_;
+  mutable std::array<Slot, kSlots> pair_slots_;
+  mutable std::array<Slot, kSlots> static_slots_;
 };
 
 }  // namespace core
