@@ -145,10 +145,10 @@ std::uint64_t searchDigest(const core::SearchResult& r)
     mix(&h, p.position.data(), 3 * sizeof(double));
     mix(&h, p.orientation.coeffs().data(), 4 * sizeof(double));
   }
-  const std::size_t counts[] = { r.configurations_tested, r.configurations_simulated, r.rejected_collision,
-                                 r.rejected_unstable, r.rejected_bounded, r.collision_tests, r.cache_hits,
-                                 r.component_simulations, r.stability_cache_hits, r.free_fall_verdicts,
-                                 r.simulated_steps, r.trace.size() };
+  const std::size_t counts[] = {
+      r.configurations_tested, r.configurations_simulated, r.rejected_collision, r.rejected_unstable,
+      r.rejected_bounded,      r.collision_tests,          r.cache_hits,         r.component_simulations,
+      r.stability_cache_hits,  r.free_fall_verdicts,       r.simulated_steps,    r.trace.size()};
   mix(&h, counts, sizeof(counts));
   mixValue(&h, r.unexplored_probability);
   for (const core::TraceEntry& e : r.trace)
@@ -309,10 +309,10 @@ void printYcb(std::ostream& out, const char* label, const core::Scene& ycb, int 
 {
   out << std::fixed << std::setprecision(2) << "  YCB pile, " << ycb.objects.size() << " objects (" << parts
       << " convex parts), M=5 exhaustive (fast, one core, " << label << "): " << cpu_ms << " ms CPU (" << wall_ms
-      << " ms wall), tested " << r.configurations_tested << ", simulated " << r.configurations_simulated
-      << ", bounded " << r.rejected_bounded << ", steps " << r.simulated_steps << ", valid "
-      << (r.valid ? "yes" : "no") << ", finished " << (r.timed_out ? "no (budget)" : "yes") << ", clusters "
-      << r.clusters << ", digest " << std::hex << searchDigest(r) << std::dec << "\n";
+      << " ms wall), tested " << r.configurations_tested << ", simulated " << r.configurations_simulated << ", bounded "
+      << r.rejected_bounded << ", steps " << r.simulated_steps << ", valid " << (r.valid ? "yes" : "no")
+      << ", finished " << (r.timed_out ? "no (budget)" : "yes") << ", clusters " << r.clusters << ", digest "
+      << std::hex << searchDigest(r) << std::dec << "\n";
 }
 
 /** The YCB pile's searches (see meshRows); false if the bound's search is not the other's. */

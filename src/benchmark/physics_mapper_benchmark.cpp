@@ -487,9 +487,9 @@ int main(int argc, char** argv)
   }
   if (ycb_only)
   {
-    const benchmark::YcbRuns runs = bound_only       ? benchmark::YcbRuns::kBound :
-                                    !pyramid_bound ? benchmark::YcbRuns::kNoBound :
-                                                     benchmark::YcbRuns::kBoth;
+    const benchmark::YcbRuns runs = bound_only       ? benchmark::YcbRuns::kBound
+                                    : !pyramid_bound ? benchmark::YcbRuns::kNoBound
+                                                     : benchmark::YcbRuns::kBoth;
     return benchmark::meshRows(quick, std::cout, nullptr, 0, runs) ? 0 : 1;
   }
   if (meshes_only)

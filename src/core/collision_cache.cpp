@@ -68,8 +68,8 @@ constexpr std::size_t kNodeBytes = sizeof(std::pair<const std::uint64_t, Collisi
 
 std::size_t CollisionCache::bytes() const
 {
-  return (pairs_.bucket_count() + statics_.bucket_count()) * sizeof(void*) + size() * kNodeBytes +
-         sizeof(pair_slots_) + sizeof(static_slots_);
+  return (pairs_.bucket_count() + statics_.bucket_count()) * sizeof(void*) + size() * kNodeBytes + sizeof(pair_slots_) +
+         sizeof(static_slots_);
 }
 
 std::size_t CollisionCache::growthBytes(std::size_t count) const

@@ -61,7 +61,7 @@ ScaledProbability HypothesisOrder::configurationProbability(const std::vector<in
     f = large.data();
   }
   for (std::size_t i = 0; i < n; ++i)
-    f[i] = Factor{ probability_[i][ranks[i]], &scaled_[i][ranks[i]] };
+    f[i] = Factor{probability_[i][ranks[i]], &scaled_[i][ranks[i]]};
   if (n > kSmall)
     std::sort(f, f + n, [](const Factor& a, const Factor& b) { return a.value < b.value; });
   else

@@ -1,12 +1,13 @@
 #include "physics_mapper/core/trace_text.h"
 
-#include <clocale>
+#include <locale.h>
+
 #include <cfenv>
+#include <clocale>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <limits>
-#include <locale.h>
 #include <sstream>
 
 namespace physics_mapper
@@ -23,7 +24,7 @@ std::string metres(double v)
   if (std::isfinite(v) && std::fabs(v) < 1e14 && std::fegetround() == FE_TONEAREST)
   {
     const long double scaled = static_cast<long double>(std::fabs(v)) * 10000.0L;
-    unsigned long long units = static_cast<unsigned long long>(scaled);  // truncated, exact
+    unsigned long long units = static_cast<unsigned long long>(scaled);     // truncated, exact
     const long double fraction = scaled - static_cast<long double>(units);  // exact
     if (fraction > 0.5L || (fraction == 0.5L && (units & 1ULL)))
       ++units;  // to nearest, ties to even

@@ -3,6 +3,8 @@
  * @brief CollisionCache: pair and static verdicts are stored once and found again, with no key
  * collisions anywhere in the allowed ranges (InputCheck::kMaxObjects, kMaxHypothesesPerObject).
  */
+#include "physics_mapper/core/collision_cache.h"
+
 #include <gtest/gtest.h>
 
 #include <map>
@@ -11,7 +13,6 @@
 #include <string>
 #include <tuple>
 
-#include "physics_mapper/core/collision_cache.h"
 #include "physics_mapper/core/input_check.h"
 
 namespace physics_mapper

@@ -127,7 +127,12 @@ TEST(ConfigurationQueueTest, AnExhaustiveSearchOfTheYcbSpacePopsTheSameOrderWith
   std::size_t pops = 0;
   std::size_t pushes = 1;
   const std::vector<int> root(8, 0);
-  bitmap.push(root, [&] { ++asked; return probability(root); });
+  bitmap.push(root,
+              [&]
+              {
+                ++asked;
+                return probability(root);
+              });
   hashed.push(probability(root), root);
   std::vector<int> a, b;
   while (!bitmap.empty())
@@ -145,7 +150,12 @@ TEST(ConfigurationQueueTest, AnExhaustiveSearchOfTheYcbSpacePopsTheSameOrderWith
       if (child[i] + 1 >= counts[i])
         continue;
       ++child[i];
-      const bool fresh = bitmap.push(child, [&] { ++asked; return probability(child); });
+      const bool fresh = bitmap.push(child,
+                                     [&]
+                                     {
+                                       ++asked;
+                                       return probability(child);
+                                     });
       EXPECT_EQ(hashed.push(probability(child), child), fresh);
       ++pushes;
       --child[i];

@@ -2,6 +2,8 @@
  * @file hypothesis_order_test.cpp
  * @brief HypothesisOrder: ranks by decreasing probability (Algorithm 1, first line), log p(C).
  */
+#include "physics_mapper/core/hypothesis_order.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <limits>
 #include <random>
 
-#include "physics_mapper/core/hypothesis_order.h"
 #include "test_scenes.h"
 
 namespace physics_mapper
@@ -134,10 +135,10 @@ TEST(HypothesisOrderTest, ConfigurationProbabilityIsTheSortedProductBitForBit)
       {
         // Few distinct values (many ties), random ones, tiny ones and zeros.
         const int kind = static_cast<int>(rng() % 4);
-        double p = kind == 0 ? 0.25 * static_cast<double>(1 + rng() % 4) :
-                   kind == 1 ? std::uniform_real_distribution<double>(0.0, 1.0)(rng) :
-                   kind == 2 ? std::ldexp(1.0 + 1e-3 * static_cast<double>(rng() % 1000), -300) :
-                               (trial % 10 == 0 ? 0.0 : 0.5);
+        double p = kind == 0   ? 0.25 * static_cast<double>(1 + rng() % 4)
+                   : kind == 1 ? std::uniform_real_distribution<double>(0.0, 1.0)(rng)
+                   : kind == 2 ? std::ldexp(1.0 + 1e-3 * static_cast<double>(rng() % 1000), -300)
+                               : (trial % 10 == 0 ? 0.0 : 0.5);
         o.hypotheses.emplace_back(Pose(), p);
       }
       scene.objects.push_back(o);
@@ -165,9 +166,8 @@ TEST(HypothesisOrderTest, ConfigurationProbabilityIsTheSortedProductBitForBit)
         exponent = mantissa == 0.0 ? 0 : exponent + fe + e;
       }
       const ScaledProbability got = order.configurationProbability(ranks);
-      const double expected_log =
-          mantissa == 0.0 ? -std::numeric_limits<double>::infinity() :
-                            std::log(mantissa) + static_cast<double>(exponent) * std::log(2.0);
+      const double expected_log = mantissa == 0.0 ? -std::numeric_limits<double>::infinity()
+                                                  : std::log(mantissa) + static_cast<double>(exponent) * std::log(2.0);
       ASSERT_EQ(got.log(), expected_log) << "trial " << trial;
       ASSERT_EQ(got.isZero(), mantissa == 0.0);
       if (exponent > -1000)

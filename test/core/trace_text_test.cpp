@@ -30,10 +30,27 @@ std::string byStream(double v)
 
 TEST(TraceTextTest, MetresAreTheStreamsCharacters)
 {
-  std::vector<double> values = {0.0, -0.0, 1e-9, 0.00005, 0.00015, 0.00025, 0.12345, 0.99995, 1.0, 12.3456789,
-                                -0.0312, 5e-5, -5e-5, 1e10, 1e30, 1e300, -1e300,
-                                std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                                std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max()};
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                1e-9,
+                                0.00005,
+                                0.00015,
+                                0.00025,
+                                0.12345,
+                                0.99995,
+                                1.0,
+                                12.3456789,
+                                -0.0312,
+                                5e-5,
+                                -5e-5,
+                                1e10,
+                                1e30,
+                                1e300,
+                                -1e300,
+                                std::numeric_limits<double>::infinity(),
+                                -std::numeric_limits<double>::infinity(),
+                                std::numeric_limits<double>::denorm_min(),
+                                std::numeric_limits<double>::max()};
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> depth(-0.1, 0.1);
   for (int k = 0; k < 20000; ++k)

@@ -42,7 +42,6 @@ private:
   std::vector<std::vector<int>> index_;
   std::vector<std::vector<double>> probability_;
   std::vector<std::vector<ScaledProbability>> scaled_;  ///< ScaledProbability::of(probability_)
-
 };
 
 }  // namespace core

@@ -65,9 +65,7 @@ private:
   {
   };
   /** `mantissa` already in [0.5, 1). */
-  ScaledProbability(double mantissa, long exponent, Normalised) : mantissa_(mantissa), exponent_(exponent)
-  {
-  }
+  ScaledProbability(double mantissa, long exponent, Normalised) : mantissa_(mantissa), exponent_(exponent) {}
 
   double mantissa_ = 0.5;  ///< 1 = 0.5 * 2^1
   long exponent_ = 1;
