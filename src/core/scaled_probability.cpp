@@ -20,25 +20,11 @@ ScaledProbability ScaledProbability::of(double p)
   return ScaledProbability(p, 0);
 }
 
-ScaledProbability ScaledProbability::operator*(const ScaledProbability& other) const
-{
-  return ScaledProbability(mantissa_ * other.mantissa_, exponent_ + other.exponent_);
-}
-
 ScaledProbability ScaledProbability::operator/(const ScaledProbability& other) const
 {
   if (other.isZero())
     return ScaledProbability(std::numeric_limits<double>::max(), 0);
   return ScaledProbability(mantissa_ / other.mantissa_, exponent_ - other.exponent_);
-}
-
-bool ScaledProbability::operator<(const ScaledProbability& other) const
-{
-  if (isZero() || other.isZero())
-    return isZero() && !other.isZero();
-  if (exponent_ != other.exponent_)
-    return exponent_ < other.exponent_;
-  return mantissa_ < other.mantissa_;
 }
 
 double ScaledProbability::value() const
