@@ -103,6 +103,8 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/bounding_box.cpp
   src/core/cluster_search.cpp
   src/core/cluster_workers.cpp
+  src/core/settle_pool.cpp
+  src/core/worker_process.cpp
   src/core/collision_cache.cpp
   src/core/configuration_code.cpp
   src/core/configuration_queue.cpp

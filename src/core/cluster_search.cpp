@@ -16,6 +16,7 @@
 #include "physics_mapper/core/hypothesis_order.h"
 #include "physics_mapper/core/interaction_graph.h"
 #include "physics_mapper/core/physics_validator.h"
+#include "physics_mapper/core/settle_pool.h"
 
 namespace physics_mapper
 {
@@ -40,6 +41,13 @@ constexpr double kBoundSlack = 0.0;
 /** Bounding boxes used to skip pairs that cannot touch are grown by this much (m), so that
  *  they always contain ODE's own boxes despite rounding. */
 constexpr double kBoxSlack = 1e-4;
+/** Parallel settles (SettlePool): this process's settles timed before the pool may start, the
+ *  configurations looked at ahead of the search, the settles in flight per worker, and the
+ *  look-ahead's own pair cache (cleared beyond this many entries). */
+constexpr std::size_t kPolicySettles = 4;
+constexpr std::size_t kLookAhead = 8;
+constexpr std::size_t kSettleDepth = 4;
+constexpr std::size_t kMaxAheadEntries = 65536;
 /** Allocator overhead counted per heap block (bytes). */
 constexpr std::size_t kBlockOverhead = 16;
 
@@ -126,6 +134,48 @@ public:
     return b;
   }
 
+  /** @brief Depths computed ahead of the search (SettlePool) are looked up here before ODE is
+   *  asked; the search's own cache and counters are unchanged by them. */
+  void setAhead(CollisionCache* ahead)
+  {
+    ahead_ = ahead;
+  }
+
+  /** @brief Whether `c` is collision-free, without touching the search's cache or counters
+   *  (depths it lacks are computed into the look-ahead cache). */
+  bool separatedAhead(const std::vector<int>& c, double threshold)
+  {
+    const int n = static_cast<int>(c.size());
+    for (int i = 0; i < n; ++i)
+    {
+      const CollisionCache::Entry* s = cache_.findStatic(i, c[i]);
+      if (!s && !(s = ahead_->findStatic(i, c[i])))
+      {
+        std::string owner;
+        const double depth = validator_.staticDepth(i, c[i], &owner);
+        ahead_->storeStatic(i, c[i], depth, owner);
+        s = ahead_->findStatic(i, c[i]);
+      }
+      if (s->depth > threshold)
+        return false;
+      const BoundingBox& box = boxes_[i][c[i]];
+      for (int j : neighbours_[i])
+      {
+        if (!box.overlaps(boxes_[j][c[j]]))
+          continue;
+        const CollisionCache::Entry* p = cache_.findPair(i, c[i], j, c[j]);
+        if (!p && !(p = ahead_->findPair(i, c[i], j, c[j])))
+        {
+          ahead_->storePair(i, c[i], j, c[j], validator_.pairDepth(i, c[i], j, c[j]));
+          p = ahead_->findPair(i, c[i], j, c[j]);
+        }
+        if (p->depth > threshold)
+          return false;
+      }
+    }
+    return true;
+  }
+
   SeparationVerdict check(const std::vector<int>& c, double threshold, SearchResult& result)
   {
     SeparationVerdict v;
@@ -137,8 +187,9 @@ public:
         ++result.cache_hits;
       else
       {
-        std::string owner;
-        const double depth = validator_.staticDepth(i, c[i], &owner);
+        const CollisionCache::Entry* ahead = ahead_ ? ahead_->findStatic(i, c[i]) : nullptr;
+        std::string owner = ahead ? ahead->static_id : std::string();
+        const double depth = ahead ? ahead->depth : validator_.staticDepth(i, c[i], &owner);
         cache_.storeStatic(i, c[i], depth, owner);
         s = cache_.findStatic(i, c[i]);
         ++result.collision_tests;
@@ -166,7 +217,8 @@ public:
         }
         else
         {
-          depth = validator_.pairDepth(i, c[i], j, c[j]);
+          const CollisionCache::Entry* ahead = ahead_ ? ahead_->findPair(i, c[i], j, c[j]) : nullptr;
+          depth = ahead ? ahead->depth : validator_.pairDepth(i, c[i], j, c[j]);
           cache_.storePair(i, c[i], j, c[j], depth);
           ++result.collision_tests;
         }
@@ -186,6 +238,7 @@ public:
 private:
   PhysicsValidator& validator_;
   CollisionCache& cache_;
+  CollisionCache* ahead_ = nullptr;
   std::vector<std::vector<BoundingBox>> boxes_;
   std::vector<std::vector<int>> neighbours_;
   std::size_t pairs_ = 0;
@@ -239,7 +292,7 @@ public:
     {
       *simulated = true;
       ++result.component_simulations;
-      const StabilityReport report = validator_.checkStability(configuration, {}, early_, limits);
+      const StabilityReport report = settle(configuration, {}, limits);
       result.simulated_steps += static_cast<std::size_t>(report.steps);
       return report;
     }
@@ -309,7 +362,7 @@ public:
         ++result.component_simulations;
         SettleLimits component_limits = limits;
         component_limits.jitter_bound = limits.jitter_bound - known;
-        const StabilityReport full = validator_.checkStability(configuration, component, early_, component_limits);
+        const StabilityReport full = settle(configuration, component, component_limits);
         result.simulated_steps += static_cast<std::size_t>(full.steps);
         if (full.cut)
           return full;
@@ -369,7 +422,65 @@ public:
     return total;
   }
 
+  /** @brief Settles are then taken from `pool` where it has them (exactly this process's). */
+  void setPool(SettlePool* pool)
+  {
+    pool_ = pool;
+  }
+  /** @brief Settles run in this process, and their wall time (s). */
+  std::size_t localSettles() const
+  {
+    return local_settles_;
+  }
+  double localSettleSec() const
+  {
+    return local_sec_;
+  }
+
+  /** @brief The settles check() would most likely run for `configuration` (the objects of each;
+   *  empty: all), in its order: components neither remembered nor falling freely. */
+  std::vector<std::vector<int>> unsettled(const std::vector<int>& configuration, const SettleLimits& limits) const
+  {
+    if (!memoise_)
+      return {std::vector<int>()};
+    const int n = static_cast<int>(configuration.size());
+    std::vector<BoundingBox> boxes(n);
+    for (int i = 0; i < n; ++i)
+      boxes[i] = boxes_[i][configuration[i]];
+    std::vector<std::vector<int>> out;
+    for (const std::vector<int>& component : InteractionGraph::components(boxes, margin_))
+    {
+      std::vector<int> key;
+      for (int i : component)
+      {
+        key.push_back(i);
+        key.push_back(configuration[i]);
+      }
+      const auto it = memo_.find(key);
+      if (it != memo_.end() && !(it->second.bounded && it->second.lower <= limits.jitter_bound))
+        continue;
+      double drop = 0.0;
+      if (it == memo_.end() && early_ && component.size() == 1 && free_fall_.falls(boxes[component[0]], &drop))
+        continue;
+      out.push_back(component);
+    }
+    return out;
+  }
+
 private:
+  StabilityReport settle(const std::vector<int>& configuration, const std::vector<int>& objects,
+                         const SettleLimits& limits)
+  {
+    StabilityReport report;
+    if (pool_ && pool_->take(configuration, objects, early_, limits, &report))
+      return report;
+    const auto start = std::chrono::steady_clock::now();
+    report = validator_.checkStability(configuration, objects, early_, limits);
+    local_sec_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ++local_settles_;
+    return report;
+  }
+
   struct Part
   {
     bool stable = true;
@@ -403,6 +514,9 @@ private:
   std::map<std::vector<int>, Part> memo_;
   std::size_t bytes_ = 0;
   FreeFall free_fall_;
+  SettlePool* pool_ = nullptr;
+  std::size_t local_settles_ = 0;
+  double local_sec_ = 0.0;
 };
 
 std::string describe(const std::vector<int>& ranks, double probability)
@@ -617,6 +731,48 @@ SearchResult ClusterSearch::run(const Limits& limits)
     }
   }
 
+  // Both cores (docs/performance.md, "Both cores"): the settles of the configurations next in
+  // the queue run ahead in worker processes (SettlePool), once this process's settles are slow
+  // enough to pay for it; the search below takes each from the pool only where it is exactly
+  // the settle it would run, so its verdicts, trace and counts are those of one process.
+  int settle_workers = fast && !scorer ? search_.workerCount() - 1 : 0;
+  std::unique_ptr<SettlePool> pool;
+  CollisionCache ahead_cache;  // depths found while looking ahead; not the search's own
+  std::vector<std::vector<int>> ahead;
+  const auto settleAhead = [&]
+  {
+    if (!pool)
+    {
+      const std::size_t local = memo.localSettles();
+      if (search_.parallel_settle_min_ms > 0.0 &&
+          (local < kPolicySettles || 1000.0 * memo.localSettleSec() < search_.parallel_settle_min_ms * local))
+        return;
+      pool.reset(new SettlePool(validator, settle_workers, deadline.remainingSec()));
+      memo.setPool(pool.get());
+      separation_test->setAhead(&ahead_cache);
+    }
+    if (pool->running() == 0)
+    {
+      settle_workers = 0;  // every worker failed: the settles are all run here
+      return;
+    }
+    pool->collect();
+    if (ahead_cache.size() > kMaxAheadEntries)
+      ahead_cache.clear();
+    SettleLimits ahead_limits = settle_limits;
+    ahead_limits.jitter_bound = bound ? bound_ref + kBoundMargin : std::numeric_limits<double>::infinity();
+    queue.peek(kLookAhead, &ahead);
+    for (const std::vector<int>& next : ahead)
+    {
+      const std::vector<int> configuration = order.indices(next);
+      if (!separation_test->separatedAhead(configuration, physics_.penetration_threshold_m))
+        continue;
+      for (const std::vector<int>& objects : memo.unsettled(configuration, ahead_limits))
+        if (!pool->offer(configuration, objects, early, ahead_limits, kSettleDepth))
+          return;
+    }
+  };
+
   std::vector<int> ranks;
   while (!queue.empty())
   {
@@ -664,6 +820,8 @@ SearchResult ClusterSearch::run(const Limits& limits)
         --child[i];
       }
     }
+    if (settle_workers > 0)
+      settleAhead();
 
     // Test: volume separation first, then stability (Sec. III-C, "a two step process").
     const std::vector<int> configuration = order.indices(ranks);

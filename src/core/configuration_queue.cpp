@@ -168,7 +168,11 @@ void ConfigurationQueue::pop(ScaledProbability* probability, std::vector<int>* r
   const Entry e = heap_.back();
   heap_.pop_back();
   *probability = e.probability;
-  const std::uint64_t* words = key(e.key);
+  unpack(key(e.key), ranks);
+}
+
+void ConfigurationQueue::unpack(const std::uint64_t* words, std::vector<int>* ranks) const
+{
   ranks->assign(bits_.size(), 0);
   std::size_t pos = 0;
   for (std::size_t i = 0; i < bits_.size(); ++i)
@@ -187,6 +191,30 @@ void ConfigurationQueue::pop(ScaledProbability* probability, std::vector<int>* r
       v = (words[word] << (b - room)) | (words[word + 1] >> (64 - (b - room)));
     (*ranks)[i] = static_cast<int>(v & mask);
     pos += static_cast<std::size_t>(b);
+  }
+}
+
+void ConfigurationQueue::peek(std::size_t count, std::vector<std::vector<int>>* ranks) const
+{
+  // The first `count` of a binary heap without changing it: a small heap of heap positions,
+  // starting at the root; each one taken offers its two children.
+  ranks->clear();
+  const auto lower = [this](std::size_t a, std::size_t b) { return LowerPriority{this}(heap_[a], heap_[b]); };
+  std::vector<std::size_t> frontier;
+  if (!heap_.empty())
+    frontier.push_back(0);
+  while (!frontier.empty() && ranks->size() < count)
+  {
+    std::pop_heap(frontier.begin(), frontier.end(), lower);
+    const std::size_t at = frontier.back();
+    frontier.pop_back();
+    ranks->emplace_back();
+    unpack(key(heap_[at].key), &ranks->back());
+    for (std::size_t child = 2 * at + 1; child <= 2 * at + 2 && child < heap_.size(); ++child)
+    {
+      frontier.push_back(child);
+      std::push_heap(frontier.begin(), frontier.end(), lower);
+    }
   }
 }
 

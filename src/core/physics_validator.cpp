@@ -205,6 +205,8 @@ StabilityReport PhysicsValidator::checkStability(const std::vector<int>& configu
     }
     // The jitter bound: the sum of peaks never decreases, so this configuration's total peak
     // jitter at the end of the full settle would exceed the bound too (docs/performance.md).
+    if (limits.peak_sums)
+      limits.peak_sums->push_back(peak_sum);
     if (peak_sum > limits.jitter_bound)
     {
       report.bounded = true;

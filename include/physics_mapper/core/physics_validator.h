@@ -34,6 +34,11 @@ struct SettleLimits
    *  stops remain (an object beyond the threshold, the jitter bound): a settle that is not
    *  stopped runs the full settle_time_sec and its verdict and jitter are the full settle's. */
   bool accept_at_rest = true;
+  /** When set, receives the running sum of peak jitters at every step that reached the bound
+   *  test (each step not ended by an early verdict), in order. A settle run under a bound B
+   *  then tells exactly where the same settle under any bound b <= B would have stopped: at the
+   *  first step whose sum exceeds b (docs/performance.md, "Both cores"). */
+  std::vector<double>* peak_sums = nullptr;
 };
 
 /**

@@ -83,6 +83,11 @@ struct SearchParameters
    *  the other. 0: the machine's cores, at most kMaxThreads. */
   int threads = 0;
   static constexpr int kMaxThreads = 4;
+  /** `fast` with threads > 1: within one cluster, the settles of the configurations next in the
+   *  queue run ahead in threads - 1 worker processes once this process's own settles have taken
+   *  this long on average (ms; 0: from the first configuration), bit-identical to one process
+   *  (docs/performance.md, "Both cores"). */
+  double parallel_settle_min_ms = 1.0;
   /** @brief `threads` with 0 resolved to the machine's cores (at most kMaxThreads). */
   int workerCount() const;
   /** Optional data term, called once for each configuration found valid (empty: none, and

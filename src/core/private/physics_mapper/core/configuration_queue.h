@@ -63,6 +63,9 @@ public:
   }
   /** @brief Removes the first in priority order; it stays in the set of queued ones. */
   void pop(ScaledProbability* probability, std::vector<int>* ranks);
+  /** @brief Up to `count` of the first queued configurations, in priority order, the queue
+   *  unchanged (what the next pops will be unless pushes come first). */
+  void peek(std::size_t count, std::vector<std::vector<int>>* ranks) const;
   /** @brief Sum of p(C) of what is queued, in priority order. */
   double remainingProbability() const;
 
@@ -89,6 +92,7 @@ private:
   const std::uint64_t* key(std::uint32_t id) const;
   std::uint64_t* allocate(std::uint32_t* id);
   void pack(const std::vector<int>& ranks, std::uint64_t* out) const;
+  void unpack(const std::uint64_t* words, std::vector<int>* ranks) const;
   std::uint64_t hash(const std::uint64_t* words) const;
   bool equal(const std::uint64_t* a, const std::uint64_t* b) const;
   void rehash(std::size_t slots);

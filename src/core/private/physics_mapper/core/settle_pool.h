@@ -1,0 +1,148 @@
+/**
+ * @file settle_pool.h
+ * @brief Settles of one cluster's configurations run ahead in worker processes, for both cores.
+ *
+ * Internal to the core (used by ClusterSearch, SearchParameters::threads).
+ */
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "physics_mapper/core/physics_validator.h"
+#include "physics_mapper/core/worker_process.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+/**
+ * @brief The search tests configurations in an order that does not depend on their verdicts (a
+ * configuration's children are queued when it is taken from the queue), so the settles of the
+ * next ones can run ahead while this process commits the results in the search's own order.
+ * Each worker is a process forked from this one: it inherits the ODE world of `validator`
+ * (every settle starts from a cleaned space and a reseeded generator, so a settle in a worker
+ * is bit for bit the one this process would run) and answers settle requests over pipes.
+ *
+ * The jitter bound makes a settle depend on the reference when it runs, and the reference only
+ * decreases: a worker settles under the bound known when the settle was handed out and returns
+ * the running sum of peak jitters at every step (SettleLimits::peak_sums). take() then gives
+ * exactly the settle under the bound at commit time: stopped at the first step whose sum
+ * exceeds it, else the worker's own result. A settle that is missing, cut, failed, or was run
+ * under a smaller bound than asked is not given: the caller runs it itself.
+ */
+class SettlePool
+{
+ public:
+  struct Stats
+  {
+    std::size_t dispatched = 0;  ///< settles handed to workers
+    std::size_t used = 0;        ///< answers taken as they were
+    std::size_t restopped = 0;   ///< answers taken stopped earlier at a lower bound
+    std::size_t unused = 0;      ///< answers not taken (a smaller bound was asked, cut, failed)
+    std::size_t waits = 0;       ///< take() had to wait for an answer
+    double wait_sec = 0.0;       ///< time take() spent waiting
+    std::size_t failures = 0;    ///< workers found dead or stuck (then killed)
+    double start_sec = 0.0;      ///< time to fork the workers
+    void add(const Stats& other);
+  };
+
+  /**
+   * @param validator the world the workers inherit (not used by this process's pool itself)
+   * @param workers processes to fork (>= 1)
+   * @param budget_sec each worker stops settling (answers "cut") this long from now
+   */
+  SettlePool(PhysicsValidator& validator, int workers, double budget_sec);
+  ~SettlePool();
+  SettlePool(const SettlePool&) = delete;
+  SettlePool& operator=(const SettlePool&) = delete;
+
+  /** @brief Workers still running. */
+  int running() const;
+  /** @brief The settle was already offered (handed out or left to this process). */
+  bool offered(const std::vector<int>& configuration, const std::vector<int>& objects, bool early,
+               const SettleLimits& limits) const;
+  /**
+   * @brief Offers a settle that the search will probably ask for soon. Settles are shared in
+   * turn between this process (left to it) and the workers; a worker gets it only if fewer than
+   * `depth` of its settles are in flight. @return false if it was a worker's turn and none had
+   * room (nothing recorded: offer it again later)
+   */
+  bool offer(const std::vector<int>& configuration, const std::vector<int>& objects, bool early,
+             const SettleLimits& limits, std::size_t depth);
+  /**
+   * @brief The report checkStability(configuration, objects, early, limits) would give, if a
+   * worker has it (waiting for one in flight, at most until limits.stop or a worker found stuck).
+   * @return false: run the settle in this process
+   */
+  bool take(const std::vector<int>& configuration, const std::vector<int>& objects, bool early,
+            const SettleLimits& limits, StabilityReport* report);
+  /** @brief Reads the answers that have arrived, without waiting. */
+  void collect();
+
+  const Stats& stats() const
+  {
+    return stats_;
+  }
+  /** @brief The stats of every pool of this process ended so far (for the benchmark and tests),
+   *  and the pools started. */
+  static Stats totals(std::size_t* pools = nullptr);
+  /** @brief The workers' process ids (tests kill one to check the fallback). */
+  std::vector<pid_t> pids() const;
+
+  /** @brief Request and answer codec (exposed for tests). */
+  static std::string encodeReport(std::uint64_t id, const StabilityReport& report, const std::vector<double>& sums);
+  static bool decodeReport(const std::string& bytes, std::uint64_t* id, StabilityReport* report,
+                           std::vector<double>* sums);
+
+ private:
+  enum class State
+  {
+    kLocal,    ///< left to this process
+    kPending,  ///< in flight
+    kDone,     ///< answered
+    kFailed    ///< its worker died or was stuck
+  };
+  struct Slot
+  {
+    State state = State::kLocal;
+    std::uint64_t id = 0;
+    int worker = -1;
+    double bound = 0.0;  ///< the jitter bound it was settled under
+    StabilityReport report;
+    std::vector<double> sums;
+  };
+  struct Worker
+  {
+    WorkerProcess process;
+    std::string buffer;
+    std::size_t in_flight = 0;
+    std::chrono::steady_clock::time_point last_heard;
+  };
+
+  static std::vector<int> key(const std::vector<int>& configuration, const std::vector<int>& objects, bool early,
+                              const SettleLimits& limits);
+  /** @brief Parses the complete answers in worker w's buffer. */
+  void parse(int w);
+  /** @brief Kills worker w; its settles in flight are failed. */
+  void fail(int w);
+  /** @brief Drops the oldest finished or local slots beyond a bounded number. */
+  void trim();
+
+  std::vector<Worker> workers_;
+  std::map<std::vector<int>, Slot> slots_;
+  std::map<std::uint64_t, std::vector<int>> by_id_;
+  std::uint64_t next_id_ = 0;
+  std::size_t turn_ = 0;
+  Stats stats_;
+};
+
+}  // namespace core
+}  // namespace physics_mapper
