@@ -195,12 +195,14 @@ install(TARGETS ${PROJECT_NAME}_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_D
 
 # Benchmark: paper vs fast strategies side by side; core only.
 add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/mesh_benchmark.cpp
-  src/benchmark/physics_mapper_benchmark.cpp)
+  src/benchmark/physics_mapper_benchmark.cpp src/benchmark/both_cores_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh nlohmann_json::nlohmann_json)
 # The benchmark times ODE itself (a bare settle beside the core's).
 target_include_directories(${PROJECT_NAME}_benchmark SYSTEM PRIVATE ${ODE_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_benchmark ${ODE_LIBRARIES})
+# The both-cores rows read the settle pool's counts (an internal class of the core).
+target_include_directories(${PROJECT_NAME}_benchmark PRIVATE ${CORE_PRIVATE_INCLUDE_DIR})
 target_compile_definitions(${PROJECT_NAME}_benchmark PRIVATE PHYSICS_MAPPER_YCB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/ycb")
 # Benchmark of the depth term (visual validation): layer rendering, scoring, search with depth.
 add_executable(${PROJECT_NAME}_depth_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/depth_benchmark.cpp)

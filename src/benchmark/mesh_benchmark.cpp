@@ -157,6 +157,8 @@ double hullPairMicros(const core::Scene& scene, const core::HullQuery& query, in
   const double us = 1e6 * (cpuSeconds() - start) / (static_cast<double>(repeats) * pairs.size());
   return sink > 0 ? us : us;
 }
+}  // namespace
+
 /**
  * The YCB pile of data/ycb/pile.json (written by scripts/make_ycb_scene.py: settled in ODE) on
  * its table, M noisy hypotheses per object with the true pose at a random rank.
@@ -210,6 +212,9 @@ bool ycbPile(const std::string& dir, int hypotheses, unsigned seed, core::Scene*
   }
   return true;
 }
+
+namespace
+{
 /**
  * The scene with each convex part replaced by the hull of at most `count` of its vertices
  * (farthest-point subset, starting from the vertex farthest from the centroid): what a vertex

@@ -5,6 +5,9 @@
 #pragma once
 
 #include <ostream>
+#include <string>
+
+#include "physics_mapper/core/scene.h"
 
 namespace physics_mapper
 {
@@ -17,6 +20,10 @@ namespace benchmark
  * searched with every part cut to that many vertices (an estimate for a vertex limit).
  */
 void meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_vertices = 0);
+
+/** @brief The YCB pile of `dir`/pile.json with M noisy hypotheses per object (seeded); false if
+ *  the file is missing. */
+bool ycbPile(const std::string& dir, int hypotheses, unsigned seed, core::Scene* scene);
 
 }  // namespace benchmark
 }  // namespace physics_mapper

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "benchmark_scenes.h"
+#include "both_cores_benchmark.h"
 #include "mesh_benchmark.h"
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/physics_validator.h"
@@ -63,10 +64,12 @@ double cpuMs()
 }
 
 Run measure(const Case& c, Strategy strategy, double budget, int repeats, bool early_verdicts = true, int threads = 0,
-            bool jitter_bound = true)
+            bool jitter_bound = true, double parallel_settle_min_ms = -1.0)
 {
   SearchParameters search;
   search.threads = threads;
+  if (parallel_settle_min_ms >= 0.0)
+    search.parallel_settle_min_ms = parallel_settle_min_ms;
   search.strategy = strategy;
   search.early_verdicts = early_verdicts;
   search.jitter_bound = jitter_bound;
@@ -435,6 +438,7 @@ int main(int argc, char** argv)
   int corpus = 1000;
   bool quick = false;
   bool meshes_only = false;  // only the mesh rows (mesh_benchmark.cpp)
+  bool both_cores_only = false;  // only the both-cores rows (both_cores_benchmark.cpp)
   int ycb_max_vertices = 0;  // also the YCB pile with parts cut to this many vertices
   bool pyramid_only = false;  // only the perception-noise pyramid (for profiling)
   int pyramid_seeds = 0;      // 0: 20, or 3 with --quick
@@ -450,6 +454,8 @@ int main(int argc, char** argv)
       quick = true;
     else if (arg == "--meshes-only")
       meshes_only = true;
+    else if (arg == "--both-cores-only")
+      both_cores_only = true;
     else if (k + 1 < argc && arg == "--ycb-max-vertices")
       ycb_max_vertices = std::atoi(argv[++k]);
     else if (arg == "--pyramid-only")
@@ -473,11 +479,13 @@ int main(int argc, char** argv)
     else
     {
       std::cerr << "usage: " << argv[0]
-                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--meshes-only] [--ycb-max-vertices N] "
+                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--meshes-only] [--both-cores-only] [--ycb-max-vertices N] "
                    "[--json FILE] [--export-peer FILE] [--pyramid-only] [--pyramid-seeds S] [--no-bound] [--no-check]\n";
       return 2;
     }
   }
+  if (both_cores_only)
+    return benchmark::bothCoresRows(quick, quick ? 1 : 3, std::cout) ? 0 : 1;
   if (meshes_only)
   {
     benchmark::meshRows(quick, std::cout, nullptr, ycb_max_vertices);
@@ -529,8 +537,12 @@ int main(int argc, char** argv)
     const Run full = measure(c, Strategy::kFast, 600.0, 1, false, 0, false);
     // One core: the same search in this process alone (threads 1), bit-identical by design.
     const Run single = measure(c, Strategy::kFast, 60.0, repeats, true, 1);
-    const bool single_same =
-        !single.result.timed_out && identical(single.result, fast.result) && single.result.jitter == fast.result.jitter;
+    // Two cores with the settles within each cluster run ahead in a worker from the first
+    // configuration (parallel_settle_min_ms 0), whatever the policy: bit-identical too.
+    const Run pooled = measure(c, Strategy::kFast, 60.0, 1, true, 2, true, 0.0);
+    const bool single_same = !single.result.timed_out && identical(single.result, fast.result) &&
+                             single.result.jitter == fast.result.jitter &&
+                             (pooled.result.timed_out || identical(single.result, pooled.result));
     all_full = all_full && single_same;
     const bool full_same = !fast.result.timed_out && !full.result.timed_out && sameVerdicts(fast.result, full.result);
     all_full = all_full && full_same;
