@@ -24,13 +24,16 @@ namespace
 {
 using Clock = std::chrono::steady_clock;
 
-/** CPU time (ms) of this process and of its reaped children (the workers). */
-double cpuMs()
+/** CPU time (ms) of this process and of its reaped children (the workers); `self_ms` this
+ *  process's alone. */
+double cpuMs(double* self_ms = nullptr)
 {
   const auto ms = [](const timeval& t) { return 1e3 * static_cast<double>(t.tv_sec) + 1e-3 * t.tv_usec; };
   rusage self{}, children{};
   getrusage(RUSAGE_SELF, &self);
   getrusage(RUSAGE_CHILDREN, &children);
+  if (self_ms)
+    *self_ms = ms(self.ru_utime) + ms(self.ru_stime);
   return ms(self.ru_utime) + ms(self.ru_stime) + ms(children.ru_utime) + ms(children.ru_stime);
 }
 
@@ -72,6 +75,7 @@ struct Figures
 {
   std::vector<double> wall_ms;  ///< per repeat, the sum over seeds
   std::vector<double> cpu_ms;
+  std::vector<double> main_cpu_ms;  ///< this process alone (the search's own path)
   double max_wall_ms = 0.0;
   core::SettlePool::Stats pool;  ///< summed over repeats
   std::size_t pools = 0;
@@ -96,6 +100,7 @@ std::vector<Figures> run(const Scene& s, int repeats)
     {
       m.wall_ms.push_back(0.0);
       m.cpu_ms.push_back(0.0);
+      m.main_cpu_ms.push_back(0.0);
       m.results.clear();
       m.settles = 0;
     }
@@ -108,11 +113,13 @@ std::vector<Figures> run(const Scene& s, int repeats)
           search.parallel_settle_min_ms = kModes[m].min_ms;
         std::size_t pools0 = 0, pools1 = 0;
         const core::SettlePool::Stats before = core::SettlePool::totals(&pools0);
-        const double c0 = cpuMs();
+        double self0 = 0.0, self1 = 0.0;
+        const double c0 = cpuMs(&self0);
         const auto t0 = Clock::now();
         const core::SearchResult result = core::ConfigurationSearch(scene, s.physics, search).run();
         const double ms = sinceMs(t0);
-        f[m].cpu_ms.back() += cpuMs() - c0;
+        f[m].cpu_ms.back() += cpuMs(&self1) - c0;
+        f[m].main_cpu_ms.back() += self1 - self0;
         f[m].wall_ms.back() += ms;
         f[m].max_wall_ms = std::max(f[m].max_wall_ms, ms);
         const core::SettlePool::Stats after = core::SettlePool::totals(&pools1);
@@ -150,7 +157,7 @@ double roundTripMicros(int repeats, double* local_us)
   core::SettlePool pool(validator, 1, 600.0);
   double through = 0.0;
   int counted = 0;
-  for (int r = 0; r < 2 * repeats; ++r)
+  for (int r = 0; r < repeats; ++r)
   {
     core::StabilityReport report;
     t0 = Clock::now();
@@ -221,9 +228,10 @@ bool bothCoresRows(bool quick, int repeats, std::ostream& out)
 
   bool all_same = true;
   out << "  " << std::left << std::setw(22) << "scene" << std::setw(24) << "mode" << std::right << std::setw(10)
-      << "wall ms" << std::setw(9) << "max ms" << std::setw(9) << "CPU ms" << std::setw(8) << "settles" << std::setw(7)
-      << "pools" << std::setw(8) << "handed" << std::setw(7) << "taken" << std::setw(8) << "unused" << std::setw(8)
-      << "waits" << std::setw(9) << "wait ms" << std::setw(8) << "fork ms" << std::setw(6) << "same"
+      << "wall ms" << std::setw(9) << "max ms" << std::setw(9) << "CPU ms" << std::setw(9) << "main ms" << std::setw(8)
+      << "settles" << std::setw(7) << "pools" << std::setw(8) << "handed" << std::setw(7) << "taken" << std::setw(8)
+      << "unused" << std::setw(8) << "waits" << std::setw(9) << "wait ms" << std::setw(8) << "fork ms" << std::setw(6)
+      << "same"
       << "\n";
   for (const Scene& s : scenes)
   {
@@ -237,15 +245,16 @@ bool bothCoresRows(bool quick, int repeats, std::ostream& out)
       const double per = 1.0 / (n * repeats);  // pool counts per search
       out << "  " << std::left << std::setw(22) << s.name << std::setw(24) << kModes[m].name << std::right
           << std::setprecision(1) << std::setw(10) << median(f.wall_ms) / n << std::setw(9) << f.max_wall_ms
-          << std::setw(9) << median(f.cpu_ms) / n << std::setw(8) << f.settles / n << std::setw(7) << f.pools * per
-          << std::setw(8) << f.pool.dispatched * per << std::setw(7) << (f.pool.used + f.pool.restopped) * per
-          << std::setw(8) << f.pool.unused * per << std::setw(8) << f.pool.waits * per << std::setw(9)
-          << 1e3 * f.pool.wait_sec * per << std::setw(8) << std::setprecision(2)
+          << std::setw(9) << median(f.cpu_ms) / n << std::setw(9) << median(f.main_cpu_ms) / n << std::setw(8)
+          << f.settles / n << std::setw(7) << f.pools * per << std::setw(8) << f.pool.dispatched * per << std::setw(7)
+          << (f.pool.used + f.pool.restopped) * per << std::setw(8) << f.pool.unused * per << std::setw(8)
+          << f.pool.waits * per << std::setw(9) << 1e3 * f.pool.wait_sec * per << std::setw(8) << std::setprecision(2)
           << 1e3 * f.pool.start_sec / std::max<double>(1.0, f.pools) << std::setw(6) << (same ? "yes" : "NO") << "\n";
     }
   }
   out << "  (per search; wall and CPU medians of " << repeats
-      << " repeats; CPU counts the workers; handed/taken/unused/waits: settles per search)\n"
+      << " repeats; CPU counts the workers, main ms this process alone;\n"
+      << "   handed/taken/unused/waits: settles per search; wait ms: this process waiting for workers)\n"
       << "  every result bit-identical to threads 1: " << (all_same ? "yes" : "NO") << "\n";
   return all_same;
 }

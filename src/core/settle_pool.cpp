@@ -281,38 +281,32 @@ bool SettlePool::offer(const std::vector<int>& configuration, const std::vector<
   std::vector<int> k = key(configuration, objects, early, limits);
   if (slots_.count(k))
     return true;
-  const int alive = running();
-  if (alive == 0)
+  // The least loaded worker with room; none: the settle is left to this process (whatever is
+  // not handed out by the time the search reaches it is run there), so the share of each adapts
+  // to their speeds.
+  int best = -1;
+  for (std::size_t w = 0; w < workers_.size(); ++w)
+    if (workers_[w].process.running() && workers_[w].in_flight < depth &&
+        (best < 0 || workers_[w].in_flight < workers_[best].in_flight))
+      best = static_cast<int>(w);
+  if (best < 0)
     return false;
   Slot slot;
-  slot.id = next_id_;
-  if (turn_ % static_cast<std::size_t>(alive + 1) != 0)
+  slot.id = next_id_++;
+  Worker& worker = workers_[best];
+  const std::string request = encodeRequest(slot.id, configuration, objects, early, limits);
+  if (!WorkerProcess::writeAll(worker.process.to(), request.data(), request.size()))
   {
-    // A worker's turn: the least loaded one with room.
-    int best = -1;
-    for (std::size_t w = 0; w < workers_.size(); ++w)
-      if (workers_[w].process.running() && workers_[w].in_flight < depth &&
-          (best < 0 || workers_[w].in_flight < workers_[best].in_flight))
-        best = static_cast<int>(w);
-    if (best < 0)
-      return false;
-    Worker& worker = workers_[best];
-    const std::string request = encodeRequest(slot.id, configuration, objects, early, limits);
-    if (!WorkerProcess::writeAll(worker.process.to(), request.data(), request.size()))
-    {
-      fail(best);
-      return false;
-    }
-    if (worker.in_flight == 0)
-      worker.last_heard = std::chrono::steady_clock::now();
-    ++worker.in_flight;
-    ++stats_.dispatched;
-    slot.state = State::kPending;
-    slot.worker = best;
-    slot.bound = limits.jitter_bound;
+    fail(best);
+    return false;
   }
-  ++turn_;
-  ++next_id_;
+  if (worker.in_flight == 0)
+    worker.last_heard = std::chrono::steady_clock::now();
+  ++worker.in_flight;
+  ++stats_.dispatched;
+  slot.state = State::kPending;
+  slot.worker = best;
+  slot.bound = limits.jitter_bound;
   by_id_.emplace(slot.id, k);
   slots_.emplace(std::move(k), std::move(slot));
   trim();
@@ -459,7 +453,7 @@ bool SettlePool::take(const std::vector<int>& configuration, const std::vector<i
       ++stats_.used;
     }
   }
-  else if (slot.state != State::kLocal)
+  else
     ++stats_.unused;
   by_id_.erase(slot.id);
   slots_.erase(it);

@@ -197,15 +197,11 @@ TEST(SettlePoolTest, SettleUnderALowerBoundIsTheOneThisProcessWouldRun)
     SCOPED_TRACE(fraction);
     SettleLimits asked;
     asked.jitter_bound = fraction * free.total_peak_jitter;
-    // Offered twice so that one turn is this process's and the other a worker's.
     ASSERT_TRUE(pool.offer(configuration, {}, true, loose, 4));
+    EXPECT_TRUE(pool.offered(configuration, {}, true, loose));
     StabilityReport got;
-    const bool given = pool.take(configuration, {}, true, asked, &got);
-    if (!given)
-    {
-      ASSERT_TRUE(pool.offer(configuration, {}, true, loose, 4));
-      ASSERT_TRUE(pool.take(configuration, {}, true, asked, &got));
-    }
+    ASSERT_TRUE(pool.take(configuration, {}, true, asked, &got));
+    EXPECT_FALSE(pool.offered(configuration, {}, true, loose)) << "taken once";
     const StabilityReport here = validator.checkStability(configuration, {}, true, asked);
     EXPECT_EQ(got.bounded, here.bounded);
     EXPECT_EQ(got.stable, here.stable);
@@ -224,8 +220,7 @@ TEST(SettlePoolTest, SettleUnderALowerBoundIsTheOneThisProcessWouldRun)
   // Handed out under a bound lower than the one asked: not given, run here.
   SettleLimits tight;
   tight.jitter_bound = 0.0;
-  for (int k = 0; k < 2; ++k)
-    ASSERT_TRUE(pool.offer(configuration, {}, true, tight, 4));
+  ASSERT_TRUE(pool.offer(configuration, {}, true, tight, 4));
   StabilityReport got;
   EXPECT_FALSE(pool.take(configuration, {}, true, loose, &got));
 }
@@ -240,9 +235,8 @@ TEST(SettlePoolTest, AKilledWorkerFallsBackToThisProcess)
   ASSERT_EQ(pids.size(), 1u);
   ASSERT_EQ(kill(pids.front(), SIGKILL), 0);
   SettleLimits limits;
-  std::size_t offered = 0;
   for (int a = 0; a < 4; ++a)
-    offered += pool.offer({a, 0, 1}, {}, true, limits, 4) ? 1 : 0;
+    pool.offer({a, 0, 1}, {}, true, limits, 4);  // handed out, or refused once the death is seen
   for (int a = 0; a < 4; ++a)
   {
     StabilityReport got;

@@ -66,14 +66,14 @@ class SettlePool
 
   /** @brief Workers still running. */
   int running() const;
-  /** @brief The settle was already offered (handed out or left to this process). */
+  /** @brief The settle was already handed out (and not taken yet). */
   bool offered(const std::vector<int>& configuration, const std::vector<int>& objects, bool early,
                const SettleLimits& limits) const;
   /**
-   * @brief Offers a settle that the search will probably ask for soon. Settles are shared in
-   * turn between this process (left to it) and the workers; a worker gets it only if fewer than
-   * `depth` of its settles are in flight. @return false if it was a worker's turn and none had
-   * room (nothing recorded: offer it again later)
+   * @brief Offers a settle that the search will probably ask for soon: the least loaded worker
+   * with fewer than `depth` settles in flight gets it. What is not handed out by the time the
+   * search asks for it runs in this process, so the shares adapt to the speeds of both.
+   * @return false if no worker had room (nothing recorded: offer it again later)
    */
   bool offer(const std::vector<int>& configuration, const std::vector<int>& objects, bool early,
              const SettleLimits& limits, std::size_t depth);
@@ -105,14 +105,13 @@ class SettlePool
  private:
   enum class State
   {
-    kLocal,    ///< left to this process
     kPending,  ///< in flight
     kDone,     ///< answered
     kFailed    ///< its worker died or was stuck
   };
   struct Slot
   {
-    State state = State::kLocal;
+    State state = State::kPending;
     std::uint64_t id = 0;
     int worker = -1;
     double bound = 0.0;  ///< the jitter bound it was settled under
@@ -133,14 +132,13 @@ class SettlePool
   void parse(int w);
   /** @brief Kills worker w; its settles in flight are failed. */
   void fail(int w);
-  /** @brief Drops the oldest finished or local slots beyond a bounded number. */
+  /** @brief Drops the oldest finished slots beyond a bounded number. */
   void trim();
 
   std::vector<Worker> workers_;
   std::map<std::vector<int>, Slot> slots_;
   std::map<std::uint64_t, std::vector<int>> by_id_;
   std::uint64_t next_id_ = 0;
-  std::size_t turn_ = 0;
   Stats stats_;
 };
 
