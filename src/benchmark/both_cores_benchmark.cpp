@@ -131,6 +131,7 @@ std::vector<Figures> run(const Scene& s, int repeats)
         delta.waits -= before.waits;
         delta.wait_sec -= before.wait_sec;
         delta.failures -= before.failures;
+        delta.ahead_here -= before.ahead_here;
         delta.start_sec -= before.start_sec;
         f[m].pool.add(delta);
         f[m].pools += pools1 - pools0;
@@ -230,8 +231,8 @@ bool bothCoresRows(bool quick, int repeats, std::ostream& out)
   out << "  " << std::left << std::setw(22) << "scene" << std::setw(24) << "mode" << std::right << std::setw(10)
       << "wall ms" << std::setw(9) << "max ms" << std::setw(9) << "CPU ms" << std::setw(9) << "main ms" << std::setw(8)
       << "settles" << std::setw(7) << "pools" << std::setw(8) << "handed" << std::setw(7) << "taken" << std::setw(8)
-      << "unused" << std::setw(8) << "waits" << std::setw(9) << "wait ms" << std::setw(8) << "fork ms" << std::setw(6)
-      << "same"
+      << "unused" << std::setw(7) << "here" << std::setw(8) << "waits" << std::setw(9) << "wait ms" << std::setw(8)
+      << "fork ms" << std::setw(6) << "same"
       << "\n";
   for (const Scene& s : scenes)
   {
@@ -247,14 +248,16 @@ bool bothCoresRows(bool quick, int repeats, std::ostream& out)
           << std::setprecision(1) << std::setw(10) << median(f.wall_ms) / n << std::setw(9) << f.max_wall_ms
           << std::setw(9) << median(f.cpu_ms) / n << std::setw(9) << median(f.main_cpu_ms) / n << std::setw(8)
           << f.settles / n << std::setw(7) << f.pools * per << std::setw(8) << f.pool.dispatched * per << std::setw(7)
-          << (f.pool.used + f.pool.restopped) * per << std::setw(8) << f.pool.unused * per << std::setw(8)
-          << f.pool.waits * per << std::setw(9) << 1e3 * f.pool.wait_sec * per << std::setw(8) << std::setprecision(2)
+          << (f.pool.used + f.pool.restopped) * per << std::setw(8) << f.pool.unused * per << std::setw(7)
+          << f.pool.ahead_here * per << std::setw(8) << f.pool.waits * per << std::setw(9)
+          << 1e3 * f.pool.wait_sec * per << std::setw(8) << std::setprecision(2)
           << 1e3 * f.pool.start_sec / std::max<double>(1.0, f.pools) << std::setw(6) << (same ? "yes" : "NO") << "\n";
     }
   }
   out << "  (per search; wall and CPU medians of " << repeats
       << " repeats; CPU counts the workers, main ms this process alone;\n"
-      << "   handed/taken/unused/waits: settles per search; wait ms: this process waiting for workers)\n"
+      << "   handed/taken/unused/here/waits: settles per search, here: run ahead by this process while it waited; wait "
+         "ms: this process waiting for workers)\n"
       << "  every result bit-identical to threads 1: " << (all_same ? "yes" : "NO") << "\n";
   return all_same;
 }

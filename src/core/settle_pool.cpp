@@ -203,6 +203,7 @@ void SettlePool::Stats::add(const Stats& o)
   waits += o.waits;
   wait_sec += o.wait_sec;
   failures += o.failures;
+  ahead_here += o.ahead_here;
   start_sec += o.start_sec;
 }
 
@@ -214,7 +215,7 @@ SettlePool::Stats SettlePool::totals(std::size_t* pools)
   return totalStats();
 }
 
-SettlePool::SettlePool(PhysicsValidator& validator, int workers, double budget_sec)
+SettlePool::SettlePool(PhysicsValidator& validator, int workers, double budget_sec) : validator_(validator)
 {
   const auto start = std::chrono::steady_clock::now();
   const Deadline deadline(Deadline::Clock::now(), budget_sec);
@@ -275,15 +276,8 @@ bool SettlePool::offered(const std::vector<int>& configuration, const std::vecto
   return slots_.count(key(configuration, objects, early, limits)) > 0;
 }
 
-bool SettlePool::offer(const std::vector<int>& configuration, const std::vector<int>& objects, bool early,
-                       const SettleLimits& limits, std::size_t depth)
+bool SettlePool::dispatch(Slot& slot, std::size_t depth)
 {
-  std::vector<int> k = key(configuration, objects, early, limits);
-  if (slots_.count(k))
-    return true;
-  // The least loaded worker with room; none: the settle is left to this process (whatever is
-  // not handed out by the time the search reaches it is run there), so the share of each adapts
-  // to their speeds.
   int best = -1;
   for (std::size_t w = 0; w < workers_.size(); ++w)
     if (workers_[w].process.running() && workers_[w].in_flight < depth &&
@@ -291,10 +285,11 @@ bool SettlePool::offer(const std::vector<int>& configuration, const std::vector<
       best = static_cast<int>(w);
   if (best < 0)
     return false;
-  Slot slot;
-  slot.id = next_id_++;
   Worker& worker = workers_[best];
-  const std::string request = encodeRequest(slot.id, configuration, objects, early, limits);
+  SettleLimits limits;
+  limits.jitter_bound = slot.bound;
+  limits.accept_at_rest = slot.accept_at_rest;
+  const std::string request = encodeRequest(slot.id, slot.configuration, slot.objects, slot.early, limits);
   if (!WorkerProcess::writeAll(worker.process.to(), request.data(), request.size()))
   {
     fail(best);
@@ -306,11 +301,61 @@ bool SettlePool::offer(const std::vector<int>& configuration, const std::vector<
   ++stats_.dispatched;
   slot.state = State::kPending;
   slot.worker = best;
+  slot.configuration.clear();
+  slot.objects.clear();
+  return true;
+}
+
+bool SettlePool::offer(const std::vector<int>& configuration, const std::vector<int>& objects, bool early,
+                       const SettleLimits& limits, std::size_t depth)
+{
+  std::vector<int> k = key(configuration, objects, early, limits);
+  const auto known = slots_.find(k);
+  if (known != slots_.end())
+  {
+    if (known->second.state == State::kWaiting)
+    {
+      // Handed out now if a worker has room, under today's bound (lower: fewer steps).
+      known->second.bound = std::min(known->second.bound, limits.jitter_bound);
+      dispatch(known->second, depth);
+    }
+    return true;
+  }
+  if (running() == 0)
+    return false;
+  Slot slot;
+  slot.id = next_id_++;
   slot.bound = limits.jitter_bound;
+  slot.configuration = configuration;
+  slot.objects = objects;
+  slot.early = early;
+  slot.accept_at_rest = limits.accept_at_rest;
+  slot.state = State::kWaiting;
+  dispatch(slot, depth);
   by_id_.emplace(slot.id, k);
   slots_.emplace(std::move(k), std::move(slot));
   trim();
   return true;
+}
+
+bool SettlePool::settleWaiting(const std::function<bool()>& stop)
+{
+  for (const auto& named : by_id_)
+  {
+    Slot& slot = slots_.at(named.second);
+    if (slot.state != State::kWaiting)
+      continue;
+    SettleLimits limits;
+    limits.stop = stop;
+    limits.jitter_bound = slot.bound;
+    limits.accept_at_rest = slot.accept_at_rest;
+    limits.peak_sums = &slot.sums;
+    slot.report = validator_.checkStability(slot.configuration, slot.objects, slot.early, limits);
+    slot.state = slot.report.cut ? State::kFailed : State::kDone;
+    ++stats_.ahead_here;
+    return true;
+  }
+  return false;
 }
 
 void SettlePool::parse(int w)
@@ -396,14 +441,22 @@ bool SettlePool::take(const std::vector<int>& configuration, const std::vector<i
       if (limits.stop && limits.stop())
         break;
       Worker& worker = workers_[slot.worker];
-      const double silent = std::chrono::duration<double>(std::chrono::steady_clock::now() - worker.last_heard).count();
-      if (silent > WorkerProcess::kStuckSec)
-      {
-        fail(slot.worker);  // stuck, e.g. on a lock another thread held at the fork
-        break;
-      }
       pollfd polled{worker.process.from(), POLLIN, 0};
-      const int ready = poll(&polled, 1, 5);
+      int ready = poll(&polled, 1, 0);
+      // Nothing to read yet: a settle still waiting for a worker is run here meanwhile.
+      if (ready == 0 && settleWaiting(limits.stop))
+        continue;
+      if (ready == 0)
+      {
+        const double silent =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - worker.last_heard).count();
+        if (silent > WorkerProcess::kStuckSec)
+        {
+          fail(slot.worker);  // stuck, e.g. on a lock another thread held at the fork
+          break;
+        }
+        ready = poll(&polled, 1, 5);
+      }
       if (ready < 0 && errno != EINTR)
       {
         fail(slot.worker);
@@ -453,7 +506,7 @@ bool SettlePool::take(const std::vector<int>& configuration, const std::vector<i
       ++stats_.used;
     }
   }
-  else
+  else if (slot.state != State::kWaiting)
     ++stats_.unused;
   by_id_.erase(slot.id);
   slots_.erase(it);

@@ -277,6 +277,7 @@ TEST(SettlePoolTest, ASearchWhoseWorkerIsKilledKeepsTheResultOfOneProcess)
 
 TEST(SettlePoolTest, ThreadsOneAndTwoAreBitIdentical)
 {
+  const SettlePool::Stats before = SettlePool::totals();
   PhysicsParameters wide;
   wide.penetration_threshold_m = 0.02;  // the 2 cm protocol: most configurations collision-free
   for (unsigned seed : {1u, 2u})
@@ -294,6 +295,8 @@ TEST(SettlePoolTest, ThreadsOneAndTwoAreBitIdentical)
   SearchParameters no_memo = parameters(2, true);
   no_memo.memoise_stability = false;
   expectIdentical(noisyCubes(true, 5, 4, 0.02), wide, no_memo, "without the memo");
+  const SettlePool::Stats after = SettlePool::totals();
+  EXPECT_GT(after.ahead_here, before.ahead_here) << "some run ahead here while a worker was busy";
 }
 
 TEST(SettlePoolTest, LimitsCutTheSearchWhereOneProcessWould)

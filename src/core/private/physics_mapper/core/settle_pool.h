@@ -50,12 +50,14 @@ class SettlePool
     std::size_t waits = 0;       ///< take() had to wait for an answer
     double wait_sec = 0.0;       ///< time take() spent waiting
     std::size_t failures = 0;    ///< workers found dead or stuck (then killed)
+    std::size_t ahead_here = 0;  ///< settles run ahead by this process while it would wait
     double start_sec = 0.0;      ///< time to fork the workers
     void add(const Stats& other);
   };
 
   /**
-   * @param validator the world the workers inherit (not used by this process's pool itself)
+   * @param validator the world the workers inherit; this process settles in it while it would
+   *   otherwise wait for a worker
    * @param workers processes to fork (>= 1)
    * @param budget_sec each worker stops settling (answers "cut") this long from now
    */
@@ -71,9 +73,10 @@ class SettlePool
                const SettleLimits& limits) const;
   /**
    * @brief Offers a settle that the search will probably ask for soon: the least loaded worker
-   * with fewer than `depth` settles in flight gets it. What is not handed out by the time the
-   * search asks for it runs in this process, so the shares adapt to the speeds of both.
-   * @return false if no worker had room (nothing recorded: offer it again later)
+   * with fewer than `depth` settles in flight gets it; if none has room it waits, to be handed
+   * out when one has (at a later offer of it), or run by this process while take() would
+   * otherwise wait for a worker. The shares thus adapt to the speeds of both.
+   * @return true (false if no worker runs: nothing recorded)
    */
   bool offer(const std::vector<int>& configuration, const std::vector<int>& objects, bool early,
              const SettleLimits& limits, std::size_t depth);
@@ -106,6 +109,7 @@ class SettlePool
   enum class State
   {
     kPending,  ///< in flight
+    kWaiting,  ///< offered while every worker was full: handed out later, or run here ahead
     kDone,     ///< answered
     kFailed    ///< its worker died or was stuck
   };
@@ -114,7 +118,11 @@ class SettlePool
     State state = State::kPending;
     std::uint64_t id = 0;
     int worker = -1;
-    double bound = 0.0;  ///< the jitter bound it was settled under
+    double bound = 0.0;              ///< the jitter bound it was settled under
+    std::vector<int> configuration;  ///< kWaiting: what to settle
+    std::vector<int> objects;
+    bool early = false;
+    bool accept_at_rest = true;
     StabilityReport report;
     std::vector<double> sums;
   };
@@ -132,9 +140,16 @@ class SettlePool
   void parse(int w);
   /** @brief Kills worker w; its settles in flight are failed. */
   void fail(int w);
+  /** @brief Hands slot `slot` (of key `k`) to the least loaded worker with room.
+   *  @return false if none had room */
+  bool dispatch(Slot& slot, std::size_t depth);
+  /** @brief While this process would wait: settles the oldest waiting slot here.
+   *  @return false if there was none */
+  bool settleWaiting(const std::function<bool()>& stop);
   /** @brief Drops the oldest finished slots beyond a bounded number. */
   void trim();
 
+  PhysicsValidator& validator_;
   std::vector<Worker> workers_;
   std::map<std::vector<int>, Slot> slots_;
   std::map<std::uint64_t, std::vector<int>> by_id_;
