@@ -61,7 +61,11 @@ struct Mode
   int threads;
   double min_ms;  ///< parallel_settle_min_ms
 };
-const Mode kModes[] = {{"threads 1", 1, 1.0}, {"threads 2, pool always", 2, 0.0}, {"threads 2, policy", 2, -1.0}};
+/** min_ms < 0: the default (no parallel settles). */
+const Mode kModes[] = {{"threads 1", 1, -1.0},
+                       {"threads 2, pool always", 2, 0.0},
+                       {"threads 2, pool at 1 ms", 2, 1.0},
+                       {"threads 2, default", 2, -1.0}};
 
 struct Scene
 {
@@ -109,8 +113,7 @@ std::vector<Figures> run(const Scene& s, int repeats)
       {
         core::SearchParameters search = s.search;
         search.threads = kModes[m].threads;
-        if (kModes[m].min_ms >= 0.0)
-          search.parallel_settle_min_ms = kModes[m].min_ms;
+        search.parallel_settle_min_ms = kModes[m].min_ms;
         std::size_t pools0 = 0, pools1 = 0;
         const core::SettlePool::Stats before = core::SettlePool::totals(&pools0);
         double self0 = 0.0, self1 = 0.0;

@@ -14,7 +14,7 @@ namespace benchmark
  * @brief Prints the round trip of a settle through a worker, then for the 2 cm pyramid
  * protocol, the report's stack and pyramid and the YCB pile: wall and CPU time (this process
  * and its workers) with threads 1, with threads 2 and parallel settles from the first
- * configuration, and with threads 2 under the default policy (parallel_settle_min_ms), the
+ * configuration, from 1 ms settles, and under the default (none), the
  * pool's counts, and whether every result is bit-identical to threads 1.
  * @return false on a disagreement
  */

@@ -735,7 +735,8 @@ SearchResult ClusterSearch::run(const Limits& limits)
   // the queue run ahead in worker processes (SettlePool), once this process's settles are slow
   // enough to pay for it; the search below takes each from the pool only where it is exactly
   // the settle it would run, so its verdicts, trace and counts are those of one process.
-  int settle_workers = fast && !scorer ? search_.workerCount() - 1 : 0;
+  int settle_workers =
+      fast && !scorer && search_.parallel_settle_min_ms >= 0.0 ? search_.workerCount() - 1 : 0;
   std::unique_ptr<SettlePool> pool;
   CollisionCache ahead_cache;  // depths found while looking ahead; not the search's own
   std::vector<std::vector<int>> ahead;
@@ -743,9 +744,13 @@ SearchResult ClusterSearch::run(const Limits& limits)
   {
     if (!pool)
     {
+      // The policy (docs/performance.md, "Both cores"): not under the jitter bound (a settle handed
+      // out runs under the bound of then, more steps than needed: on the YCB pile 12-80% more
+      // CPU), and only once this process's settles are slow enough to pay for the round trips.
       const std::size_t local = memo.localSettles();
       if (search_.parallel_settle_min_ms > 0.0 &&
-          (local < kPolicySettles || 1000.0 * memo.localSettleSec() < search_.parallel_settle_min_ms * local))
+          (bound || local < kPolicySettles ||
+           1000.0 * memo.localSettleSec() < search_.parallel_settle_min_ms * local))
         return;
       pool.reset(new SettlePool(validator, settle_workers, deadline.remainingSec()));
       memo.setPool(pool.get());

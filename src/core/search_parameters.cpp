@@ -20,8 +20,8 @@ std::string SearchParameters::validate() const
     out << "max_search_memory_mb is " << max_search_memory_mb << ", must be in [0, 1e7] MB (0: no bound)";
   else if (threads < 0 || threads > 64)
     out << "threads is " << threads << ", must be in [0, 64] (0: the machine's cores, at most " << kMaxThreads << ")";
-  else if (!std::isfinite(parallel_settle_min_ms) || parallel_settle_min_ms < 0.0)
-    out << "parallel_settle_min_ms is " << parallel_settle_min_ms << ", must be finite and >= 0";
+  else if (!std::isfinite(parallel_settle_min_ms))
+    out << "parallel_settle_min_ms is " << parallel_settle_min_ms << ", must be finite (negative: never)";
   else if (!std::isfinite(min_depth_fit) || min_depth_fit < 0.0 || min_depth_fit > 1.0)
     out << "min_depth_fit is " << min_depth_fit << ", must be in [0, 1]";
   else if (!refine.validate().empty())

@@ -319,5 +319,26 @@ TEST(SettlePoolTest, LimitsCutTheSearchWhereOneProcessWould)
   }
 }
 
+TEST(SettlePoolTest, OffByDefaultAndUnderTheBoundAndValidated)
+{
+  PhysicsParameters wide;
+  wide.penetration_threshold_m = 0.02;
+  const Scene scene = noisyCubes(true, 6, 1, 0.02);
+  std::size_t pools_before = 0, pools_after = 0;
+  SettlePool::totals(&pools_before);
+  SearchParameters by_default = parameters(2, false);
+  by_default.parallel_settle_min_ms = SearchParameters().parallel_settle_min_ms;
+  ConfigurationSearch(scene, wide, by_default).run();
+  SearchParameters bounded = parameters(2, true);
+  bounded.parallel_settle_min_ms = 1e-9;  // any settle is slow enough, but the bound keeps one process
+  ConfigurationSearch(scene, wide, bounded).run();
+  SettlePool::totals(&pools_after);
+  EXPECT_EQ(pools_after, pools_before);
+  SearchParameters bad;
+  bad.parallel_settle_min_ms = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(bad.validate().find("parallel_settle_min_ms"), std::string::npos) << bad.validate();
+  EXPECT_EQ(SearchParameters().validate(), "");
+}
+
 }  // namespace core
 }  // namespace physics_mapper

@@ -85,9 +85,10 @@ struct SearchParameters
   static constexpr int kMaxThreads = 4;
   /** `fast` with threads > 1: within one cluster, the settles of the configurations next in the
    *  queue run ahead in threads - 1 worker processes once this process's own settles have taken
-   *  this long on average (ms; 0: from the first configuration), bit-identical to one process
-   *  (docs/performance.md, "Both cores"). */
-  double parallel_settle_min_ms = 1.0;
+   *  this long on average (ms), without the jitter bound; 0: from the first configuration, with
+   *  or without it; negative (the default): never, since on none of the benchmark's scenes did
+   *  it pay (docs/performance.md, "Both cores"). Bit-identical to one process either way. */
+  double parallel_settle_min_ms = -1.0;
   /** @brief `threads` with 0 resolved to the machine's cores (at most kMaxThreads). */
   int workerCount() const;
   /** Optional data term, called once for each configuration found valid (empty: none, and
