@@ -6,6 +6,9 @@
 
 #include <cstdint>
 #include <ostream>
+#include <string>
+
+#include "physics_mapper/core/scene.h"
 
 #include "physics_mapper/core/search_result.h"
 
@@ -38,6 +41,10 @@ std::uint64_t searchDigest(const core::SearchResult& result);
  */
 bool meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_vertices = 0,
               YcbRuns ycb_runs = YcbRuns::kAll);
+
+/** @brief The YCB pile of `dir`/pile.json with M noisy hypotheses per object (seeded); false if
+ *  the file is missing. */
+bool ycbPile(const std::string& dir, int hypotheses, unsigned seed, core::Scene* scene);
 
 }  // namespace benchmark
 }  // namespace physics_mapper
