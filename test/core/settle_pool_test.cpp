@@ -310,8 +310,13 @@ TEST(SettlePoolTest, LimitsCutTheSearchWhereOneProcessWould)
     limited.max_configurations = 37;
     EXPECT_TRUE(expectIdentical(scene, wide, limited, std::string("node limit, bound ") + (bound ? "on" : "off"))
                     .node_limit_reached);
+    // Half of what the whole search holds (the accounting depends on the queue's layout).
+    SearchParameters whole = parameters(1, bound);
+    whole.max_search_memory_mb = 0.0;
+    const SearchResult full = ConfigurationSearch(scene, wide, whole).run();
+    ASSERT_GT(full.peak_memory_bytes, 0u);
     SearchParameters small = parameters(2, bound);
-    small.max_search_memory_mb = 0.3;
+    small.max_search_memory_mb = 0.5 * static_cast<double>(full.peak_memory_bytes) / (1024.0 * 1024.0);
     const SearchResult cut =
         expectIdentical(scene, wide, small, std::string("memory bound, bound ") + (bound ? "on" : "off"));
     EXPECT_TRUE(cut.memory_limit_reached);
