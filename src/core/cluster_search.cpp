@@ -772,7 +772,10 @@ SearchResult ClusterSearch::run(const Limits& limits)
     }
   };
 
+  // Buffers of the loop, reused from one configuration to the next (no allocation per child).
   std::vector<int> ranks;
+  std::vector<int> child;
+  std::vector<int> configuration;
   while (!queue.empty())
   {
     // Anytime: stop when the node limit, the memory bound or the time budget says so. The
@@ -808,7 +811,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
     if (probability >= limits.threshold)
     {
       entry.expanded = true;
-      std::vector<int> child = ranks;
+      child = ranks;
       for (int i = 0; i < n; ++i)
       {
         if (ranks[i] + 1 >= order.hypothesisCount(i))
@@ -822,7 +825,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
       settleAhead();
 
     // Test: volume separation first, then stability (Sec. III-C, "a two step process").
-    const std::vector<int> configuration = order.indices(ranks);
+    order.indices(ranks, &configuration);
     SeparationVerdict separation;
     if (fast)
       separation = separation_test->check(configuration, physics_.penetration_threshold_m, result);

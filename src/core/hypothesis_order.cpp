@@ -82,5 +82,12 @@ std::vector<int> HypothesisOrder::indices(const std::vector<int>& ranks) const
   return out;
 }
 
+void HypothesisOrder::indices(const std::vector<int>& ranks, std::vector<int>* out) const
+{
+  out->resize(ranks.size());
+  for (std::size_t i = 0; i < ranks.size(); ++i)
+    (*out)[i] = index_[i][ranks[i]];
+}
+
 }  // namespace core
 }  // namespace physics_mapper

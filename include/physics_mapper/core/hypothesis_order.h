@@ -37,6 +37,8 @@ public:
   double logProbability(const std::vector<int>& ranks) const { return configurationProbability(ranks).log(); }
   /** @brief Hypothesis indices as given of a configuration in ranks. */
   std::vector<int> indices(const std::vector<int>& ranks) const;
+  /** @brief The same into `out`, reusing its storage (the search's loop). */
+  void indices(const std::vector<int>& ranks, std::vector<int>* out) const;
 
 private:
   std::vector<std::vector<int>> index_;
