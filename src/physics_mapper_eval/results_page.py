@@ -689,7 +689,9 @@ def depth_section(d, live=None):
         "own numpy ray casting, not the core's renderer; 160 x 120 pixels from a stand beside the",
         "scene; noise 1.5 mm x z^2, no return at grazing angles, depth edges and 0.5 % of the rest; a",
         "new noise draw per search). Refinement is on in both (5 s limit); *refined* is the map the",
-        "node shows (the refined poses where they pass both tests, else the selection). Protocols:",
+        "node shows (the refined poses where they pass both tests, else the selection). The filters'",
+        "own estimates (`ObjectHypotheses.estimate`) are not sent here, so the refined columns compare",
+        "with the refinement section's runs without the estimate. Protocols:",
         "pyramid and stack as Figs. 5-6 (sigma %s cm, M = %d %s particles, %s cm penetration" % (
             f(100 * s["pyramid"]["sigma_m"], 0), s["pyramid"]["hypotheses"], s["pyramid"]["hypothesis_mode"],
             f(100 * s["pyramid"]["penetration_threshold_m"], 0)),
