@@ -196,7 +196,9 @@ TEST(CollisionCacheTest, LookupsThroughTheSlotTableAgreeWithAMap)
     const auto expected_static = statics.find({i, a});
     ASSERT_EQ(s != nullptr, expected_static != statics.end());
     if (s)
+    {
       ASSERT_EQ(s->static_id, expected_static->second);
+    }
     if (rng() % 5 == 0)
     {
       const std::string id = "part" + std::to_string(k);

@@ -171,7 +171,9 @@ TEST(HypothesisOrderTest, ConfigurationProbabilityIsTheSortedProductBitForBit)
       ASSERT_EQ(got.log(), expected_log) << "trial " << trial;
       ASSERT_EQ(got.isZero(), mantissa == 0.0);
       if (exponent > -1000)
+      {
         ASSERT_EQ(got.value(), std::ldexp(mantissa, static_cast<int>(exponent))) << "trial " << trial;
+      }
     }
   }
 }

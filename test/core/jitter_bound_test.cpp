@@ -18,39 +18,6 @@ using namespace physics_mapper::core;
 
 namespace
 {
-/** Three 20 cm cubes (pyramid or stack), M noisy hypotheses each, the true pose at a random
- *  rank: the perception-noise scenes of the benchmark, seeded. */
-Scene noisyCubes(bool pyramid, int hypotheses, unsigned seed, double sigma)
-{
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> position(0.0, sigma);
-  std::normal_distribution<double> yaw(0.0, 0.03);
-  std::uniform_real_distribution<double> weight(0.05, 1.0);
-  const std::vector<Eigen::Vector3d> centres =
-      pyramid ? std::vector<Eigen::Vector3d>{{-0.101, 0, 0.1}, {0.101, 0, 0.1}, {0, 0, 0.3}}
-              : std::vector<Eigen::Vector3d>{{0, 0, 0.1}, {0, 0, 0.3}, {0, 0, 0.5}};
-  Scene scene;
-  for (std::size_t i = 0; i < centres.size(); ++i)
-  {
-    SceneObject o;
-    o.id = "cube_" + std::to_string(i);
-    o.model = ObjectModel::cube("cube_20cm", 0.2, 1.0);
-    const int truth = static_cast<int>(rng() % hypotheses);
-    for (int h = 0; h < hypotheses; ++h)
-    {
-      Pose p(centres[i], Eigen::Quaterniond::Identity());
-      if (h != truth)
-      {
-        p.position += Eigen::Vector3d(position(rng), position(rng), position(rng));
-        p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ())).normalized();
-      }
-      o.hypotheses.emplace_back(p, weight(rng));
-    }
-    scene.objects.push_back(o);
-  }
-  return scene;
-}
-
 SearchParameters exhaustive(bool bound, bool early)
 {
   SearchParameters s;
@@ -151,11 +118,11 @@ TEST(JitterBoundTest, SelectionIsBitIdenticalWithAndWithoutTheBound)
   wide.penetration_threshold_m = 0.02;
   for (unsigned seed = 1; seed <= 3; ++seed)
   {
-    expectSameSelection(noisyCubes(true, 5, seed, 0.01), PhysicsParameters(), "pyramid " + std::to_string(seed),
+    expectSameSelection(test::noisyCubes(true, 5, seed, 0.01), PhysicsParameters(), "pyramid " + std::to_string(seed),
                         &bounded);
-    expectSameSelection(noisyCubes(false, 5, seed, 0.01), PhysicsParameters(), "stack " + std::to_string(seed),
+    expectSameSelection(test::noisyCubes(false, 5, seed, 0.01), PhysicsParameters(), "stack " + std::to_string(seed),
                         &bounded);
-    expectSameSelection(noisyCubes(true, 4, 100 + seed, 0.02), wide, "wide pyramid " + std::to_string(seed), &bounded);
+    expectSameSelection(test::noisyCubes(true, 4, 100 + seed, 0.02), wide, "wide pyramid " + std::to_string(seed), &bounded);
   }
   for (unsigned seed = 200; seed < 204; ++seed)
   {
@@ -167,7 +134,7 @@ TEST(JitterBoundTest, SelectionIsBitIdenticalWithAndWithoutTheBound)
 
 TEST(JitterBoundTest, OffForMaxProbabilityAndWhenDisabled)
 {
-  const Scene scene = noisyCubes(true, 4, 7, 0.01);
+  const Scene scene = test::noisyCubes(true, 4, 7, 0.01);
   SearchParameters s = exhaustive(true, true);
   s.selection = Selection::kMaxProbability;
   EXPECT_EQ(ConfigurationSearch(scene, PhysicsParameters(), s).run().rejected_bounded, 0u);

@@ -30,39 +30,6 @@ namespace core
 {
 namespace
 {
-/** Three 20 cm cubes (pyramid or stack), M noisy hypotheses each, seeded (the benchmark's
- *  perception-noise scenes). */
-Scene noisyCubes(bool pyramid, int hypotheses, unsigned seed, double sigma)
-{
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> position(0.0, sigma);
-  std::normal_distribution<double> yaw(0.0, 0.03);
-  std::uniform_real_distribution<double> weight(0.05, 1.0);
-  const std::vector<Eigen::Vector3d> centres =
-      pyramid ? std::vector<Eigen::Vector3d>{{-0.101, 0, 0.1}, {0.101, 0, 0.1}, {0, 0, 0.3}}
-              : std::vector<Eigen::Vector3d>{{0, 0, 0.1}, {0, 0, 0.3}, {0, 0, 0.5}};
-  Scene scene;
-  for (std::size_t i = 0; i < centres.size(); ++i)
-  {
-    SceneObject o;
-    o.id = "cube_" + std::to_string(i);
-    o.model = ObjectModel::cube("cube_20cm", 0.2, 1.0);
-    const int truth = static_cast<int>(rng() % hypotheses);
-    for (int h = 0; h < hypotheses; ++h)
-    {
-      Pose p(centres[i], Eigen::Quaterniond::Identity());
-      if (h != truth)
-      {
-        p.position += Eigen::Vector3d(position(rng), position(rng), position(rng));
-        p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ())).normalized();
-      }
-      o.hypotheses.emplace_back(p, weight(rng));
-    }
-    scene.objects.push_back(o);
-  }
-  return scene;
-}
-
 SearchParameters parameters(int threads, bool bound)
 {
   SearchParameters s;
@@ -182,7 +149,7 @@ TEST(SettlePoolTest, SettleUnderALowerBoundIsTheOneThisProcessWouldRun)
 {
   // Handed out under a loose bound, asked under tighter ones: the answer is the settle under the
   // bound asked for, step count and jitter bit for bit.
-  const Scene scene = noisyCubes(true, 4, 3, 0.004);
+  const Scene scene = test::noisyCubes(true, 4, 3, 0.004);
   PhysicsValidator validator(scene, PhysicsParameters());
   SettlePool pool(validator, 1, 60.0);
   ASSERT_EQ(pool.running(), 1);
@@ -227,7 +194,7 @@ TEST(SettlePoolTest, SettleUnderALowerBoundIsTheOneThisProcessWouldRun)
 
 TEST(SettlePoolTest, AKilledWorkerFallsBackToThisProcess)
 {
-  const Scene scene = noisyCubes(true, 4, 5, 0.004);
+  const Scene scene = test::noisyCubes(true, 4, 5, 0.004);
   PhysicsValidator validator(scene, PhysicsParameters());
   SettlePool pool(validator, 1, 60.0);
   ASSERT_EQ(pool.running(), 1);
@@ -250,7 +217,7 @@ TEST(SettlePoolTest, ASearchWhoseWorkerIsKilledKeepsTheResultOfOneProcess)
 {
   PhysicsParameters wide;
   wide.penetration_threshold_m = 0.02;
-  const Scene scene = noisyCubes(true, 8, 11, 0.02);
+  const Scene scene = test::noisyCubes(true, 8, 11, 0.02);
   SearchParameters search = parameters(1, true);
   const SearchResult one = ConfigurationSearch(scene, wide, search).run();
   // Another thread kills every child of this process (the pool's worker) as soon as it sees one.
@@ -282,19 +249,19 @@ TEST(SettlePoolTest, ThreadsOneAndTwoAreBitIdentical)
   wide.penetration_threshold_m = 0.02;  // the 2 cm protocol: most configurations collision-free
   for (unsigned seed : {1u, 2u})
   {
-    expectIdentical(noisyCubes(true, 6, seed, 0.02), wide, parameters(2, true),
+    expectIdentical(test::noisyCubes(true, 6, seed, 0.02), wide, parameters(2, true),
                     "2 cm pyramid, bound, seed " + std::to_string(seed));
-    expectIdentical(noisyCubes(true, 6, seed, 0.02), wide, parameters(2, false),
+    expectIdentical(test::noisyCubes(true, 6, seed, 0.02), wide, parameters(2, false),
                     "2 cm pyramid, no bound, seed " + std::to_string(seed));
   }
-  expectIdentical(noisyCubes(false, 5, 3, 0.01), PhysicsParameters(), parameters(2, true), "stack, bound");
-  expectIdentical(noisyCubes(false, 5, 3, 0.01), PhysicsParameters(), parameters(2, false), "stack, no bound");
+  expectIdentical(test::noisyCubes(false, 5, 3, 0.01), PhysicsParameters(), parameters(2, true), "stack, bound");
+  expectIdentical(test::noisyCubes(false, 5, 3, 0.01), PhysicsParameters(), parameters(2, false), "stack, no bound");
   SearchParameters max_probability = parameters(2, false);
   max_probability.selection = Selection::kMaxProbability;
-  expectIdentical(noisyCubes(true, 5, 4, 0.01), PhysicsParameters(), max_probability, "max_probability", false);
+  expectIdentical(test::noisyCubes(true, 5, 4, 0.01), PhysicsParameters(), max_probability, "max_probability", false);
   SearchParameters no_memo = parameters(2, true);
   no_memo.memoise_stability = false;
-  expectIdentical(noisyCubes(true, 5, 4, 0.02), wide, no_memo, "without the memo");
+  expectIdentical(test::noisyCubes(true, 5, 4, 0.02), wide, no_memo, "without the memo");
   const SettlePool::Stats after = SettlePool::totals();
   EXPECT_GT(after.ahead_here, before.ahead_here) << "some run ahead here while a worker was busy";
 }
@@ -303,7 +270,7 @@ TEST(SettlePoolTest, LimitsCutTheSearchWhereOneProcessWould)
 {
   PhysicsParameters wide;
   wide.penetration_threshold_m = 0.02;
-  const Scene scene = noisyCubes(true, 8, 7, 0.02);
+  const Scene scene = test::noisyCubes(true, 8, 7, 0.02);
   for (bool bound : {true, false})
   {
     SearchParameters limited = parameters(2, bound);
@@ -328,7 +295,7 @@ TEST(SettlePoolTest, OffByDefaultAndUnderTheBoundAndValidated)
 {
   PhysicsParameters wide;
   wide.penetration_threshold_m = 0.02;
-  const Scene scene = noisyCubes(true, 6, 1, 0.02);
+  const Scene scene = test::noisyCubes(true, 6, 1, 0.02);
   std::size_t pools_before = 0, pools_after = 0;
   SettlePool::totals(&pools_before);
   SearchParameters by_default = parameters(2, false);

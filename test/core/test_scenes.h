@@ -434,6 +434,39 @@ inline Scene fallingCube(int n)
   return scene;
 }
 
+/** @brief Three 20 cm cubes (pyramid or stack), M noisy hypotheses each, the true pose at a
+ *  random rank: the benchmark's perception-noise scenes, seeded. */
+inline Scene noisyCubes(bool pyramid, int hypotheses, unsigned seed, double sigma)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> position(0.0, sigma);
+  std::normal_distribution<double> yaw(0.0, 0.03);
+  std::uniform_real_distribution<double> weight(0.05, 1.0);
+  const std::vector<Eigen::Vector3d> centres =
+      pyramid ? std::vector<Eigen::Vector3d>{{-0.101, 0, 0.1}, {0.101, 0, 0.1}, {0, 0, 0.3}}
+              : std::vector<Eigen::Vector3d>{{0, 0, 0.1}, {0, 0, 0.3}, {0, 0, 0.5}};
+  Scene scene;
+  for (std::size_t i = 0; i < centres.size(); ++i)
+  {
+    SceneObject o;
+    o.id = "cube_" + std::to_string(i);
+    o.model = ObjectModel::cube("cube_20cm", 0.2, 1.0);
+    const int truth = static_cast<int>(rng() % hypotheses);
+    for (int h = 0; h < hypotheses; ++h)
+    {
+      Pose p(centres[i], Eigen::Quaterniond::Identity());
+      if (h != truth)
+      {
+        p.position += Eigen::Vector3d(position(rng), position(rng), position(rng));
+        p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ())).normalized();
+      }
+      o.hypotheses.emplace_back(p, weight(rng));
+    }
+    scene.objects.push_back(o);
+  }
+  return scene;
+}
+
 }  // namespace test
 }  // namespace core
 }  // namespace physics_mapper
