@@ -23,7 +23,9 @@ from physics_mapper_demo.scene import load_object_models, load_scene
 from physics_mapper_eval.problem import estimates_hypotheses, scene_problem
 from physics_mapper_eval.solver import Solver
 
-SOLVER = None  # set from --solver in main
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
+from solver_test_main import main  # noqa: E402
+
 PACKAGE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
 SCENES = os.path.join(PACKAGE, "config", "scenes")
 CYCLES = 10
@@ -63,7 +65,7 @@ class YcbSceneTest(unittest.TestCase):
                        "refine_time_limit_sec": 2.0 * defaults["refine_time_limit_sec"]})
         problems = [scene_problem("ycb/%d" % c, scene, models, estimates_hypotheses(perception.step()), search,
                                   physics) for c in range(CYCLES)]
-        with Solver(SOLVER) as solver:
+        with Solver() as solver:
             results = [r for _, r in solver.solve_many(problems)]
         valid = sum(bool(r["valid"]) for r in results)
         shown_valid = sum(bool(r["valid"] or r["refined_valid"]) for r in results)
@@ -83,20 +85,5 @@ class YcbSceneTest(unittest.TestCase):
                 self.assertEqual(parameters.get("sync"), "stamp", "%s: sync" % os.path.basename(path))
 
 
-def main():
-    global SOLVER
-    argv = list(sys.argv)
-    if "--solver" in argv:
-        k = argv.index("--solver")
-        SOLVER = argv[k + 1]
-        del argv[k:k + 2]
-    if "--text" in argv:
-        unittest.main(argv=[argv[0]], verbosity=2)
-        return
-    import rosunit
-
-    rosunit.unitrun("physics_mapper", "ycb_scene", YcbSceneTest, sysargs=argv)
-
-
 if __name__ == "__main__":
-    main()
+    main("ycb_scene", YcbSceneTest)

@@ -10,6 +10,7 @@ is refused naming the field. JUnit XML through rosunit (``--gtest_output=xml:PAT
 Usage: depth_evaluation_test.py [--solver PATH] [--gtest_output=xml:PATH] [--text]
 """
 
+import os
 import sys
 import unittest
 
@@ -21,7 +22,9 @@ from physics_mapper_eval.depth_experiment import depth_json
 from physics_mapper_eval.problem import default_models, scene_problem
 from physics_mapper_eval.solver import Solver, SolverError
 
-SOLVER = None  # set from --solver in main
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
+from solver_test_main import main  # noqa: E402
+
 PLACES = [(-0.3, 0.0, 0.1), (0.3, 0.1, 0.1)]
 
 
@@ -34,7 +37,7 @@ class DepthEvaluationTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.models = default_models()
-        cls.solver = Solver(SOLVER)
+        cls.solver = Solver()
 
     @classmethod
     def tearDownClass(cls):
@@ -78,20 +81,5 @@ class DepthEvaluationTest(unittest.TestCase):
         self.assertEqual(self.solver.solve(self.problem(1))["selected"], [1])
 
 
-def main():
-    global SOLVER
-    argv = list(sys.argv)
-    if "--solver" in argv:
-        k = argv.index("--solver")
-        SOLVER = argv[k + 1]
-        del argv[k:k + 2]
-    if "--text" in argv:
-        unittest.main(argv=[argv[0]], verbosity=2)
-        return
-    import rosunit
-
-    rosunit.unitrun("physics_mapper", "depth_evaluation", DepthEvaluationTest, sysargs=argv)
-
-
 if __name__ == "__main__":
-    main()
+    main("depth_evaluation", DepthEvaluationTest)

@@ -10,6 +10,7 @@ C_1's. JUnit XML through rosunit (``--gtest_output=xml:PATH``).
 Usage: evaluation_regression_test.py [--solver PATH] [--gtest_output=xml:PATH] [--text]
 """
 
+import os
 import sys
 import unittest
 
@@ -23,15 +24,15 @@ from physics_mapper_eval.problem import default_models  # noqa: E402
 from physics_mapper_eval.settings import profile  # noqa: E402
 from physics_mapper_eval.solver import Solver  # noqa: E402
 
-SOLVER = None  # set from --solver in main
-
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
+from solver_test_main import main  # noqa: E402
 
 class EvaluationRegressionTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.settings = profile("quick")
         cls.models = default_models()
-        cls.solver = Solver(SOLVER)
+        cls.solver = Solver()
 
     @classmethod
     def tearDownClass(cls):
@@ -83,17 +84,5 @@ class EvaluationRegressionTest(unittest.TestCase):
         self.assertLess(main["last_settled_lateral"], main["last_c1_lateral"])
 
 
-def main():
-    global SOLVER
-    argv = list(sys.argv)
-    if "--solver" in argv:
-        k = argv.index("--solver")
-        SOLVER = argv[k + 1]
-        del argv[k:k + 2]
-    import rosunit
-
-    rosunit.unitrun("physics_mapper", "evaluation_regression", EvaluationRegressionTest, sysargs=argv)
-
-
 if __name__ == "__main__":
-    main()
+    main("evaluation_regression", EvaluationRegressionTest)
