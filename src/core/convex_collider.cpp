@@ -124,39 +124,29 @@ constexpr double kBoundMargin = 1e-9;
 FaceQuery queryFaces(const Placed& a, const Placed& b, bool prune)
 {
   FaceQuery best;
-  if (!prune)
-  {
-    for (std::size_t f = 0; f < a.n.size(); ++f)
-    {
-      const double s = b.lowest(a.n[f]) - a.d[f];
-      if (s > best.separation)
-      {
-        best.separation = s;
-        best.face = static_cast<int>(f);
-        if (s > 0.0)
-          break;
-      }
-    }
-    return best;
-  }
-  thread_local std::vector<double> bound;
-  bound.resize(a.n.size());
-  std::size_t top = 0;
-  for (std::size_t f = 0; f < a.n.size(); ++f)
-  {
-    double lowest = a.n[f].dot(b.probes[0]);
-    for (int k = 1; k < b.probe_count; ++k)
-      lowest = std::min(lowest, a.n[f].dot(b.probes[k]));
-    bound[f] = lowest - a.d[f];
-    if (bound[f] > bound[top])
-      top = f;
-  }
   if (a.n.empty())
     return best;
-  const double floor = b.lowest(a.n[top]) - a.d[top] - kBoundMargin;
+  // Without pruning every face is measured (floor below every bound).
+  thread_local std::vector<double> bound;
+  double floor = -std::numeric_limits<double>::infinity();
+  if (prune)
+  {
+    bound.resize(a.n.size());
+    std::size_t top = 0;
+    for (std::size_t f = 0; f < a.n.size(); ++f)
+    {
+      double lowest = a.n[f].dot(b.probes[0]);
+      for (int k = 1; k < b.probe_count; ++k)
+        lowest = std::min(lowest, a.n[f].dot(b.probes[k]));
+      bound[f] = lowest - a.d[f];
+      if (bound[f] > bound[top])
+        top = f;
+    }
+    floor = b.lowest(a.n[top]) - a.d[top] - kBoundMargin;
+  }
   for (std::size_t f = 0; f < a.n.size(); ++f)
   {
-    if (bound[f] < floor)
+    if (prune && bound[f] < floor)
       continue;
     const double s = b.lowest(a.n[f]) - a.d[f];
     if (s > best.separation)
