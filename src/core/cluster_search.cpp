@@ -640,12 +640,17 @@ SearchResult ClusterSearch::run(const Limits& limits)
       extra += 2 * std::max<std::size_t>(stopped.capacity(), 1) * sizeof(stopped[0]);
     return extra;
   };
-  const auto stopFor = [&](const std::string& reason)
+  // A search stopped short: by a newer input (cancelled) or by its time budget.
+  const auto markStopped = [&]
   {
     if (deadline.cancelled())
       result.cancelled = true;
     else
       result.timed_out = true;
+  };
+  const auto stopFor = [&](const std::string& reason)
+  {
+    markStopped();
     note(result, reason);
   };
 
@@ -1090,13 +1095,9 @@ SearchResult ClusterSearch::run(const Limits& limits)
     }
     if (cut)
     {
-      note(result,
-           "the time budget ran out while the jitter bound was made exact: the selection is the least "
-           "full-settle jitter confirmed so far");
-      if (deadline.cancelled())
-        result.cancelled = true;
-      else
-        result.timed_out = true;
+      stopFor(
+          "the time budget ran out while the jitter bound was made exact: the selection is the least "
+          "full-settle jitter confirmed so far");
     }
     if (best_k != kNone)
       best = &valid[best_k];
@@ -1129,10 +1130,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
                "the full settle confirming the selection was cut by the time budget: its verdict and "
                "jitter are the early ones");
         }
-        if (deadline.cancelled())
-          result.cancelled = true;
-        else
-          result.timed_out = true;
+        markStopped();
         break;
       }
       if (verdict > 0)
@@ -1171,10 +1169,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
         }
         else
           note(result, "near ties of the selection were not all re-simulated in full (time budget)");
-        if (deadline.cancelled())
-          result.cancelled = true;
-        else
-          result.timed_out = true;
+        markStopped();
         break;
       }
       ++confirmed;
