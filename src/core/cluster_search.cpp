@@ -734,8 +734,12 @@ SearchResult ClusterSearch::run(const Limits& limits)
   // the queue run ahead in worker processes (SettlePool), once this process's settles are slow
   // enough to pay for it; the search below takes each from the pool only where it is exactly
   // the settle it would run, so its verdicts, trace and counts are those of one process.
-  int settle_workers =
-      fast && !scorer && search_.parallel_settle_min_ms >= 0.0 ? search_.workerCount() - 1 : 0;
+  // The policy (docs/performance.md, "Both cores"): never under the jitter bound unless forced
+  // (parallel_settle_min_ms 0): a settle handed out runs under the bound of then, more steps than
+  // needed (on the YCB pile 12-80% more CPU).
+  const bool pool_allowed = fast && !scorer && search_.parallel_settle_min_ms >= 0.0 &&
+                            !(bound && search_.parallel_settle_min_ms > 0.0);
+  int settle_workers = pool_allowed ? search_.workerCount() - 1 : 0;
   std::unique_ptr<SettlePool> pool;
   CollisionCache ahead_cache;  // depths found while looking ahead; not the search's own
   std::vector<std::vector<int>> ahead;
@@ -743,13 +747,11 @@ SearchResult ClusterSearch::run(const Limits& limits)
   {
     if (!pool)
     {
-      // The policy (docs/performance.md, "Both cores"): not under the jitter bound (a settle handed
-      // out runs under the bound of then, more steps than needed: on the YCB pile 12-80% more
-      // CPU), and only once this process's settles are slow enough to pay for the round trips.
+      // The rest of the policy: only once this process's settles are slow enough to pay for the
+      // round trips.
       const std::size_t local = memo.localSettles();
       if (search_.parallel_settle_min_ms > 0.0 &&
-          (bound || local < kPolicySettles ||
-           1000.0 * memo.localSettleSec() < search_.parallel_settle_min_ms * local))
+          (local < kPolicySettles || 1000.0 * memo.localSettleSec() < search_.parallel_settle_min_ms * local))
         return;
       pool.reset(new SettlePool(validator, settle_workers, deadline.remainingSec()));
       memo.setPool(pool.get());
