@@ -1225,6 +1225,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
     chosen = validator.settleToRest(result.selected, settle_limits.stop);
     if (chosen.cut)
       note(result, "the fallback's rest poses are where its settle was cut by the time budget");
+    result.settled_at_rest = !chosen.cut && !chosen.diverged && !chosen.settled_poses.empty();
   }
   if (!chosen.settled_poses.empty() && best)
   {

@@ -159,6 +159,7 @@ bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<do
   SettleLimits limits;
   limits.stop = stop;
   StabilityReport stability = validator.checkStability(configuration, {}, early_verdicts, limits);
+  test_steps_ += static_cast<std::size_t>(std::max(0, stability.steps));
   if (jitter && early_verdicts && stability.early_stop && !stability.stable && !stability.cut)
   {
     // Rejected early: the settle stopped at the first object beyond the threshold, so the
@@ -169,7 +170,10 @@ bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<do
     for (std::size_t i = 0; i < poses.size(); ++i)
       anchorable = anchorable || (!(colliding && (*colliding)[i]) && stability.peak_jitter[i] <= kAnchorTolerance);
     if (anchorable)
+    {
       stability = validator.checkStability(configuration, {}, false, limits);
+      test_steps_ += static_cast<std::size_t>(std::max(0, stability.steps));
+    }
   }
   if (jitter)
     *jitter = stability.peak_jitter;
@@ -351,7 +355,7 @@ std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const st
 }
 
 PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const std::vector<PoseDistribution>& targets,
-                                        double time_limit_sec)
+                                        double time_limit_sec, const Known& known)
 {
   const Clock::time_point began = Clock::now();
   const auto elapsed = [&began] { return std::chrono::duration<double>(Clock::now() - began).count(); };
@@ -366,16 +370,28 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     if (!finitePose(start[i]) || !finitePose(targets[i].mean) || !targets[i].position_covariance.allFinite() ||
         !targets[i].rotation_covariance.allFinite())
       throw InputError(scene_.objects[i].id, -1, "refine", "start pose or target is not finite");
+  bool rest_known = static_cast<int>(known.rest.size()) == n;
+  for (int i = 0; rest_known && i < n; ++i)
+    rest_known = finitePose(known.rest[i]);
+  bool verdict_known = known.valid && static_cast<int>(known.peak_jitter.size()) == n;
+  for (int i = 0; verdict_known && i < n; ++i)
+    verdict_known = std::isfinite(known.peak_jitter[i]) && known.peak_jitter[i] >= 0.0;
 
   Report report;
   report.objective_start = objective(start, targets);
+  test_steps_ = 0;
 
   // 1. Which objects already rest where they are: they are never moved.
-  std::vector<double> start_jitter;
-  std::vector<bool> start_colliding;
-  const bool start_valid = passesBothTests(start, &start_jitter, &start_colliding, out_of_time, true);
+  // The search's verdict on a valid selection is the same test: separated (nothing collides)
+  // and each object's peak jitter over the settle.
+  std::vector<double> start_jitter = known.peak_jitter;
+  std::vector<bool> start_colliding(n, false);
+  const bool start_valid =
+      verdict_known || passesBothTests(start, &start_jitter, &start_colliding, out_of_time, true);
   const double settle_steps = std::ceil(physics_.settle_time_sec / physics_.time_step_sec);
-  double sec_per_step = elapsed() / std::max(1.0, settle_steps);
+  // Cost of one step of this scene, measured on the first settle run (bounds the rests by the
+  // time left).
+  double sec_per_step = verdict_known ? 0.0 : elapsed() / std::max(1.0, settle_steps);
   report.anchored.assign(n, false);
   bool all_anchored = true;
   for (int i = 0; i < n; ++i)
@@ -390,6 +406,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     report.outcome = outcome;
     report.objective = objective(poses, targets);
     report.elapsed_sec = elapsed();
+    report.simulated_steps += test_steps_;
     return report;
   };
   if (start_valid && all_anchored)
@@ -420,7 +437,11 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
       steps = std::min(steps, static_cast<int>(std::max(0.0, left) / sec_per_step));
     steps = std::max(steps, window);
     bool diverged = false;
-    world_->settleToRest(from, steps, window, kRestTolerance, radius_, to, &diverged, out_of_time);
+    const double began_rest = elapsed();
+    const int run = world_->settleToRest(from, steps, window, kRestTolerance, radius_, to, &diverged, out_of_time);
+    report.simulated_steps += static_cast<std::size_t>(std::max(0, run));
+    if (!(sec_per_step > 0.0) && run > 0)
+      sec_per_step = (elapsed() - began_rest) / run;
     anchor(to);
     return !diverged;
   };
@@ -448,14 +469,72 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     weight[i] = es.eigenvectors() * w.asDiagonal() * es.eigenvectors().transpose();
   }
 
-  // 2-4 from one start: separated and at rest, pulled and settled, at rest again.
-  const auto descend = [&](const std::vector<Pose>& from, std::vector<Pose>* rested, std::vector<Pose>* refined)
+  // Each object within the rest criterion's tolerance of its pose in `b` (position, plus angle
+  // times bounding radius: the measure of OdeWorld::settleToRest): the same start for it.
+  const auto sameRest = [&](const std::vector<Pose>& a, const std::vector<Pose>& b)
   {
-    // 2. At rest: overlaps removed, hovering objects lowered, then settled.
+    for (int i = 0; i < n; ++i)
+      if ((a[i].position - b[i].position).norm() + angularDistance(a[i].orientation, b[i].orientation) * radius_[i] >
+          kRestTolerance)
+        return false;
+    return true;
+  };
+  const auto identical = [&](const std::vector<Pose>& a, const std::vector<Pose>& b)
+  {
+    for (int i = 0; i < n; ++i)
+      if (a[i].position != b[i].position || a[i].orientation.coeffs() != b[i].orientation.coeffs())
+        return false;
+    return true;
+  };
+
+  // Each object's distance to its target in what the pull moves: horizontal position, and yaw
+  // times the bounding radius (m).
+  const auto distances = [&](const std::vector<Pose>& poses)
+  {
+    std::vector<double> d(n);
+    for (int i = 0; i < n; ++i)
+      d[i] = (targets[i].mean.position - poses[i].position).head<2>().norm() +
+             std::abs(yawOffset(poses[i].orientation, targets[i].mean.orientation)) * radius_[i];
+    return d;
+  };
+
+  // The same start for the pull: each object's position and yaw (what the pull and the
+  // objective see) within the rest tolerance. A sphere that rolled to a groove's minimum from
+  // either side is there with a different tilt.
+  const auto samePullStart = [&](const std::vector<Pose>& a, const std::vector<Pose>& b)
+  {
+    for (int i = 0; i < n; ++i)
+      if ((a[i].position - b[i].position).norm() + std::abs(yawOffset(a[i].orientation, b[i].orientation)) * radius_[i] >
+          kRestTolerance)
+        return false;
+    return true;
+  };
+
+  // 2-4 from one start: separated and at rest, pulled and settled, at rest again. `known_rest`,
+  // when not empty, is where `from` itself comes to rest; `pulled_from` (may be null), a rest
+  // configuration already pulled from: coming to rest there ends this run before its pull,
+  // which would repeat that one (`refined` is then left empty).
+  const auto descend = [&](const std::vector<Pose>& from, const std::vector<Pose>& known_rest,
+                           const std::vector<Pose>* pulled_from, std::vector<Pose>* rested,
+                           std::vector<Pose>* refined)
+  {
+    // 2. At rest: overlaps removed, hovering objects lowered, then settled. The rest of `from`
+    // stands for the rest of the separated start when the separation moved nothing by more
+    // than the rest tolerance: both are the same start for the rest criterion.
     std::vector<Pose> separated = separate(from, report.anchored);
     anchor(&separated);
-    if (!rest(separated, rested))
+    if (!known_rest.empty() && sameRest(separated, from))
+    {
+      *rested = known_rest;
+      anchor(rested);
+    }
+    else if (!rest(separated, rested))
       *rested = from;
+    if (pulled_from && samePullStart(*rested, *pulled_from))
+    {
+      refined->clear();
+      return;
+    }
     std::vector<Pose> x = *rested;
     // 3. Pull and settle.
     const int short_steps = std::max(1, static_cast<int>(std::lround(parameters_.settle_time_sec / dt)));
@@ -464,6 +543,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     const double pull_began = elapsed();
     std::vector<bool> frozen(n, false);
     std::vector<std::vector<Pose>> history{x};
+    std::vector<std::vector<double>> progress{distances(x)};  // after each iteration kept
     std::size_t iterations = 0;
     bool converged = false;  // the last short settle moved nothing: the pulls are balanced at rest
     while (iterations < parameters_.max_iterations)
@@ -495,7 +575,8 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
         break;
       std::vector<Pose> settled;
       bool diverged = false;
-      world_->settle(proposal, std::vector<bool>(n, true), short_steps, &settled, &diverged);
+      report.simulated_steps += static_cast<std::size_t>(
+          std::max(0, world_->settle(proposal, std::vector<bool>(n, true), short_steps, &settled, &diverged)));
       if (diverged)
         break;
       anchor(&settled);
@@ -520,6 +601,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
       {
         x = history.front();
         history.assign(1, x);
+        progress.assign(1, distances(x));
         ++iterations;
         continue;
       }
@@ -540,15 +622,30 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
         converged = true;
         break;
       }
+      // No progress: over the last kStallIterations no object came nearer its target by more
+      // than convergence_m per iteration. The contacts undo each pull while the configuration
+      // still moves: a sphere pulled up a groove's side rolls back after every pull, and crept
+      // 1.5 mm in 40 iterations.
+      progress.push_back(distances(x));
+      if (progress.size() > kStallIterations)
+      {
+        const std::vector<double>& then = progress[progress.size() - 1 - kStallIterations];
+        double approach = 0.0;
+        for (int i = 0; i < n; ++i)
+          approach = std::max(approach, then[i] - progress.back()[i]);
+        if (approach <= static_cast<double>(kStallIterations) * parameters_.convergence_m)
+          break;
+      }
     }
     if (steps_run > 0)
       sec_per_step = (elapsed() - pull_began) / static_cast<double>(steps_run);
 
     report.iterations += iterations;
     // 4. Where the pulled configuration comes to rest. Already there when the pull ended on a
-    // short settle that moved nothing (the pulls balanced by contacts): settling it again would
-    // only repeat the rest test.
-    if (converged || !rest(x, refined))
+    // short settle that moved nothing (the pulls balanced by contacts), or when it went back to
+    // the rest it started from (the first pull slipped): settling it again would only repeat
+    // the rest test.
+    if (converged || identical(x, *rested) || !rest(x, refined))
       *refined = x;
   };
 
@@ -557,7 +654,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
   // under it) need not spoil the result.
   std::vector<Pose> rested;
   std::vector<Pose> refined;
-  descend(start, &rested, &refined);
+  descend(start, rest_known ? known.rest : std::vector<Pose>(), nullptr, &rested, &refined);
   std::vector<Pose> means(n);
   for (int i = 0; i < n; ++i)
     means[i] = targets[i].mean;
@@ -565,7 +662,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
   std::vector<Pose> rested_means;
   std::vector<Pose> refined_means;
   if (elapsed() < time_limit_sec)
-    descend(means, &rested_means, &refined_means);
+    descend(means, std::vector<Pose>(), &rested, &rested_means, &refined_means);
 
   // The verdict of the two tests, and among the valid candidates the one of least distance.
   // Between two rest configurations the height counts too; against the start, which is not at

@@ -75,7 +75,16 @@ void PostSearch::complete(const Scene& scene, const PhysicsParameters& physics, 
       PoseDistribution::of(h, std::vector<double>(h.size(), 1.0), &targets[i]);  // all weights 0
   }
   PoseRefiner refiner(scene, physics, refine);
-  const PoseRefiner::Report report = refiner.refine(result->poses, targets, limit);
+  // What the search already computed is not computed again: its verdict on a valid selection
+  // (the refinement's start test), and the settle to rest of its fallback (the sphere in the
+  // groove rolled down once in the search and once more here).
+  PoseRefiner::Known known;
+  known.valid = result->valid;
+  if (result->valid)
+    known.peak_jitter = result->object_jitter;
+  if (result->settled_at_rest)
+    known.rest = result->settled_poses;
+  const PoseRefiner::Report report = refiner.refine(result->poses, targets, limit, known);
   result->refined_poses = report.poses;
   result->refined_valid = report.valid;
   result->refine_outcome = report.outcome + (report.time_limit_reached ? " (time limit)" : "");

@@ -133,6 +133,7 @@ bool SelectionHysteresis::apply(const Scene& scene, const PhysicsParameters& phy
   result->jitter = settle.total_peak_jitter;
   result->object_jitter = settle.peak_jitter;
   result->settled_poses = settle.settled_poses;
+  result->settled_at_rest = false;  // a valid selection's fixed-length settle
   for (int i = 0; i < n; ++i)
     result->poses[i] = sane.objects[i].hypotheses[indices[i]].pose;
   return true;

@@ -1072,6 +1072,24 @@ TEST(ConfigurationSearchTest, SphereOnASlopeFallsBackToWhereItComesToRest)
   EXPECT_TRUE(r.fallback);
   ASSERT_EQ(r.settled_poses.size(), 1u);
   EXPECT_NEAR(r.settled_poses[0].position.y(), origin.y(), 0.01) << "at the groove's minimum";
+  EXPECT_TRUE(r.settled_at_rest) << "the fallback's settle to rest finished";
+
+  // Two such grooves 1 m apart are two clusters, settled apart: never at rest together.
+  Scene two = scene;
+  const Eigen::Vector3d far(1.0, 0.0, 0.1);
+  const Scene other = test::grooveScene(far, test::sphereOnGrooveFace(far, 0.1, test::kSphereRadius));
+  two.static_world.objects.push_back(other.static_world.objects[0]);
+  two.static_world.objects.back().id = "groove_2";
+  two.objects.push_back(other.objects[0]);
+  two.objects.back().id = "ball_2";
+  SearchParameters decomposed;  // the default `fast`: clusters searched apart
+  decomposed.time_budget_sec = 600.0;
+  decomposed.max_configurations = 0;
+  const SearchResult both = runSearch(two, decomposed);
+  ASSERT_EQ(both.clusters, 2u);
+  EXPECT_TRUE(both.fallback);
+  EXPECT_NEAR(both.settled_poses[1].position.y(), far.y(), 0.01);
+  EXPECT_FALSE(both.settled_at_rest);
 }
 
 TEST(ConfigurationSearchTest, PegInTheHoleThroughTheSearch)
@@ -1114,6 +1132,7 @@ TEST(ConfigurationSearchTest, SphereAtTheMinimumIsPreferredToTheMoreProbableSlop
     ASSERT_TRUE(r.valid) << toString(selection);
     EXPECT_EQ(r.selected, (std::vector<int>{ 1 })) << toString(selection);
     EXPECT_EQ(r.trace.front().outcome, Outcome::kUnstable);
+    EXPECT_FALSE(r.settled_at_rest) << "a valid selection's settle has a fixed length";
   }
 }
 

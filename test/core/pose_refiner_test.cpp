@@ -212,6 +212,87 @@ TEST(PoseRefinerTest, ARowOfOverlappingCubesSpreadsInsteadOfStacking)
   }
 }
 
+TEST(PoseRefinerTest, WhatTheSearchKnowsOfTheStartIsNotSimulatedAgain)
+{
+  // Sec. IV-C: the sphere on the groove's face. Nothing is valid and the search settles its
+  // fallback to rest; from that rest the refinement gives the map it gives from its own.
+  const Eigen::Vector3d origin(0.0, 0.0, 0.1);
+  const Scene scene = test::grooveScene(origin, test::sphereOnGrooveFace(origin, 0.04, test::kSphereRadius));
+  const SearchResult r = ConfigurationSearch(scene, PhysicsParameters(), withRefinement()).run();
+  ASSERT_TRUE(r.fallback);
+  ASSERT_TRUE(r.settled_at_rest);
+  EXPECT_TRUE(r.refined_valid) << r.refine_outcome;
+  const Scene sanitised = InputCheck::sanitise(scene);
+  PoseRefiner refiner(sanitised, PhysicsParameters(), RefineParameters());
+  std::vector<PoseDistribution> targets(1);
+  PoseDistribution::of(scene.objects[0].hypotheses, {1.0}, &targets[0]);
+  PoseRefiner::Known known;
+  known.rest = r.settled_poses;
+  const PoseRefiner::Report with = refiner.refine(r.poses, targets, 30.0, known);
+  const PoseRefiner::Report without = refiner.refine(r.poses, targets, 30.0);
+  ASSERT_TRUE(with.valid) << with.outcome;
+  ASSERT_TRUE(without.valid) << without.outcome;
+  EXPECT_NEAR(with.poses[0].position.y(), origin.y(), 0.005) << "at the groove's minimum";
+  EXPECT_NEAR(without.poses[0].position.y(), origin.y(), 0.005);
+  EXPECT_LE((with.poses[0].position - without.poses[0].position).norm(), 0.002);
+  EXPECT_LT(with.simulated_steps, without.simulated_steps) << "the roll down is not simulated twice";
+
+  // A valid selection: the search's verdict (separated, each object's peak jitter) stands for
+  // the refinement's start test.
+  const SearchResult p = ConfigurationSearch(test::pyramidScene(), PhysicsParameters(), withRefinement()).run();
+  ASSERT_TRUE(p.valid);
+  EXPECT_EQ(p.refine_outcome, "start kept (already at rest)");
+  const Scene pyramid = InputCheck::sanitise(test::pyramidScene());
+  PoseRefiner at_rest(pyramid, PhysicsParameters(), RefineParameters());
+  std::vector<PoseDistribution> cubes(3);
+  for (std::size_t i = 0; i < 3; ++i)
+    PoseDistribution::of(pyramid.objects[i].hypotheses, {1.0}, &cubes[i]);
+  PoseRefiner::Known verdict;
+  verdict.valid = true;
+  verdict.peak_jitter = p.object_jitter;
+  const PoseRefiner::Report kept = at_rest.refine(p.poses, cubes, 30.0, verdict);
+  const PoseRefiner::Report tested = at_rest.refine(p.poses, cubes, 30.0);
+  EXPECT_EQ(kept.outcome, "start kept (already at rest)");
+  EXPECT_EQ(tested.outcome, "start kept (already at rest)");
+  EXPECT_EQ(kept.simulated_steps, 0u);
+  EXPECT_GT(tested.simulated_steps, 0u);
+  // A verdict of the wrong size is not one.
+  verdict.peak_jitter.pop_back();
+  EXPECT_GT(at_rest.refine(p.poses, cubes, 30.0, verdict).simulated_steps, 0u);
+}
+
+TEST(PoseRefinerTest, APullThatMakesNoProgressStops)
+{
+  // Sec. IV-C as in the benchmark: five hypotheses on both faces of the groove, none valid. The
+  // target (their weighted mean) is up a face, where the sphere cannot rest: every pull up the
+  // face is undone by the short settle after it while the sphere still rolls a little. The pull
+  // stops after a few iterations instead of running all of them (without the rule 4 of these 16
+  // seeds ran all 40), and the map is the groove's minimum.
+  const Eigen::Vector3d origin(0.0, 0.0, 0.0);
+  for (unsigned seed = 1; seed <= 16; ++seed)
+  {
+    SCOPED_TRACE(seed);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> along(-0.15, 0.15);
+    std::uniform_real_distribution<double> weight(0.05, 1.0);
+    Scene scene = test::grooveScene(origin, origin);
+    scene.objects[0].hypotheses.clear();
+    for (int h = 0; h < 5; ++h)
+    {
+      const double d = along(rng);
+      const double side = d < 0 ? -1.0 : 1.0;
+      const Eigen::Vector3d up_face(0, side * std::cos(test::kGrooveSlope), std::sin(test::kGrooveSlope));
+      const Eigen::Vector3d normal(0, -side * std::sin(test::kGrooveSlope), std::cos(test::kGrooveSlope));
+      scene.objects[0].hypotheses.emplace_back(
+          Pose(up_face * std::abs(d) + normal * test::kSphereRadius, Eigen::Quaterniond::Identity()), weight(rng));
+    }
+    const SearchResult r = ConfigurationSearch(scene, PhysicsParameters(), withRefinement()).run();
+    EXPECT_LE(r.refine_iterations, 20u) << r.refine_outcome;
+    if (r.refined_valid)
+      EXPECT_NEAR(r.refined_poses[0].position.y(), origin.y(), 0.006) << "at the groove's minimum";
+  }
+}
+
 TEST(PoseRefinerTest, ASearchThatUsesItsBudgetLeavesTheRefinementItsShare)
 {
   // A search that cannot finish in its budget: before, it used all of it and the refinement

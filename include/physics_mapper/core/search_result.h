@@ -59,6 +59,12 @@ struct SearchResult
   std::vector<double> object_jitter;
   std::vector<Pose> poses;          ///< hypothesised poses of the selection
   std::vector<Pose> settled_poses;  ///< poses after settling (= poses when not simulated)
+  /** `settled_poses` are where the whole selection comes to rest: the fallback of a search of
+   *  one cluster, settled to rest (PhysicsValidator::settleToRest) without being cut or
+   *  diverging. The refinement then starts from them instead of settling the same start again.
+   *  False for a valid selection (its settle has a fixed length) and for several clusters
+   *  (settled apart, they were never at rest together). */
+  bool settled_at_rest = false;
 
   std::vector<TraceEntry> trace;
   std::size_t configurations_tested = 0;  ///< taken from the queue and tested

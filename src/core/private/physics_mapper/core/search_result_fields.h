@@ -46,6 +46,7 @@ void resultFields(Result& r, Visitor& v)
   v("object_jitter", r.object_jitter);
   v("poses", r.poses);
   v("settled_poses", r.settled_poses);
+  v("settled_at_rest", r.settled_at_rest);
   v("configurations_tested", r.configurations_tested);
   v("configurations_simulated", r.configurations_simulated);
   v("rejected_collision", r.rejected_collision);
