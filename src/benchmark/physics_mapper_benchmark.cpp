@@ -445,6 +445,51 @@ void refinementRows(const std::vector<Case>& cases, int repeats)
                "in groove): "
             << (report_ok ? "yes" : "no") << " (largest refine / search " << std::setprecision(2) << worst_ratio << ", "
             << worst << "); in CPU time: " << (report_cpu_ok ? "yes" : "no") << "\n";
+
+  // The sphere's row is one draw of five hypotheses (seed 1); its refinement depends on where
+  // they put the fallback and the target. The same scene over more seeds (the report's Fig. 8
+  // has 20 runs), median wall times of `repeats` runs each.
+  constexpr unsigned kSeeds = 40;
+  double total_search = 0.0;
+  double total_refine = 0.0;
+  unsigned over = 0;
+  unsigned valid = 0;
+  double largest = 0.0;
+  unsigned largest_seed = 0;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed)
+  {
+    const core::Scene scene = benchmark::sphereInGroove(5, seed);
+    SearchParameters search;
+    search.time_budget_sec = 60.0;
+    search.max_configurations = 0;
+    std::vector<double> search_ms;
+    std::vector<double> refine_ms;
+    SearchResult r;
+    for (int k = 0; k < repeats; ++k)
+    {
+      r = core::ConfigurationSearch(scene, core::PhysicsParameters(), search).run();
+      refine_ms.push_back(1000.0 * r.refine_elapsed_sec);
+      search_ms.push_back(1000.0 * (r.elapsed_sec - r.refine_elapsed_sec));
+    }
+    std::sort(search_ms.begin(), search_ms.end());
+    std::sort(refine_ms.begin(), refine_ms.end());
+    const double s = search_ms[search_ms.size() / 2];
+    const double f = refine_ms[refine_ms.size() / 2];
+    total_search += s;
+    total_refine += f;
+    over += f > s ? 1 : 0;
+    valid += r.refined_valid ? 1 : 0;
+    if (f / std::max(s, 1e-6) > largest)
+    {
+      largest = f / std::max(s, 1e-6);
+      largest_seed = seed;
+    }
+  }
+  std::cout << "Sphere in groove over seeds 1-" << kSeeds << ": refinement " << std::setprecision(2)
+            << total_refine / kSeeds << " ms after searches of " << total_search / kSeeds << " ms on average (ratio "
+            << total_refine / std::max(total_search, 1e-6) << "); longer than its search for " << over << " of "
+            << kSeeds << " seeds (largest ratio " << largest << ", seed " << largest_seed << "); refined map valid for "
+            << valid << " of " << kSeeds << "\n";
 }
 }  // namespace
 

@@ -68,6 +68,8 @@ constexpr double kTouchingDepth = 0.0005;
 
 /** Overlap below which a start is left to ODE's own contact correction (m). */
 constexpr double kSeparatedDepth = 0.001;
+/** Largest upward shift out of the static world in separate() (m). */
+constexpr double kStaticLiftReach = 1.0;
 /** At most this many sweeps of the pairwise relaxation in separate(). */
 constexpr int kSeparateSweeps = 30;
 
@@ -196,7 +198,8 @@ std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const st
   const int n = static_cast<int>(poses.size());
   std::vector<Pose> out = poses;
   // The shortest shift of `pose` along one of `candidates` after which `depth` is at most
-  // kSeparatedDepth: grown until clear, then bisected to within 0.1 mm.
+  // kSeparatedDepth: grown until clear (doubling, the reach itself last), then bisected to
+  // within 0.1 mm.
   const auto shortestShift = [&](const Pose& pose, double reach, const std::function<double(const Pose&)>& depth,
                                  const std::vector<Eigen::Vector3d>& candidates, Eigen::Vector3d* direction)
   {
@@ -214,6 +217,12 @@ std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const st
         lo = hi;
         hi *= 2.0;
       }
+      // Doubling past the reach skipped the shifts between the last one and the reach: a sphere
+      // under a groove's face (in the ground) is clear of it only 0.15 m up, between the
+      // doubling's 0.11 and 0.22 m, within the 0.2 m reach.
+      if (hi > reach && lo < reach && reach < best &&
+          depth(Pose(pose.position + reach * u, pose.orientation)) <= kSeparatedDepth)
+        hi = reach;
       if (hi > reach || hi >= best)
         continue;
       while (hi - lo > 1e-4)
@@ -227,6 +236,10 @@ std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const st
     return std::isfinite(best) ? best : 0.0;
   };
   const auto reachOf = [&](int i) { return 4.0 * std::max(radius_[i], 1e-3); };
+  // Out of the static world, upwards, as far as it takes (scenes have no ceilings): a sphere
+  // hypothesised 6-15 cm inside the ground under a groove's face is clear 0.2-0.3 m up. Within
+  // 4 radii it stayed stuck, and ODE took 2000 steps to push it out sideways, under the face.
+  const auto liftReachOf = [&](int i) { return std::max(reachOf(i), kStaticLiftReach); };
   const auto static_depth = [&](int i, const Pose& p)
   {
     world_->placeObject(i, p);
@@ -239,7 +252,7 @@ std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const st
     if (!fixed[i])
       out[i].position +=
           shortestShift(
-              out[i], reachOf(i), [&](const Pose& p) { return static_depth(i, p); }, {Eigen::Vector3d::UnitZ()}, &u) *
+              out[i], liftReachOf(i), [&](const Pose& p) { return static_depth(i, p); }, {Eigen::Vector3d::UnitZ()}, &u) *
           Eigen::Vector3d::UnitZ();
     world_->placeObject(i, out[i]);
   }
@@ -324,7 +337,7 @@ std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const st
     Eigen::Vector3d u;
     out[i].position +=
         shortestShift(
-            out[i], reachOf(i), [&](const Pose& p) { return static_depth(i, p); }, {Eigen::Vector3d::UnitZ()}, &u) *
+            out[i], liftReachOf(i), [&](const Pose& p) { return static_depth(i, p); }, {Eigen::Vector3d::UnitZ()}, &u) *
         Eigen::Vector3d::UnitZ();
     // A side contact already there does not stop the descent: only a deeper one does.
     const double resting_depth = depth(out[i]);

@@ -98,7 +98,9 @@ TEST(DepthSearch, BestFitPicksTheConfigurationTheImageShows)
     {
       valid += e.outcome == Outcome::kValid ? 1 : 0;
       if (e.outcome == Outcome::kValid)
+      {
         EXPECT_GE(e.depth_fit, 0.0);
+      }
     }
     EXPECT_EQ(valid, 4) << "seed " << seed << ": the scene should be ambiguous to physics";
     ASSERT_TRUE(r.valid);

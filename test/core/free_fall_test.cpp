@@ -54,7 +54,9 @@ TEST(FreeFallTest, OnlyWhatHasNothingWithinReachFalls)
   PhysicsParameters no_gravity;
   no_gravity.gravity = 0.0;
   if (no_gravity.validate().empty())
+  {
     EXPECT_FALSE(FreeFall(hovering, no_gravity).falls(boxOf(hovering), &drop));
+  }
 }
 
 TEST(FreeFallTest, TheSettleAgreesAndReportsTheSameJitter)

@@ -289,7 +289,36 @@ TEST(PoseRefinerTest, APullThatMakesNoProgressStops)
     const SearchResult r = ConfigurationSearch(scene, PhysicsParameters(), withRefinement()).run();
     EXPECT_LE(r.refine_iterations, 20u) << r.refine_outcome;
     if (r.refined_valid)
+    {
       EXPECT_NEAR(r.refined_poses[0].position.y(), origin.y(), 0.006) << "at the groove's minimum";
+    }
+  }
+}
+
+TEST(PoseRefinerTest, AnObjectDeepInTheStaticWorldIsLiftedOutOfIt)
+{
+  // The evaluation's sphere protocol (10 cm noise): hypotheses inside the ground, under a face
+  // of the groove whose lowest edges touch the ground. Lifted only within 4 radii (0.2 m) such a
+  // sphere stayed inside, and ODE pushed it out sideways, under the face: 4350 and 4161 steps in
+  // all for these two. Lifted out of the static world it lands on the face and rolls to the
+  // minimum (about 1600 steps, the verdicts included).
+  const Eigen::Vector3d origin(0.0, 0.0, test::kGrooveThickness * std::cos(test::kGrooveSlope));
+  const double rest_z = origin.z() + test::kSphereRadius / std::cos(test::kGrooveSlope);
+  for (const Eigen::Vector3d& start : {Eigen::Vector3d(0.02, -0.142, -0.004), Eigen::Vector3d(-0.003, 0.139, -0.062)})
+  {
+    SCOPED_TRACE(start.transpose());
+    const Scene scene = test::grooveScene(origin, start);
+    const Scene sanitised = InputCheck::sanitise(scene);
+    PoseRefiner refiner(sanitised, PhysicsParameters(), RefineParameters());
+    // The target: the start itself (a single hypothesis), so that the first pass decides.
+    std::vector<PoseDistribution> targets(1);
+    PoseDistribution::of(scene.objects[0].hypotheses, {1.0}, &targets[0]);
+    targets[0].mean.position.z() = rest_z;  // a target at the groove's height: nothing fell
+    const PoseRefiner::Report report = refiner.refine({scene.objects[0].hypotheses[0].pose}, targets, 30.0);
+    ASSERT_TRUE(report.valid) << report.outcome;
+    EXPECT_NEAR(report.poses[0].position.y(), 0.0, 0.005) << "at the groove's minimum";
+    EXPECT_NEAR(report.poses[0].position.z(), rest_z, 0.003);
+    EXPECT_LT(report.simulated_steps, 2500u) << report.outcome;
   }
 }
 
