@@ -124,6 +124,7 @@ def row(record, result):
             "posterior_defined": all(len(p) > 0 for p in result["posterior_probabilities"]),
             "refine_ms": 1000.0 * result["refine_elapsed_sec"],
             "search_ms": 1000.0 * (result["elapsed_sec"] - result["refine_elapsed_sec"]),
+            "search_simulated": int(result["configurations_simulated"]),
             "outcome": result["refine_outcome"], "timed_out": bool(result["timed_out"])}
 
 
@@ -140,6 +141,8 @@ def summarise(rows):
     out["refine_ms"] = float(np.mean([r["refine_ms"] for r in rows]))
     out["search_ms"] = float(np.mean([r["search_ms"] for r in rows]))
     out["refine_ms_max"] = float(np.max([r["refine_ms"] for r in rows]))
+    # Searches that simulated nothing (every configuration rejected by the volume test alone).
+    out["search_simulated_none"] = float(np.mean([r.get("search_simulated", 1) == 0 for r in rows]))
     out["timed_out"] = int(sum(r["timed_out"] for r in rows))
     outcomes = {}
     for r in rows:

@@ -450,9 +450,14 @@ def refine_section(rf, png):
               "(the benchmark's refinement rows measure it on the report's scenes; docs/design.md, \"Refined "
               "poses\")." % (sp["refine_ms"], sp["search_ms"], sp["refine_ms_max"],
                               _word(sp["refine_ms"] <= sp["search_ms"], "at most the search's",
-                                    "more than the search's, whose five to ten rolling spheres are rejected "
-                                    "within a few hundred steps, while the refinement lets the sphere roll to "
-                                    "rest from the selection and from the target")), ""]
+                                    "more than the search's. With 10 cm noise %.0f%% of these searches simulated "
+                                    "nothing (every hypothesis inside the groove or the ground, rejected by the "
+                                    "volume test alone), and the others simulated each rolling sphere only until it "
+                                    "was rejected, then settled their fallback to rest once; the refinement is "
+                                    "where the sphere is lifted out of the groove, rolls to the minimum from the "
+                                    "selection and from the target (once when both come to rest at the same "
+                                    "place), and is verified" % (100.0 * sp.get("search_simulated_none", 0.0)))),
+              ""]
     scaling_met = [g for g in ex["scaling"]["by_n"] if g["difference_mean"][0] - g["difference_mean"][1] > 0 and
                    g["refined_valid"] >= 0.95]
     if rf.get("send_estimate") and scaling_met:
