@@ -86,6 +86,29 @@ core::Scene sphereInGroove(int hypotheses, unsigned seed)
   return scene;
 }
 
+core::Scene pegInHole(int hypotheses, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> across(0.0, 0.01);
+  std::uniform_real_distribution<double> above(0.0, 0.05);
+  std::uniform_real_distribution<double> weight(0.05, 1.0);
+  constexpr double kPegHalfLength = 0.075;
+  Scene scene;
+  scene.static_world.objects.push_back(core::StaticObject::squareHoleBlock("hole_block", 0.2, 0.05, 0.1));
+  SceneObject peg;
+  peg.id = "peg";
+  peg.model = ObjectModel::box("peg", 0.04, 0.04, 2.0 * kPegHalfLength, 0.2);
+  for (int h = 0; h < hypotheses; ++h)
+  {
+    const double x = across(rng);
+    const double y = across(rng);
+    const double z = kPegHalfLength + above(rng);
+    peg.hypotheses.emplace_back(Pose(Eigen::Vector3d(x, y, z), Eigen::Quaterniond::Identity()), weight(rng));
+  }
+  scene.objects.push_back(peg);
+  return scene;
+}
+
 core::Scene tabletop(int objects, int hypotheses, unsigned seed, const HypothesisNoise& noise)
 {
   std::mt19937 rng(seed);

@@ -27,6 +27,11 @@ core::Scene threeCubes(const std::string& layout, int hypotheses, unsigned seed,
 /** @brief A 5 cm sphere in a V-groove, hypotheses spread along the slope. */
 core::Scene sphereInGroove(int hypotheses, unsigned seed);
 
+/** @brief The report's peg (4 x 4 x 15 cm) and a block with a 5 cm square hole (Sec. IV-A,
+ *  Figs. 3 and 9): hypotheses around the hole's axis, 1 cm apart horizontally (beyond 5 mm the
+ *  peg is in a wall), from standing in the hole to 5 cm above that. */
+core::Scene pegInHole(int hypotheses, unsigned seed);
+
 /**
  * @brief A random tabletop of `objects` objects on the ground: stacks of two or three boxes and
  * single boxes, cylinders and spheres on a jittered grid, M hypotheses each.

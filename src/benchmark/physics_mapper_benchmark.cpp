@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <random>
@@ -380,6 +381,52 @@ Agreement reportScenes(int seeds)
     }
   return a;
 }
+/** One line: refinement against search time over seeds 1-40 of a scene generator. */
+void seededRefinementLine(const std::string& name, const std::function<core::Scene(unsigned)>& scene_of, int repeats)
+{
+  constexpr unsigned kSeeds = 40;
+  double total_search = 0.0;
+  double total_refine = 0.0;
+  unsigned over = 0;
+  unsigned valid = 0;
+  double largest = 0.0;
+  unsigned largest_seed = 0;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed)
+  {
+    const core::Scene scene = scene_of(seed);
+    SearchParameters search;
+    search.time_budget_sec = 60.0;
+    search.max_configurations = 0;
+    std::vector<double> search_ms;
+    std::vector<double> refine_ms;
+    SearchResult r;
+    for (int k = 0; k < repeats; ++k)
+    {
+      r = core::ConfigurationSearch(scene, core::PhysicsParameters(), search).run();
+      refine_ms.push_back(1000.0 * r.refine_elapsed_sec);
+      search_ms.push_back(1000.0 * (r.elapsed_sec - r.refine_elapsed_sec));
+    }
+    std::sort(search_ms.begin(), search_ms.end());
+    std::sort(refine_ms.begin(), refine_ms.end());
+    const double s = search_ms[search_ms.size() / 2];
+    const double f = refine_ms[refine_ms.size() / 2];
+    total_search += s;
+    total_refine += f;
+    over += f > s ? 1 : 0;
+    valid += r.refined_valid ? 1 : 0;
+    if (f / std::max(s, 1e-6) > largest)
+    {
+      largest = f / std::max(s, 1e-6);
+      largest_seed = seed;
+    }
+  }
+  std::cout << name << " over seeds 1-" << kSeeds << ": refinement " << std::fixed << std::setprecision(2)
+            << total_refine / kSeeds << " ms after searches of " << total_search / kSeeds << " ms on average (ratio "
+            << total_refine / std::max(total_search, 1e-6) << "); longer than its search for " << over << " of "
+            << kSeeds << " seeds (largest ratio " << largest << ", seed " << largest_seed << "); refined map valid for "
+            << valid << " of " << kSeeds << "\n";
+}
+
 /** Time the refinement adds after the `fast` search (median over repeats), per case. */
 void refinementRows(const std::vector<Case>& cases, int repeats)
 {
@@ -429,8 +476,8 @@ void refinementRows(const std::vector<Case>& cases, int repeats)
               << std::setw(11) << s << std::setw(11) << f << std::setw(8) << f / std::max(s, 1e-6) << std::setw(12)
               << sc << std::setw(12) << fc << std::setw(7) << r.refine_iterations << std::setw(9)
               << (r.refined_valid ? "valid" : "invalid") << "  " << r.refine_outcome << "\n";
-    // The report's scenes: its stack and pyramid, and the sphere in the groove.
-    if (c.name.compare(0, 6, "report") == 0 || c.name == "sphere in groove")
+    // The report's scenes: its stack and pyramid, the sphere in the groove, the peg in the hole.
+    if (c.name.compare(0, 6, "report") == 0 || c.name == "sphere in groove" || c.name == "peg in hole")
     {
       report_ok = report_ok && f <= s;
       report_cpu_ok = report_cpu_ok && fc <= sc;
@@ -442,54 +489,16 @@ void refinementRows(const std::vector<Case>& cases, int repeats)
     }
   }
   std::cout << "Refinement at most the search's time on the report's scenes (report stack, report pyramid, sphere "
-               "in groove): "
+               "in groove, peg in hole): "
             << (report_ok ? "yes" : "no") << " (largest refine / search " << std::setprecision(2) << worst_ratio << ", "
             << worst << "); in CPU time: " << (report_cpu_ok ? "yes" : "no") << "\n";
 
-  // The sphere's row is one draw of five hypotheses (seed 1); its refinement depends on where
-  // they put the fallback and the target. The same scene over more seeds (the report's Fig. 8
-  // has 20 runs), median wall times of `repeats` runs each.
-  constexpr unsigned kSeeds = 40;
-  double total_search = 0.0;
-  double total_refine = 0.0;
-  unsigned over = 0;
-  unsigned valid = 0;
-  double largest = 0.0;
-  unsigned largest_seed = 0;
-  for (unsigned seed = 1; seed <= kSeeds; ++seed)
-  {
-    const core::Scene scene = benchmark::sphereInGroove(5, seed);
-    SearchParameters search;
-    search.time_budget_sec = 60.0;
-    search.max_configurations = 0;
-    std::vector<double> search_ms;
-    std::vector<double> refine_ms;
-    SearchResult r;
-    for (int k = 0; k < repeats; ++k)
-    {
-      r = core::ConfigurationSearch(scene, core::PhysicsParameters(), search).run();
-      refine_ms.push_back(1000.0 * r.refine_elapsed_sec);
-      search_ms.push_back(1000.0 * (r.elapsed_sec - r.refine_elapsed_sec));
-    }
-    std::sort(search_ms.begin(), search_ms.end());
-    std::sort(refine_ms.begin(), refine_ms.end());
-    const double s = search_ms[search_ms.size() / 2];
-    const double f = refine_ms[refine_ms.size() / 2];
-    total_search += s;
-    total_refine += f;
-    over += f > s ? 1 : 0;
-    valid += r.refined_valid ? 1 : 0;
-    if (f / std::max(s, 1e-6) > largest)
-    {
-      largest = f / std::max(s, 1e-6);
-      largest_seed = seed;
-    }
-  }
-  std::cout << "Sphere in groove over seeds 1-" << kSeeds << ": refinement " << std::setprecision(2)
-            << total_refine / kSeeds << " ms after searches of " << total_search / kSeeds << " ms on average (ratio "
-            << total_refine / std::max(total_search, 1e-6) << "); longer than its search for " << over << " of "
-            << kSeeds << " seeds (largest ratio " << largest << ", seed " << largest_seed << "); refined map valid for "
-            << valid << " of " << kSeeds << "\n";
+  // The sphere's and the peg's rows are one draw of five hypotheses (seed 1) each; their
+  // refinement depends on where the draw puts the selection or fallback and the target. The same
+  // scenes over more seeds (the report's Fig. 8 has 20 runs), median wall times of `repeats`
+  // runs each.
+  seededRefinementLine("Sphere in groove", [](unsigned seed) { return benchmark::sphereInGroove(5, seed); }, repeats);
+  seededRefinementLine("Peg in hole", [](unsigned seed) { return benchmark::pegInHole(5, seed); }, repeats);
 }
 }  // namespace
 
@@ -588,9 +597,14 @@ int main(int argc, char** argv)
                        benchmark::tabletop(n, m, 100 + n, noise), 0.0});
     }
 
+  // The refinement rows add the report's peg in the hole (Sec. IV-A), not a row of the search
+  // table (its search is a few configurations).
+  const Case peg{"peg in hole", benchmark::pegInHole(5, 1), 0.0};
   if (refine_only)
   {
-    refinementRows(std::vector<Case>(cases.begin(), cases.begin() + 3), repeats);
+    std::vector<Case> report(cases.begin(), cases.begin() + 3);
+    report.push_back(peg);
+    refinementRows(report, repeats);
     return 0;
   }
   std::ostringstream records;
@@ -731,7 +745,9 @@ int main(int argc, char** argv)
   }
   if (pyramid_only)
     return all_full ? 0 : 1;
-  refinementRows(cases, repeats);
+  std::vector<Case> refined = cases;
+  refined.push_back(peg);
+  refinementRows(refined, repeats);
 
   // Stability throughput on the 3-cube pyramid and agreement of the early verdicts.
   const Agreement random = randomCorpus(corpus, 1);

@@ -245,15 +245,33 @@ std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const st
     world_->placeObject(i, p);
     return world_->staticDepth(i, nullptr);
   };
+  // Object i out of the static world by the shorter of a lift (+z, liftReachOf) and a sideways
+  // shift (8 horizontal directions, within reachOf): a peg hypothesised 4 and 1 mm into two
+  // walls of its hole is moved 5.5 mm aside, not lifted 10 cm onto the block's top, where it
+  // toppled and the pull dragged it across the top for 22 iterations.
+  const auto outOfStatics = [&](int i)
+  {
+    const auto depth = [&](const Pose& p) { return static_depth(i, p); };
+    Eigen::Vector3d up;
+    Eigen::Vector3d side;
+    const double lift = shortestShift(out[i], liftReachOf(i), depth, {Eigen::Vector3d::UnitZ()}, &up);
+    // The axes and the diagonals: a peg in a corner of its hole is in two walls at once.
+    std::vector<Eigen::Vector3d> horizontal;
+    for (int k = 0; k < 8; ++k)
+      horizontal.emplace_back(std::cos(k * M_PI / 4.0), std::sin(k * M_PI / 4.0), 0.0);
+    const double aside = shortestShift(out[i], reachOf(i), depth, horizontal, &side);
+    const bool lifts = up.squaredNorm() > 0.0;
+    const bool moves_aside = side.squaredNorm() > 0.0;
+    if (moves_aside && (!lifts || aside < lift))
+      out[i].position += aside * side;
+    else if (lifts)
+      out[i].position += lift * up;
+  };
   // 1. Out of the static world.
   for (int i = 0; i < n; ++i)
   {
-    Eigen::Vector3d u;
     if (!fixed[i])
-      out[i].position +=
-          shortestShift(
-              out[i], liftReachOf(i), [&](const Pose& p) { return static_depth(i, p); }, {Eigen::Vector3d::UnitZ()}, &u) *
-          Eigen::Vector3d::UnitZ();
+      outOfStatics(i);
     world_->placeObject(i, out[i]);
   }
   // 2. Pairwise relaxation.
@@ -334,11 +352,7 @@ std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const st
       placed.push_back(i);
       continue;
     }
-    Eigen::Vector3d u;
-    out[i].position +=
-        shortestShift(
-            out[i], liftReachOf(i), [&](const Pose& p) { return static_depth(i, p); }, {Eigen::Vector3d::UnitZ()}, &u) *
-        Eigen::Vector3d::UnitZ();
+    outOfStatics(i);
     // A side contact already there does not stop the descent: only a deeper one does.
     const double resting_depth = depth(out[i]);
     const double reach = reachOf(i);

@@ -322,6 +322,29 @@ TEST(PoseRefinerTest, AnObjectDeepInTheStaticWorldIsLiftedOutOfIt)
   }
 }
 
+TEST(PoseRefinerTest, APegInTheWallsOfItsHoleIsMovedAsideNotLifted)
+{
+  // Sec. IV-A: the peg hypothesised 4 mm into one wall of its hole and 1 mm into another. The
+  // shortest way out of the block is 5.5 mm aside, into the hole; lifted instead (10 cm, onto
+  // the block's top) it toppled there, and the refined map was a peg lying on the block.
+  const double half = 0.5 * 0.15;
+  const Scene scene = test::pegScene(at(0.0089, 0.0063, half + 0.0046));
+  const Scene sanitised = InputCheck::sanitise(scene);
+  PhysicsParameters strict;  // 4 mm in the wall is not valid: the start cannot be kept as it is
+  strict.penetration_threshold_m = 0.0025;
+  PoseRefiner refiner(sanitised, strict, RefineParameters());
+  std::vector<PoseDistribution> targets(1);
+  PoseDistribution::of(scene.objects[0].hypotheses, {1.0}, &targets[0]);
+  const PoseRefiner::Report report = refiner.refine({scene.objects[0].hypotheses[0].pose}, targets, 30.0);
+  ASSERT_TRUE(report.valid) << report.outcome;
+  EXPECT_EQ(report.outcome, "refined");
+  EXPECT_NEAR(report.poses[0].position.z(), half, 0.002) << "standing in the hole";
+  // In the hole: at most its corner (5 mm clearance each way) plus the contact depth allowed.
+  EXPECT_LE(report.poses[0].position.head<2>().norm(),
+            0.5 * (test::kHoleSide - 0.04) * std::sqrt(2.0) + strict.penetration_threshold_m);
+  EXPECT_LE(angularDistance(report.poses[0].orientation, Eigen::Quaterniond::Identity()), 0.05) << "upright";
+}
+
 TEST(PoseRefinerTest, ASearchThatUsesItsBudgetLeavesTheRefinementItsShare)
 {
   // A search that cannot finish in its budget: before, it used all of it and the refinement

@@ -32,7 +32,8 @@ class OdeWorld;
  *   1. objects of the start configuration that collide with nothing and move at most 1 mm in the
  *      full settle are anchored: they keep their pose exactly (the search's own verdict on a
  *      valid selection, Known, stands for this test);
- *   2. the others come to rest from the start (ODE resolves overlaps and drops hovering objects);
+ *   2. the others come to rest from the start, first lifted out of the static world and of each
+ *      other and lowered onto their supports (separate()), then settled;
  *      when the search already settled the start to rest (its fallback) and the separation
  *      moves no object by more than the rest tolerance, that rest is used, not recomputed;
  *   3. each iteration moves every free object a fraction of its metric-weighted offset to the
@@ -46,7 +47,9 @@ class OdeWorld;
  * nearer its target (horizontal distance plus yaw times radius) by more than `convergence_m`
  * per iteration (a sphere pulled up a groove's side rolls back after every short settle, a
  * cycle that used to run all the iterations).
- * This runs from the selection and from the targets' means. Among the valid candidates (the two
+ * This runs from the selection and from the targets' means; the second run ends after its rest
+ * when that rest is the first run's (each object's position and yaw within 1 mm), whose pull it
+ * would repeat. Among the valid candidates (the two
  * refined configurations, the start when valid, the start at rest) the one of least distance is
  * returned; a candidate in which an object ended far below its target (it fell off a support)
  * is not one.
