@@ -537,17 +537,39 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     return true;
   };
 
-  // 2-4 from one start: separated and at rest, pulled and settled, at rest again. `known_rest`,
-  // when not empty, is where `from` itself comes to rest; `pulled_from` (may be null), a rest
-  // configuration already pulled from: coming to rest there ends this run before its pull,
-  // which would repeat that one (`refined` is then left empty).
-  const auto descend = [&](const std::vector<Pose>& from, const std::vector<Pose>& known_rest,
-                           const std::vector<Pose>* pulled_from, std::vector<Pose>* rested,
-                           std::vector<Pose>* refined)
+  const double alpha = parameters_.step_fraction;
+  // The pull's proposal from `x`: each free object moved by a fraction of its metric-weighted
+  // offset to the target (x, y and yaw), capped. Returns the largest move (m, yaw times radius).
+  const auto propose = [&](const std::vector<Pose>& x, const std::vector<bool>& frozen, std::vector<Pose>* proposal)
   {
-    // 2. At rest: overlaps removed, hovering objects lowered, then settled. The rest of `from`
-    // stands for the rest of the separated start when the separation moved nothing by more
-    // than the rest tolerance: both are the same start for the rest criterion.
+    *proposal = x;
+    double largest = 0.0;
+    for (int i = 0; i < n; ++i)
+    {
+      if (report.anchored[i] || frozen[i])
+        continue;
+      const Eigen::Vector2d offset = (targets[i].mean.position - x[i].position).head<2>();
+      Eigen::Vector2d step = alpha * (weight[i] * offset);
+      if (step.norm() > parameters_.max_step_m)
+        step *= parameters_.max_step_m / step.norm();
+      double yaw = alpha * yawOffset(x[i].orientation, targets[i].mean.orientation);
+      const double max_yaw = parameters_.max_step_m / std::max(radius_[i], 1e-3);
+      yaw = std::max(-max_yaw, std::min(max_yaw, yaw));
+      (*proposal)[i].position.head<2>() += step;
+      (*proposal)[i].orientation =
+          (Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())) * x[i].orientation).normalized();
+      largest = std::max(largest, step.norm() + std::abs(yaw) * radius_[i]);
+    }
+    return largest;
+  };
+
+  // 2. At rest from one start: overlaps removed, hovering objects lowered, then settled.
+  // `known_rest`, when not empty, is where `from` itself comes to rest: it stands for the rest
+  // of the separated start when the separation moved nothing by more than the rest tolerance
+  // (both are the same start for the rest criterion).
+  const auto restFrom = [&](const std::vector<Pose>& from, const std::vector<Pose>& known_rest,
+                            std::vector<Pose>* rested)
+  {
     std::vector<Pose> separated = separate(from, report.anchored);
     anchor(&separated);
     if (!known_rest.empty() && sameRest(separated, from))
@@ -557,15 +579,14 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     }
     else if (!rest(separated, rested))
       *rested = from;
-    if (pulled_from && samePullStart(*rested, *pulled_from))
-    {
-      refined->clear();
-      return;
-    }
+  };
+
+  // 3-4 from a rest configuration: pulled and settled, at rest again.
+  const auto pull = [&](const std::vector<Pose>* rested, std::vector<Pose>* refined)
+  {
     std::vector<Pose> x = *rested;
     // 3. Pull and settle.
     const int short_steps = std::max(1, static_cast<int>(std::lround(parameters_.settle_time_sec / dt)));
-    const double alpha = parameters_.step_fraction;
     std::size_t steps_run = 0;
     const double pull_began = elapsed();
     std::vector<bool> frozen(n, false);
@@ -580,25 +601,8 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
         report.time_limit_reached = true;
         break;
       }
-      std::vector<Pose> proposal = x;
-      double largest = 0.0;
-      for (int i = 0; i < n; ++i)
-      {
-        if (report.anchored[i] || frozen[i])
-          continue;
-        const Eigen::Vector2d offset = (targets[i].mean.position - x[i].position).head<2>();
-        Eigen::Vector2d step = alpha * (weight[i] * offset);
-        if (step.norm() > parameters_.max_step_m)
-          step *= parameters_.max_step_m / step.norm();
-        double yaw = alpha * yawOffset(x[i].orientation, targets[i].mean.orientation);
-        const double max_yaw = parameters_.max_step_m / std::max(radius_[i], 1e-3);
-        yaw = std::max(-max_yaw, std::min(max_yaw, yaw));
-        proposal[i].position.head<2>() += step;
-        proposal[i].orientation =
-            (Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())) * x[i].orientation).normalized();
-        largest = std::max(largest, step.norm() + std::abs(yaw) * radius_[i]);
-      }
-      if (largest < parameters_.convergence_m)
+      std::vector<Pose> proposal;
+      if (propose(x, frozen, &proposal) < parameters_.convergence_m)
         break;
       std::vector<Pose> settled;
       bool diverged = false;
@@ -679,22 +683,6 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
   // From the selection, and from the targets' means (whose overlaps the separation removes):
   // a start that falls apart on its way to rest (an object sliding off a support that settles
   // under it) need not spoil the result.
-  std::vector<Pose> rested;
-  std::vector<Pose> refined;
-  descend(start, rest_known ? known.rest : std::vector<Pose>(), nullptr, &rested, &refined);
-  std::vector<Pose> means(n);
-  for (int i = 0; i < n; ++i)
-    means[i] = targets[i].mean;
-  anchor(&means);
-  std::vector<Pose> rested_means;
-  std::vector<Pose> refined_means;
-  if (elapsed() < time_limit_sec)
-    descend(means, std::vector<Pose>(), &rested, &rested_means, &refined_means);
-
-  // The verdict of the two tests, and among the valid candidates the one of least distance.
-  // Between two rest configurations the height counts too; against the start, which is not at
-  // rest, only what the prior decides. A candidate in which an object ended far below its
-  // target (it fell off its support on the way) is not an estimate of the scene.
   const auto fell = [&](const std::vector<Pose>& poses)
   {
     for (int i = 0; i < n; ++i)
@@ -705,6 +693,48 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     }
     return false;
   };
+
+  // Both rests first. The targets' run ends at its rest when that rest is the selection's
+  // (each object's position and yaw within 1 mm), whose pull it would repeat. When its pull has
+  // nothing to do (every object's first move under convergence_m: the rest is at the targets)
+  // and that rest passes both tests without having fallen, no pull from the selection can come
+  // nearer in what the prior decides: the selection's pull is skipped (a peg pulled along its
+  // hole's clearance for 5-16 iterations, then lost to the targets' rest in the hole).
+  std::vector<Pose> rested;
+  std::vector<Pose> refined;
+  restFrom(start, rest_known ? known.rest : std::vector<Pose>(), &rested);
+  std::vector<Pose> means(n);
+  for (int i = 0; i < n; ++i)
+    means[i] = targets[i].mean;
+  anchor(&means);
+  std::vector<Pose> rested_means;
+  std::vector<Pose> refined_means;
+  bool means_run = false;       // the targets' run is done (refined_means final, or empty)
+  bool means_verified = false;  // refined_means passed both tests and did not fall
+  if (elapsed() < time_limit_sec)
+  {
+    restFrom(means, std::vector<Pose>(), &rested_means);
+    std::vector<Pose> proposal;
+    if (samePullStart(rested_means, rested))
+      means_run = true;
+    else if (propose(rested_means, std::vector<bool>(n, false), &proposal) < parameters_.convergence_m)
+    {
+      refined_means = rested_means;
+      means_run = true;
+      means_verified = !fell(refined_means) && passesBothTests(refined_means, nullptr, nullptr, out_of_time, true);
+    }
+  }
+  if (means_verified)
+    refined = rested;
+  else
+    pull(&rested, &refined);
+  if (!means_run && !rested_means.empty() && elapsed() < time_limit_sec)
+    pull(&rested_means, &refined_means);
+
+  // The verdict of the two tests, and among the valid candidates the one of least distance.
+  // Between two rest configurations the height counts too; against the start, which is not at
+  // rest, only what the prior decides. A candidate in which an object ended far below its
+  // target (it fell off its support on the way) is not an estimate of the scene.
   // The candidates in order of distance; only until the first valid one that did not fall is
   // found is each tested (the one chosen is the same as when testing all: the nearest valid).
   // The verdicts are the search's own early verdicts: each candidate is already at rest.
@@ -715,7 +745,8 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
                    { return objective(*a, targets, true) < objective(*b, targets, true); });
   const std::vector<Pose>* best = nullptr;
   for (const std::vector<Pose>* c : order)
-    if (!fell(*c) && passesBothTests(*c, nullptr, nullptr, out_of_time, true))
+    if ((c == &refined_means && means_verified) ||
+        (!fell(*c) && passesBothTests(*c, nullptr, nullptr, out_of_time, true)))
     {
       best = c;
       break;

@@ -47,9 +47,10 @@ class OdeWorld;
  * nearer its target (horizontal distance plus yaw times radius) by more than `convergence_m`
  * per iteration (a sphere pulled up a groove's side rolls back after every short settle, a
  * cycle that used to run all the iterations).
- * This runs from the selection and from the targets' means; the second run ends after its rest
- * when that rest is the first run's (each object's position and yaw within 1 mm), whose pull it
- * would repeat. Among the valid candidates (the two
+ * This runs from the selection and from the targets' means, both rests first; the targets' run
+ * ends after its rest when that rest is the selection's (each object's position and yaw within
+ * 1 mm), whose pull it would repeat; when that rest is at the targets (its pull has nothing to
+ * do) and passes both tests, the selection's pull is skipped. Among the valid candidates (the two
  * refined configurations, the start when valid, the start at rest) the one of least distance is
  * returned; a candidate in which an object ended far below its target (it fell off a support)
  * is not one.
