@@ -200,40 +200,47 @@ std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const st
   // The shortest shift of `pose` along one of `candidates` after which `depth` is at most
   // kSeparatedDepth: grown until clear (doubling, the reach itself last), then bisected to
   // within 0.1 mm.
+  // Only shifts shorter than `bound` are looked for (none found: `direction` is zero).
   const auto shortestShift = [&](const Pose& pose, double reach, const std::function<double(const Pose&)>& depth,
-                                 const std::vector<Eigen::Vector3d>& candidates, Eigen::Vector3d* direction)
+                                 const std::vector<Eigen::Vector3d>& candidates, Eigen::Vector3d* direction,
+                                 double bound = std::numeric_limits<double>::infinity())
   {
     const double d0 = depth(pose);
-    double best = std::numeric_limits<double>::infinity();
+    double best = bound;
     *direction = Eigen::Vector3d::Zero();
     if (d0 <= kSeparatedDepth)
       return 0.0;
     for (const Eigen::Vector3d& u : candidates)
     {
+      // Shifts up to the reach and below the shortest found so far (or the bound).
+      const double limit = std::min(reach, best);
       double lo = 0.0;
       double hi = d0;
-      while (hi <= reach && hi < best && depth(Pose(pose.position + hi * u, pose.orientation)) > kSeparatedDepth)
+      while (hi <= limit && depth(Pose(pose.position + hi * u, pose.orientation)) > kSeparatedDepth)
       {
         lo = hi;
         hi *= 2.0;
       }
-      // Doubling past the reach skipped the shifts between the last one and the reach: a sphere
+      // Doubling past the limit skipped the shifts between the last one and the limit: a sphere
       // under a groove's face (in the ground) is clear of it only 0.15 m up, between the
       // doubling's 0.11 and 0.22 m, within the 0.2 m reach.
-      if (hi > reach && lo < reach && reach < best &&
-          depth(Pose(pose.position + reach * u, pose.orientation)) <= kSeparatedDepth)
-        hi = reach;
-      if (hi > reach || hi >= best)
-        continue;
+      if (hi > limit)
+      {
+        if (!(lo < limit) || depth(Pose(pose.position + limit * u, pose.orientation)) > kSeparatedDepth)
+          continue;
+        hi = limit;
+      }
       while (hi - lo > 1e-4)
       {
         const double mid = 0.5 * (lo + hi);
         (depth(Pose(pose.position + mid * u, pose.orientation)) > kSeparatedDepth ? lo : hi) = mid;
       }
+      if (!(hi < best))
+        continue;
       best = hi;
       *direction = u;
     }
-    return std::isfinite(best) ? best : 0.0;
+    return direction->squaredNorm() > 0.0 ? best : 0.0;
   };
   const auto reachOf = [&](int i) { return 4.0 * std::max(radius_[i], 1e-3); };
   // Out of the static world, upwards, as far as it takes (scenes have no ceilings): a sphere
@@ -255,12 +262,14 @@ std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const st
     Eigen::Vector3d up;
     Eigen::Vector3d side;
     const double lift = shortestShift(out[i], liftReachOf(i), depth, {Eigen::Vector3d::UnitZ()}, &up);
+    const bool lifts = up.squaredNorm() > 0.0;
     // The axes and the diagonals: a peg in a corner of its hole is in two walls at once.
     std::vector<Eigen::Vector3d> horizontal;
     for (int k = 0; k < 8; ++k)
       horizontal.emplace_back(std::cos(k * M_PI / 4.0), std::sin(k * M_PI / 4.0), 0.0);
-    const double aside = shortestShift(out[i], reachOf(i), depth, horizontal, &side);
-    const bool lifts = up.squaredNorm() > 0.0;
+    // Only a shift shorter than the lift is looked for.
+    const double aside = shortestShift(out[i], reachOf(i), depth, horizontal, &side,
+                                       lifts ? lift : std::numeric_limits<double>::infinity());
     const bool moves_aside = side.squaredNorm() > 0.0;
     if (moves_aside && (!lifts || aside < lift))
       out[i].position += aside * side;
