@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "benchmark_scenes.h"
+#include "benchmark_stats.h"
 #include "mesh_benchmark.h"
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/physics_validator.h"
@@ -86,12 +87,6 @@ struct Figures
   std::size_t settles = 0;  ///< component simulations (one repeat)
   std::vector<std::string> results;
 };
-
-double median(std::vector<double> v)
-{
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 /** Each mode in turn on each seed, so that a change of the machine's load meets every mode. */
 std::vector<Figures> run(const Scene& s, int repeats)

@@ -23,10 +23,12 @@
 #include <vector>
 
 #include "benchmark_scenes.h"
+#include "benchmark_stats.h"
 #include "physics_mapper/core/configuration_search.h"
 #include "physics_mapper/core/depth_fit.h"
 
 using namespace physics_mapper;
+using benchmark::median;
 /** CPU time of this thread (s): on a machine shared with other work, wall time would count the
  *  time the scheduler gave to others. Embree runs with one thread, on this one. */
 struct Clock
@@ -52,12 +54,6 @@ struct Case
 double ms(Clock::time_point a, Clock::time_point b)
 {
   return 1000.0 * (b - a);
-}
-
-double median(std::vector<double> v)
-{
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 /** What the camera would see of `selected`, with noise (sigma 1.5 mm at 1 m, growing with the

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "benchmark_scenes.h"
+#include "benchmark_stats.h"
 #include "both_cores_benchmark.h"
 #include "mesh_benchmark.h"
 #include "physics_mapper/core/configuration_search.h"
@@ -36,6 +37,7 @@ using namespace physics_mapper;
 using core::SearchParameters;
 using core::SearchResult;
 using core::Strategy;
+using benchmark::median;
 
 namespace
 {
@@ -406,10 +408,8 @@ void seededRefinementLine(const std::string& name, const std::function<core::Sce
       refine_ms.push_back(1000.0 * r.refine_elapsed_sec);
       search_ms.push_back(1000.0 * (r.elapsed_sec - r.refine_elapsed_sec));
     }
-    std::sort(search_ms.begin(), search_ms.end());
-    std::sort(refine_ms.begin(), refine_ms.end());
-    const double s = search_ms[search_ms.size() / 2];
-    const double f = refine_ms[refine_ms.size() / 2];
+    const double s = median(search_ms);
+    const double f = median(refine_ms);
     total_search += s;
     total_refine += f;
     over += f > s ? 1 : 0;
@@ -466,12 +466,10 @@ void refinementRows(const std::vector<Case>& cases, int repeats)
       search_cpu.push_back(cpu1 - cpu0);
       refine_cpu.push_back(std::max(0.0, (cpu2 - cpu1) - (cpu1 - cpu0)));
     }
-    for (std::vector<double>* v : {&search_ms, &refine_ms, &search_cpu, &refine_cpu})
-      std::sort(v->begin(), v->end());
-    const double s = search_ms[search_ms.size() / 2];
-    const double f = refine_ms[refine_ms.size() / 2];
-    const double sc = search_cpu[search_cpu.size() / 2];
-    const double fc = refine_cpu[refine_cpu.size() / 2];
+    const double s = median(search_ms);
+    const double f = median(refine_ms);
+    const double sc = median(search_cpu);
+    const double fc = median(refine_cpu);
     std::cout << std::left << std::setw(22) << c.name << std::right << std::fixed << std::setprecision(2)
               << std::setw(11) << s << std::setw(11) << f << std::setw(8) << f / std::max(s, 1e-6) << std::setw(12)
               << sc << std::setw(12) << fc << std::setw(7) << r.refine_iterations << std::setw(9)

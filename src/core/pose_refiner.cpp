@@ -505,16 +505,25 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     weight[i] = es.eigenvectors() * w.asDiagonal() * es.eigenvectors().transpose();
   }
 
-  // Each object within the rest criterion's tolerance of its pose in `b` (position, plus angle
-  // times bounding radius: the measure of OdeWorld::settleToRest): the same start for it.
-  const auto sameRest = [&](const std::vector<Pose>& a, const std::vector<Pose>& b)
+  // Each object within the rest criterion's tolerance (1 mm) of its pose in `b`: position, plus
+  // an angle times the bounding radius. With `whole_rotation` the angle is the whole rotation
+  // (the measure of OdeWorld::settleToRest: the same start for the rest criterion); without it
+  // only the yaw, what the pull and the objective see (the same start for the pull: a sphere
+  // that rolled to a groove's minimum from either side is there with another tilt).
+  const auto within = [&](const std::vector<Pose>& a, const std::vector<Pose>& b, bool whole_rotation)
   {
     for (int i = 0; i < n; ++i)
-      if ((a[i].position - b[i].position).norm() + angularDistance(a[i].orientation, b[i].orientation) * radius_[i] >
-          kRestTolerance)
+    {
+      const double angle = whole_rotation ? angularDistance(a[i].orientation, b[i].orientation)
+                                          : std::abs(yawOffset(a[i].orientation, b[i].orientation));
+      if ((a[i].position - b[i].position).norm() + angle * radius_[i] > kRestTolerance)
         return false;
+    }
     return true;
   };
+  const auto sameRest = [&](const std::vector<Pose>& a, const std::vector<Pose>& b) { return within(a, b, true); };
+  const auto samePullStart = [&](const std::vector<Pose>& a, const std::vector<Pose>& b)
+  { return within(a, b, false); };
   const auto identical = [&](const std::vector<Pose>& a, const std::vector<Pose>& b)
   {
     for (int i = 0; i < n; ++i)
@@ -532,18 +541,6 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
       d[i] = (targets[i].mean.position - poses[i].position).head<2>().norm() +
              std::abs(yawOffset(poses[i].orientation, targets[i].mean.orientation)) * radius_[i];
     return d;
-  };
-
-  // The same start for the pull: each object's position and yaw (what the pull and the
-  // objective see) within the rest tolerance. A sphere that rolled to a groove's minimum from
-  // either side is there with a different tilt.
-  const auto samePullStart = [&](const std::vector<Pose>& a, const std::vector<Pose>& b)
-  {
-    for (int i = 0; i < n; ++i)
-      if ((a[i].position - b[i].position).norm() + std::abs(yawOffset(a[i].orientation, b[i].orientation)) * radius_[i] >
-          kRestTolerance)
-        return false;
-    return true;
   };
 
   const double alpha = parameters_.step_fraction;
