@@ -59,14 +59,16 @@ generate_dynamic_reconfigure_options(cfg/PhysicsMapper.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh ${PROJECT_NAME}_ros ${PROJECT_NAME}_nodelet
+  LIBRARIES ${PROJECT_NAME}_common ${PROJECT_NAME}_geometry ${PROJECT_NAME}_model ${PROJECT_NAME}_mesh
+            ${PROJECT_NAME}_physics ${PROJECT_NAME}_depth ${PROJECT_NAME}_result ${PROJECT_NAME}_refine
+            ${PROJECT_NAME}_search ${PROJECT_NAME}_ros ${PROJECT_NAME}_nodelet
   CATKIN_DEPENDS diagnostic_updater dynamic_reconfigure geometry_msgs message_runtime nodelet pluginlib roscpp
                  roslib sensor_msgs shape_msgs std_msgs tf2 tf2_eigen tf2_msgs tf2_ros visualization_msgs
   DEPENDS EIGEN3
 )
 
 # ---------------------------------------------------------------------------------------------
-# Core library: STL, Eigen and ODE only.
+# The core: ROS-free libraries by concern (STL, Eigen and one third-party library each).
 #
 # On Debian the ROS headers live in /usr/include, which the compiler searches anyway, so leaving
 # catkin's include directories off the target is not enough. The core is therefore compiled with
@@ -85,131 +87,95 @@ foreach(header_dir ${CORE_FORBIDDEN_HEADER_DIRS})
   file(GLOB_RECURSE forbidden RELATIVE /usr/include /usr/include/${header_dir}/*.h /usr/include/${header_dir}/*.hpp)
   foreach(header ${forbidden})
     file(WRITE ${CORE_ROS_GUARD_DIR}/${header}
-      "#error \"${PROJECT_NAME}_core must not depend on ROS: <${header}> included\"\n")
+      "#error \"the core must not depend on ROS: <${header}> included\"\n")
   endforeach()
 endforeach()
 file(WRITE ${CORE_ROS_GUARD_DIR}/${PROJECT_NAME}/ConfigurationResult.h
-  "#error \"${PROJECT_NAME}_core must not depend on ROS messages\"\n")
+  "#error \"the core must not depend on ROS messages\"\n")
 # Prove at configure time that the guard works.
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/core_ros_guard_check.cpp "#include <ros/ros.h>\nint main() { return 0; }\n")
 try_compile(CORE_GUARD_LEAKS ${CMAKE_CURRENT_BINARY_DIR}/core_ros_guard_check
   ${CMAKE_CURRENT_BINARY_DIR}/core_ros_guard_check.cpp
   CMAKE_FLAGS "-DINCLUDE_DIRECTORIES=${CORE_ROS_GUARD_DIR}")
 if(CORE_GUARD_LEAKS)
-  message(FATAL_ERROR "The ROS-header guard of ${PROJECT_NAME}_core does not work: <ros/ros.h> compiled")
+  message(FATAL_ERROR "The ROS-header guard of the core does not work: <ros/ros.h> compiled")
 endif()
 
-add_library(${PROJECT_NAME}_core SHARED
-  src/core/bounding_box.cpp
-  src/core/cluster_search.cpp
-  src/core/cluster_workers.cpp
-  src/core/settle_pool.cpp
-  src/core/worker_process.cpp
-  src/core/collision_cache.cpp
-  src/core/configuration_code.cpp
-  src/core/configuration_queue.cpp
-  src/core/configuration_search.cpp
-  src/core/convex_collider.cpp
-  src/core/convex_hull.cpp
-  src/core/deadline.cpp
-  src/core/depth_camera.cpp
-  src/core/depth_fit.cpp
-  src/core/depth_image.cpp
-  src/core/depth_layers.cpp
-  src/core/depth_renderer.cpp
-  src/core/free_fall.cpp
-  src/core/hypothesis_order.cpp
-  src/core/input_check.cpp
-  src/core/input_error.cpp
-  src/core/interaction_graph.cpp
-  src/core/model_schema.cpp
-  src/core/object_model.cpp
-  src/core/ode_log.cpp
-  src/core/ode_world.cpp
-  src/core/physics_parameters.cpp
-  src/core/physics_posterior.cpp
-  src/core/physics_validator.cpp
-  src/core/pixel_grid.cpp
-  src/core/pose.cpp
-  src/core/pose_distribution.cpp
-  src/core/pose_estimate.cpp
-  src/core/pose_refiner.cpp
-  src/core/post_search.cpp
-  src/core/primitive.cpp
-  src/core/primitive_tessellation.cpp
-  src/core/proposal_parameters.cpp
-  src/core/proposing_search.cpp
-  src/core/refine_parameters.cpp
-  src/core/scaled_probability.cpp
-  src/core/scene.cpp
-  src/core/search_parameters.cpp
-  src/core/search_result_codec.cpp
-  src/core/search_result_serialiser.cpp
-  src/core/selection_hysteresis.cpp
-  src/core/static_world.cpp
-  src/core/trace_text.cpp
-  src/core/value.cpp
-)
-target_include_directories(${PROJECT_NAME}_core BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_include_directories(${PROJECT_NAME}_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-# The core's internals (ODE wrapper, search queue and caches, worker processes): same include
-# paths as the public headers, but under src/core/private, so they are neither installed nor
-# seen by the ROS layer.
-set(CORE_PRIVATE_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src/core/private)
-target_include_directories(${PROJECT_NAME}_core PRIVATE ${CORE_PRIVATE_INCLUDE_DIR})
-#catkin_lint: ignore_once external_interface_path
-target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS})
-# ODE is an implementation detail: no installed header includes it, so it is neither a public
-# include directory nor an exported dependency (test/install checks the installed headers).
-target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${ODE_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_core PRIVATE ${ODE_LIBRARIES})
-target_link_libraries(${PROJECT_NAME}_core PRIVATE embree)
-# Convex hulls of mesh parts: Debian's libqhull-dev (reentrant C library).
+# The core's libraries, one per concern, bottom-up (docs/architecture.md). Each compiles
+# src/core/<concern>/*.cpp, has its headers in include/physics_mapper/core/<concern>/ (its
+# internals, not installed, in .../<concern>/internal/), its tests in test/core/<concern>/, and
+# links only the core libraries it names after DEPENDS (test/tools/architecture_test.py checks the
+# includes against these lists and that each third-party library is linked by one target).
+set(CORE_LIBRARIES)
+function(physics_mapper_core_library concern)
+  cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/${concern}/*.cpp)
+  set(target ${PROJECT_NAME}_${concern})
+  add_library(${target} SHARED ${sources})
+  target_include_directories(${target} BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  #catkin_lint: ignore_once external_interface_path
+  target_include_directories(${target} SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIRS})
+  foreach(dependency ${ARG_DEPENDS})
+    target_link_libraries(${target} PUBLIC ${PROJECT_NAME}_${dependency})
+  endforeach()
+  set(CORE_LIBRARIES ${CORE_LIBRARIES} ${target} PARENT_SCOPE)
+endfunction()
+
+physics_mapper_core_library(common)
+physics_mapper_core_library(geometry DEPENDS common)
+physics_mapper_core_library(model DEPENDS common geometry)
+physics_mapper_core_library(mesh DEPENDS common geometry model)
+physics_mapper_core_library(physics DEPENDS common geometry model)
+physics_mapper_core_library(depth DEPENDS common geometry model)
+physics_mapper_core_library(result DEPENDS common geometry)
+physics_mapper_core_library(refine DEPENDS common geometry model physics)
+physics_mapper_core_library(search DEPENDS common geometry model physics refine result)
+
+# Each third-party library is wrapped by exactly one core library, privately: no installed header
+# includes it (test/install checks the installed headers).
+# Convex hulls: Debian's libqhull-dev (reentrant C library), in geometry.
 find_path(QHULL_INCLUDE_DIR libqhull_r/qhull_ra.h)
 find_library(QHULL_R_LIBRARY qhull_r)
 if(NOT QHULL_INCLUDE_DIR OR NOT QHULL_R_LIBRARY)
   message(FATAL_ERROR "qhull not found: install libqhull-dev")
 endif()
-target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${QHULL_INCLUDE_DIR})
-target_link_libraries(${PROJECT_NAME}_core PRIVATE ${QHULL_R_LIBRARY})
-
-# Mesh files to convex parts: assimp (Debian's libassimp-dev), ROS-free like the core.
+target_include_directories(${PROJECT_NAME}_geometry SYSTEM PRIVATE ${QHULL_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME}_geometry PRIVATE ${QHULL_R_LIBRARY})
+# Mesh files to convex parts: assimp (Debian's libassimp-dev), in mesh.
 find_package(assimp REQUIRED)
-add_library(${PROJECT_NAME}_mesh SHARED src/mesh/mesh_loader.cpp)
-target_include_directories(${PROJECT_NAME}_mesh BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
 #catkin_lint: ignore_once external_interface_path
 target_include_directories(${PROJECT_NAME}_mesh SYSTEM PRIVATE ${ASSIMP_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_mesh PUBLIC ${PROJECT_NAME}_core PRIVATE ${ASSIMP_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_mesh PRIVATE ${ASSIMP_LIBRARIES})
+# The rigid-body simulation: ODE, in physics.
+target_include_directories(${PROJECT_NAME}_physics SYSTEM PRIVATE ${ODE_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_physics PRIVATE ${ODE_LIBRARIES})
+# Ray casting of depth images: Embree, in depth.
+target_link_libraries(${PROJECT_NAME}_depth PRIVATE embree)
 
 # Example: the report's 3-cube scenes from the command line, with a Fig. 4-style tree.
 add_executable(${PROJECT_NAME}_tree src/tools/physics_mapper_tree.cpp)
 target_include_directories(${PROJECT_NAME}_tree BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_link_libraries(${PROJECT_NAME}_tree ${PROJECT_NAME}_core)
+target_link_libraries(${PROJECT_NAME}_tree ${PROJECT_NAME}_search)
 
 # Evaluation tools: the batch solver of scripts/evaluate.py, one JSON problem per line
 # on stdin, one JSON result per line on stdout. Core + header-only nlohmann JSON, no ROS.
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(${PROJECT_NAME}_solve src/tools/json_value.cpp src/tools/physics_mapper_solve.cpp src/tools/scene_json.cpp)
 target_include_directories(${PROJECT_NAME}_solve BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_link_libraries(${PROJECT_NAME}_solve ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh nlohmann_json::nlohmann_json)
+target_link_libraries(${PROJECT_NAME}_solve ${CORE_LIBRARIES} nlohmann_json::nlohmann_json)
 install(TARGETS ${PROJECT_NAME}_solve RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Benchmark: paper vs fast strategies side by side; core only.
 add_executable(${PROJECT_NAME}_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/mesh_benchmark.cpp
   src/benchmark/physics_mapper_benchmark.cpp src/benchmark/both_cores_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_link_libraries(${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh nlohmann_json::nlohmann_json)
-# The benchmark times ODE itself (a bare settle beside the core's).
-target_include_directories(${PROJECT_NAME}_benchmark SYSTEM PRIVATE ${ODE_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_benchmark ${ODE_LIBRARIES})
-# The both-cores rows read the settle pool's counts (an internal class of the core).
-target_include_directories(${PROJECT_NAME}_benchmark PRIVATE ${CORE_PRIVATE_INCLUDE_DIR})
+target_link_libraries(${PROJECT_NAME}_benchmark ${CORE_LIBRARIES} nlohmann_json::nlohmann_json)
 target_compile_definitions(${PROJECT_NAME}_benchmark PRIVATE PHYSICS_MAPPER_YCB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/ycb")
 # Benchmark of the depth term (visual validation): layer rendering, scoring, search with depth.
 add_executable(${PROJECT_NAME}_depth_benchmark src/benchmark/benchmark_scenes.cpp src/benchmark/depth_benchmark.cpp)
 target_include_directories(${PROJECT_NAME}_depth_benchmark BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-target_link_libraries(${PROJECT_NAME}_depth_benchmark ${PROJECT_NAME}_core)
+target_link_libraries(${PROJECT_NAME}_depth_benchmark ${CORE_LIBRARIES})
 install(TARGETS ${PROJECT_NAME}_depth_benchmark RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
@@ -238,7 +204,7 @@ add_library(${PROJECT_NAME}_ros SHARED
 target_include_directories(${PROJECT_NAME}_ros PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${CORE_LIBRARIES} ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 add_executable(${PROJECT_NAME}_node src/physics_mapper_node.cpp)
@@ -262,11 +228,13 @@ catkin_install_python(PROGRAMS scripts/demo_console.py scripts/simulated_percept
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/record_demo_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_core ${PROJECT_NAME}_mesh ${PROJECT_NAME}_tree
+install(TARGETS ${PROJECT_NAME}_benchmark ${CORE_LIBRARIES} ${PROJECT_NAME}_tree
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+# The core's internal/ headers are not installed.
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+  PATTERN internal EXCLUDE)
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The demo bag (replay.launch's default, data/pyramid_hypotheses.bag) and the YCB meshes of the
 # ycb scene (package://physics_mapper/data/ycb/...).
@@ -276,25 +244,33 @@ install(DIRECTORY data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # Tests
 # ---------------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
-  file(GLOB CORE_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test/core/*_test.cpp)
-  catkin_add_gtest(${PROJECT_NAME}_core_test ${CORE_TEST_SOURCES})
-  if(TARGET ${PROJECT_NAME}_core_test)
-    target_include_directories(${PROJECT_NAME}_core_test BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-    target_include_directories(${PROJECT_NAME}_core_test PRIVATE ${CORE_PRIVATE_INCLUDE_DIR})
-    target_compile_definitions(${PROJECT_NAME}_core_test PRIVATE
-      PHYSICS_MAPPER_CORE_LIBRARY="$<TARGET_FILE:${PROJECT_NAME}_core>")
-    target_link_libraries(${PROJECT_NAME}_core_test ${PROJECT_NAME}_core)
-    # A few core tests drive ODE directly (its message handler, degenerate inputs).
-    target_include_directories(${PROJECT_NAME}_core_test SYSTEM PRIVATE ${ODE_INCLUDE_DIRS})
-    target_link_libraries(${PROJECT_NAME}_core_test ${ODE_LIBRARIES})
-  endif()
-  # Mesh loading: formats, parts and bad inputs (files written by the test; no roscore).
-  catkin_add_gtest(${PROJECT_NAME}_mesh_test test/mesh/mesh_loader_test.cpp)
-  if(TARGET ${PROJECT_NAME}_mesh_test)
-    target_include_directories(${PROJECT_NAME}_mesh_test BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
-    target_compile_definitions(${PROJECT_NAME}_mesh_test PRIVATE
-      PHYSICS_MAPPER_MESH_LIBRARY="$<TARGET_FILE:${PROJECT_NAME}_mesh>")
-    target_link_libraries(${PROJECT_NAME}_mesh_test ${PROJECT_NAME}_mesh)
+  # One gtest per core library, from test/core/<concern>/ (test/core/test_scenes.h: the scenes
+  # they share). A library's tests may use the libraries above it to build their fixtures (a search
+  # result for the refiner), and the physics tests call ODE itself (its message handler).
+  foreach(core_target ${CORE_LIBRARIES})
+    string(REPLACE "${PROJECT_NAME}_" "" concern ${core_target})
+    file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/${concern}/*_test.cpp)
+    catkin_add_gtest(${core_target}_test test/core/gtest_main.cpp ${test_sources})
+    if(TARGET ${core_target}_test)
+      target_include_directories(${core_target}_test BEFORE PRIVATE ${CORE_ROS_GUARD_DIR})
+      target_include_directories(${core_target}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test/core)
+      target_link_libraries(${core_target}_test ${CORE_LIBRARIES})
+      target_compile_definitions(${core_target}_test PRIVATE
+        PHYSICS_MAPPER_TEST_LIBRARY="$<TARGET_FILE:${core_target}>")
+    endif()
+  endforeach()
+  target_link_libraries(${PROJECT_NAME}_physics_test ${ODE_LIBRARIES})
+  # The core as a whole links no ROS library (every core library's ldd).
+  set(core_library_files)
+  foreach(core_target ${CORE_LIBRARIES})
+    list(APPEND core_library_files "$<TARGET_FILE:${core_target}>")
+  endforeach()
+  string(REPLACE ";" ":" core_library_files "${core_library_files}")
+  catkin_add_gtest(${PROJECT_NAME}_core_library_test test/core/gtest_main.cpp test/core/core_library_test.cpp)
+  if(TARGET ${PROJECT_NAME}_core_library_test)
+    target_compile_definitions(${PROJECT_NAME}_core_library_test PRIVATE
+      PHYSICS_MAPPER_CORE_LIBRARIES="${core_library_files}")
+    add_dependencies(${PROJECT_NAME}_core_library_test ${CORE_LIBRARIES})
   endif()
   # ROS layer: conversion gtests (no roscore), a parameter-server gtest and node rostests that
   # use only the node's topics, service and tf.
@@ -369,6 +345,10 @@ if(CATKIN_ENABLE_TESTING)
   # tools/setup.sh builds one workspace per clone, linked to that clone (a stub catkin_make).
   catkin_run_tests_target(python_unittest setup_workspace rosunit-setup_workspace.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/setup_workspace_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-setup_workspace.xml")
+  # The core's layering: includes follow the declared DEPENDS, no "../", no internal header in the
+  # ROS layer, each third-party library in one core library.
+  catkin_run_tests_target(python_unittest architecture rosunit-architecture.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/architecture_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-architecture.xml")
   # Code, tests and docs cite no external tracker and no notes outside the repository.
   catkin_run_tests_target(python_unittest self_contained_text rosunit-self_contained_text.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/self_contained_text_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-self_contained_text.xml")
@@ -376,7 +356,7 @@ if(CATKIN_ENABLE_TESTING)
   # demo.launch and replay.launch; depends on every installed target.
   catkin_run_tests_target(python_unittest install_space rosunit-install_space.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/install/install_space_test.py --build-dir ${CMAKE_BINARY_DIR} --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-install_space.xml"
-    DEPENDENCIES ${PROJECT_NAME}_node ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${PROJECT_NAME}_solve
+    DEPENDENCIES ${PROJECT_NAME}_node ${PROJECT_NAME}_ros ${CORE_LIBRARIES} ${PROJECT_NAME}_solve
                  ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_tree)
   # Evaluation tests
   # A few seeded runs of the pyramid and the sphere through physics_mapper_solve (rosunit XML).

@@ -2,7 +2,7 @@
 
 #include <exception>
 
-#include "physics_mapper/core/ode_log.h"
+#include "physics_mapper/core/physics/ode_log.h"
 #include "physics_mapper/ros/mapper_node.h"
 
 int main(int argc, char** argv)

@@ -1,5 +1,5 @@
 // Measures the ODE facts physics_mapper relies on (docs/ode.md), with plain ODE and the contact
-// model of src/core/ode_world.cpp; no physics_mapper code. Not built by CMake:
+// model of src/core/physics/ode_world.cpp; no physics_mapper code. Not built by CMake:
 //   g++ -O2 -o /tmp/ode_facts tools/ode_facts.cpp -lode && /tmp/ode_facts
 #include <ode/ode.h>
 #include <sys/wait.h>

@@ -62,7 +62,9 @@ run() {
   fi
 }
 bin="$ws/devel/lib/physics_mapper"
-run core_gtest "$bin/physics_mapper_core_test"
+for concern in common geometry model mesh physics depth result refine search; do
+  run "${concern}_gtest" "$bin/physics_mapper_${concern}_test"
+done
 run ros_gtest "$bin/physics_mapper_ros_test"
 if ! $only_gtests; then
   for t in bad_inputs bad_inputs_topics report_scenes topics; do

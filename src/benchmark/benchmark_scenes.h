@@ -8,7 +8,7 @@
 #include <random>
 #include <string>
 
-#include "physics_mapper/core/scene.h"
+#include "physics_mapper/core/model/scene.h"
 
 namespace physics_mapper
 {

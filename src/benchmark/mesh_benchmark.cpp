@@ -11,11 +11,11 @@
 #include <random>
 #include <string>
 
-#include "../core/convex_collider.h"
+#include "physics_mapper/core/physics/internal/convex_collider.h"
 #include "benchmark_scenes.h"
-#include "physics_mapper/core/configuration_search.h"
-#include "physics_mapper/core/physics_validator.h"
-#include "physics_mapper/mesh/mesh_loader.h"
+#include "physics_mapper/core/search/configuration_search.h"
+#include "physics_mapper/core/physics/physics_validator.h"
+#include "physics_mapper/core/mesh/mesh_loader.h"
 
 namespace physics_mapper
 {

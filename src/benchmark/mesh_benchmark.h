@@ -8,9 +8,9 @@
 #include <ostream>
 #include <string>
 
-#include "physics_mapper/core/scene.h"
+#include "physics_mapper/core/model/scene.h"
 
-#include "physics_mapper/core/search_result.h"
+#include "physics_mapper/core/result/search_result.h"
 
 namespace physics_mapper
 {

@@ -10,7 +10,6 @@
  *                                 [--json FILE] [--export-peer FILE]
  * `--export-peer FILE` writes the report's scenes for the MuJoCo peer, mujoco_peer.py.
  */
-#include <ode/ode.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -30,8 +29,9 @@
 #include "benchmark_stats.h"
 #include "both_cores_benchmark.h"
 #include "mesh_benchmark.h"
-#include "physics_mapper/core/configuration_search.h"
-#include "physics_mapper/core/physics_validator.h"
+#include "physics_mapper/core/search/configuration_search.h"
+#include "physics_mapper/core/physics/internal/step_share.h"
+#include "physics_mapper/core/physics/physics_validator.h"
 
 using namespace physics_mapper;
 using core::SearchParameters;
@@ -221,82 +221,6 @@ bool identical(const SearchResult& a, const SearchResult& b)
 std::string json(const std::string& s)
 {
   return "\"" + s + "\"";
-}
-
-/**
- * Where a settle's time goes: ODE's broad and narrow phase (dSpaceCollide and the contact
- * joints) against dWorldQuickStep, whose constraint shuffling draws from ODE's one process-wide
- * generator. A lock around what draws would have to cover the whole QuickStep call, so this
- * share bounds what threads sharing one process could run in parallel (docs/performance.md).
- * A `count`-box pyramid (3: the report's) resting on the ground, 2 ms steps.
- */
-struct StepShare
-{
-  double collide_us = 0.0;
-  double quickstep_us = 0.0;
-};
-
-StepShare stepShare(int rows, int steps)
-{
-  dInitODE2(0);
-  dAllocateODEDataForThread(dAllocateMaskAll);
-  dWorldID world = dWorldCreate();
-  dSpaceID space = dSimpleSpaceCreate(nullptr);
-  dJointGroupID contacts = dJointGroupCreate(0);
-  dWorldSetGravity(world, 0, 0, -9.81);
-  dWorldSetContactSurfaceLayer(world, 0.001);
-  dWorldSetContactMaxCorrectingVel(world, 0.1);
-  dCreatePlane(space, 0, 0, 1, 0);
-  for (int r = 0; r < rows; ++r)
-    for (int k = 0; k < rows - r; ++k)
-    {
-      dBodyID b = dBodyCreate(world);
-      dMass m;
-      dMassSetBoxTotal(&m, 1.0, 0.2, 0.2, 0.2);
-      dBodySetMass(b, &m);
-      dBodySetPosition(b, 0.202 * k + 0.101 * r, 0, 0.1 + 0.2 * r);
-      dGeomSetBody(dCreateBox(space, 0.2, 0.2, 0.2), b);
-    }
-  struct Ctx
-  {
-    dWorldID world;
-    dJointGroupID contacts;
-  } ctx{ world, contacts };
-  const auto near = [](void* data, dGeomID a, dGeomID b) {
-    Ctx* c = static_cast<Ctx*>(data);
-    if (dGeomGetBody(a) == dGeomGetBody(b))
-      return;
-    dContactGeom g[8];
-    const int n = dCollide(a, b, 8, g, sizeof(dContactGeom));
-    for (int k = 0; k < n; ++k)
-    {
-      dContact contact;
-      contact.geom = g[k];
-      contact.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
-      contact.surface.mu = 0.8;
-      contact.surface.soft_erp = 0.2;
-      contact.surface.soft_cfm = 1e-5;
-      dJointAttach(dJointCreateContact(c->world, c->contacts, &contact), dGeomGetBody(a), dGeomGetBody(b));
-    }
-  };
-  StepShare share;
-  for (int k = 0; k < steps; ++k)
-  {
-    const auto t0 = std::chrono::steady_clock::now();
-    dSpaceCollide(space, &ctx, near);
-    const auto t1 = std::chrono::steady_clock::now();
-    dWorldQuickStep(world, 0.002);
-    dJointGroupEmpty(contacts);
-    const auto t2 = std::chrono::steady_clock::now();
-    share.collide_us += std::chrono::duration<double, std::micro>(t1 - t0).count();
-    share.quickstep_us += std::chrono::duration<double, std::micro>(t2 - t1).count();
-  }
-  share.collide_us /= steps;
-  share.quickstep_us /= steps;
-  dJointGroupDestroy(contacts);
-  dSpaceDestroy(space);
-  dWorldDestroy(world);
-  return share;
 }
 
 /** Random collision-free 3-cube configurations near a stack or a pyramid (the corpus of
@@ -765,7 +689,7 @@ int main(int argc, char** argv)
 
   for (int rows : { 2, 4 })
   {
-    const StepShare share = stepShare(rows, quick ? 2000 : 20000);
+    const core::StepShare share = core::stepShare(rows, quick ? 2000 : 20000);
     const double total = share.collide_us + share.quickstep_us;
     std::cout << std::setprecision(1) << "Step of a " << rows * (rows + 1) / 2 << "-box pyramid: collision "
               << share.collide_us << " us, QuickStep " << share.quickstep_us << " us ("

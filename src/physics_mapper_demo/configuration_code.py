@@ -1,7 +1,7 @@
 """The report's name of a configuration (Fig. 4), for Python code that reads ROS messages.
 
 This is the Python twin of the core's one formatter, ``core::ConfigurationCode::format``
-(include/physics_mapper/core/configuration_code.h): the same rule, tested against the same
+(include/physics_mapper/core/result/configuration_code.h): the same rule, tested against the same
 examples (test/core/configuration_code_test.cpp, test/demo/demo_perception_test.py). It is the
 only one in Python: the evaluation reads the codes the solver writes (``code`` of each trace
 entry, ``selected_code``), which come from the C++ formatter.

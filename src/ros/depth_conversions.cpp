@@ -8,7 +8,7 @@
 #include <limits>
 #include <string>
 
-#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/ros/conversions.h"
 
 namespace physics_mapper

@@ -3,7 +3,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/ros/depth_conversions.h"
 
 namespace physics_mapper

@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "physics_mapper/ConfigurationResult.h"
-#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/ros/conversions.h"
 #include "physics_mapper/ros/scene_converter.h"
 

@@ -3,7 +3,7 @@
 #include <exception>
 #include <pluginlib/class_list_macros.hpp>
 
-#include "physics_mapper/core/ode_log.h"
+#include "physics_mapper/core/physics/ode_log.h"
 
 namespace physics_mapper
 {

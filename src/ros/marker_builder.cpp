@@ -6,7 +6,7 @@
 #include <limits>
 #include <sstream>
 
-#include "physics_mapper/core/hypothesis_order.h"
+#include "physics_mapper/core/search/hypothesis_order.h"
 #include "physics_mapper/ros/conversions.h"
 
 namespace physics_mapper

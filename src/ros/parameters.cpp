@@ -8,9 +8,9 @@
 #include <set>
 #include <sstream>
 
-#include "physics_mapper/core/input_check.h"
-#include "physics_mapper/core/model_schema.h"
-#include "physics_mapper/core/schema_error.h"
+#include "physics_mapper/core/model/input_check.h"
+#include "physics_mapper/core/model/model_schema.h"
+#include "physics_mapper/core/common/schema_error.h"
 #include "physics_mapper/ros/conversions.h"
 #include "physics_mapper/ros/xmlrpc_value.h"
 

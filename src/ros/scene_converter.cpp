@@ -5,8 +5,8 @@
 #include <set>
 #include <sstream>
 
-#include "physics_mapper/core/input_check.h"
-#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/core/model/input_check.h"
+#include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/ros/conversions.h"
 #include "physics_mapper/ros/mesh_conversions.h"
 

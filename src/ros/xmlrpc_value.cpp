@@ -1,6 +1,6 @@
 #include "physics_mapper/ros/xmlrpc_value.h"
 
-#include "physics_mapper/mesh/mesh_loader.h"
+#include "physics_mapper/core/mesh/mesh_loader.h"
 #include "physics_mapper/ros/mesh_conversions.h"
 
 namespace physics_mapper

@@ -1,6 +1,6 @@
 #include "json_value.h"
 
-#include "physics_mapper/mesh/mesh_loader.h"
+#include "physics_mapper/core/mesh/mesh_loader.h"
 
 namespace physics_mapper
 {

@@ -4,15 +4,15 @@
  * the batch solver parses models with the core's one schema (core::ModelSchema) and writes
  * results with its one serialiser (core::SearchResultSerialiser).
  *
- * Private to src/tools/: links only physics_mapper_core and the header-only nlohmann JSON.
+ * Private to src/tools/: links only the core libraries and the header-only nlohmann JSON.
  */
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "physics_mapper/core/model_schema.h"
-#include "physics_mapper/core/value.h"
+#include "physics_mapper/core/model/model_schema.h"
+#include "physics_mapper/core/common/value.h"
 
 namespace physics_mapper
 {

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "physics_mapper/core/configuration_code.h"
-#include "physics_mapper/core/configuration_search.h"
-#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/core/result/configuration_code.h"
+#include "physics_mapper/core/search/configuration_search.h"
+#include "physics_mapper/core/common/input_error.h"
 
 using namespace physics_mapper::core;
 

@@ -13,9 +13,9 @@
 #include <sstream>
 
 #include "json_value.h"
-#include "physics_mapper/core/model_schema.h"
-#include "physics_mapper/core/schema_error.h"
-#include "physics_mapper/core/search_result_serialiser.h"
+#include "physics_mapper/core/model/model_schema.h"
+#include "physics_mapper/core/common/schema_error.h"
+#include "physics_mapper/core/result/search_result_serialiser.h"
 
 namespace physics_mapper
 {

@@ -3,7 +3,7 @@
  * @brief JSON <-> core conversions of the batch solver: one scene problem in, one
  * search result out. The formats are documented in docs/evaluation_protocol.md.
  *
- * Private to src/tools/: links only physics_mapper_core and the header-only nlohmann JSON.
+ * Private to src/tools/: links only the core libraries and the header-only nlohmann JSON.
  */
 #pragma once
 
@@ -11,12 +11,12 @@
 
 #include <string>
 
-#include "physics_mapper/core/depth_camera.h"
-#include "physics_mapper/core/depth_image.h"
-#include "physics_mapper/core/physics_parameters.h"
-#include "physics_mapper/core/scene.h"
-#include "physics_mapper/core/search_parameters.h"
-#include "physics_mapper/core/search_result.h"
+#include "physics_mapper/core/depth/depth_camera.h"
+#include "physics_mapper/core/depth/depth_image.h"
+#include "physics_mapper/core/physics/physics_parameters.h"
+#include "physics_mapper/core/model/scene.h"
+#include "physics_mapper/core/search/search_parameters.h"
+#include "physics_mapper/core/result/search_result.h"
 
 namespace physics_mapper
 {

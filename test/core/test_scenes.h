@@ -19,13 +19,13 @@
 #include <utility>
 #include <vector>
 
-#include "physics_mapper/core/collision_report.h"
-#include "physics_mapper/core/hypothesis_order.h"
-#include "physics_mapper/core/physics_parameters.h"
-#include "physics_mapper/core/physics_validator.h"
-#include "physics_mapper/core/scene.h"
-#include "physics_mapper/core/search_result.h"
-#include "physics_mapper/core/stability_report.h"
+#include "physics_mapper/core/physics/collision_report.h"
+#include "physics_mapper/core/search/hypothesis_order.h"
+#include "physics_mapper/core/physics/physics_parameters.h"
+#include "physics_mapper/core/physics/physics_validator.h"
+#include "physics_mapper/core/model/scene.h"
+#include "physics_mapper/core/result/search_result.h"
+#include "physics_mapper/core/physics/stability_report.h"
 
 namespace physics_mapper
 {

@@ -136,7 +136,7 @@ class InstallSpaceTest(unittest.TestCase):
             self.assertTrue(line.startswith(self.install + "/"), "%s is not in the install space %s" % (line, self.install))
 
     def test_installed_headers_are_the_public_api_without_ode(self):
-        """No installed header includes ODE or a core internal (src/core/private), the installed
+        """No installed header includes ODE or a core internal (include/physics_mapper/core/*/internal), the installed
         core headers compile on their own, and the exported CMake config does not name ODE."""
         self.assertTrue(self.install_ok, self.install_output[-3000:])
         include = os.path.join(self.install, "include")
@@ -152,9 +152,11 @@ class InstallSpaceTest(unittest.TestCase):
                 offenders += ["%s:%d: %s" % (header, n + 1, line.strip())
                               for n, line in enumerate(f) if ode.match(line)]
         self.assertEqual(offenders, [], "installed headers include ODE")
-        private = set(os.listdir(os.path.join(SOURCE_DIR, "src", "core", "private", "physics_mapper", "core")))
-        installed = set(os.path.basename(h) for h in core)
-        self.assertEqual(sorted(private & installed), [], "core internals installed")
+        self.assertEqual([h for h in core if os.sep + "internal" + os.sep in h], [], "core internals installed")
+        internal = re.compile(r'^\s*#\s*include\s*[<"][^>"]*/internal/')
+        for header in core:
+            with open(header) as f:
+                self.assertFalse(any(internal.match(line) for line in f), "%s includes a core internal" % header)
         source = "".join('#include "%s"\n' % os.path.relpath(h, include) for h in core)
         done = subprocess.run(["g++", "-std=c++14", "-fsyntax-only", "-I", include, "-isystem", "/usr/include/eigen3",
                                "-x", "c++", "-"], input=source, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,

@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/core/common/input_error.h"
 
 namespace physics_mapper
 {

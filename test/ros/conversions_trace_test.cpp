@@ -3,7 +3,7 @@
 // core search, converted with toMsg().
 #include <gtest/gtest.h>
 
-#include "physics_mapper/core/configuration_search.h"
+#include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/ros/conversions.h"
 
 namespace physics_mapper

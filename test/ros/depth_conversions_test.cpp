@@ -12,7 +12,7 @@
 #include <cstring>
 #include <limits>
 
-#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/ros/conversions.h"
 
 namespace physics_mapper

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "physics_mapper/core/input_error.h"
+#include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/ros/marker_builder.h"
 #include "physics_mapper/ros/parameters.h"
 #include "physics_mapper/ros/scene_converter.h"

@@ -19,10 +19,10 @@
 
 #include "physics_mapper/ConfigurationResult.h"
 #include "physics_mapper/SearchNode.h"
-#include "physics_mapper/core/pose.h"
-#include "physics_mapper/core/primitive.h"
-#include "physics_mapper/core/scene.h"
-#include "physics_mapper/core/search_result.h"
+#include "physics_mapper/core/geometry/pose.h"
+#include "physics_mapper/core/geometry/primitive.h"
+#include "physics_mapper/core/model/scene.h"
+#include "physics_mapper/core/result/search_result.h"
 
 namespace physics_mapper
 {

@@ -12,9 +12,9 @@
 #include <sensor_msgs/Image.h>
 #include <std_msgs/Header.h>
 
-#include "physics_mapper/core/depth_camera.h"
-#include "physics_mapper/core/depth_image.h"
-#include "physics_mapper/core/pose.h"
+#include "physics_mapper/core/depth/depth_camera.h"
+#include "physics_mapper/core/depth/depth_image.h"
+#include "physics_mapper/core/geometry/pose.h"
 
 namespace physics_mapper
 {

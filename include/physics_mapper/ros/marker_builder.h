@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "physics_mapper/core/scene.h"
-#include "physics_mapper/core/search_result.h"
+#include "physics_mapper/core/model/scene.h"
+#include "physics_mapper/core/result/search_result.h"
 
 namespace physics_mapper
 {

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "physics_mapper/core/primitive.h"
-#include "physics_mapper/mesh/mesh_loader.h"
+#include "physics_mapper/core/geometry/primitive.h"
+#include "physics_mapper/core/mesh/mesh_loader.h"
 
 namespace physics_mapper
 {

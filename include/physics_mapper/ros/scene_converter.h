@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "physics_mapper/SceneHypotheses.h"
-#include "physics_mapper/core/scene.h"
+#include "physics_mapper/core/model/scene.h"
 #include "physics_mapper/ros/parameters.h"
 
 namespace physics_mapper

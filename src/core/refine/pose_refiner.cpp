@@ -1,0 +1,776 @@
+#include "physics_mapper/core/refine/pose_refiner.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "physics_mapper/core/model/input_check.h"
+#include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/physics/internal/ode_world.h"
+#include "physics_mapper/core/physics/physics_validator.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+/** The rest criterion of PhysicsValidator::settleToRest: at most 1 mm per 0.1 s. */
+constexpr double kRestWindowSec = 0.1;
+constexpr double kRestTolerance = 0.001;
+/** Smallest weight of the metric-weighted pull relative to the most certain direction. */
+constexpr double kMinPullWeight = 0.1;
+
+/** The scene with one hypothesis per object, at `poses`. */
+Scene sceneAt(const Scene& scene, const std::vector<Pose>& poses)
+{
+  Scene out;
+  out.static_world = scene.static_world;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+  {
+    SceneObject o;
+    o.id = scene.objects[i].id;
+    o.model = scene.objects[i].model;
+    o.hypotheses.emplace_back(poses[i], 1.0);
+    out.objects.push_back(o);
+  }
+  return out;
+}
+
+/** Rotation angle about world z taking `from` towards `to` (the twist of to * from^-1). */
+double yawOffset(const Eigen::Quaterniond& from, const Eigen::Quaterniond& to)
+{
+  const Eigen::Quaterniond r = to * from.conjugate();
+  if (std::hypot(r.w(), r.z()) < 1e-9)
+    return 0.0;
+  double angle = 2.0 * std::atan2(r.z(), r.w());
+  if (angle > M_PI)
+    angle -= 2.0 * M_PI;
+  if (angle < -M_PI)
+    angle += 2.0 * M_PI;
+  return angle;
+}
+
+/** A pulled object whose height drops, or whose farthest point tips, by more than this in one
+ *  short settle (m) is leaving its support. */
+constexpr double kSlipDrop = 0.001;
+/** How many iterations back the pull returns to when an object slips. */
+constexpr std::size_t kSlipHistory = 5;
+
+/** Depth at which a lowered object counts as resting on what is below it (m): about how far a
+ *  resting box sinks into its support in ODE. */
+constexpr double kTouchingDepth = 0.0005;
+
+/** Overlap below which a start is left to ODE's own contact correction (m). */
+constexpr double kSeparatedDepth = 0.001;
+/** Largest upward shift out of the static world in separate() (m). */
+constexpr double kStaticLiftReach = 1.0;
+/** At most this many sweeps of the pairwise relaxation in separate(). */
+constexpr int kSeparateSweeps = 30;
+
+bool finitePose(const Pose& p)
+{
+  return p.position.allFinite() && p.orientation.coeffs().allFinite() && p.orientation.norm() > 0.5;
+}
+}  // namespace
+
+PoseRefiner::PoseRefiner(const Scene& scene, const PhysicsParameters& physics, const RefineParameters& parameters)
+    : scene_(scene), physics_(physics), parameters_(parameters)
+{
+  std::string problem = parameters_.validate();
+  if (!problem.empty())
+    throw InputError("", -1, "refine parameters", problem);
+  problem = physics_.validate();
+  if (!problem.empty())
+    throw InputError("", -1, "physics parameters", problem);
+  for (const SceneObject& o : scene_.objects)
+    radius_.push_back(o.model.boundingRadius());
+  world_.reset(new OdeWorld(scene_, physics_));
+}
+
+PoseRefiner::~PoseRefiner() = default;
+
+double PoseRefiner::objective(const std::vector<Pose>& poses, const std::vector<PoseDistribution>& targets) const
+{
+  return objective(poses, targets, false);
+}
+
+double PoseRefiner::objective(const std::vector<Pose>& poses, const std::vector<PoseDistribution>& targets,
+                              bool with_height) const
+{
+  // The coordinates the prior decides: horizontal position and yaw (about world z). Height and
+  // tilt of an object at rest are its support's (the stability test), so they are not compared.
+  const double rp = parameters_.position_regularisation_m * parameters_.position_regularisation_m;
+  const double rr = parameters_.rotation_regularisation_rad * parameters_.rotation_regularisation_rad;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < poses.size() && i < targets.size(); ++i)
+  {
+    const Eigen::Matrix2d sp = targets[i].position_covariance.topLeftCorner<2, 2>() + rp * Eigen::Matrix2d::Identity();
+    const Eigen::Matrix3d world = targets[i].mean.orientation.toRotationMatrix();
+    const double yaw_variance = (world * targets[i].rotation_covariance * world.transpose())(2, 2) + rr;
+    const Eigen::Vector2d dp = (poses[i].position - targets[i].mean.position).head<2>();
+    const double dyaw = yawOffset(targets[i].mean.orientation, poses[i].orientation);
+    const double dz = poses[i].position.z() - targets[i].mean.position.z();
+    const double z_variance = targets[i].position_covariance(2, 2) + rp;
+    sum += dp.dot(sp.ldlt().solve(dp)) + dyaw * dyaw / yaw_variance + (with_height ? dz * dz / z_variance : 0.0);
+  }
+  return sum;
+}
+
+bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<double>* jitter,
+                                  std::vector<bool>* colliding, const std::function<bool()>& stop) const
+{
+  return passesBothTests(poses, jitter, colliding, stop, false);
+}
+
+bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<double>* jitter,
+                                  std::vector<bool>* colliding, const std::function<bool()>& stop,
+                                  bool early_verdicts) const
+{
+  if (stop && stop())
+  {
+    // Out of time before it starts: no verdict (building the validator of a 1000-object scene
+    // alone took longer than the refinement's limit).
+    if (jitter)
+      jitter->assign(poses.size(), std::numeric_limits<double>::infinity());
+    if (colliding)
+      colliding->assign(poses.size(), true);
+    return false;
+  }
+  // The same validator, the same two tests as the search (Sec. III-B), full settle.
+  PhysicsValidator validator(sceneAt(scene_, poses), physics_);
+  const std::vector<int> configuration(poses.size(), 0);
+  const CollisionReport separation = validator.checkVolumeSeparation(configuration, false);
+  if (colliding)
+  {
+    colliding->assign(poses.size(), false);
+    for (const PairDepth& p : separation.colliding)
+    {
+      (*colliding)[p.first] = true;
+      if (p.second >= 0)
+        (*colliding)[p.second] = true;
+    }
+  }
+  if (!separation.separated && !jitter)
+    return false;
+  SettleLimits limits;
+  limits.stop = stop;
+  StabilityReport stability = validator.checkStability(configuration, {}, early_verdicts, limits);
+  test_steps_ += static_cast<std::size_t>(std::max(0, stability.steps));
+  if (jitter && early_verdicts && stability.early_stop && !stability.stable && !stability.cut)
+  {
+    // Rejected early: the settle stopped at the first object beyond the threshold, so the
+    // others' peaks are lower bounds. They are exact enough only when no object could be
+    // anchored anyway (each collides or has already moved more than kAnchorTolerance);
+    // otherwise the full settle decides.
+    bool anchorable = false;
+    for (std::size_t i = 0; i < poses.size(); ++i)
+      anchorable = anchorable || (!(colliding && (*colliding)[i]) && stability.peak_jitter[i] <= kAnchorTolerance);
+    if (anchorable)
+    {
+      stability = validator.checkStability(configuration, {}, false, limits);
+      test_steps_ += static_cast<std::size_t>(std::max(0, stability.steps));
+    }
+  }
+  if (jitter)
+    *jitter = stability.peak_jitter;
+  return separation.separated && stability.stable && !stability.cut;
+}
+
+std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const std::vector<bool>& fixed)
+{
+  // A projection onto the separated set that moves every object as little as it can:
+  //   1. each object out of the static world, upwards;
+  //   2. pairwise relaxation: every pair overlapping by more than kSeparatedDepth is cleared
+  //      along the shortest of +-x, +-y (both objects move half the way: two cubes side by side
+  //      part symmetrically, a row of them spreads by a few mm) or up (only the upper object
+  //      moves: gravity brings it back), sweeping until no pair overlaps or kSeparateSweeps;
+  //   3. each object, lowest first, lowered onto whatever is below it.
+  // Placing objects one at a time instead (each shifted clear of those placed before) lifted a
+  // cube whose two neighbours left less than its width between them onto their tops: the
+  // interlocked 10- and 20-cube pyramids then fell apart (docs/design.md, "Refined poses").
+  // Deep overlaps are not left to the contact solver, which may eject an object sideways.
+  const int n = static_cast<int>(poses.size());
+  std::vector<Pose> out = poses;
+  // The shortest shift of `pose` along one of `candidates` after which `depth` is at most
+  // kSeparatedDepth: grown until clear (doubling, the reach itself last), then bisected to
+  // within 0.1 mm.
+  // Only shifts shorter than `bound` are looked for (none found: `direction` is zero).
+  const auto shortestShift = [&](const Pose& pose, double reach, const std::function<double(const Pose&)>& depth,
+                                 const std::vector<Eigen::Vector3d>& candidates, Eigen::Vector3d* direction,
+                                 double bound = std::numeric_limits<double>::infinity())
+  {
+    const double d0 = depth(pose);
+    double best = bound;
+    *direction = Eigen::Vector3d::Zero();
+    if (d0 <= kSeparatedDepth)
+      return 0.0;
+    for (const Eigen::Vector3d& u : candidates)
+    {
+      // Shifts up to the reach and below the shortest found so far (or the bound).
+      const double limit = std::min(reach, best);
+      double lo = 0.0;
+      double hi = d0;
+      while (hi <= limit && depth(Pose(pose.position + hi * u, pose.orientation)) > kSeparatedDepth)
+      {
+        lo = hi;
+        hi *= 2.0;
+      }
+      // Doubling past the limit skipped the shifts between the last one and the limit: a sphere
+      // under a groove's face (in the ground) is clear of it only 0.15 m up, between the
+      // doubling's 0.11 and 0.22 m, within the 0.2 m reach.
+      if (hi > limit)
+      {
+        if (!(lo < limit) || depth(Pose(pose.position + limit * u, pose.orientation)) > kSeparatedDepth)
+          continue;
+        hi = limit;
+      }
+      while (hi - lo > 1e-4)
+      {
+        const double mid = 0.5 * (lo + hi);
+        (depth(Pose(pose.position + mid * u, pose.orientation)) > kSeparatedDepth ? lo : hi) = mid;
+      }
+      if (!(hi < best))
+        continue;
+      best = hi;
+      *direction = u;
+    }
+    return direction->squaredNorm() > 0.0 ? best : 0.0;
+  };
+  const auto reachOf = [&](int i) { return 4.0 * std::max(radius_[i], 1e-3); };
+  // Out of the static world, upwards, as far as it takes (scenes have no ceilings): a sphere
+  // hypothesised 6-15 cm inside the ground under a groove's face is clear 0.2-0.3 m up. Within
+  // 4 radii it stayed stuck, and ODE took 2000 steps to push it out sideways, under the face.
+  const auto liftReachOf = [&](int i) { return std::max(reachOf(i), kStaticLiftReach); };
+  const auto static_depth = [&](int i, const Pose& p)
+  {
+    world_->placeObject(i, p);
+    return world_->staticDepth(i, nullptr);
+  };
+  // Object i out of the static world by the shorter of a lift (+z, liftReachOf) and a sideways
+  // shift (8 horizontal directions, within reachOf): a peg hypothesised 4 and 1 mm into two
+  // walls of its hole is moved 5.5 mm aside, not lifted 10 cm onto the block's top, where it
+  // toppled and the pull dragged it across the top for 22 iterations.
+  const auto outOfStatics = [&](int i)
+  {
+    const auto depth = [&](const Pose& p) { return static_depth(i, p); };
+    Eigen::Vector3d up;
+    Eigen::Vector3d side;
+    const double lift = shortestShift(out[i], liftReachOf(i), depth, {Eigen::Vector3d::UnitZ()}, &up);
+    const bool lifts = up.squaredNorm() > 0.0;
+    // The axes and the diagonals: a peg in a corner of its hole is in two walls at once.
+    std::vector<Eigen::Vector3d> horizontal;
+    for (int k = 0; k < 8; ++k)
+      horizontal.emplace_back(std::cos(k * M_PI / 4.0), std::sin(k * M_PI / 4.0), 0.0);
+    // Only a shift shorter than the lift is looked for.
+    const double aside = shortestShift(out[i], reachOf(i), depth, horizontal, &side,
+                                       lifts ? lift : std::numeric_limits<double>::infinity());
+    const bool moves_aside = side.squaredNorm() > 0.0;
+    if (moves_aside && (!lifts || aside < lift))
+      out[i].position += aside * side;
+    else if (lifts)
+      out[i].position += lift * up;
+  };
+  // 1. Out of the static world.
+  for (int i = 0; i < n; ++i)
+  {
+    if (!fixed[i])
+      outOfStatics(i);
+    world_->placeObject(i, out[i]);
+  }
+  // 2. Pairwise relaxation.
+  const std::vector<Eigen::Vector3d> directions = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
+                                                   -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                                   -Eigen::Vector3d::UnitY()};
+  for (int sweep = 0; sweep < kSeparateSweeps; ++sweep)
+  {
+    bool overlapping = false;
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b)
+      {
+        if (fixed[a] && fixed[b])
+          continue;
+        if ((out[a].position - out[b].position).norm() > radius_[a] + radius_[b])
+          continue;
+        world_->placeObject(a, out[a]);
+        world_->placeObject(b, out[b]);
+        if (world_->objectDepth(a, b) <= kSeparatedDepth)
+          continue;
+        overlapping = true;
+        const int upper = out[a].position.z() >= out[b].position.z() ? a : b;
+        const int lower = upper == a ? b : a;
+        // The shift of the upper object relative to the lower one that clears the pair alone.
+        const auto pair_depth = [&](const Pose& p)
+        {
+          world_->placeObject(upper, p);
+          return world_->objectDepth(upper, lower);
+        };
+        Eigen::Vector3d u;
+        const double s = shortestShift(
+            out[upper], reachOf(upper), pair_depth,
+            fixed[upper] ? std::vector<Eigen::Vector3d>(directions.begin() + 1, directions.end()) : directions, &u);
+        world_->placeObject(upper, out[upper]);
+        if (s <= 0.0)
+          continue;
+        double share_upper = u.z() > 0.5 ? 1.0 : 0.5;  // up: only the upper one moves
+        if (fixed[upper])
+          share_upper = 0.0;
+        else if (fixed[lower])
+          share_upper = 1.0;
+        // A small margin beyond the bisection's bound, so that the sweep converges.
+        const double shift = s + 1e-4;
+        out[upper].position += share_upper * shift * u;
+        out[lower].position -= (1.0 - share_upper) * shift * u;
+        world_->placeObject(upper, out[upper]);
+        world_->placeObject(lower, out[lower]);
+      }
+    if (!overlapping)
+      break;
+  }
+  // 3. Down onto whatever is below (lowest first, so that nothing falls from a height onto
+  // supports that are falling too); the shifts of step 2 may also have pushed one into a wall.
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i)
+    order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&out](int a, int b) { return out[a].position.z() < out[b].position.z(); });
+  std::vector<int> placed;
+  for (int i : order)
+  {
+    // Only objects within reach can touch it on its way down (a 1000-cube scene asked every
+    // placed object: 500,000 pair tests per descent step, well past the time limit).
+    std::vector<int> near;
+    for (int j : placed)
+      if ((out[i].position - out[j].position).norm() <= radius_[i] + radius_[j] + reachOf(i))
+        near.push_back(j);
+    const auto depth = [&](const Pose& p)
+    {
+      double d = static_depth(i, p);
+      for (int j : near)
+        d = std::max(d, world_->objectDepth(i, j));
+      return d;
+    };
+    if (fixed[i])
+    {
+      world_->placeObject(i, out[i]);
+      placed.push_back(i);
+      continue;
+    }
+    outOfStatics(i);
+    // A side contact already there does not stop the descent: only a deeper one does.
+    const double resting_depth = depth(out[i]);
+    const double reach = reachOf(i);
+    const double stop = std::max(kTouchingDepth, resting_depth + kTouchingDepth);
+    const auto touching = [&](double h)
+    { return depth(Pose(out[i].position - h * Eigen::Vector3d::UnitZ(), out[i].orientation)) > stop; };
+    double lo = 0.0;
+    double hi = 1e-3;
+    while (hi <= reach && !touching(hi))
+    {
+      lo = hi;
+      hi *= 2.0;
+    }
+    if (hi <= reach)
+    {
+      while (hi - lo > 1e-4)
+      {
+        const double mid = 0.5 * (lo + hi);
+        (touching(mid) ? hi : lo) = mid;
+      }
+      out[i].position.z() -= lo;
+    }
+    world_->placeObject(i, out[i]);
+    placed.push_back(i);
+  }
+  return out;
+}
+
+PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const std::vector<PoseDistribution>& targets,
+                                        double time_limit_sec, const Known& known)
+{
+  const Clock::time_point began = Clock::now();
+  const auto elapsed = [&began] { return std::chrono::duration<double>(Clock::now() - began).count(); };
+  // The verdicts' full settles may run past the time limit by as much again (the pull stops at
+  // it), never further: a settle cut there has no verdict, so its candidate fails. Whole
+  // refinement: at most twice time_limit_sec.
+  const std::function<bool()> out_of_time = [&elapsed, time_limit_sec] { return elapsed() > 2.0 * time_limit_sec; };
+  const int n = static_cast<int>(scene_.objects.size());
+  if (static_cast<int>(start.size()) != n || static_cast<int>(targets.size()) != n)
+    throw InputError("", -1, "refine", "needs one start pose and one target per object");
+  for (int i = 0; i < n; ++i)
+    if (!finitePose(start[i]) || !finitePose(targets[i].mean) || !targets[i].position_covariance.allFinite() ||
+        !targets[i].rotation_covariance.allFinite())
+      throw InputError(scene_.objects[i].id, -1, "refine", "start pose or target is not finite");
+  bool rest_known = static_cast<int>(known.rest.size()) == n;
+  for (int i = 0; rest_known && i < n; ++i)
+    rest_known = finitePose(known.rest[i]);
+  bool verdict_known = known.valid && static_cast<int>(known.peak_jitter.size()) == n;
+  for (int i = 0; verdict_known && i < n; ++i)
+    verdict_known = std::isfinite(known.peak_jitter[i]) && known.peak_jitter[i] >= 0.0;
+
+  Report report;
+  report.objective_start = objective(start, targets);
+  test_steps_ = 0;
+
+  // 1. Which objects already rest where they are: they are never moved.
+  // The search's verdict on a valid selection is the same test: separated (nothing collides)
+  // and each object's peak jitter over the settle.
+  std::vector<double> start_jitter = known.peak_jitter;
+  std::vector<bool> start_colliding(n, false);
+  const bool start_valid =
+      verdict_known || passesBothTests(start, &start_jitter, &start_colliding, out_of_time, true);
+  const double settle_steps = std::ceil(physics_.settle_time_sec / physics_.time_step_sec);
+  // Cost of one step of this scene, measured on the first settle run (bounds the rests by the
+  // time left).
+  double sec_per_step = verdict_known ? 0.0 : elapsed() / std::max(1.0, settle_steps);
+  report.anchored.assign(n, false);
+  bool all_anchored = true;
+  for (int i = 0; i < n; ++i)
+  {
+    report.anchored[i] = !start_colliding[i] && start_jitter[i] <= kAnchorTolerance;
+    all_anchored = all_anchored && report.anchored[i];
+  }
+  const auto finish = [&](const std::vector<Pose>& poses, bool valid, const std::string& outcome)
+  {
+    report.poses = poses;
+    report.valid = valid;
+    report.outcome = outcome;
+    report.objective = objective(poses, targets);
+    report.elapsed_sec = elapsed();
+    report.simulated_steps += test_steps_;
+    return report;
+  };
+  if (start_valid && all_anchored)
+    return finish(start, true, "start kept (already at rest)");
+
+  const auto anchor = [&](std::vector<Pose>* poses)
+  {
+    for (int i = 0; i < n; ++i)
+      if (report.anchored[i])
+        (*poses)[i] = start[i];
+  };
+  const double dt = physics_.time_step_sec;
+  const int window = std::max(1, static_cast<int>(std::lround(kRestWindowSec / dt)));
+  // Settle to rest, with as many steps as the time left allows (at least one window), never
+  // past the refinement's hard bound (a window of a 1000-cube scene took 0.25 s: the refinement
+  // ran 0.7 s with a 0.125 s limit).
+  const auto rest = [&](const std::vector<Pose>& from, std::vector<Pose>* to)
+  {
+    if (out_of_time())
+    {
+      *to = from;
+      anchor(to);
+      return false;
+    }
+    int steps = static_cast<int>(std::ceil(physics_.rest_time_sec / dt - 1e-9));
+    const double left = time_limit_sec - elapsed();
+    if (sec_per_step > 0.0)
+      steps = std::min(steps, static_cast<int>(std::max(0.0, left) / sec_per_step));
+    steps = std::max(steps, window);
+    bool diverged = false;
+    const double began_rest = elapsed();
+    const int run = world_->settleToRest(from, steps, window, kRestTolerance, radius_, to, &diverged, out_of_time);
+    report.simulated_steps += static_cast<std::size_t>(std::max(0, run));
+    if (!(sec_per_step > 0.0) && run > 0)
+      sec_per_step = (elapsed() - began_rest) / run;
+    anchor(to);
+    return !diverged;
+  };
+
+  // The pull of each object: a fraction of its offset to the target, weighted by the inverse
+  // covariance relative to the most certain direction of all objects (so that, where two
+  // objects push each other, each gives way in proportion to its variance: the constrained
+  // Mahalanobis minimum), between kMinPullWeight and 1.
+  const double rp = parameters_.position_regularisation_m * parameters_.position_regularisation_m;
+  std::vector<Eigen::Matrix2d> covariance(n);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i)
+  {
+    covariance[i] = targets[i].position_covariance.topLeftCorner<2, 2>() + rp * Eigen::Matrix2d::Identity();
+    if (!report.anchored[i])
+      smallest = std::min(smallest, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance[i]).eigenvalues()(0));
+  }
+  std::vector<Eigen::Matrix2d> weight(n, Eigen::Matrix2d::Identity());
+  for (int i = 0; i < n; ++i)
+  {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(covariance[i]);
+    Eigen::Vector2d w;
+    for (int k = 0; k < 2; ++k)
+      w(k) = std::min(1.0, std::max(kMinPullWeight, smallest / es.eigenvalues()(k)));
+    weight[i] = es.eigenvectors() * w.asDiagonal() * es.eigenvectors().transpose();
+  }
+
+  // Each object within the rest criterion's tolerance (1 mm) of its pose in `b`: position, plus
+  // an angle times the bounding radius. With `whole_rotation` the angle is the whole rotation
+  // (the measure of OdeWorld::settleToRest: the same start for the rest criterion); without it
+  // only the yaw, what the pull and the objective see (the same start for the pull: a sphere
+  // that rolled to a groove's minimum from either side is there with another tilt).
+  const auto within = [&](const std::vector<Pose>& a, const std::vector<Pose>& b, bool whole_rotation)
+  {
+    for (int i = 0; i < n; ++i)
+    {
+      const double angle = whole_rotation ? angularDistance(a[i].orientation, b[i].orientation)
+                                          : std::abs(yawOffset(a[i].orientation, b[i].orientation));
+      if ((a[i].position - b[i].position).norm() + angle * radius_[i] > kRestTolerance)
+        return false;
+    }
+    return true;
+  };
+  const auto sameRest = [&](const std::vector<Pose>& a, const std::vector<Pose>& b) { return within(a, b, true); };
+  const auto samePullStart = [&](const std::vector<Pose>& a, const std::vector<Pose>& b)
+  { return within(a, b, false); };
+  const auto identical = [&](const std::vector<Pose>& a, const std::vector<Pose>& b)
+  {
+    for (int i = 0; i < n; ++i)
+      if (a[i].position != b[i].position || a[i].orientation.coeffs() != b[i].orientation.coeffs())
+        return false;
+    return true;
+  };
+
+  // Each object's distance to its target in what the pull moves: horizontal position, and yaw
+  // times the bounding radius (m).
+  const auto distances = [&](const std::vector<Pose>& poses)
+  {
+    std::vector<double> d(n);
+    for (int i = 0; i < n; ++i)
+      d[i] = (targets[i].mean.position - poses[i].position).head<2>().norm() +
+             std::abs(yawOffset(poses[i].orientation, targets[i].mean.orientation)) * radius_[i];
+    return d;
+  };
+
+  const double alpha = parameters_.step_fraction;
+  // The pull's proposal from `x`: each free object moved by a fraction of its metric-weighted
+  // offset to the target (x, y and yaw), capped. Returns the largest move (m, yaw times radius).
+  const auto propose = [&](const std::vector<Pose>& x, const std::vector<bool>& frozen, std::vector<Pose>* proposal)
+  {
+    *proposal = x;
+    double largest = 0.0;
+    for (int i = 0; i < n; ++i)
+    {
+      if (report.anchored[i] || frozen[i])
+        continue;
+      const Eigen::Vector2d offset = (targets[i].mean.position - x[i].position).head<2>();
+      Eigen::Vector2d step = alpha * (weight[i] * offset);
+      if (step.norm() > parameters_.max_step_m)
+        step *= parameters_.max_step_m / step.norm();
+      double yaw = alpha * yawOffset(x[i].orientation, targets[i].mean.orientation);
+      const double max_yaw = parameters_.max_step_m / std::max(radius_[i], 1e-3);
+      yaw = std::max(-max_yaw, std::min(max_yaw, yaw));
+      (*proposal)[i].position.head<2>() += step;
+      (*proposal)[i].orientation =
+          (Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())) * x[i].orientation).normalized();
+      largest = std::max(largest, step.norm() + std::abs(yaw) * radius_[i]);
+    }
+    return largest;
+  };
+
+  // 2. At rest from one start: overlaps removed, hovering objects lowered, then settled.
+  // `known_rest`, when not empty, is where `from` itself comes to rest: it stands for the rest
+  // of the separated start when the separation moved nothing by more than the rest tolerance
+  // (both are the same start for the rest criterion).
+  const auto restFrom = [&](const std::vector<Pose>& from, const std::vector<Pose>& known_rest,
+                            std::vector<Pose>* rested)
+  {
+    std::vector<Pose> separated = separate(from, report.anchored);
+    anchor(&separated);
+    if (!known_rest.empty() && sameRest(separated, from))
+    {
+      *rested = known_rest;
+      anchor(rested);
+    }
+    else if (!rest(separated, rested))
+      *rested = from;
+  };
+
+  // 3-4 from a rest configuration: pulled and settled, at rest again.
+  const auto pull = [&](const std::vector<Pose>* rested, std::vector<Pose>* refined)
+  {
+    std::vector<Pose> x = *rested;
+    // 3. Pull and settle.
+    const int short_steps = std::max(1, static_cast<int>(std::lround(parameters_.settle_time_sec / dt)));
+    std::size_t steps_run = 0;
+    const double pull_began = elapsed();
+    std::vector<bool> frozen(n, false);
+    std::vector<std::vector<Pose>> history{x};
+    std::vector<std::vector<double>> progress{distances(x)};  // after each iteration kept
+    std::size_t iterations = 0;
+    bool converged = false;  // the last short settle moved nothing: the pulls are balanced at rest
+    while (iterations < parameters_.max_iterations)
+    {
+      if (elapsed() > time_limit_sec)
+      {
+        report.time_limit_reached = true;
+        break;
+      }
+      std::vector<Pose> proposal;
+      if (propose(x, frozen, &proposal) < parameters_.convergence_m)
+        break;
+      std::vector<Pose> settled;
+      bool diverged = false;
+      report.simulated_steps += static_cast<std::size_t>(
+          std::max(0, world_->settle(proposal, std::vector<bool>(n, true), short_steps, &settled, &diverged)));
+      if (diverged)
+        break;
+      anchor(&settled);
+      // An object that starts to sink or tip has been pulled off its support: go back a few
+      // iterations (tipping is slow to show) and pull it no more.
+      bool slipping = false;
+      for (int i = 0; i < n; ++i)
+      {
+        const double drop = x[i].position.z() - settled[i].position.z();
+        const double tilt =
+            angularDistance(settled[i].orientation,
+                            Eigen::Quaterniond(Eigen::AngleAxisd(yawOffset(x[i].orientation, settled[i].orientation),
+                                                                 Eigen::Vector3d::UnitZ())) *
+                                x[i].orientation);
+        if (!report.anchored[i] && !frozen[i] && (drop > kSlipDrop || tilt * radius_[i] > kSlipDrop))
+        {
+          frozen[i] = true;
+          slipping = true;
+        }
+      }
+      if (slipping)
+      {
+        x = history.front();
+        history.assign(1, x);
+        progress.assign(1, distances(x));
+        ++iterations;
+        continue;
+      }
+      history.push_back(settled);
+      if (history.size() > kSlipHistory)
+        history.erase(history.begin());
+      // Converged when the configuration no longer moves: the pulls are balanced by contacts
+      // (or have reached the targets).
+      double moved = 0.0;
+      for (int i = 0; i < n; ++i)
+        moved = std::max(moved, (settled[i].position - x[i].position).norm() +
+                                    angularDistance(settled[i].orientation, x[i].orientation) * radius_[i]);
+      x = settled;
+      ++iterations;
+      steps_run += static_cast<std::size_t>(short_steps);
+      if (moved < parameters_.convergence_m)
+      {
+        converged = true;
+        break;
+      }
+      // No progress: over the last kStallIterations no object came nearer its target by more
+      // than convergence_m per iteration. The contacts undo each pull while the configuration
+      // still moves: a sphere pulled up a groove's side rolls back after every pull, and crept
+      // 1.5 mm in 40 iterations.
+      progress.push_back(distances(x));
+      if (progress.size() > kStallIterations)
+      {
+        const std::vector<double>& then = progress[progress.size() - 1 - kStallIterations];
+        double approach = 0.0;
+        for (int i = 0; i < n; ++i)
+          approach = std::max(approach, then[i] - progress.back()[i]);
+        if (approach <= static_cast<double>(kStallIterations) * parameters_.convergence_m)
+          break;
+      }
+    }
+    if (steps_run > 0)
+      sec_per_step = (elapsed() - pull_began) / static_cast<double>(steps_run);
+
+    report.iterations += iterations;
+    // 4. Where the pulled configuration comes to rest. Already there when the pull ended on a
+    // short settle that moved nothing (the pulls balanced by contacts), or when it went back to
+    // the rest it started from (the first pull slipped): settling it again would only repeat
+    // the rest test.
+    if (converged || identical(x, *rested) || !rest(x, refined))
+      *refined = x;
+  };
+
+  // From the selection, and from the targets' means (whose overlaps the separation removes):
+  // a start that falls apart on its way to rest (an object sliding off a support that settles
+  // under it) need not spoil the result.
+  const auto fell = [&](const std::vector<Pose>& poses)
+  {
+    for (int i = 0; i < n; ++i)
+    {
+      const double sigma_z = std::sqrt(targets[i].position_covariance(2, 2)) + parameters_.position_regularisation_m;
+      if (poses[i].position.z() < targets[i].mean.position.z() - std::max(3.0 * sigma_z, 0.5 * radius_[i]))
+        return true;
+    }
+    return false;
+  };
+
+  // Both rests first. The targets' run ends at its rest when that rest is the selection's
+  // (each object's position and yaw within 1 mm), whose pull it would repeat. When its pull has
+  // nothing to do (every object's first move under convergence_m: the rest is at the targets)
+  // and that rest passes both tests without having fallen, no pull from the selection can come
+  // nearer in what the prior decides: the selection's pull is skipped (a peg pulled along its
+  // hole's clearance for 5-16 iterations, then lost to the targets' rest in the hole).
+  std::vector<Pose> rested;
+  std::vector<Pose> refined;
+  restFrom(start, rest_known ? known.rest : std::vector<Pose>(), &rested);
+  std::vector<Pose> means(n);
+  for (int i = 0; i < n; ++i)
+    means[i] = targets[i].mean;
+  anchor(&means);
+  std::vector<Pose> rested_means;
+  std::vector<Pose> refined_means;
+  bool means_run = false;       // the targets' run is done (refined_means final, or empty)
+  bool means_verified = false;  // refined_means passed both tests and did not fall
+  if (elapsed() < time_limit_sec)
+  {
+    restFrom(means, std::vector<Pose>(), &rested_means);
+    std::vector<Pose> proposal;
+    if (samePullStart(rested_means, rested))
+      means_run = true;
+    else if (propose(rested_means, std::vector<bool>(n, false), &proposal) < parameters_.convergence_m)
+    {
+      refined_means = rested_means;
+      means_run = true;
+      means_verified = !fell(refined_means) && passesBothTests(refined_means, nullptr, nullptr, out_of_time, true);
+    }
+  }
+  if (means_verified)
+    refined = rested;
+  else
+    pull(&rested, &refined);
+  if (!means_run && !rested_means.empty() && elapsed() < time_limit_sec)
+    pull(&rested_means, &refined_means);
+
+  // The verdict of the two tests, and among the valid candidates the one of least distance.
+  // Between two rest configurations the height counts too; against the start, which is not at
+  // rest, only what the prior decides. A candidate in which an object ended far below its
+  // target (it fell off its support on the way) is not an estimate of the scene.
+  // The candidates in order of distance; only until the first valid one that did not fall is
+  // found is each tested (the one chosen is the same as when testing all: the nearest valid).
+  // The verdicts are the search's own early verdicts: each candidate is already at rest.
+  std::vector<const std::vector<Pose>*> order{&refined};
+  if (!refined_means.empty())
+    order.push_back(&refined_means);
+  std::stable_sort(order.begin(), order.end(), [&](const std::vector<Pose>* a, const std::vector<Pose>* b)
+                   { return objective(*a, targets, true) < objective(*b, targets, true); });
+  const std::vector<Pose>* best = nullptr;
+  for (const std::vector<Pose>* c : order)
+    if ((c == &refined_means && means_verified) ||
+        (!fell(*c) && passesBothTests(*c, nullptr, nullptr, out_of_time, true)))
+    {
+      best = c;
+      break;
+    }
+  if (best && (!start_valid || objective(*best, targets) <= report.objective_start))
+    return finish(*best, true, "refined");
+  if (start_valid)
+    return finish(start, true, "start kept (closer)");
+  if (!fell(rested) && passesBothTests(rested, nullptr, nullptr, out_of_time, true))
+    return finish(rested, true, "rest of start");
+  // Nothing passes (a configuration in which an object fell off its support passes the tests
+  // but is no estimate of the scene): the rest configuration nearest the targets, not valid.
+  const std::vector<Pose>* nearest = &rested;
+  for (const std::vector<Pose>* c : order)
+    if (objective(*c, targets, true) < objective(*nearest, targets, true))
+      nearest = c;
+  return finish(*nearest, false, "not valid");
+}
+
+}  // namespace core
+}  // namespace physics_mapper

@@ -1,0 +1,11 @@
+/**
+ * @file gtest_main.cpp
+ * @brief The gtest entry point of each core test (catkin_add_gtest does not link gtest_main).
+ */
+#include <gtest/gtest.h>
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
