@@ -44,6 +44,7 @@ packages=(
   libnodeletlib-dev libnodeletlib-tools pluginlib-dev
   libembree-dev libsensor-msgs-dev python3-sensor-msgs
   libqhull-dev libassimp-dev
+  clang-format-14
 )
 
 missing=()

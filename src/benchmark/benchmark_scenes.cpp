@@ -34,8 +34,8 @@ void addObject(Scene& scene, const std::string& id, const ObjectModel& model, co
     if (h != true_slot)
     {
       p.position += Eigen::Vector3d(position(rng), position(rng), position(rng));
-      p.orientation = (Eigen::Quaterniond(Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ())) * p.orientation)
-                          .normalized();
+      p.orientation =
+          (Eigen::Quaterniond(Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ())) * p.orientation).normalized();
     }
     const double w = weight(rng);
     sum += w;
@@ -135,8 +135,7 @@ core::Scene tabletop(int objects, int hypotheses, unsigned seed, const Hypothesi
       {
         const ObjectModel box = ObjectModel::cube("box_" + std::to_string(static_cast<int>(size * 100)), size, 0.5);
         addObject(scene, "obj_" + std::to_string(placed), box,
-                  Pose(Eigen::Vector3d(x, y, z + 0.5 * size), Eigen::Quaterniond::Identity()), hypotheses, noise,
-                  rng);
+                  Pose(Eigen::Vector3d(x, y, z + 0.5 * size), Eigen::Quaterniond::Identity()), hypotheses, noise, rng);
         z += size;
         size -= 0.03;
         ++placed;

@@ -12,10 +12,10 @@
 #include "benchmark_scenes.h"
 #include "benchmark_stats.h"
 #include "mesh_benchmark.h"
-#include "physics_mapper/core/search/configuration_search.h"
+#include "physics_mapper/core/physics/internal/settle_pool.h"
 #include "physics_mapper/core/physics/physics_validator.h"
 #include "physics_mapper/core/result/internal/search_result_codec.h"
-#include "physics_mapper/core/physics/internal/settle_pool.h"
+#include "physics_mapper/core/search/configuration_search.h"
 
 namespace physics_mapper
 {

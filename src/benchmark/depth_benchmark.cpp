@@ -24,8 +24,8 @@
 
 #include "benchmark_scenes.h"
 #include "benchmark_stats.h"
-#include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/depth/depth_fit.h"
+#include "physics_mapper/core/search/configuration_search.h"
 
 using namespace physics_mapper;
 using benchmark::median;

@@ -11,11 +11,11 @@
 #include <random>
 #include <string>
 
-#include "physics_mapper/core/physics/internal/convex_collider.h"
 #include "benchmark_scenes.h"
-#include "physics_mapper/core/search/configuration_search.h"
-#include "physics_mapper/core/physics/physics_validator.h"
 #include "physics_mapper/core/mesh/mesh_loader.h"
+#include "physics_mapper/core/physics/internal/convex_collider.h"
+#include "physics_mapper/core/physics/physics_validator.h"
+#include "physics_mapper/core/search/configuration_search.h"
 
 namespace physics_mapper
 {
@@ -241,10 +241,10 @@ bool ycbPile(const std::string& dir, int hypotheses, unsigned seed, core::Scene*
   {
     const auto& d = box.at("dimensions");
     const auto& p = box.at("position");
-    table.primitives.push_back(core::Primitive::box(d[0], d[1], d[2], core::Pose(Eigen::Vector3d(p[0], p[1], p[2]),
-                                                                                   Eigen::Quaterniond::Identity())));
+    table.primitives.push_back(core::Primitive::box(
+        d[0], d[1], d[2], core::Pose(Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Quaterniond::Identity())));
   }
-  scene->static_world.objects = { table };
+  scene->static_world.objects = {table};
   for (const auto& o : pile.at("objects"))
   {
     core::SceneObject object;
@@ -252,9 +252,9 @@ bool ycbPile(const std::string& dir, int hypotheses, unsigned seed, core::Scene*
     object.model.name = o.at("mesh");
     object.model.mass = o.at("mass_kg");
     object.model.friction = 0.6;
-    object.model.primitives = mesh::MeshLoader::convexParts(
-        mesh::MeshLoader::loadFile(dir + "/" + o.at("file").get<std::string>()), Eigen::Vector3d::Ones(), core::Pose(),
-        "");
+    object.model.primitives =
+        mesh::MeshLoader::convexParts(mesh::MeshLoader::loadFile(dir + "/" + o.at("file").get<std::string>()),
+                                      Eigen::Vector3d::Ones(), core::Pose(), "");
     const auto& p = o.at("pose").at("position");
     const auto& q = o.at("pose").at("orientation");
     const core::Pose truth(Eigen::Vector3d(p[0], p[1], p[2]), Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized());
@@ -392,7 +392,7 @@ bool meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_ver
   const int repeats = quick ? 2000 : 20000;
   const int settles = quick ? 10 : 50;
   const HypothesisNoise noise;
-  const core::Scene stack = threeCubes("stack", 1, 1, HypothesisNoise{ 0.0, 0.0 });
+  const core::Scene stack = threeCubes("stack", 1, 1, HypothesisNoise{0.0, 0.0});
   const core::Scene mesh_stack = asMesh(stack);
   out << "\nMesh cubes (convex hulls, contact manifold) against boxes, one core, CPU time:\n";
   const double pair_box = pairTestMicros(stack, repeats);

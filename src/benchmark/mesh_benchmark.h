@@ -9,7 +9,6 @@
 #include <string>
 
 #include "physics_mapper/core/model/scene.h"
-
 #include "physics_mapper/core/result/search_result.h"
 
 namespace physics_mapper

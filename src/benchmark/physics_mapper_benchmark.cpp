@@ -29,15 +29,15 @@
 #include "benchmark_stats.h"
 #include "both_cores_benchmark.h"
 #include "mesh_benchmark.h"
-#include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/physics/internal/step_share.h"
 #include "physics_mapper/core/physics/physics_validator.h"
+#include "physics_mapper/core/search/configuration_search.h"
 
 using namespace physics_mapper;
+using benchmark::median;
 using core::SearchParameters;
 using core::SearchResult;
 using core::Strategy;
-using benchmark::median;
 
 namespace
 {
@@ -121,9 +121,9 @@ std::string peerScene(const Case& c, const Run& fast)
     for (std::size_t h = 0; h < hs.size(); ++h)
     {
       const core::Pose& p = hs[h].pose;
-      out << (h ? ", " : "") << "{\"position\": [" << p.position.x() << ", " << p.position.y() << ", "
-          << p.position.z() << "], \"orientation_wxyz\": [" << p.orientation.w() << ", " << p.orientation.x()
-          << ", " << p.orientation.y() << ", " << p.orientation.z() << "]}";
+      out << (h ? ", " : "") << "{\"position\": [" << p.position.x() << ", " << p.position.y() << ", " << p.position.z()
+          << "], \"orientation_wxyz\": [" << p.orientation.w() << ", " << p.orientation.x() << ", " << p.orientation.y()
+          << ", " << p.orientation.z() << "]}";
     }
     out << "]";
   }
@@ -358,8 +358,8 @@ void refinementRows(const std::vector<Case>& cases, int repeats)
   // process: the search with refinement on minus the same (deterministic) search with it off.
   std::cout << "\nRefinement after the fast search (median over " << repeats << " runs; cpu: refine on minus off):\n"
             << std::left << std::setw(22) << "scene" << std::right << std::setw(11) << "search ms" << std::setw(11)
-            << "refine ms" << std::setw(8) << "ratio" << std::setw(12) << "search cpu" << std::setw(12)
-            << "refine cpu" << std::setw(7) << "iters" << std::setw(9) << "refined"
+            << "refine ms" << std::setw(8) << "ratio" << std::setw(12) << "search cpu" << std::setw(12) << "refine cpu"
+            << std::setw(7) << "iters" << std::setw(9) << "refined"
             << "  outcome\n";
   bool report_ok = true;
   bool report_cpu_ok = true;
@@ -419,8 +419,10 @@ void refinementRows(const std::vector<Case>& cases, int repeats)
   // refinement depends on where the draw puts the selection or fallback and the target. The same
   // scenes over more seeds (the report's Fig. 8 has 20 runs), median wall times of `repeats`
   // runs each.
-  seededRefinementLine("Sphere in groove", [](unsigned seed) { return benchmark::sphereInGroove(5, seed); }, repeats);
-  seededRefinementLine("Peg in hole", [](unsigned seed) { return benchmark::pegInHole(5, seed); }, repeats);
+  seededRefinementLine(
+      "Sphere in groove", [](unsigned seed) { return benchmark::sphereInGroove(5, seed); }, repeats);
+  seededRefinementLine(
+      "Peg in hole", [](unsigned seed) { return benchmark::pegInHole(5, seed); }, repeats);
 }
 }  // namespace
 
@@ -434,12 +436,12 @@ int main(int argc, char** argv)
   bool ycb_only = false;     // only the YCB pile's exhaustive searches (with --no-bound / --bound-only: one)
   bool bound_only = false;
   bool both_cores_only = false;  // only the both-cores rows (both_cores_benchmark.cpp)
-  int ycb_max_vertices = 0;  // also the YCB pile with parts cut to this many vertices
-  bool pyramid_only = false;  // only the perception-noise pyramid (for profiling)
-  bool refine_only = false;   // only the refinement rows of the report's scenes
-  int pyramid_seeds = 0;      // 0: 20, or 3 with --quick
-  bool pyramid_bound = true;  // --no-bound: the pyramid's fast search without the jitter bound
-  bool pyramid_check = true;  // --no-check: skip its full-settle reference (profiling only)
+  int ycb_max_vertices = 0;      // also the YCB pile with parts cut to this many vertices
+  bool pyramid_only = false;     // only the perception-noise pyramid (for profiling)
+  bool refine_only = false;      // only the refinement rows of the report's scenes
+  int pyramid_seeds = 0;         // 0: 20, or 3 with --quick
+  bool pyramid_bound = true;     // --no-bound: the pyramid's fast search without the jitter bound
+  bool pyramid_check = true;     // --no-check: skip its full-settle reference (profiling only)
   std::string json_path;
   std::string peer_path;  // scenes and fast's times for the MuJoCo peer (mujoco_peer.py)
   std::ostringstream peer;
@@ -678,8 +680,9 @@ int main(int argc, char** argv)
             << "  random 3-cube corpus: " << random.agree << "/" << random.total << " agree ("
             << 100.0 * random.agree / random.total << "%), " << random.early_steps / random.total << " vs "
             << random.full_steps / random.total << " steps per configuration\n"
-            << "  report's scenes (" << (quick ? 3 : 20) << " seeds each, every collision-free configuration): "
-            << report.agree << "/" << report.total << " agree (" << 100.0 * report.agree / report.total << "%)\n"
+            << "  report's scenes (" << (quick ? 3 : 20)
+            << " seeds each, every collision-free configuration): " << report.agree << "/" << report.total << " agree ("
+            << 100.0 * report.agree / report.total << "%)\n"
             << "Stability throughput on one core (3-cube configurations per second): early verdicts "
             << std::setprecision(0) << 1000.0 * random.total / random.early_ms << ", full settle "
             << 1000.0 * random.total / random.full_ms << "\n"
@@ -687,14 +690,13 @@ int main(int argc, char** argv)
             << "fast keeps the selection and every verdict of the full-settle search: " << (all_full ? "yes" : "NO")
             << " (including " << free_falls << " free-fall verdicts taken without simulation)\n";
 
-  for (int rows : { 2, 4 })
+  for (int rows : {2, 4})
   {
     const core::StepShare share = core::stepShare(rows, quick ? 2000 : 20000);
     const double total = share.collide_us + share.quickstep_us;
     std::cout << std::setprecision(1) << "Step of a " << rows * (rows + 1) / 2 << "-box pyramid: collision "
-              << share.collide_us << " us, QuickStep " << share.quickstep_us << " us ("
-              << std::setprecision(0) << 100.0 * share.quickstep_us / total
-              << "% in the call that draws from ODE's generator)\n";
+              << share.collide_us << " us, QuickStep " << share.quickstep_us << " us (" << std::setprecision(0)
+              << 100.0 * share.quickstep_us / total << "% in the call that draws from ODE's generator)\n";
   }
 
   if (!peer_path.empty())
@@ -708,7 +710,8 @@ int main(int argc, char** argv)
   if (!json_path.empty())
   {
     std::ofstream out(json_path);
-    out << "{\n\"cases\": [\n" << records.str() << "\n],\n\"agreement\": {\"random_total\": " << random.total
+    out << "{\n\"cases\": [\n"
+        << records.str() << "\n],\n\"agreement\": {\"random_total\": " << random.total
         << ", \"random_agree\": " << random.agree << ", \"report_total\": " << report.total
         << ", \"report_agree\": " << report.agree << ", \"early_steps\": " << random.early_steps / random.total
         << ", \"full_steps\": " << random.full_steps / random.total

@@ -6,9 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "physics_mapper/core/result/configuration_code.h"
-#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/model/input_check.h"
+#include "physics_mapper/core/result/configuration_code.h"
 
 namespace physics_mapper
 {

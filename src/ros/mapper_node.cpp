@@ -11,9 +11,9 @@
 #include <limits>
 #include <sstream>
 
+#include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/search/proposing_search.h"
-#include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/ros/conversions.h"
 #include "physics_mapper/ros/depth_conversions.h"
 #include "physics_mapper/ros/depth_validation.h"

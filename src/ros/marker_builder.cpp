@@ -159,7 +159,7 @@ void MarkerBuilder::addMeshPart(const core::Primitive& primitive, const core::Po
     {
       for (std::size_t k = 1; k + 1 < face.size(); ++k)
       {
-        triangles.insert(triangles.end(), { hull.vertices[face[0]], hull.vertices[face[k]], hull.vertices[face[k + 1]] });
+        triangles.insert(triangles.end(), {hull.vertices[face[0]], hull.vertices[face[k]], hull.vertices[face[k + 1]]});
       }
     }
   }
@@ -192,7 +192,7 @@ void MarkerBuilder::addConvexHulls(const std::vector<core::Primitive>& primitive
     marker.color = rgba(1.0F, 1.0F, 0.2F, 0.8F);
     for (const core::ConvexHull::Edge& edge : primitive.hull->edges)
     {
-      for (int v : { edge.a, edge.b })
+      for (int v : {edge.a, edge.b})
       {
         geometry_msgs::Point point;
         point.x = primitive.hull->vertices[v].x();
@@ -293,9 +293,8 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
     status.pose.position.z = top + kLabelClearance + 3.0 * kLabelTextHeight;
     status.scale.z = 1.5 * kLabelTextHeight;
     status.color = refined_fallback ? rgba(1.0F, 1.0F, 1.0F, 1.0F) : rgba(0.45F, 0.1F, 0.9F, 1.0F);
-    status.text = refined_fallback
-                      ? "NO VALID HYPOTHESIS COMBINATION: refined poses shown (they pass both tests)"
-                      : "NO VALID CONFIGURATION: fallback shown (most probable collision-free one tested)";
+    status.text = refined_fallback ? "NO VALID HYPOTHESIS COMBINATION: refined poses shown (they pass both tests)"
+                                   : "NO VALID CONFIGURATION: fallback shown (most probable collision-free one tested)";
     array.markers.push_back(status);
   }
   return array;

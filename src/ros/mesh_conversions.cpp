@@ -2,8 +2,8 @@
 
 #include <ros/package.h>
 
-#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/ros/conversions.h"
 
 namespace physics_mapper

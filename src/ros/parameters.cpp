@@ -8,9 +8,9 @@
 #include <set>
 #include <sstream>
 
+#include "physics_mapper/core/common/schema_error.h"
 #include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/model/model_schema.h"
-#include "physics_mapper/core/common/schema_error.h"
 #include "physics_mapper/ros/conversions.h"
 #include "physics_mapper/ros/xmlrpc_value.h"
 
@@ -289,7 +289,8 @@ NodeParameters loadParameters(const ros::NodeHandle& private_nh)
   XmlRpcValue value;
   // Every key asked for is known, so a key added here is never reported as unknown.
   std::set<std::string> known;
-  auto get = [&](const std::string& name) {
+  auto get = [&](const std::string& name)
+  {
     known.insert(name);
     return private_nh.getParam(name, value);
   };

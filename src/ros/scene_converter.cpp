@@ -5,8 +5,8 @@
 #include <set>
 #include <sstream>
 
-#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/ros/conversions.h"
 #include "physics_mapper/ros/mesh_conversions.h"
 
@@ -310,8 +310,9 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
   // Eigen sees it.
   if (msg.estimate.size() > 1)
   {
-    throw InputError(name, -1, "estimate",
-                     "has " + std::to_string(msg.estimate.size()) + " entries, at most 1 (one distribution per object)");
+    throw InputError(
+        name, -1, "estimate",
+        "has " + std::to_string(msg.estimate.size()) + " entries, at most 1 (one distribution per object)");
   }
   const bool estimate = !msg.estimate.empty();
   core::Pose local_estimate;

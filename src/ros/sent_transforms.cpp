@@ -89,8 +89,8 @@ bool SentTransforms::republish(const std::string& frame, const ros::Time& now, g
     return false;
   }
   Sent& last = found->second;
-  last.republished_stamp = std::max(
-      now, std::max(last.sent_stamp, last.republished_stamp) + ros::Duration(0, kRepeatedStampStepNsec));
+  last.republished_stamp =
+      std::max(now, std::max(last.sent_stamp, last.republished_stamp) + ros::Duration(0, kRepeatedStampStepNsec));
   last.seen = now;
   *pose = last.pose;
   *stamp = last.republished_stamp;

@@ -14,10 +14,10 @@
 #include <memory>
 #include <string>
 
-#include "physics_mapper/core/search/configuration_search.h"
-#include "physics_mapper/core/depth/depth_fit.h"
-#include "physics_mapper/core/search/proposing_search.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/depth/depth_fit.h"
+#include "physics_mapper/core/search/configuration_search.h"
+#include "physics_mapper/core/search/proposing_search.h"
 #include "scene_json.h"
 
 int main(int argc, char** argv)

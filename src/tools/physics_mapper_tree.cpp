@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
+#include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/core/result/configuration_code.h"
 #include "physics_mapper/core/search/configuration_search.h"
-#include "physics_mapper/core/common/input_error.h"
 
 using namespace physics_mapper::core;
 
@@ -197,8 +197,9 @@ int main(int argc, char** argv)
   }
 
   std::cout << "\nBranch-and-bound tree (Fig. 4 style; [n] = expansion order):\n";
-  std::function<void(std::size_t, const std::string&, bool)> draw = [&](std::size_t k, const std::string& prefix,
-                                                                        bool last) {
+  std::function<void(std::size_t, const std::string&, bool)> draw =
+      [&](std::size_t k, const std::string& prefix, bool last)
+  {
     const TraceEntry& e = result.trace[k];
     std::cout << prefix << (prefix.empty() ? "" : (last ? "`-- " : "|-- ")) << ConfigurationCode::format(e.ranks)
               << "  [" << k + 1 << "]  p=" << std::scientific << std::setprecision(3) << e.probability << "  "

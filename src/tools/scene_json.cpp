@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "json_value.h"
-#include "physics_mapper/core/model/model_schema.h"
 #include "physics_mapper/core/common/schema_error.h"
+#include "physics_mapper/core/model/model_schema.h"
 #include "physics_mapper/core/result/search_result_serialiser.h"
 
 namespace physics_mapper
@@ -207,11 +207,10 @@ void refineFromJson(const json& object, const std::string& where, core::RefinePa
 {
   out->enabled = boolOr(object, "refine", out->enabled, where);
   out->use_estimate = boolOr(object, "refine_use_estimate", out->use_estimate, where);
-  if (object.contains("refine_target") && (!object.at("refine_target").is_string() ||
-                                           !core::parseRefineTarget(object.at("refine_target"), &out->target)))
+  if (object.contains("refine_target") &&
+      (!object.at("refine_target").is_string() || !core::parseRefineTarget(object.at("refine_target"), &out->target)))
     fail(where + ".refine_target", "must be prior or posterior");
-  const double iterations =
-      numberOr(object, "refine_max_iterations", static_cast<double>(out->max_iterations), where);
+  const double iterations = numberOr(object, "refine_max_iterations", static_cast<double>(out->max_iterations), where);
   if (!(iterations >= 0.0 && iterations <= 100000.0) || std::floor(iterations) != iterations)
     fail(where + ".refine_max_iterations", "must be an integer in [0, 100000]");
   out->max_iterations = static_cast<std::size_t>(iterations);

@@ -8,15 +8,14 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
-
 #include <string>
 
 #include "physics_mapper/core/depth/depth_camera.h"
 #include "physics_mapper/core/depth/depth_image.h"
-#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/model/scene.h"
-#include "physics_mapper/core/search/search_parameters.h"
+#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/result/search_result.h"
+#include "physics_mapper/core/search/search_parameters.h"
 
 namespace physics_mapper
 {
@@ -25,7 +24,7 @@ namespace tools
 /** @brief Bad JSON input: the message names the field (e.g. "objects[1].hypotheses[3].position"). */
 class JsonInputError : public std::runtime_error
 {
-public:
+ public:
   explicit JsonInputError(const std::string& message) : std::runtime_error(message) {}
 };
 

@@ -51,14 +51,13 @@ TEST(CoreLibraryTest, LinksNoRosLibraryAndWrapsEachThirdPartyLibraryOnce)
   const std::vector<std::string> libraries = coreLibraries();
   ASSERT_GE(libraries.size(), 8u);
   const std::map<std::string, std::string> wrapper = {
-    { "libode", "physics" }, { "libembree", "depth" }, { "libqhull", "geometry" }, { "libassimp", "mesh" }
-  };
+      {"libode", "physics"}, {"libembree", "depth"}, {"libqhull", "geometry"}, {"libassimp", "mesh"}};
   std::map<std::string, int> linked;
   for (const std::string& library : libraries)
   {
     const std::string needed = neededLibraries(library);
     ASSERT_NE(needed.find("NEEDED"), std::string::npos) << library << ": " << needed;
-    for (const char* forbidden : { "libros", "libroscpp", "librosconsole", "libxmlrpcpp", "libtf2", "libcpp_common" })
+    for (const char* forbidden : {"libros", "libroscpp", "librosconsole", "libxmlrpcpp", "libtf2", "libcpp_common"})
       EXPECT_EQ(needed.find(forbidden), std::string::npos) << library << " links " << forbidden;
     for (const auto& entry : wrapper)
       if (needed.find(entry.first) != std::string::npos)

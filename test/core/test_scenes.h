@@ -19,13 +19,13 @@
 #include <utility>
 #include <vector>
 
+#include "physics_mapper/core/model/scene.h"
 #include "physics_mapper/core/physics/collision_report.h"
-#include "physics_mapper/core/search/hypothesis_order.h"
 #include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/physics/physics_validator.h"
-#include "physics_mapper/core/model/scene.h"
-#include "physics_mapper/core/result/search_result.h"
 #include "physics_mapper/core/physics/stability_report.h"
+#include "physics_mapper/core/result/search_result.h"
+#include "physics_mapper/core/search/hypothesis_order.h"
 
 namespace physics_mapper
 {
@@ -71,7 +71,7 @@ inline Scene singleHypothesisScene(const std::vector<std::pair<ObjectModel, Pose
   int k = 0;
   for (const auto& object : objects)
   {
-    scene.objects.push_back(makeObject("obj_" + std::to_string(k++), object.first, { Hypothesis(object.second, 1.0) }));
+    scene.objects.push_back(makeObject("obj_" + std::to_string(k++), object.first, {Hypothesis(object.second, 1.0)}));
   }
   return scene;
 }
@@ -82,7 +82,7 @@ inline Scene cubesScene(const std::vector<Pose>& poses)
   Scene scene;
   for (std::size_t k = 0; k < poses.size(); ++k)
   {
-    scene.objects.push_back(cubeObject("cube_" + std::to_string(k), { Hypothesis(poses[k], 1.0) }));
+    scene.objects.push_back(cubeObject("cube_" + std::to_string(k), {Hypothesis(poses[k], 1.0)}));
   }
   return scene;
 }
@@ -90,13 +90,13 @@ inline Scene cubesScene(const std::vector<Pose>& poses)
 /** @brief The report's well-stacked column: three 20 cm cubes at z = 0.1, 0.3, 0.5. */
 inline Scene columnScene()
 {
-  return cubesScene({ at(0, 0, 0.1), at(0, 0, 0.3), at(0, 0, 0.5) });
+  return cubesScene({at(0, 0, 0.1), at(0, 0, 0.3), at(0, 0, 0.5)});
 }
 
 /** @brief The report's pyramid (Fig. 5b): two bottom cubes 2 mm apart, the top one across them. */
 inline Scene pyramidScene()
 {
-  return cubesScene({ at(-0.101, 0, 0.1), at(0.101, 0, 0.1), at(0, 0, 0.3) });
+  return cubesScene({at(-0.101, 0, 0.1), at(0.101, 0, 0.1), at(0, 0, 0.3)});
 }
 
 /** @brief A configuration that selects hypothesis 0 of every object. */
@@ -126,7 +126,7 @@ inline Scene pegScene(const Pose& peg_pose)
 {
   Scene scene;
   scene.static_world.objects.push_back(holeBlock());
-  scene.objects.push_back(makeObject("peg", pegModel(), { Hypothesis(peg_pose, 1.0) }));
+  scene.objects.push_back(makeObject("peg", pegModel(), {Hypothesis(peg_pose, 1.0)}));
   return scene;
 }
 
@@ -154,7 +154,7 @@ inline Scene grooveScene(const Eigen::Vector3d& origin, const Eigen::Vector3d& s
                                                              kGrooveThickness,
                                                              Pose(origin, Eigen::Quaterniond::Identity())));
   scene.objects.push_back(makeObject("ball", ObjectModel::sphere("ball", kSphereRadius, 0.5),
-                                     { Hypothesis(Pose(sphere_centre, Eigen::Quaterniond::Identity()), 1.0) }));
+                                     {Hypothesis(Pose(sphere_centre, Eigen::Quaterniond::Identity()), 1.0)}));
   return scene;
 }
 
@@ -205,9 +205,9 @@ struct ReferenceOrder
       {
         idx[k] = static_cast<int>(k);
       }
-      std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) {
-        return object.hypotheses[a].probability > object.hypotheses[b].probability;
-      });
+      std::stable_sort(idx.begin(), idx.end(),
+                       [&](int a, int b)
+                       { return object.hypotheses[a].probability > object.hypotheses[b].probability; });
       double sum = 0.0;
       for (const auto& h : object.hypotheses)
       {
@@ -281,7 +281,7 @@ struct ReferenceOrder
   std::set<Ranks> reachable(double threshold) const
   {
     std::set<Ranks> seen;
-    std::vector<Ranks> stack{ Ranks(index.size(), 0) };
+    std::vector<Ranks> stack{Ranks(index.size(), 0)};
     while (!stack.empty())
     {
       Ranks c = stack.back();

@@ -40,8 +40,8 @@ core::SearchParameters fastSearch(std::size_t max_configurations)
 
 TEST(ConversionsTrace, EachNodeNamesItsClusterAndRanksOutsideItAreMinusOne)
 {
-  const core::SearchResult result = core::ConfigurationSearch(twoClusterScene(), core::PhysicsParameters(),
-                                                              fastSearch(0)).run();
+  const core::SearchResult result =
+      core::ConfigurationSearch(twoClusterScene(), core::PhysicsParameters(), fastSearch(0)).run();
   ASSERT_EQ(result.clusters, 2U);
   const ConfigurationResult msg = toMsg(result, {"near", "far"}, std_msgs::Header());
   ASSERT_EQ(msg.trace.size(), result.trace.size());
@@ -67,8 +67,8 @@ TEST(ConversionsTrace, EachNodeNamesItsClusterAndRanksOutsideItAreMinusOne)
 TEST(ConversionsTrace, NodeLimitReachedIsReported)
 {
   // One configuration allowed: the most probable (both cubes 2 cm into the ground) collides.
-  const core::SearchResult result = core::ConfigurationSearch(twoClusterScene(), core::PhysicsParameters(),
-                                                              fastSearch(1)).run();
+  const core::SearchResult result =
+      core::ConfigurationSearch(twoClusterScene(), core::PhysicsParameters(), fastSearch(1)).run();
   ASSERT_TRUE(result.node_limit_reached);
   const ConfigurationResult msg = toMsg(result, {"near", "far"}, std_msgs::Header());
   EXPECT_TRUE(msg.node_limit_reached);

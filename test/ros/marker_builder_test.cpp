@@ -241,8 +241,8 @@ TEST_F(MarkerLabelsTest, LabelsAreAboveTheirStackAndDoNotOverlap)
       const double dxy = std::hypot(labels[i]->pose.position.x - labels[k]->pose.position.x,
                                     labels[i]->pose.position.y - labels[k]->pose.position.y);
       const double dz = std::abs(labels[i]->pose.position.z - labels[k]->pose.position.z);
-      EXPECT_TRUE(dxy >= half_widths || dz >= h) << ids_[i] << " and " << ids_[k] << " overlap: " << dxy << " m apart, "
-                                                 << dz << " m in height";
+      EXPECT_TRUE(dxy >= half_widths || dz >= h)
+          << ids_[i] << " and " << ids_[k] << " overlap: " << dxy << " m apart, " << dz << " m in height";
     }
   }
 }
@@ -269,15 +269,16 @@ TEST(MarkerLabelHeights, NeighboursAtTheSameHeightAreStacked)
 {
   // Two cubes side by side (1 cm apart) with long labels: the second label goes one line up,
   // plus the depth allowance for their 21 cm horizontal distance.
-  const std::vector<double> z = MarkerBuilder::labelHeights(
-      {Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0.21, 0, 0.1)}, {0.17, 0.17}, {30, 30});
+  const std::vector<double> z =
+      MarkerBuilder::labelHeights({Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(0.21, 0, 0.1)}, {0.17, 0.17}, {30, 30});
   EXPECT_DOUBLE_EQ(z[0], 0.1 + 0.17 + MarkerBuilder::kLabelClearance);
-  EXPECT_NEAR(z[1] - z[0],
-              MarkerBuilder::kLabelLineSpacing * MarkerBuilder::kLabelTextHeight + MarkerBuilder::kLabelDepthSlope * 0.21,
-              1e-12);
+  EXPECT_NEAR(
+      z[1] - z[0],
+      MarkerBuilder::kLabelLineSpacing * MarkerBuilder::kLabelTextHeight + MarkerBuilder::kLabelDepthSlope * 0.21,
+      1e-12);
   // Far apart (more than their half widths), both stay where they are.
-  const std::vector<double> apart = MarkerBuilder::labelHeights(
-      {Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(2.0, 0, 0.1)}, {0.17, 0.17}, {30, 30});
+  const std::vector<double> apart =
+      MarkerBuilder::labelHeights({Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d(2.0, 0, 0.1)}, {0.17, 0.17}, {30, 30});
   EXPECT_DOUBLE_EQ(apart[0], apart[1]);
 }
 

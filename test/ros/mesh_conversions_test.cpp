@@ -76,13 +76,13 @@ shape_msgs::Mesh cubeMsg(double size)
     p.z = (k & 4 ? 0.5 : -0.5) * size;
     mesh.vertices.push_back(p);
   }
-  const int quads[6][4] = { { 0, 4, 6, 2 }, { 1, 3, 7, 5 }, { 0, 1, 5, 4 }, { 2, 6, 7, 3 }, { 0, 2, 3, 1 }, { 4, 5, 7, 6 } };
+  const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
   for (const auto& q : quads)
   {
     shape_msgs::MeshTriangle a;
-    a.vertex_indices = { static_cast<uint32_t>(q[0]), static_cast<uint32_t>(q[1]), static_cast<uint32_t>(q[2]) };
+    a.vertex_indices = {static_cast<uint32_t>(q[0]), static_cast<uint32_t>(q[1]), static_cast<uint32_t>(q[2])};
     shape_msgs::MeshTriangle b;
-    b.vertex_indices = { static_cast<uint32_t>(q[0]), static_cast<uint32_t>(q[2]), static_cast<uint32_t>(q[3]) };
+    b.vertex_indices = {static_cast<uint32_t>(q[0]), static_cast<uint32_t>(q[2]), static_cast<uint32_t>(q[3])};
     mesh.triangles.push_back(a);
     mesh.triangles.push_back(b);
   }
@@ -116,8 +116,8 @@ void expectInputError(const std::vector<shape_msgs::Mesh>& meshes, const std::ve
 TEST(MeshConversions, ObjectModelFromFileAndPackageResources)
 {
   XmlRpcValue model = meshModel("file://" + kData + "/meshes/l_block.obj");
-  model["primitives"][0]["scale"] = numbers({ 2.0, 1.0, 1.0 });
-  model["primitives"][0]["position"] = numbers({ 0.0, 0.0, 0.1 });
+  model["primitives"][0]["scale"] = numbers({2.0, 1.0, 1.0});
+  model["primitives"][0]["position"] = numbers({0.0, 0.0, 0.1});
   const core::ObjectModel l_block = parseObjectModel("l", model, "/node/object_models/l");
   ASSERT_EQ(l_block.primitives.size(), 2u) << "two OBJ objects, two convex parts";
   EXPECT_NEAR(l_block.volume(), 2.0 * (0.2 * 0.1 * 0.05 + 0.05 * 0.1 * 0.15), 1e-9);
@@ -141,18 +141,18 @@ TEST(MeshConversions, BadMeshModelsNameTheKey)
   expectParameterError(meshModel("http://example.com/cube.stl"), key + "/resource", "scheme");
   expectParameterError(meshModel("cube.stl"), key + "/resource", "absolute");
   XmlRpcValue scaled = meshModel("file://" + kData + "/meshes/cube.stl");
-  scaled["primitives"][0]["scale"] = numbers({ 1.0, 0.0, 1.0 });
+  scaled["primitives"][0]["scale"] = numbers({1.0, 0.0, 1.0});
   expectParameterError(scaled, key + "/scale[1]", "> 0");
-  scaled["primitives"][0]["scale"] = numbers({ 1.0, 1.0, 1e6 });
+  scaled["primitives"][0]["scale"] = numbers({1.0, 1.0, 1e6});
   expectParameterError(scaled, key + "/parts[0].vertices[0].z", "within 100 m");
-  scaled["primitives"][0]["scale"] = numbers({ 1.0, 1.0, 1e-4 });
+  scaled["primitives"][0]["scale"] = numbers({1.0, 1.0, 1e-4});
   expectParameterError(scaled, key + "/parts[0].hull", "flat");
   XmlRpcValue no_resource = meshModel("");
   no_resource["primitives"][0] = XmlRpcValue();
   no_resource["primitives"][0]["type"] = "mesh";
   expectParameterError(no_resource, key + "/resource", "is required");
   XmlRpcValue unknown = meshModel("file://" + kData + "/meshes/cube.stl");
-  unknown["primitives"][0]["dimensions"] = numbers({ 1.0 });
+  unknown["primitives"][0]["dimensions"] = numbers({1.0});
   expectParameterError(unknown, key + "/dimensions", "unknown key");
 }
 
@@ -176,7 +176,7 @@ TEST(MeshConversions, InlineMeshesBecomeConvexParts)
   }
   geometry_msgs::Pose up = identity();
   up.position.z = 0.1;
-  const auto parts = meshPrimitivesFromMsg({ two }, { up }, "mug");
+  const auto parts = meshPrimitivesFromMsg({two}, {up}, "mug");
   ASSERT_EQ(parts.size(), 2u) << "connected components";
   EXPECT_NEAR(parts[0].volume() + parts[1].volume(), 0.009, 1e-12);
   EXPECT_NEAR(parts[1].pose.position.z(), 0.1, 1e-12);
@@ -186,23 +186,23 @@ TEST(MeshConversions, InlineMeshesBecomeConvexParts)
 TEST(MeshConversions, BadInlineMeshesGetInputErrors)
 {
   const shape_msgs::Mesh cube = cubeMsg(0.2);
-  expectInputError({ cube }, {}, "mesh_poses", "one pose per mesh");
-  expectInputError({ shape_msgs::Mesh() }, { identity() }, "meshes[0]", "empty");
+  expectInputError({cube}, {}, "mesh_poses", "one pose per mesh");
+  expectInputError({shape_msgs::Mesh()}, {identity()}, "meshes[0]", "empty");
   shape_msgs::Mesh bad_index = cube;
   bad_index.triangles[3].vertex_indices[1] = 99;
-  expectInputError({ cube, bad_index }, { identity(), identity() }, "meshes[1].triangles[3]", "vertex index 99");
+  expectInputError({cube, bad_index}, {identity(), identity()}, "meshes[1].triangles[3]", "vertex index 99");
   shape_msgs::Mesh nan = cube;
   nan.vertices[2].x = std::nan("");
-  expectInputError({ nan }, { identity() }, "meshes[0].parts[0].vertices[2].x", "finite");
+  expectInputError({nan}, {identity()}, "meshes[0].parts[0].vertices[2].x", "finite");
   shape_msgs::Mesh flat = cube;
   for (auto& v : flat.vertices)
   {
     v.z = 0.0;
   }
-  expectInputError({ flat }, { identity() }, "meshes[0].parts[0]", "flat");
+  expectInputError({flat}, {identity()}, "meshes[0].parts[0]", "flat");
   geometry_msgs::Pose bad_pose = identity();
   bad_pose.orientation.w = 0.0;
-  expectInputError({ cube }, { bad_pose }, "mesh_poses[0]", "quaternion");
+  expectInputError({cube}, {bad_pose}, "mesh_poses[0]", "quaternion");
 }
 
 TEST(MeshConversions, SceneConverterTakesInlineMeshesForObjectsAndStaticObjects)
@@ -212,24 +212,23 @@ TEST(MeshConversions, SceneConverterTakesInlineMeshesForObjectsAndStaticObjects)
   scene.header.frame_id = "map";
   ObjectHypotheses object;
   object.object_id = "box";
-  object.meshes = { cubeMsg(0.2) };
-  object.mesh_poses = { identity() };
+  object.meshes = {cubeMsg(0.2)};
+  object.mesh_poses = {identity()};
   PoseHypothesis h;
   h.pose = identity();
   h.pose.position.z = 0.1;
   h.probability = 1.0;
-  object.hypotheses = { h };
+  object.hypotheses = {h};
   StaticObject table;
   table.object_id = "table";
-  table.meshes = { cubeMsg(0.5) };
-  table.mesh_poses = { identity() };
+  table.meshes = {cubeMsg(0.5)};
+  table.mesh_poses = {identity()};
   table.pose = identity();
   table.pose.position.x = 2.0;
-  scene.objects = { object };
-  scene.static_objects = { table };
-  const TransformLookup none = [](const std::string&, const std::string&, const ros::Time&) -> core::Pose {
-    throw TransformError("no lookup expected");
-  };
+  scene.objects = {object};
+  scene.static_objects = {table};
+  const TransformLookup none = [](const std::string&, const std::string&, const ros::Time&) -> core::Pose
+  { throw TransformError("no lookup expected"); };
   const core::Scene converted = converter.convert(scene, none);
   ASSERT_EQ(converted.objects[0].model.primitives.size(), 1u);
   EXPECT_EQ(converted.objects[0].model.primitives[0].type, core::Primitive::Type::kConvex);
@@ -254,17 +253,17 @@ TEST(MeshConversions, MarkersShowResourceMeshesInlineTrianglesAndHullOutlines)
   core::SceneObject resource;
   resource.id = "l";
   resource.model = parseObjectModel("l", meshModel("file://" + kData + "/meshes/l_block.obj"), "l");
-  resource.hypotheses = { core::Hypothesis(core::Pose(), 1.0) };
+  resource.hypotheses = {core::Hypothesis(core::Pose(), 1.0)};
   core::SceneObject inline_mesh;
   inline_mesh.id = "box";
-  inline_mesh.model.primitives = meshPrimitivesFromMsg({ cubeMsg(0.2) }, { identity() }, "box");
-  inline_mesh.hypotheses = { core::Hypothesis(core::Pose(), 1.0) };
-  scene.objects = { resource, inline_mesh };
+  inline_mesh.model.primitives = meshPrimitivesFromMsg({cubeMsg(0.2)}, {identity()}, "box");
+  inline_mesh.hypotheses = {core::Hypothesis(core::Pose(), 1.0)};
+  scene.objects = {resource, inline_mesh};
   core::SearchResult result;
-  result.selected = { 0, 0 };
-  result.poses = { core::Pose(), core::Pose() };
+  result.selected = {0, 0};
+  result.poses = {core::Pose(), core::Pose()};
   const visualization_msgs::MarkerArray markers =
-      MarkerBuilder("map").mapMarkers(scene, result, { "l", "box" }, ros::Time(1.0));
+      MarkerBuilder("map").mapMarkers(scene, result, {"l", "box"}, ros::Time(1.0));
   int mesh_resources = 0;
   int triangle_lists = 0;
   int outlines = 0;

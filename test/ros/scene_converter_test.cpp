@@ -7,8 +7,8 @@
 #include <limits>
 #include <string>
 
-#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/ros/conversions.h"
 
 namespace physics_mapper

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "json_value.h"
-#include "physics_mapper/core/model/model_schema.h"
 #include "physics_mapper/core/common/schema_error.h"
+#include "physics_mapper/core/model/model_schema.h"
 #include "physics_mapper/ros/parameters.h"
 #include "physics_mapper/ros/xmlrpc_value.h"
 

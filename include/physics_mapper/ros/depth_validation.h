@@ -14,8 +14,8 @@
 #include "physics_mapper/ConfigurationResult.h"
 #include "physics_mapper/core/depth/depth_fit.h"
 #include "physics_mapper/core/model/scene.h"
-#include "physics_mapper/core/search/search_parameters.h"
 #include "physics_mapper/core/result/search_result.h"
+#include "physics_mapper/core/search/search_parameters.h"
 #include "physics_mapper/ros/scene_converter.h"
 
 namespace physics_mapper

@@ -32,19 +32,19 @@
 #include "physics_mapper/core/depth/depth_fit.h"
 #include "physics_mapper/core/model/scene.h"
 #include "physics_mapper/core/result/search_result.h"
+#include "physics_mapper/core/search/selection_hysteresis.h"
 #include "physics_mapper/ros/depth_buffer.h"
 #include "physics_mapper/ros/drop_counter.h"
 #include "physics_mapper/ros/input_gate.h"
 #include "physics_mapper/ros/input_transform_listener.h"
-#include "physics_mapper/core/search/selection_hysteresis.h"
 #include "physics_mapper/ros/marker_builder.h"
 #include "physics_mapper/ros/parameters.h"
 #include "physics_mapper/ros/rate_limiter.h"
 #include "physics_mapper/ros/scene_assembler.h"
 #include "physics_mapper/ros/scene_converter.h"
 #include "physics_mapper/ros/search_worker.h"
-#include "physics_mapper/ros/stamp_synchroniser.h"
 #include "physics_mapper/ros/sent_transforms.h"
+#include "physics_mapper/ros/stamp_synchroniser.h"
 
 namespace physics_mapper
 {

@@ -5,11 +5,11 @@
  */
 #pragma once
 
-#include <Eigen/Core>
 #include <ros/time.h>
 #include <std_msgs/ColorRGBA.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
@@ -25,8 +25,8 @@ namespace physics_mapper
  * Keys: the map uses ns "<object_id>" (solid shapes, id = primitive part), "<object_id>/label"
  * (id 0), "<object_id>/settled" (ghost at the settled pose), "<object_id>/convex_hulls"
  * (outlines of the simulated convex parts of mesh models, which rviz can hide by namespace) and
- * "static/<id>" (and "static/<id>/convex_hulls") for static objects; the hypotheses use ns "<object_id>/hypotheses" with id = hypothesis index as sent
- * times kIdsPerHypothesis plus the primitive part.
+ * "static/<id>" (and "static/<id>/convex_hulls") for static objects; the hypotheses use ns "<object_id>/hypotheses"
+ * with id = hypothesis index as sent times kIdsPerHypothesis plus the primitive part.
  */
 class MarkerBuilder
 {

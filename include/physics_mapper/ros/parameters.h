@@ -19,12 +19,12 @@
 #include <string>
 #include <vector>
 
+#include "physics_mapper/core/geometry/pose.h"
 #include "physics_mapper/core/model/model_schema.h"
 #include "physics_mapper/core/model/object_model.h"
-#include "physics_mapper/core/physics/physics_parameters.h"
-#include "physics_mapper/core/geometry/pose.h"
-#include "physics_mapper/core/search/search_parameters.h"
 #include "physics_mapper/core/model/static_world.h"
+#include "physics_mapper/core/physics/physics_parameters.h"
+#include "physics_mapper/core/search/search_parameters.h"
 
 namespace physics_mapper
 {

@@ -76,9 +76,9 @@ class SentTransforms
  private:
   struct Sent
   {
-    ros::Time input_stamp;  ///< the result's stamp that started this run of sends
-    ros::Time sent_stamp;   ///< the stamp last sent (input_stamp, or later by steps)
-    ros::Time seen;         ///< when the frame was last in a result or republished (the node's clock)
+    ros::Time input_stamp;        ///< the result's stamp that started this run of sends
+    ros::Time sent_stamp;         ///< the stamp last sent (input_stamp, or later by steps)
+    ros::Time seen;               ///< when the frame was last in a result or republished (the node's clock)
     ros::Time republished_stamp;  ///< the stamp last sent by the tf_rate_hz republisher
     geometry_msgs::Pose pose;
   };

@@ -9,8 +9,8 @@
 
 #include <string>
 
-#include "physics_mapper/core/model/model_schema.h"
 #include "physics_mapper/core/common/value.h"
+#include "physics_mapper/core/model/model_schema.h"
 
 namespace physics_mapper
 {

@@ -6,13 +6,12 @@ namespace physics_mapper
 {
 namespace core
 {
-InputError::InputError(const std::string& object, int hypothesis, const std::string& field,
-                       const std::string& problem)
-  : std::runtime_error(compose(object, hypothesis, field, problem))
-  , object_(object)
-  , hypothesis_(hypothesis)
-  , field_(field)
-  , problem_(problem)
+InputError::InputError(const std::string& object, int hypothesis, const std::string& field, const std::string& problem)
+    : std::runtime_error(compose(object, hypothesis, field, problem)),
+      object_(object),
+      hypothesis_(hypothesis),
+      field_(field),
+      problem_(problem)
 {
 }
 

@@ -5,8 +5,8 @@
 #include <limits>
 #include <sstream>
 
-#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/model/input_check.h"
 
 namespace physics_mapper
 {

@@ -1,7 +1,6 @@
 #include "physics_mapper/core/geometry/convex_hull.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,7 +9,8 @@
 #include <map>
 #include <utility>
 
-extern "C" {
+extern "C"
+{
 #include <libqhull_r/qhull_ra.h>
 }
 
@@ -56,8 +56,8 @@ std::vector<std::pair<Eigen::Vector3d, std::vector<int>>> runQhull(const std::ve
   // Default options merge coplanar facets into polygons (needed for face contacts). Qs: search
   // all points for the initial simplex, which helps thin parts.
   char options[] = "qhull Qs";
-  const int status = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coordinates.data(), False, options,
-                                  nullptr, errors);
+  const int status =
+      qh_new_qhull(qh, 3, static_cast<int>(points.size()), coordinates.data(), False, options, nullptr, errors);
   std::vector<std::pair<Eigen::Vector3d, std::vector<int>>> facets;
   if (status == 0)
   {
@@ -147,7 +147,7 @@ ConvexHull ConvexHull::box(const Eigen::Vector3d& size)
     hull.vertices.emplace_back((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(), (k & 4) ? h.z() : -h.z());
   // Counter-clockwise seen from outside.
   hull.faces = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-  hull.normals = {-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(),
+  hull.normals = {-Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitX(),  -Eigen::Vector3d::UnitY(),
                   Eigen::Vector3d::UnitY(),  -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ()};
   hull.finish();
   return hull;

@@ -135,8 +135,8 @@ TriangleMesh tessellate(const Primitive& primitive, int segments)
         mesh.vertices = primitive.hull->vertices;
         for (const std::vector<int>& face : primitive.hull->faces)
           for (std::size_t k = 2; k < face.size(); ++k)
-            mesh.triangles.push_back({static_cast<unsigned>(face[0]), static_cast<unsigned>(face[k - 1]),
-                                      static_cast<unsigned>(face[k])});
+            mesh.triangles.push_back(
+                {static_cast<unsigned>(face[0]), static_cast<unsigned>(face[k - 1]), static_cast<unsigned>(face[k])});
       }
       break;
   }

@@ -1,11 +1,12 @@
 #include "physics_mapper/core/mesh/mesh_loader.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <sys/stat.h>
 
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -15,10 +16,9 @@
 #include <memory>
 #include <numeric>
 #include <sstream>
-#include <sys/stat.h>
 
-#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/model/input_check.h"
 
 namespace physics_mapper
 {
@@ -56,8 +56,8 @@ void requireSupported(const std::string& name)
   const std::string extension = extensionOf(name);
   const auto& known = MeshLoader::supportedExtensions();
   if (std::find(known.begin(), known.end(), extension) == known.end())
-    throw MeshError("resource", "'" + name + "' has an unsupported format '" + extension + "' (supported: " +
-                                    supportedList() + ")");
+    throw MeshError("resource", "'" + name + "' has an unsupported format '" + extension +
+                                    "' (supported: " + supportedList() + ")");
 }
 
 std::string number(double v)
@@ -89,8 +89,9 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
         const aiFace& face = mesh.mFaces[f];
         if (face.mNumIndices != 3)
           continue;  // points and lines carry no volume
-        part.triangles.push_back({ first + static_cast<int>(face.mIndices[0]), first + static_cast<int>(face.mIndices[1]),
-                                   first + static_cast<int>(face.mIndices[2]) });
+        part.triangles.push_back({first + static_cast<int>(face.mIndices[0]),
+                                  first + static_cast<int>(face.mIndices[1]),
+                                  first + static_cast<int>(face.mIndices[2])});
       }
     }
     if (!part.triangles.empty())
@@ -144,7 +145,7 @@ constexpr std::int64_t MeshLoader::kMaxFileBytes;
 
 const std::vector<std::string>& MeshLoader::supportedExtensions()
 {
-  static const std::vector<std::string> extensions = { "stl", "obj", "ply", "dae" };
+  static const std::vector<std::string> extensions = {"stl", "obj", "ply", "dae"};
   return extensions;
 }
 
@@ -199,7 +200,8 @@ std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)
   // Union-find over vertices joined by triangles.
   std::vector<int> root(mesh.vertices.size());
   std::iota(root.begin(), root.end(), 0);
-  const auto find = [&root](int v) {
+  const auto find = [&root](int v)
+  {
     while (root[v] != v)
       v = root[v] = root[root[v]];
     return v;
@@ -245,7 +247,7 @@ std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)
 std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>& parts, const Eigen::Vector3d& scale,
                                                      const core::Pose& pose, const std::string& resource)
 {
-  static const char* const kAxes[] = { "x", "y", "z" };
+  static const char* const kAxes[] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k)
     if (!(std::isfinite(scale[k]) && scale[k] > 0.0))
       throw MeshError(std::string("scale[") + std::to_string(k) + "]",

@@ -54,8 +54,7 @@ Pose InputCheck::checkPose(const Pose& pose, const std::string& object, int hypo
 {
   static const char* const kAxes[] = {"x", "y", "z"};
   for (int k = 0; k < 3; ++k)
-    checkRange(pose.position[k], -kMaxCoordinate, kMaxCoordinate, object, hypothesis,
-               field + ".position." + kAxes[k]);
+    checkRange(pose.position[k], -kMaxCoordinate, kMaxCoordinate, object, hypothesis, field + ".position." + kAxes[k]);
   const Eigen::Quaterniond& q = pose.orientation;
   const double values[] = {q.x(), q.y(), q.z(), q.w()};
   static const char* const kComponents[] = {"x", "y", "z", "w"};
@@ -110,12 +109,11 @@ void InputCheck::checkHull(const ConvexHull* hull, const std::string& object, co
     throw InputError(object, -1, field, "has no volume (fewer than 4 vertices or faces)");
   for (std::size_t v = 0; v < hull->vertices.size(); ++v)
     for (int k = 0; k < 3; ++k)
-      checkRange(hull->vertices[v][k], -kMaxSize, kMaxSize, object, -1,
-                 field + ".vertices[" + std::to_string(v) + "]");
+      checkRange(hull->vertices[v][k], -kMaxSize, kMaxSize, object, -1, field + ".vertices[" + std::to_string(v) + "]");
   if (!(hull->min_width >= kMinSize) || !(hull->volume > 0.0) || !std::isfinite(hull->volume))
     throw InputError(object, -1, field,
-                     "is flat: its thinnest extent is " + number(hull->min_width) + " m, at least " +
-                         number(kMinSize) + " m needed");
+                     "is flat: its thinnest extent is " + number(hull->min_width) + " m, at least " + number(kMinSize) +
+                         " m needed");
 }
 
 void InputCheck::checkModel(const ObjectModel& model, const std::string& object)
@@ -155,9 +153,9 @@ Scene InputCheck::sanitise(const Scene& scene)
   if (scene.objects.empty())
     throw InputError("", -1, "objects", "is empty: the scene has no dynamic object");
   if (scene.objects.size() > static_cast<std::size_t>(kMaxObjects))
-    throw InputError("", -1, "objects",
-                     "has " + std::to_string(scene.objects.size()) + " objects, more than " +
-                         std::to_string(kMaxObjects));
+    throw InputError(
+        "", -1, "objects",
+        "has " + std::to_string(scene.objects.size()) + " objects, more than " + std::to_string(kMaxObjects));
   const StaticWorld& world = scene.static_world;
   checkRange(world.ground_height, -kMaxCoordinate, kMaxCoordinate, "ground", -1, "ground_height");
   checkRange(world.ground_friction, 0.0, kMaxFriction, "ground", -1, "ground_friction");
@@ -206,8 +204,9 @@ Scene InputCheck::sanitise(const Scene& scene)
       so.hypotheses[h].pose = checkPose(o.hypotheses[h].pose, id, hi, "pose");
     }
     if (o.estimate.size() > 1)
-      throw InputError(id, -1, "estimate",
-                       "has " + std::to_string(o.estimate.size()) + " entries, at most 1 (one distribution per object)");
+      throw InputError(
+          id, -1, "estimate",
+          "has " + std::to_string(o.estimate.size()) + " entries, at most 1 (one distribution per object)");
     for (PoseEstimate& e : so.estimate)
       e = checkEstimate(e, id);
   }
@@ -242,8 +241,7 @@ PoseEstimate InputCheck::checkEstimate(const PoseEstimate& estimate, const std::
   const Eigen::Matrix<double, 6, 6> symmetric = 0.5 * (c + c.transpose());
   const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(symmetric).eigenvalues()(0);
   if (smallest < -tolerance)
-    throw InputError(object, -1, field,
-                     "is not positive semi-definite (smallest eigenvalue " + number(smallest) + ")");
+    throw InputError(object, -1, field, "is not positive semi-definite (smallest eigenvalue " + number(smallest) + ")");
   out.covariance = symmetric;
   return out;
 }

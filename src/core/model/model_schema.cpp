@@ -3,9 +3,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/core/common/schema_error.h"
+#include "physics_mapper/core/model/input_check.h"
 
 namespace physics_mapper
 {

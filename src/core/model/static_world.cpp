@@ -17,10 +17,14 @@ StaticObject StaticObject::squareHoleBlock(const std::string& id, double outer_s
   const double wall = 0.5 * (outer_size - hole_size);
   const double offset = 0.5 * (hole_size + wall);
   const double z = 0.5 * height;
-  block.primitives.push_back(Primitive::box(outer_size, wall, height, Pose(Eigen::Vector3d(0, offset, z), Eigen::Quaterniond::Identity())));
-  block.primitives.push_back(Primitive::box(outer_size, wall, height, Pose(Eigen::Vector3d(0, -offset, z), Eigen::Quaterniond::Identity())));
-  block.primitives.push_back(Primitive::box(wall, hole_size, height, Pose(Eigen::Vector3d(offset, 0, z), Eigen::Quaterniond::Identity())));
-  block.primitives.push_back(Primitive::box(wall, hole_size, height, Pose(Eigen::Vector3d(-offset, 0, z), Eigen::Quaterniond::Identity())));
+  block.primitives.push_back(
+      Primitive::box(outer_size, wall, height, Pose(Eigen::Vector3d(0, offset, z), Eigen::Quaterniond::Identity())));
+  block.primitives.push_back(
+      Primitive::box(outer_size, wall, height, Pose(Eigen::Vector3d(0, -offset, z), Eigen::Quaterniond::Identity())));
+  block.primitives.push_back(
+      Primitive::box(wall, hole_size, height, Pose(Eigen::Vector3d(offset, 0, z), Eigen::Quaterniond::Identity())));
+  block.primitives.push_back(
+      Primitive::box(wall, hole_size, height, Pose(Eigen::Vector3d(-offset, 0, z), Eigen::Quaterniond::Identity())));
   return block;
 }
 
@@ -37,8 +41,8 @@ StaticObject StaticObject::vGroove(const std::string& id, double slope_rad, doub
   {
     const double angle = side * slope_rad;  // face rises away from the axis on both sides
     const Eigen::Quaterniond q(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()));
-    const Eigen::Vector3d along = q * Eigen::Vector3d(0, side, 0);    // up the face, away from the axis
-    const Eigen::Vector3d normal = q * Eigen::Vector3d(0, 0, 1);      // face normal
+    const Eigen::Vector3d along = q * Eigen::Vector3d(0, side, 0);  // up the face, away from the axis
+    const Eigen::Vector3d normal = q * Eigen::Vector3d(0, 0, 1);    // face normal
     const Eigen::Vector3d centre = along * (0.5 * face_length) - normal * (0.5 * thickness);
     groove.primitives.push_back(Primitive::box(width, face_length, thickness, Pose(centre, q)));
   }

@@ -809,12 +809,15 @@ std::vector<HullContact> collideHullSphere(const ConvexHull& a, const Eigen::Iso
 void registerConvexColliders(HullLookup lookup)
 {
   static std::once_flag once;
-  std::call_once(once, [lookup] {
-    g_lookup = lookup;
-    for (int other : {static_cast<int>(dConvexClass), static_cast<int>(dBoxClass), static_cast<int>(dSphereClass),
-                      static_cast<int>(dCapsuleClass), static_cast<int>(dCylinderClass)})
-      dSetColliderOverride(dConvexClass, other, &collideConvex);
-  });
+  std::call_once(
+      once,
+      [lookup]
+      {
+        g_lookup = lookup;
+        for (int other : {static_cast<int>(dConvexClass), static_cast<int>(dBoxClass), static_cast<int>(dSphereClass),
+                          static_cast<int>(dCapsuleClass), static_cast<int>(dCylinderClass)})
+          dSetColliderOverride(dConvexClass, other, &collideConvex);
+      });
 }
 
 }  // namespace core

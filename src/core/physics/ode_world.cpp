@@ -1,11 +1,11 @@
 #include "physics_mapper/core/physics/internal/ode_world.h"
 
-#include "physics_mapper/core/physics/ode_log.h"
-#include "physics_mapper/core/physics/internal/convex_collider.h"
-
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+
+#include "physics_mapper/core/physics/internal/convex_collider.h"
+#include "physics_mapper/core/physics/ode_log.h"
 
 namespace physics_mapper
 {
@@ -25,12 +25,14 @@ constexpr std::size_t kSimpleSpaceMaxGeoms = 32;
 void initialiseOde(HullLookup lookup)
 {
   static std::once_flag once;
-  std::call_once(once, [lookup] {
-    dInitODE2(0);
-    OdeLog::install();
-    // Contact manifolds for convex parts instead of libccd's single point (docs/design.md).
-    registerConvexColliders(lookup);
-  });
+  std::call_once(once,
+                 [lookup]
+                 {
+                   dInitODE2(0);
+                   OdeLog::install();
+                   // Contact manifolds for convex parts instead of libccd's single point (docs/design.md).
+                   registerConvexColliders(lookup);
+                 });
   thread_local bool allocated = false;
   if (!allocated)
   {
@@ -103,8 +105,8 @@ void addPrimitiveMass(const Primitive& p, double share, dMass* total)
     {
       // Exact volume integrals of the hull: inertia about its centroid, scaled to the share.
       const Eigen::Matrix3d inertia = p.hull->inertia * (share / p.hull->volume);
-      dMassSetParameters(&m, share, 0, 0, 0, inertia(0, 0), inertia(1, 1), inertia(2, 2), inertia(0, 1),
-                         inertia(0, 2), inertia(1, 2));
+      dMassSetParameters(&m, share, 0, 0, 0, inertia(0, 0), inertia(1, 1), inertia(2, 2), inertia(0, 1), inertia(0, 2),
+                         inertia(1, 2));
       dMassTranslate(&m, p.hull->centroid.x(), p.hull->centroid.y(), p.hull->centroid.z());
       break;
     }
@@ -247,9 +249,9 @@ dGeomID OdeWorld::createConvex(const Primitive& p)
   }
   for (const Eigen::Vector3d& v : hull.vertices)
     data->points.insert(data->points.end(), {v.x(), v.y(), v.z()});
-  dGeomID g = dCreateConvex(space_, data->planes.data(), static_cast<unsigned int>(hull.faces.size()),
-                            data->points.data(), static_cast<unsigned int>(hull.vertices.size()),
-                            data->polygons.data());
+  dGeomID g =
+      dCreateConvex(space_, data->planes.data(), static_cast<unsigned int>(hull.faces.size()), data->points.data(),
+                    static_cast<unsigned int>(hull.vertices.size()), data->polygons.data());
   data->geom = g;
   convex_data_.push_back(std::move(data));
   return g;

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/physics/internal/ode_world.h"
 
 namespace physics_mapper
@@ -18,7 +18,7 @@ constexpr double kEarlyAcceptFraction = 0.85;
 }  // namespace
 
 PhysicsValidator::PhysicsValidator(const Scene& scene, const PhysicsParameters& parameters)
-  : scene_(InputCheck::sanitise(scene)), parameters_(parameters)
+    : scene_(InputCheck::sanitise(scene)), parameters_(parameters)
 {
   const std::string problem = parameters_.validate();
   if (!problem.empty())

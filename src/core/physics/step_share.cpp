@@ -33,8 +33,9 @@ StepShare stepShare(int rows, int steps)
   {
     dWorldID world;
     dJointGroupID contacts;
-  } ctx{ world, contacts };
-  const auto near = [](void* data, dGeomID a, dGeomID b) {
+  } ctx{world, contacts};
+  const auto near = [](void* data, dGeomID a, dGeomID b)
+  {
     Ctx* c = static_cast<Ctx*>(data);
     if (dGeomGetBody(a) == dGeomGetBody(b))
       return;

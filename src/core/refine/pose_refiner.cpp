@@ -7,8 +7,8 @@
 #include <functional>
 #include <limits>
 
-#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/physics/internal/ode_world.h"
 #include "physics_mapper/core/physics/physics_validator.h"
 
@@ -422,8 +422,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
   // and each object's peak jitter over the settle.
   std::vector<double> start_jitter = known.peak_jitter;
   std::vector<bool> start_colliding(n, false);
-  const bool start_valid =
-      verdict_known || passesBothTests(start, &start_jitter, &start_colliding, out_of_time, true);
+  const bool start_valid = verdict_known || passesBothTests(start, &start_jitter, &start_colliding, out_of_time, true);
   const double settle_steps = std::ceil(physics_.settle_time_sec / physics_.time_step_sec);
   // Cost of one step of this scene, measured on the first settle run (bounds the rests by the
   // time left).
@@ -573,8 +572,8 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
   // `known_rest`, when not empty, is where `from` itself comes to rest: it stands for the rest
   // of the separated start when the separation moved nothing by more than the rest tolerance
   // (both are the same start for the rest criterion).
-  const auto restFrom = [&](const std::vector<Pose>& from, const std::vector<Pose>& known_rest,
-                            std::vector<Pose>* rested)
+  const auto restFrom =
+      [&](const std::vector<Pose>& from, const std::vector<Pose>& known_rest, std::vector<Pose>* rested)
   {
     std::vector<Pose> separated = separate(from, report.anchored);
     anchor(&separated);
@@ -747,7 +746,8 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
   std::vector<const std::vector<Pose>*> order{&refined};
   if (!refined_means.empty())
     order.push_back(&refined_means);
-  std::stable_sort(order.begin(), order.end(), [&](const std::vector<Pose>* a, const std::vector<Pose>* b)
+  std::stable_sort(order.begin(), order.end(),
+                   [&](const std::vector<Pose>* a, const std::vector<Pose>* b)
                    { return objective(*a, targets, true) < objective(*b, targets, true); });
   const std::vector<Pose>* best = nullptr;
   for (const std::vector<Pose>* c : order)

@@ -16,7 +16,7 @@ constexpr std::uint32_t kMagic = 0x504d5346;  // "PMSF": the fields of search_re
 /** Each field's raw bytes, in the order of search_result_fields.h (names are not written). */
 class Writer
 {
-public:
+ public:
   template <class T>
   void raw(const T& v)
   {
@@ -89,7 +89,7 @@ public:
 /** The Writer's bytes back; every read is bounds-checked and `ok` stays false after a failure. */
 class Reader
 {
-public:
+ public:
   explicit Reader(const std::string& in) : in_(in) {}
   template <class T>
   void raw(T* v)

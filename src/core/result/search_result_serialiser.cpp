@@ -1,7 +1,7 @@
 #include "physics_mapper/core/result/search_result_serialiser.h"
 
-#include "physics_mapper/core/result/configuration_code.h"
 #include "physics_mapper/core/common/schema_error.h"
+#include "physics_mapper/core/result/configuration_code.h"
 #include "physics_mapper/core/result/internal/search_result_fields.h"
 
 namespace physics_mapper
@@ -226,7 +226,8 @@ const char* SearchResultSerialiser::outcomeName(Outcome outcome)
 
 bool SearchResultSerialiser::parseOutcome(const std::string& name, Outcome* outcome)
 {
-  for (Outcome candidate : {Outcome::kValid, Outcome::kCollision, Outcome::kUnstable, Outcome::kMismatch, Outcome::kBounded})
+  for (Outcome candidate :
+       {Outcome::kValid, Outcome::kCollision, Outcome::kUnstable, Outcome::kMismatch, Outcome::kBounded})
   {
     if (name == outcomeName(candidate))
     {

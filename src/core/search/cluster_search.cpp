@@ -8,16 +8,16 @@
 #include <map>
 #include <sstream>
 
+#include "physics_mapper/core/common/internal/deadline.h"
 #include "physics_mapper/core/model/internal/bounding_box.h"
+#include "physics_mapper/core/physics/internal/free_fall.h"
+#include "physics_mapper/core/physics/internal/settle_pool.h"
+#include "physics_mapper/core/physics/physics_validator.h"
+#include "physics_mapper/core/result/internal/trace_text.h"
+#include "physics_mapper/core/search/hypothesis_order.h"
 #include "physics_mapper/core/search/internal/collision_cache.h"
 #include "physics_mapper/core/search/internal/configuration_queue.h"
-#include "physics_mapper/core/common/internal/deadline.h"
-#include "physics_mapper/core/physics/internal/free_fall.h"
-#include "physics_mapper/core/search/hypothesis_order.h"
 #include "physics_mapper/core/search/internal/interaction_graph.h"
-#include "physics_mapper/core/physics/physics_validator.h"
-#include "physics_mapper/core/physics/internal/settle_pool.h"
-#include "physics_mapper/core/result/internal/trace_text.h"
 
 namespace physics_mapper
 {
@@ -94,7 +94,7 @@ struct SeparationVerdict
  */
 class Separation
 {
-public:
+ public:
   Separation(PhysicsValidator& validator, CollisionCache& cache) : validator_(validator), cache_(cache)
   {
     const Scene& scene = validator.scene();
@@ -229,7 +229,7 @@ public:
     return v;
   }
 
-private:
+ private:
   PhysicsValidator& validator_;
   CollisionCache& cache_;
   CollisionCache* ahead_ = nullptr;
@@ -246,13 +246,13 @@ private:
  */
 class StabilityMemo
 {
-public:
+ public:
   StabilityMemo(PhysicsValidator& validator, const PhysicsParameters& physics, bool early, bool memoise)
-      : validator_(validator)
-      , margin_(physics.interactionMargin())
-      , early_(early)
-      , memoise_(memoise)
-      , free_fall_(validator.scene(), physics)
+      : validator_(validator),
+        margin_(physics.interactionMargin()),
+        early_(early),
+        memoise_(memoise),
+        free_fall_(validator.scene(), physics)
   {
     const Scene& scene = validator.scene();
     boxes_.resize(scene.objects.size());
@@ -461,7 +461,7 @@ public:
     return out;
   }
 
-private:
+ private:
   StabilityReport settle(const std::vector<int>& configuration, const std::vector<int>& objects,
                          const SettleLimits& limits)
   {
@@ -737,8 +737,8 @@ SearchResult ClusterSearch::run(const Limits& limits)
   // The policy (docs/performance.md, "Both cores"): never under the jitter bound unless forced
   // (parallel_settle_min_ms 0): a settle handed out runs under the bound of then, more steps than
   // needed (on the YCB pile 12-80% more CPU).
-  const bool pool_allowed = fast && !scorer && search_.parallel_settle_min_ms >= 0.0 &&
-                            !(bound && search_.parallel_settle_min_ms > 0.0);
+  const bool pool_allowed =
+      fast && !scorer && search_.parallel_settle_min_ms >= 0.0 && !(bound && search_.parallel_settle_min_ms > 0.0);
   int settle_workers = pool_allowed ? search_.workerCount() - 1 : 0;
   std::unique_ptr<SettlePool> pool;
   CollisionCache ahead_cache;  // depths found while looking ahead; not the search's own

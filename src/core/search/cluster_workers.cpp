@@ -10,8 +10,8 @@
 #include <numeric>
 #include <string>
 
-#include "physics_mapper/core/result/internal/search_result_codec.h"
 #include "physics_mapper/core/common/internal/worker_process.h"
+#include "physics_mapper/core/result/internal/search_result_codec.h"
 
 namespace physics_mapper
 {

@@ -9,12 +9,12 @@
 #include <malloc.h>
 #endif
 
+#include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/common/internal/deadline.h"
+#include "physics_mapper/core/model/input_check.h"
+#include "physics_mapper/core/search/hypothesis_order.h"
 #include "physics_mapper/core/search/internal/cluster_search.h"
 #include "physics_mapper/core/search/internal/cluster_workers.h"
-#include "physics_mapper/core/common/internal/deadline.h"
-#include "physics_mapper/core/search/hypothesis_order.h"
-#include "physics_mapper/core/model/input_check.h"
-#include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/core/search/internal/interaction_graph.h"
 #include "physics_mapper/core/search/internal/post_search.h"
 
@@ -57,7 +57,7 @@ SearchResult untested(const Scene& sub, bool normalise)
 
 ConfigurationSearch::ConfigurationSearch(const Scene& scene, const PhysicsParameters& physics,
                                          const SearchParameters& search)
-  : scene_(InputCheck::sanitise(scene)), physics_(physics), search_(search)
+    : scene_(InputCheck::sanitise(scene)), physics_(physics), search_(search)
 {
   std::string problem = search_.validate();
   if (!problem.empty())

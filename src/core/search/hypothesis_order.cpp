@@ -27,8 +27,7 @@ HypothesisOrder::HypothesisOrder(const Scene& scene, bool normalise)
     std::vector<int>& idx = index_[i];
     idx.resize(h.size());
     std::iota(idx.begin(), idx.end(), 0);
-    std::stable_sort(idx.begin(), idx.end(),
-                     [&h](int a, int b) { return h[a].probability > h[b].probability; });
+    std::stable_sort(idx.begin(), idx.end(), [&h](int a, int b) { return h[a].probability > h[b].probability; });
     for (int k : idx)
     {
       const double p = h[k].probability * scale;

@@ -143,7 +143,7 @@ std::vector<std::vector<int>> InteractionGraph::clusters(const Scene& scene, dou
   std::size_t tests = 0;
   sweep(hull, nullptr, nullptr, &tests,
         [&](int i, int j)
-    {
+        {
           if (find(parent, i) == find(parent, j))
             return true;
           if (!late && deadline && deadline->expired())
@@ -156,7 +156,7 @@ std::vector<std::vector<int>> InteractionGraph::clusters(const Scene& scene, dou
             {
               late = true;
               linked = 1;
-    }
+            }
           }
           if (linked > 0)
             unite(parent, i, j);
@@ -179,7 +179,7 @@ std::vector<std::vector<int>> InteractionGraph::components(const std::vector<Bou
   sweep(inflated, nullptr, nullptr, &tests,
         [&parent](int i, int j)
         {
-        unite(parent, i, j);
+          unite(parent, i, j);
           return true;
         });
   return groups(n, parent);

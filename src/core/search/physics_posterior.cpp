@@ -5,8 +5,8 @@
 #include <limits>
 #include <map>
 
-#include "physics_mapper/core/search/hypothesis_order.h"
 #include "physics_mapper/core/model/pose_distribution.h"
+#include "physics_mapper/core/search/hypothesis_order.h"
 
 namespace physics_mapper
 {

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <chrono>
 
-#include "physics_mapper/core/search/physics_posterior.h"
 #include "physics_mapper/core/model/pose_distribution.h"
 #include "physics_mapper/core/refine/pose_refiner.h"
+#include "physics_mapper/core/search/physics_posterior.h"
 
 namespace physics_mapper
 {

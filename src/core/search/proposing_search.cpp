@@ -4,12 +4,12 @@
 #include <chrono>
 #include <cmath>
 
+#include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/model/input_check.h"
+#include "physics_mapper/core/model/pose_distribution.h"
+#include "physics_mapper/core/physics/internal/ode_world.h"
 #include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/search/hypothesis_order.h"
-#include "physics_mapper/core/model/input_check.h"
-#include "physics_mapper/core/common/input_error.h"
-#include "physics_mapper/core/physics/internal/ode_world.h"
-#include "physics_mapper/core/model/pose_distribution.h"
 
 namespace physics_mapper
 {

@@ -1,9 +1,9 @@
 #include "physics_mapper/core/search/search_parameters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <thread>
-#include <algorithm>
 
 namespace physics_mapper
 {

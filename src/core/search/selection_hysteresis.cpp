@@ -5,9 +5,9 @@
 #include <limits>
 #include <vector>
 
-#include "physics_mapper/core/search/hypothesis_order.h"
 #include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/physics/physics_validator.h"
+#include "physics_mapper/core/search/hypothesis_order.h"
 
 namespace physics_mapper
 {

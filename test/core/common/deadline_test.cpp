@@ -3,11 +3,11 @@
  * @brief Deadline: a budget measured from its start, a cancellation hook that stays cancelled,
  * and sub-deadlines that never outlast their parent.
  */
+#include "physics_mapper/core/common/internal/deadline.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "physics_mapper/core/common/internal/deadline.h"
 
 namespace physics_mapper
 {

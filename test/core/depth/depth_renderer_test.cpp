@@ -12,8 +12,8 @@
 #include <memory>
 
 #include "depth/depth_test_images.h"
-#include "physics_mapper/core/geometry/convex_hull.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/geometry/convex_hull.h"
 #include "physics_mapper/core/model/object_model.h"
 
 namespace physics_mapper

@@ -3,15 +3,16 @@
  * @brief Hulls from qhull: faces merged into polygons, exact volume integrals, degenerate input,
  * and the mass ODE gets for a mesh cube (the box's, to 1e-6).
  */
+#include "physics_mapper/core/geometry/convex_hull.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <memory>
 #include <random>
 
-#include "physics_mapper/core/geometry/convex_hull.h"
-#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/physics/internal/ode_world.h"
 #include "test_scenes.h"
 
@@ -26,7 +27,7 @@ std::vector<Eigen::Vector3d> boxCorners(const Eigen::Vector3d& size, const Eigen
   std::vector<Eigen::Vector3d> corners;
   for (int k = 0; k < 8; ++k)
     corners.push_back(centre + 0.5 * Eigen::Vector3d((k & 1) ? size.x() : -size.x(), (k & 2) ? size.y() : -size.y(),
-                                                      (k & 4) ? size.z() : -size.z()));
+                                                     (k & 4) ? size.z() : -size.z()));
   return corners;
 }
 
@@ -67,7 +68,7 @@ TEST(ConvexHullTest, CubeCornersGiveSixQuadFacesAndTwelveEdges)
 TEST(ConvexHullTest, TetrahedronIntegralsAreExact)
 {
   // The unit corner tetrahedron: V = 1/6, centroid 1/4, I_xx = 1/60 - V (1/16 + 1/16) at unit density.
-  const ConvexHull hull = ConvexHull::fromPoints({ { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } });
+  const ConvexHull hull = ConvexHull::fromPoints({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}});
   EXPECT_EQ(hull.faces.size(), 4u);
   EXPECT_NEAR(hull.volume, 1.0 / 6.0, 1e-15);
   EXPECT_NEAR((hull.centroid - Eigen::Vector3d::Constant(0.25)).norm(), 0.0, 1e-15);
@@ -78,7 +79,7 @@ TEST(ConvexHullTest, TetrahedronIntegralsAreExact)
 
 TEST(ConvexHullTest, PolyhedralCylinderAndCapsuleAreClosedAndConvex)
 {
-  for (const ConvexHull& hull : { ConvexHull::cylinder(0.05, 0.2, 24), ConvexHull::capsule(0.05, 0.2, 24, 3) })
+  for (const ConvexHull& hull : {ConvexHull::cylinder(0.05, 0.2, 24), ConvexHull::capsule(0.05, 0.2, 24, 3)})
   {
     // Closed: every edge has two faces (V - E + F = 2); convex: every vertex inside every plane.
     EXPECT_EQ(static_cast<int>(hull.vertices.size()) - static_cast<int>(hull.edges.size()) +
@@ -94,19 +95,19 @@ TEST(ConvexHullTest, PolyhedralCylinderAndCapsuleAreClosedAndConvex)
 
 TEST(ConvexHullTest, DegeneratePointsAreRefused)
 {
-  EXPECT_THROW(ConvexHull::fromPoints({ { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 } }), HullError);
+  EXPECT_THROW(ConvexHull::fromPoints({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), HullError);
   // Coplanar: a flat square.
-  EXPECT_THROW(ConvexHull::fromPoints({ { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 1, 1, 0 }, { 0.5, 0.5, 0 } }), HullError);
+  EXPECT_THROW(ConvexHull::fromPoints({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.5, 0}}), HullError);
   // Collinear and tilted coplanar points.
-  EXPECT_THROW(ConvexHull::fromPoints({ { 0, 0, 0 }, { 1, 1, 1 }, { 2, 2, 2 }, { 3, 3, 3 } }), HullError);
-  EXPECT_THROW(ConvexHull::fromPoints({ { 0, 0, 0 }, { 1, 0, 1 }, { 0, 1, 0 }, { 1, 1, 1 } }), HullError);
-  EXPECT_THROW(ConvexHull::fromPoints({ { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, NAN } }), HullError);
+  EXPECT_THROW(ConvexHull::fromPoints({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}), HullError);
+  EXPECT_THROW(ConvexHull::fromPoints({{0, 0, 0}, {1, 0, 1}, {0, 1, 0}, {1, 1, 1}}), HullError);
+  EXPECT_THROW(ConvexHull::fromPoints({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, NAN}}), HullError);
 }
 
 TEST(ConvexHullTest, InputCheckRefusesThinAndHugeHulls)
 {
-  const auto thin = std::make_shared<ConvexHull>(
-      ConvexHull::fromPoints(boxCorners(Eigen::Vector3d(0.1, 0.1, 0.5 * InputCheck::kMinSize), Eigen::Vector3d::Zero())));
+  const auto thin = std::make_shared<ConvexHull>(ConvexHull::fromPoints(
+      boxCorners(Eigen::Vector3d(0.1, 0.1, 0.5 * InputCheck::kMinSize), Eigen::Vector3d::Zero())));
   try
   {
     InputCheck::checkPrimitive(Primitive::convex(thin), "plate", "model.primitives[2]");
@@ -118,8 +119,8 @@ TEST(ConvexHullTest, InputCheckRefusesThinAndHugeHulls)
     EXPECT_EQ(error.field(), "model.primitives[2].hull");
     EXPECT_NE(error.problem().find("flat"), std::string::npos) << error.what();
   }
-  const auto huge = std::make_shared<ConvexHull>(
-      ConvexHull::fromPoints(boxCorners(Eigen::Vector3d(0.1, 0.1, 3.0 * InputCheck::kMaxSize), Eigen::Vector3d::Zero())));
+  const auto huge = std::make_shared<ConvexHull>(ConvexHull::fromPoints(
+      boxCorners(Eigen::Vector3d(0.1, 0.1, 3.0 * InputCheck::kMaxSize), Eigen::Vector3d::Zero())));
   EXPECT_THROW(InputCheck::checkPrimitive(Primitive::convex(huge), "tower", "p"), InputError);
   EXPECT_THROW(InputCheck::checkPrimitive(Primitive::convex(nullptr), "none", "p"), InputError);
   std::vector<Eigen::Vector3d> sphere;
@@ -142,14 +143,16 @@ TEST(ConvexHullTest, MeshCubeHasTheBoxsMassAndInertiaInOde)
   ObjectModel box;
   box.name = "box";
   box.mass = 2.5;
-  box.primitives = { Primitive::box(size.x(), size.y(), size.z(), offset), Primitive::box(0.1, 0.1, 0.1, test::at(0, 0, 0.4)) };
+  box.primitives = {Primitive::box(size.x(), size.y(), size.z(), offset),
+                    Primitive::box(0.1, 0.1, 0.1, test::at(0, 0, 0.4))};
   ObjectModel mesh = box;
-  mesh.primitives[0] = Primitive::convex(std::make_shared<ConvexHull>(ConvexHull::fromPoints(boxCorners(size, Eigen::Vector3d::Zero()))), offset);
-  mesh.primitives[1] = Primitive::convex(
-      std::make_shared<ConvexHull>(ConvexHull::fromPoints(boxCorners(Eigen::Vector3d::Constant(0.1), Eigen::Vector3d(0, 0, 0.4)))));
+  mesh.primitives[0] = Primitive::convex(
+      std::make_shared<ConvexHull>(ConvexHull::fromPoints(boxCorners(size, Eigen::Vector3d::Zero()))), offset);
+  mesh.primitives[1] = Primitive::convex(std::make_shared<ConvexHull>(
+      ConvexHull::fromPoints(boxCorners(Eigen::Vector3d::Constant(0.1), Eigen::Vector3d(0, 0, 0.4)))));
   Scene scene;
-  scene.objects.push_back(test::makeObject("box", box, { Hypothesis(Pose(), 1.0) }));
-  scene.objects.push_back(test::makeObject("mesh", mesh, { Hypothesis(Pose(), 1.0) }));
+  scene.objects.push_back(test::makeObject("box", box, {Hypothesis(Pose(), 1.0)}));
+  scene.objects.push_back(test::makeObject("mesh", mesh, {Hypothesis(Pose(), 1.0)}));
   OdeWorld world(scene, PhysicsParameters());
   double mass[2];
   Eigen::Vector3d com[2];

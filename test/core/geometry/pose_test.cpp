@@ -2,12 +2,12 @@
  * @file pose_test.cpp
  * @brief Pose: rpy convention (REP 103, fixed axes x-y-z), composition, inverse, angular distance.
  */
+#include "physics_mapper/core/geometry/pose.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
-
-#include "physics_mapper/core/geometry/pose.h"
 
 namespace physics_mapper
 {
@@ -44,10 +44,10 @@ TEST(PoseTest, FromXyzRpyUsesFixedAxesXYZ)
   // REP 103: R = Rz(yaw) * Ry(pitch) * Rx(roll).
   const double roll = 0.3, pitch = -0.7, yaw = 1.9;
   const Pose pose = Pose::fromXyzRpy(1.0, -2.0, 3.0, roll, pitch, yaw);
-  const Eigen::Matrix3d expected = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                                    Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                                    Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                                       .toRotationMatrix();
+  const Eigen::Matrix3d expected =
+      (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   EXPECT_TRUE(pose.orientation.toRotationMatrix().isApprox(expected, 1e-12));
   EXPECT_TRUE(pose.position.isApprox(Eigen::Vector3d(1.0, -2.0, 3.0)));
   EXPECT_NEAR(pose.orientation.norm(), 1.0, kEps);
@@ -104,7 +104,7 @@ TEST(PoseTest, InverseUndoesThePose)
 TEST(PoseTest, AngularDistanceOfKnownRotations)
 {
   const Eigen::Quaterniond identity = Eigen::Quaterniond::Identity();
-  for (double angle : { 0.0, 0.1, 1.0, 2.5, M_PI })
+  for (double angle : {0.0, 0.1, 1.0, 2.5, M_PI})
   {
     const Eigen::Quaterniond q(Eigen::AngleAxisd(angle, Eigen::Vector3d(1, 2, 3).normalized()));
     EXPECT_NEAR(angularDistance(identity, q), angle, 1e-7) << angle;

@@ -2,11 +2,11 @@
  * @file primitive_test.cpp
  * @brief Primitive: factories, volumes, radii and type names.
  */
+#include "physics_mapper/core/geometry/primitive.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "physics_mapper/core/geometry/primitive.h"
 
 namespace physics_mapper
 {
@@ -45,8 +45,8 @@ TEST(PrimitiveTest, Volumes)
   EXPECT_NEAR(Primitive::sphere(0.05).volume(), 4.0 / 3.0 * M_PI * std::pow(0.05, 3), 1e-15);
   EXPECT_NEAR(Primitive::cylinder(0.03, 0.12).volume(), M_PI * 0.03 * 0.03 * 0.12, 1e-15);
   // Capsule: cylindrical part plus two hemispheres.
-  EXPECT_NEAR(Primitive::capsule(0.02, 0.1).volume(),
-              M_PI * 0.02 * 0.02 * 0.1 + 4.0 / 3.0 * M_PI * std::pow(0.02, 3), 1e-15);
+  EXPECT_NEAR(Primitive::capsule(0.02, 0.1).volume(), M_PI * 0.02 * 0.02 * 0.1 + 4.0 / 3.0 * M_PI * std::pow(0.02, 3),
+              1e-15);
 }
 
 TEST(PrimitiveTest, LocalRadius)
@@ -76,7 +76,7 @@ TEST(PrimitiveTest, BoundingRadiusAccountsForThePrimitivePose)
 TEST(PrimitiveTest, TypeNamesRoundTrip)
 {
   for (Primitive::Type type :
-       { Primitive::Type::kBox, Primitive::Type::kSphere, Primitive::Type::kCylinder, Primitive::Type::kCapsule })
+       {Primitive::Type::kBox, Primitive::Type::kSphere, Primitive::Type::kCylinder, Primitive::Type::kCapsule})
   {
     Primitive p;
     p.type = type;

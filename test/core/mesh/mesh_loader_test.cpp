@@ -3,17 +3,18 @@
  * @brief MeshLoader: every supported format (files written by the test), parts, and every bad
  * mesh input with the field its error names.
  */
+#include "physics_mapper/core/mesh/mesh_loader.h"
+
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
-#include <unistd.h>
 
 #include "physics_mapper/core/model/input_check.h"
-#include "physics_mapper/core/mesh/mesh_loader.h"
 
 namespace physics_mapper
 {
@@ -30,25 +31,28 @@ Triangles boxTriangles(const Eigen::Vector3d& size, const Eigen::Vector3d& centr
   for (int k = 0; k < 8; ++k)
     c.push_back(centre + 0.5 * Eigen::Vector3d((k & 1) ? size.x() : -size.x(), (k & 2) ? size.y() : -size.y(),
                                                (k & 4) ? size.z() : -size.z()));
-  const int quads[6][4] = { { 0, 4, 6, 2 }, { 1, 3, 7, 5 }, { 0, 1, 5, 4 }, { 2, 6, 7, 3 }, { 0, 2, 3, 1 }, { 4, 5, 7, 6 } };
+  const int quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
   Triangles t;
   for (const auto& q : quads)
   {
-    t.push_back({ c[q[0]], c[q[1]], c[q[2]] });
-    t.push_back({ c[q[0]], c[q[2]], c[q[3]] });
+    t.push_back({c[q[0]], c[q[1]], c[q[2]]});
+    t.push_back({c[q[0]], c[q[2]], c[q[3]]});
   }
   return t;
 }
 
 class MeshLoaderTest : public ::testing::Test
 {
-protected:
+ protected:
   void SetUp() override
   {
     char pattern[] = "/tmp/mesh_loader_test.XXXXXX";
     dir_ = mkdtemp(pattern);
   }
-  void TearDown() override { std::system(("rm -rf '" + dir_ + "'").c_str()); }
+  void TearDown() override
+  {
+    std::system(("rm -rf '" + dir_ + "'").c_str());
+  }
 
   std::string write(const std::string& name, const std::string& content)
   {
@@ -80,11 +84,11 @@ protected:
     put(&count, 4);
     for (const auto& t : triangles)
     {
-      const float normal[3] = { 0, 0, 0 };
+      const float normal[3] = {0, 0, 0};
       put(normal, 12);
       for (const auto& v : t)
       {
-        const float xyz[3] = { static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()) };
+        const float xyz[3] = {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
         put(xyz, 12);
       }
       const uint16_t attribute = 0;
@@ -141,7 +145,7 @@ void expectMeshError(F f, const std::string& field, const std::string& words)
 TEST_F(MeshLoaderTest, BinaryAndAsciiStlCubesGiveOneBoxPart)
 {
   const Triangles cube = boxTriangles(Eigen::Vector3d(0.2, 0.2, 0.2), Eigen::Vector3d::Zero());
-  for (const std::string& path : { binaryStl("cube.stl", cube), asciiStl("cube_ascii.STL", cube) })
+  for (const std::string& path : {binaryStl("cube.stl", cube), asciiStl("cube_ascii.STL", cube)})
   {
     const std::vector<MeshPart> parts = MeshLoader::loadFile(path);
     ASSERT_EQ(parts.size(), 1u) << path;
@@ -175,7 +179,7 @@ TEST_F(MeshLoaderTest, ObjObjectsPlyAndDaeNodesAreParts)
 {
   const auto a = boxTriangles(Eigen::Vector3d(0.1, 0.1, 0.1), Eigen::Vector3d::Zero());
   const auto b = boxTriangles(Eigen::Vector3d(0.1, 0.1, 0.1), Eigen::Vector3d(0, 0, 0.05));  // touching a
-  const auto obj_parts = MeshLoader::loadFile(obj("two.obj", { { "base", a }, { "top", b } }));
+  const auto obj_parts = MeshLoader::loadFile(obj("two.obj", {{"base", a}, {"top", b}}));
   ASSERT_EQ(obj_parts.size(), 2u) << "two OBJ objects, even though they share a face";
   EXPECT_EQ(obj_parts[0].name, "base");
   EXPECT_NEAR(totalVolume(MeshLoader::convexParts(obj_parts, Eigen::Vector3d::Ones(), core::Pose(), "")), 0.002, 1e-9);
@@ -199,7 +203,9 @@ TEST_F(MeshLoaderTest, ObjObjectsPlyAndDaeNodesAreParts)
       "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
       "<asset><unit name=\"meter\" meter=\"1\"/><up_axis>Z_UP</up_axis></asset>\n"
       "<library_geometries><geometry id=\"cube\"><mesh>\n"
-      "<source id=\"p\"><float_array id=\"pa\" count=\"24\">" + positions.str() + "</float_array>\n"
+      "<source id=\"p\"><float_array id=\"pa\" count=\"24\">" +
+      positions.str() +
+      "</float_array>\n"
       "<technique_common><accessor source=\"#pa\" count=\"8\" stride=\"3\"><param name=\"X\" type=\"float\"/>"
       "<param name=\"Y\" type=\"float\"/><param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
       "<vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>\n"
@@ -244,21 +250,23 @@ TEST_F(MeshLoaderTest, EveryBadMeshInputGetsItsError)
   expectMeshError([&] { MeshLoader::loadMemory({}, "x.stl"); }, "resource", "empty");
   // Scale.
   const auto parts = MeshLoader::loadFile(good);
-  for (double bad : { 0.0, -1.0, std::nan(""), HUGE_VAL })
+  for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL})
     expectMeshError([&] { MeshLoader::convexParts(parts, Eigen::Vector3d(1, bad, 1), core::Pose(), ""); }, "scale[1]",
                     "must be finite and > 0");
   // Absurd and non-finite vertices.
-  expectMeshError([&] { MeshLoader::convexParts(parts, Eigen::Vector3d(1, 1, 1e4), core::Pose(), ""); },
-                  "parts[0]", "within 100 m");
+  expectMeshError([&] { MeshLoader::convexParts(parts, Eigen::Vector3d(1, 1, 1e4), core::Pose(), ""); }, "parts[0]",
+                  "within 100 m");
   MeshPart nan_part = parts[0];
   nan_part.vertices[3].y() = NAN;
-  expectMeshError([&] { MeshLoader::convexParts({ nan_part }, one, core::Pose(), ""); }, "parts[0]", "vertices[3].y");
+  expectMeshError([&] { MeshLoader::convexParts({nan_part}, one, core::Pose(), ""); }, "parts[0]", "vertices[3].y");
   // Flat: a single square, and a box 50 um thin.
-  Triangles square = { { Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 1, 0) },
-                       { Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0), Eigen::Vector3d(0, 1, 0) } };
-  expectMeshError([&] { MeshLoader::convexParts(MeshLoader::loadFile(binaryStl("flat.stl", square)), one, core::Pose(), ""); },
-                  "parts[0]", "flat");
-  const auto thin = MeshLoader::loadFile(binaryStl("thin.stl", boxTriangles(Eigen::Vector3d(0.1, 0.1, 5e-5), Eigen::Vector3d::Zero())));
+  Triangles square = {{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 1, 0)},
+                      {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0), Eigen::Vector3d(0, 1, 0)}};
+  expectMeshError(
+      [&] { MeshLoader::convexParts(MeshLoader::loadFile(binaryStl("flat.stl", square)), one, core::Pose(), ""); },
+      "parts[0]", "flat");
+  const auto thin = MeshLoader::loadFile(
+      binaryStl("thin.stl", boxTriangles(Eigen::Vector3d(0.1, 0.1, 5e-5), Eigen::Vector3d::Zero())));
   expectMeshError([&] { MeshLoader::convexParts(thin, one, core::Pose(), ""); }, "parts[0]", "flat");
   // Too many parts: 257 separate small cubes.
   Triangles many;
@@ -275,11 +283,11 @@ TEST_F(MeshLoaderTest, EveryBadMeshInputGetsItsError)
   for (int k = 0; k < 3 * core::InputCheck::kMaxHullVertices; ++k)
     ball.vertices.push_back(0.1 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized());
   for (int k = 0; k + 2 < static_cast<int>(ball.vertices.size()); k += 3)
-    ball.triangles.push_back({ k, k + 1, k + 2 });
-  expectMeshError([&] { MeshLoader::convexParts({ ball }, one, core::Pose(), ""); }, "parts[0].hull.vertices",
+    ball.triangles.push_back({k, k + 1, k + 2});
+  expectMeshError([&] { MeshLoader::convexParts({ball}, one, core::Pose(), ""); }, "parts[0].hull.vertices",
                   "more than 1024");
   // An empty part and an empty list.
-  expectMeshError([&] { MeshLoader::convexParts({ MeshPart() }, one, core::Pose(), ""); }, "parts[0]", "empty");
+  expectMeshError([&] { MeshLoader::convexParts({MeshPart()}, one, core::Pose(), ""); }, "parts[0]", "empty");
   expectMeshError([&] { MeshLoader::convexParts({}, one, core::Pose(), ""); }, "parts", "empty");
 }
 

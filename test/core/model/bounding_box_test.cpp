@@ -3,12 +3,13 @@
  * @brief BoundingBox: world-frame boxes of objects at hypotheses (what decides which objects can
  * interact at all), checked against the primitives' own geometry.
  */
+#include "physics_mapper/core/model/internal/bounding_box.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "physics_mapper/core/model/internal/bounding_box.h"
 #include "test_scenes.h"
 
 namespace physics_mapper

@@ -3,6 +3,8 @@
  * @brief InputCheck and InputError: every bad value is caught before ODE (whose debug build
  * aborts on it) and the error names the object, the hypothesis and the field.
  */
+#include "physics_mapper/core/model/input_check.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,10 +13,9 @@
 #include <limits>
 #include <string>
 
-#include "physics_mapper/core/search/configuration_search.h"
-#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/core/physics/physics_validator.h"
+#include "physics_mapper/core/search/configuration_search.h"
 #include "test_scenes.h"
 
 namespace physics_mapper
@@ -43,9 +44,8 @@ Scene baseScene()
   Scene scene;
   scene.static_world.objects.push_back(test::holeBlock());
   scene.objects.push_back(test::cubeObject(
-      "cube_a", { Hypothesis(at(1, 0, 0.1), 0.5), Hypothesis(at(1, 0.5, 0.1), 0.3), Hypothesis(at(1, 1, 0.1), 0.2) }));
-  scene.objects.push_back(
-      test::cubeObject("cube_b", { Hypothesis(at(2, 0, 0.1), 0.6), Hypothesis(at(2, 1, 0.1), 0.4) }));
+      "cube_a", {Hypothesis(at(1, 0, 0.1), 0.5), Hypothesis(at(1, 0.5, 0.1), 0.3), Hypothesis(at(1, 1, 0.1), 0.2)}));
+  scene.objects.push_back(test::cubeObject("cube_b", {Hypothesis(at(2, 0, 0.1), 0.6), Hypothesis(at(2, 1, 0.1), 0.4)}));
   scene.objects.back().estimate.push_back(estimateAt(at(2, 0.4, 0.1)));
   return scene;
 }
@@ -62,95 +62,91 @@ struct BadInput
 std::vector<BadInput> badInputs()
 {
   return {
-    { "NaN position", [](Scene* s) { s->objects[1].hypotheses[1].pose.position.x() = kNan; }, "cube_b", 1, "position" },
-    { "Inf position", [](Scene* s) { s->objects[0].hypotheses[2].pose.position.z() = kInf; }, "cube_a", 2, "position" },
-    { "-Inf position", [](Scene* s) { s->objects[0].hypotheses[0].pose.position.y() = -kInf; }, "cube_a", 0,
-      "position" },
-    { "zero quaternion",
-      [](Scene* s) { s->objects[0].hypotheses[2].pose.orientation = Eigen::Quaterniond(0, 0, 0, 0); }, "cube_a", 2,
-      "orientation" },
-    { "NaN quaternion",
-      [](Scene* s) { s->objects[1].hypotheses[0].pose.orientation = Eigen::Quaterniond(kNan, 0, 0, 0); }, "cube_b", 0,
-      "orientation" },
-    { "quaternion 2% long",
-      [](Scene* s) { s->objects[1].hypotheses[1].pose.orientation = Eigen::Quaterniond(1.02, 0, 0, 0); }, "cube_b", 1,
-      "orientation" },
-    { "quaternion 2% short",
-      [](Scene* s) {
-        Eigen::Quaterniond q(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized()));
-        q.coeffs() *= 0.98;
-        s->objects[0].hypotheses[1].pose.orientation = q;
-      },
-      "cube_a", 1, "orientation" },
-    { "x beyond 1 km", [](Scene* s) { s->objects[0].hypotheses[1].pose.position.x() = 1000.5; }, "cube_a", 1,
-      "position" },
-    { "z beyond -1 km", [](Scene* s) { s->objects[1].hypotheses[0].pose.position.z() = -2000.0; }, "cube_b", 0,
-      "position" },
-    { "zero box size", [](Scene* s) { s->objects[0].model.primitives[0].dimensions.y() = 0.0; }, "cube_a", -1,
-      "dimensions" },
-    { "negative box size", [](Scene* s) { s->objects[1].model.primitives[0].dimensions.x() = -0.2; }, "cube_b", -1,
-      "dimensions" },
-    { "box size below 1e-4", [](Scene* s) { s->objects[1].model.primitives[0].dimensions.z() = 5e-5; }, "cube_b", -1,
-      "dimensions" },
-    { "box size above 100 m", [](Scene* s) { s->objects[0].model.primitives[0].dimensions.x() = 150.0; }, "cube_a", -1,
-      "dimensions" },
-    { "NaN box size", [](Scene* s) { s->objects[0].model.primitives[0].dimensions.z() = kNan; }, "cube_a", -1,
-      "dimensions" },
-    { "zero sphere radius", [](Scene* s) { s->objects[1].model.primitives[0] = Primitive::sphere(0.0); }, "cube_b", -1,
-      "dimensions" },
-    { "negative cylinder length",
-      [](Scene* s) { s->objects[0].model.primitives[0] = Primitive::cylinder(0.05, -0.1); }, "cube_a", -1,
-      "dimensions" },
-    { "NaN primitive pose",
-      [](Scene* s) { s->objects[1].model.primitives[0].pose.position.x() = kNan; }, "cube_b", -1, "primitives" },
-    { "no primitives", [](Scene* s) { s->objects[1].model.primitives.clear(); }, "cube_b", -1, "primitives" },
-    { "zero mass", [](Scene* s) { s->objects[0].model.mass = 0.0; }, "cube_a", -1, "mass" },
-    { "negative mass", [](Scene* s) { s->objects[1].model.mass = -1.0; }, "cube_b", -1, "mass" },
-    { "NaN mass", [](Scene* s) { s->objects[1].model.mass = kNan; }, "cube_b", -1, "mass" },
-    { "negative friction", [](Scene* s) { s->objects[0].model.friction = -0.5; }, "cube_a", -1, "friction" },
-    { "negative probability", [](Scene* s) { s->objects[0].hypotheses[1].probability = -0.1; }, "cube_a", 1,
-      "probability" },
-    { "NaN probability", [](Scene* s) { s->objects[1].hypotheses[0].probability = kNan; }, "cube_b", 0,
-      "probability" },
-    { "Inf probability", [](Scene* s) { s->objects[1].hypotheses[1].probability = kInf; }, "cube_b", 1,
-      "probability" },
-    { "empty hypothesis list", [](Scene* s) { s->objects[1].hypotheses.clear(); }, "cube_b", -1, "hypotheses" },
-    { "duplicate id", [](Scene* s) { s->objects[1].id = "cube_a"; }, "cube_a", -1, "id" },
-    { "empty id", [](Scene* s) { s->objects[1].id = ""; }, "*", -1, "id" },
-    { "bad static primitive",
-      [](Scene* s) { s->static_world.objects[0].primitives[2].dimensions.x() = -0.01; }, "hole_block", -1,
-      "primitives" },
-    { "NaN static pose", [](Scene* s) { s->static_world.objects[0].pose.position.y() = kNan; }, "hole_block", -1,
-      "pose" },
-    { "static object beyond 1 km",
-      [](Scene* s) { s->static_world.objects[0].pose.position.x() = 5000.0; }, "hole_block", -1, "pose" },
-    { "NaN ground height", [](Scene* s) { s->static_world.ground_height = kNan; }, "*", -1, "ground" },
-    // The estimator's own distribution (SceneObject::estimate).
-    { "two estimates",
-      [](Scene* s) { s->objects[1].estimate.assign(2, estimateAt(s->objects[1].hypotheses[0].pose)); }, "cube_b", -1,
-      "estimate" },
-    { "NaN estimate position",
-      [](Scene* s) { s->objects[1].estimate.front().mean.position.x() = kNan; }, "cube_b", -1,
-      "estimate[0].pose.position.x" },
-    { "zero estimate quaternion",
-      [](Scene* s) { s->objects[1].estimate.front().mean.orientation = Eigen::Quaterniond(0, 0, 0, 0); }, "cube_b",
-      -1, "estimate[0].pose.orientation" },
-    { "NaN estimate covariance", [](Scene* s) { s->objects[1].estimate.front().covariance(4, 4) = kNan; }, "cube_b",
-      -1, "estimate[0].covariance[28]" },
-    { "Inf estimate covariance", [](Scene* s) { s->objects[1].estimate.front().covariance(0, 1) = kInf; }, "cube_b",
-      -1, "estimate[0].covariance[1]" },
-    { "asymmetric estimate covariance",
-      [](Scene* s) { s->objects[1].estimate.front().covariance(0, 1) = 1e-4; }, "cube_b", -1,
-      "estimate[0].covariance" },
-    { "indefinite estimate covariance",
-      [](Scene* s)
-      {
-        Eigen::Matrix<double, 6, 6>& c = s->objects[1].estimate.front().covariance;
-        c(0, 1) = c(1, 0) = 2e-4;  // |off-diagonal| above sqrt(1e-4 * 1e-4)
-      },
-      "cube_b", -1, "estimate[0].covariance" },
-    { "negative estimate variance", [](Scene* s) { s->objects[1].estimate.front().covariance(2, 2) = -1e-3; },
-      "cube_b", -1, "estimate[0].covariance" },
+      {"NaN position", [](Scene* s) { s->objects[1].hypotheses[1].pose.position.x() = kNan; }, "cube_b", 1, "position"},
+      {"Inf position", [](Scene* s) { s->objects[0].hypotheses[2].pose.position.z() = kInf; }, "cube_a", 2, "position"},
+      {"-Inf position", [](Scene* s) { s->objects[0].hypotheses[0].pose.position.y() = -kInf; }, "cube_a", 0,
+       "position"},
+      {"zero quaternion",
+       [](Scene* s) { s->objects[0].hypotheses[2].pose.orientation = Eigen::Quaterniond(0, 0, 0, 0); }, "cube_a", 2,
+       "orientation"},
+      {"NaN quaternion",
+       [](Scene* s) { s->objects[1].hypotheses[0].pose.orientation = Eigen::Quaterniond(kNan, 0, 0, 0); }, "cube_b", 0,
+       "orientation"},
+      {"quaternion 2% long",
+       [](Scene* s) { s->objects[1].hypotheses[1].pose.orientation = Eigen::Quaterniond(1.02, 0, 0, 0); }, "cube_b", 1,
+       "orientation"},
+      {"quaternion 2% short",
+       [](Scene* s)
+       {
+         Eigen::Quaterniond q(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 1, 0).normalized()));
+         q.coeffs() *= 0.98;
+         s->objects[0].hypotheses[1].pose.orientation = q;
+       },
+       "cube_a", 1, "orientation"},
+      {"x beyond 1 km", [](Scene* s) { s->objects[0].hypotheses[1].pose.position.x() = 1000.5; }, "cube_a", 1,
+       "position"},
+      {"z beyond -1 km", [](Scene* s) { s->objects[1].hypotheses[0].pose.position.z() = -2000.0; }, "cube_b", 0,
+       "position"},
+      {"zero box size", [](Scene* s) { s->objects[0].model.primitives[0].dimensions.y() = 0.0; }, "cube_a", -1,
+       "dimensions"},
+      {"negative box size", [](Scene* s) { s->objects[1].model.primitives[0].dimensions.x() = -0.2; }, "cube_b", -1,
+       "dimensions"},
+      {"box size below 1e-4", [](Scene* s) { s->objects[1].model.primitives[0].dimensions.z() = 5e-5; }, "cube_b", -1,
+       "dimensions"},
+      {"box size above 100 m", [](Scene* s) { s->objects[0].model.primitives[0].dimensions.x() = 150.0; }, "cube_a", -1,
+       "dimensions"},
+      {"NaN box size", [](Scene* s) { s->objects[0].model.primitives[0].dimensions.z() = kNan; }, "cube_a", -1,
+       "dimensions"},
+      {"zero sphere radius", [](Scene* s) { s->objects[1].model.primitives[0] = Primitive::sphere(0.0); }, "cube_b", -1,
+       "dimensions"},
+      {"negative cylinder length",
+       [](Scene* s) { s->objects[0].model.primitives[0] = Primitive::cylinder(0.05, -0.1); }, "cube_a", -1,
+       "dimensions"},
+      {"NaN primitive pose", [](Scene* s) { s->objects[1].model.primitives[0].pose.position.x() = kNan; }, "cube_b", -1,
+       "primitives"},
+      {"no primitives", [](Scene* s) { s->objects[1].model.primitives.clear(); }, "cube_b", -1, "primitives"},
+      {"zero mass", [](Scene* s) { s->objects[0].model.mass = 0.0; }, "cube_a", -1, "mass"},
+      {"negative mass", [](Scene* s) { s->objects[1].model.mass = -1.0; }, "cube_b", -1, "mass"},
+      {"NaN mass", [](Scene* s) { s->objects[1].model.mass = kNan; }, "cube_b", -1, "mass"},
+      {"negative friction", [](Scene* s) { s->objects[0].model.friction = -0.5; }, "cube_a", -1, "friction"},
+      {"negative probability", [](Scene* s) { s->objects[0].hypotheses[1].probability = -0.1; }, "cube_a", 1,
+       "probability"},
+      {"NaN probability", [](Scene* s) { s->objects[1].hypotheses[0].probability = kNan; }, "cube_b", 0, "probability"},
+      {"Inf probability", [](Scene* s) { s->objects[1].hypotheses[1].probability = kInf; }, "cube_b", 1, "probability"},
+      {"empty hypothesis list", [](Scene* s) { s->objects[1].hypotheses.clear(); }, "cube_b", -1, "hypotheses"},
+      {"duplicate id", [](Scene* s) { s->objects[1].id = "cube_a"; }, "cube_a", -1, "id"},
+      {"empty id", [](Scene* s) { s->objects[1].id = ""; }, "*", -1, "id"},
+      {"bad static primitive", [](Scene* s) { s->static_world.objects[0].primitives[2].dimensions.x() = -0.01; },
+       "hole_block", -1, "primitives"},
+      {"NaN static pose", [](Scene* s) { s->static_world.objects[0].pose.position.y() = kNan; }, "hole_block", -1,
+       "pose"},
+      {"static object beyond 1 km", [](Scene* s) { s->static_world.objects[0].pose.position.x() = 5000.0; },
+       "hole_block", -1, "pose"},
+      {"NaN ground height", [](Scene* s) { s->static_world.ground_height = kNan; }, "*", -1, "ground"},
+      // The estimator's own distribution (SceneObject::estimate).
+      {"two estimates",
+       [](Scene* s) { s->objects[1].estimate.assign(2, estimateAt(s->objects[1].hypotheses[0].pose)); }, "cube_b", -1,
+       "estimate"},
+      {"NaN estimate position", [](Scene* s) { s->objects[1].estimate.front().mean.position.x() = kNan; }, "cube_b", -1,
+       "estimate[0].pose.position.x"},
+      {"zero estimate quaternion",
+       [](Scene* s) { s->objects[1].estimate.front().mean.orientation = Eigen::Quaterniond(0, 0, 0, 0); }, "cube_b", -1,
+       "estimate[0].pose.orientation"},
+      {"NaN estimate covariance", [](Scene* s) { s->objects[1].estimate.front().covariance(4, 4) = kNan; }, "cube_b",
+       -1, "estimate[0].covariance[28]"},
+      {"Inf estimate covariance", [](Scene* s) { s->objects[1].estimate.front().covariance(0, 1) = kInf; }, "cube_b",
+       -1, "estimate[0].covariance[1]"},
+      {"asymmetric estimate covariance", [](Scene* s) { s->objects[1].estimate.front().covariance(0, 1) = 1e-4; },
+       "cube_b", -1, "estimate[0].covariance"},
+      {"indefinite estimate covariance",
+       [](Scene* s)
+       {
+         Eigen::Matrix<double, 6, 6>& c = s->objects[1].estimate.front().covariance;
+         c(0, 1) = c(1, 0) = 2e-4;  // |off-diagonal| above sqrt(1e-4 * 1e-4)
+       },
+       "cube_b", -1, "estimate[0].covariance"},
+      {"negative estimate variance", [](Scene* s) { s->objects[1].estimate.front().covariance(2, 2) = -1e-3; },
+       "cube_b", -1, "estimate[0].covariance"},
   };
 }
 
@@ -285,7 +281,7 @@ TEST(InputCheckDeathTest, MassTooSmallForOdeIsRejectedNotAborted)
   // A positive but subnormal mass passes "mass > 0" yet makes dBodySetMass abort (dMassCheck:
   // the inertia underflows). The check must stop it with an InputError naming the mass.
   ::testing::FLAGS_gtest_death_test_style = "threadsafe";
-  for (double mass : { 1e-310, 5e-324 })
+  for (double mass : {1e-310, 5e-324})
   {
     Scene scene = baseScene();
     scene.objects[1].model.mass = mass;

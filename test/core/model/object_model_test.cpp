@@ -2,11 +2,11 @@
  * @file object_model_test.cpp
  * @brief ObjectModel: factories, volume and bounding radius (used to turn angles into lengths).
  */
+#include "physics_mapper/core/model/object_model.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "physics_mapper/core/model/object_model.h"
 
 namespace physics_mapper
 {

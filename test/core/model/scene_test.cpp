@@ -2,11 +2,12 @@
  * @file scene_test.cpp
  * @brief Scene: the number of configurations M_1 * ... * M_N.
  */
+#include "physics_mapper/core/model/scene.h"
+
 #include <gtest/gtest.h>
 
 #include <limits>
 
-#include "physics_mapper/core/model/scene.h"
 #include "test_scenes.h"
 
 namespace physics_mapper
@@ -17,7 +18,7 @@ namespace
 {
 TEST(SceneTest, ConfigurationCountIsTheProductOfHypothesisCounts)
 {
-  const Scene scene = test::farApartScene({ { 0.5, 0.3 }, { 0.4, 0.3, 0.2 }, { 1.0 }, { 0.1, 0.2, 0.3, 0.4 } });
+  const Scene scene = test::farApartScene({{0.5, 0.3}, {0.4, 0.3, 0.2}, {1.0}, {0.1, 0.2, 0.3, 0.4}});
   EXPECT_DOUBLE_EQ(scene.configurationCount(), 2.0 * 3.0 * 1.0 * 4.0);
 }
 

@@ -3,11 +3,12 @@
  * @brief Static compounds of the report: the block with a square hole (Fig. 3) and the V-groove
  * (Fig. 7). Their geometry is checked point by point, independently of ODE.
  */
+#include "physics_mapper/core/model/static_world.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "physics_mapper/core/model/static_world.h"
 #include "test_scenes.h"
 
 namespace physics_mapper
@@ -92,14 +93,14 @@ TEST(StaticWorldTest, VGrooveMinimumIsTheFrameOriginLineAlongX)
   EXPECT_EQ(groove.id, "groove");
   ASSERT_GE(groove.primitives.size(), 2u);
   const double eps = 1e-3;
-  for (double x : { -0.14, 0.0, 0.14 })
+  for (double x : {-0.14, 0.0, 0.14})
   {
     // Just above the minimum: free (what lies under the meeting line is not specified).
     EXPECT_FALSE(inside(groove, Eigen::Vector3d(x, 0.0, eps))) << x;
     // Along both faces the upper surface is z = |y| tan(slope).
-    for (double y : { 0.05, 0.15, 0.3 })
+    for (double y : {0.05, 0.15, 0.3})
     {
-      for (double sign : { -1.0, 1.0 })
+      for (double sign : {-1.0, 1.0})
       {
         const double z = y * std::tan(slope);
         EXPECT_FALSE(inside(groove, Eigen::Vector3d(x, sign * y, z + eps))) << x << " " << sign * y;

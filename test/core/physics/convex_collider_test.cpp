@@ -3,6 +3,8 @@
  * @brief The contact manifold of convex parts: contact counts, depths, stacks that hold like
  * boxes, and exactly touching parts (which abort ODE's own libccd path).
  */
+#include "physics_mapper/core/physics/internal/convex_collider.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +13,6 @@
 #include <memory>
 #include <random>
 
-#include "physics_mapper/core/physics/internal/convex_collider.h"
 #include "physics_mapper/core/physics/internal/ode_world.h"
 #include "physics_mapper/core/physics/physics_validator.h"
 #include "test_scenes.h"
@@ -73,14 +74,14 @@ TEST(ConvexColliderTest, FaceOnFaceGivesFourContacts)
 TEST(ConvexColliderTest, StackOfThreeMeshCubesHoldsLikeBoxes)
 {
   // 0.5 mm gaps: with one contact per pair (libccd) the middle cube rotated ~20 degrees.
-  for (double gap : { 0.0005, 0.0 })
+  for (double gap : {0.0005, 0.0})
   {
     PhysicsParameters parameters;
     parameters.settle_time_sec = 1.0;
     PhysicsValidator boxes(stack(false, gap), parameters);
     PhysicsValidator meshes(stack(true, gap), parameters);
-    const StabilityReport b = boxes.checkStability({ 0, 0, 0 });
-    const StabilityReport m = meshes.checkStability({ 0, 0, 0 });
+    const StabilityReport b = boxes.checkStability({0, 0, 0});
+    const StabilityReport m = meshes.checkStability({0, 0, 0});
     EXPECT_TRUE(b.stable);
     EXPECT_TRUE(m.stable) << "gap " << gap;
     for (int i = 0; i < 3; ++i)
@@ -182,8 +183,8 @@ TEST(ConvexColliderTest, OverlapDepthOfMeshPartsIsExactWithinAMillimetre)
     ++overlapping;
     Scene scene;
     scene.static_world.ground_plane = false;
-    scene.objects.push_back(test::makeObject("a", hullModel("a", hulls[0]), { Hypothesis(toPose(pa), 1.0) }));
-    scene.objects.push_back(test::makeObject("b", hullModel("b", hulls[1]), { Hypothesis(toPose(pb), 1.0) }));
+    scene.objects.push_back(test::makeObject("a", hullModel("a", hulls[0]), {Hypothesis(toPose(pa), 1.0)}));
+    scene.objects.push_back(test::makeObject("b", hullModel("b", hulls[1]), {Hypothesis(toPose(pb), 1.0)}));
     PhysicsValidator validator(scene, PhysicsParameters());
     const double depth = validator.pairDepth(0, 0, 1, 0);
     worst = std::max(worst, std::abs(depth - exact));
@@ -303,8 +304,8 @@ TEST(ConvexColliderTest, RotatedMeshCubeCornerDepthIsExact)
   scene.static_world.ground_plane = false;
   const Pose tilted(Eigen::Vector3d(0, 0, kHalf + kHalf * std::sqrt(2.0) - 0.02),
                     Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitX())));
-  scene.objects.push_back(test::makeObject("a", hullModel("a", cube), { Hypothesis(Pose(), 1.0) }));
-  scene.objects.push_back(test::makeObject("b", hullModel("b", cube), { Hypothesis(tilted, 1.0) }));
+  scene.objects.push_back(test::makeObject("a", hullModel("a", cube), {Hypothesis(Pose(), 1.0)}));
+  scene.objects.push_back(test::makeObject("b", hullModel("b", cube), {Hypothesis(tilted, 1.0)}));
   PhysicsValidator validator(scene, PhysicsParameters());
   EXPECT_NEAR(validator.pairDepth(0, 0, 1, 0), 0.02, 1e-9);
 }
@@ -315,8 +316,9 @@ TEST(ConvexColliderTest, ExactlyTouchingConvexGeomsDoNotAbort)
   const std::shared_ptr<const ConvexHull> cube = cubeHull(kCube);
   const ObjectModel convex = hullModel("convex", cube);
   const Eigen::Quaterniond edge_on(Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitX()));
-  const Eigen::Quaterniond corner_on = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitX())) *
-                                       Eigen::Quaterniond(Eigen::AngleAxisd(std::atan(1 / std::sqrt(2.0)), Eigen::Vector3d::UnitY()));
+  const Eigen::Quaterniond corner_on =
+      Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitX())) *
+      Eigen::Quaterniond(Eigen::AngleAxisd(std::atan(1 / std::sqrt(2.0)), Eigen::Vector3d::UnitY()));
   struct Case
   {
     std::string name;
@@ -325,31 +327,32 @@ TEST(ConvexColliderTest, ExactlyTouchingConvexGeomsDoNotAbort)
   };
   const double r2 = kHalf * std::sqrt(2.0);
   const std::vector<Case> cases = {
-    { "face on face", convex, at(0, 0, kCube) },
-    { "face on face, shifted", convex, at(0.05, 0.03, kCube) },
-    { "side by side", convex, at(kCube, 0, 0) },
-    { "edge on face", convex, Pose(Eigen::Vector3d(0, 0, kHalf + r2), edge_on) },
-    { "edge on edge", convex,
-      Pose(Eigen::Vector3d(0, 0, kHalf + r2), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitY()))) },
-    { "box face on face", ObjectModel::cube("box", kCube, 1.0), at(0, 0, kCube) },
-    { "box edge on face", ObjectModel::cube("box", kCube, 1.0), Pose(Eigen::Vector3d(0, 0, kHalf + r2), edge_on) },
-    { "sphere on face", ObjectModel::sphere("ball", 0.05, 1.0), at(0, 0, kHalf + 0.05) },
-    { "sphere on edge", ObjectModel::sphere("ball", 0.05, 1.0),
-      at(0, kHalf + 0.05 / std::sqrt(2.0), kHalf + 0.05 / std::sqrt(2.0)) },
-    { "cylinder on face", ObjectModel::cylinder("can", 0.05, 0.1, 1.0), at(0, 0, kHalf + 0.05) },
-    { "capsule on face", hullModel("x", cube), at(0, 0, kCube) },
+      {"face on face", convex, at(0, 0, kCube)},
+      {"face on face, shifted", convex, at(0.05, 0.03, kCube)},
+      {"side by side", convex, at(kCube, 0, 0)},
+      {"edge on face", convex, Pose(Eigen::Vector3d(0, 0, kHalf + r2), edge_on)},
+      {"edge on edge", convex,
+       Pose(Eigen::Vector3d(0, 0, kHalf + r2),
+            Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitY())))},
+      {"box face on face", ObjectModel::cube("box", kCube, 1.0), at(0, 0, kCube)},
+      {"box edge on face", ObjectModel::cube("box", kCube, 1.0), Pose(Eigen::Vector3d(0, 0, kHalf + r2), edge_on)},
+      {"sphere on face", ObjectModel::sphere("ball", 0.05, 1.0), at(0, 0, kHalf + 0.05)},
+      {"sphere on edge", ObjectModel::sphere("ball", 0.05, 1.0),
+       at(0, kHalf + 0.05 / std::sqrt(2.0), kHalf + 0.05 / std::sqrt(2.0))},
+      {"cylinder on face", ObjectModel::cylinder("can", 0.05, 0.1, 1.0), at(0, 0, kHalf + 0.05)},
+      {"capsule on face", hullModel("x", cube), at(0, 0, kCube)},
   };
   for (const Case& c : cases)
   {
-    for (const Eigen::Quaterniond& base : { Eigen::Quaterniond::Identity(), corner_on })
+    for (const Eigen::Quaterniond& base : {Eigen::Quaterniond::Identity(), corner_on})
     {
       Scene scene;
       scene.static_world.ground_plane = false;
-      scene.objects.push_back(test::makeObject("a", convex, { Hypothesis(Pose(Eigen::Vector3d::Zero(), base), 1.0) }));
+      scene.objects.push_back(test::makeObject("a", convex, {Hypothesis(Pose(Eigen::Vector3d::Zero(), base), 1.0)}));
       Pose pose = c.pose;
       pose.position = base * pose.position;
       pose.orientation = base * pose.orientation;
-      scene.objects.push_back(test::makeObject("b", c.other, { Hypothesis(pose, 1.0) }));
+      scene.objects.push_back(test::makeObject("b", c.other, {Hypothesis(pose, 1.0)}));
       PhysicsValidator validator(scene, PhysicsParameters());
       const double depth = validator.pairDepth(0, 0, 1, 0);
       EXPECT_LT(depth, 1e-6) << c.name;
@@ -357,18 +360,19 @@ TEST(ConvexColliderTest, ExactlyTouchingConvexGeomsDoNotAbort)
       PhysicsParameters short_settle;
       short_settle.settle_time_sec = 0.02;
       PhysicsValidator settle(scene, short_settle);
-      EXPECT_FALSE(settle.checkStability({ 0, 0 }).diverged) << c.name;
+      EXPECT_FALSE(settle.checkStability({0, 0}).diverged) << c.name;
     }
   }
   // Capsule exactly on a convex face.
   ObjectModel capsule;
   capsule.name = "pill";
-  capsule.primitives.push_back(Primitive::capsule(0.03, 0.1, Pose(Eigen::Vector3d::Zero(),
-                                                                 Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY())))));
+  capsule.primitives.push_back(Primitive::capsule(
+      0.03, 0.1,
+      Pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY())))));
   Scene scene;
   scene.static_world.ground_plane = false;
-  scene.objects.push_back(test::makeObject("a", convex, { Hypothesis(Pose(), 1.0) }));
-  scene.objects.push_back(test::makeObject("b", capsule, { Hypothesis(at(0, 0, kHalf + 0.03), 1.0) }));
+  scene.objects.push_back(test::makeObject("a", convex, {Hypothesis(Pose(), 1.0)}));
+  scene.objects.push_back(test::makeObject("b", capsule, {Hypothesis(at(0, 0, kHalf + 0.03), 1.0)}));
   PhysicsValidator validator(scene, PhysicsParameters());
   EXPECT_LT(validator.pairDepth(0, 0, 1, 0), 1e-6);
 }
@@ -399,7 +403,8 @@ TEST(ConvexColliderTest, OffCentreMeshPartsBehaveLikeTheirBoxes)
   // ODE's convex class wants the origin inside (else it prints warnings on stdout), so geoms
   // are centred on the hull; depths and settled poses must match the boxes'.
   const Eigen::Vector3d shift(0.3, -0.2, 0.15);
-  const Pose frame(Eigen::Vector3d(0.01, 0.02, -0.03), Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())));
+  const Pose frame(Eigen::Vector3d(0.01, 0.02, -0.03),
+                   Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())));
   std::vector<Eigen::Vector3d> corners;
   for (int k = 0; k < 8; ++k)
     corners.push_back(shift + Eigen::Vector3d((k & 1 ? 0.5 : -0.5) * kCube, (k & 2 ? 0.5 : -0.5) * kCube,
@@ -414,15 +419,15 @@ TEST(ConvexColliderTest, OffCentreMeshPartsBehaveLikeTheirBoxes)
   const Eigen::Vector3d centre = box.primitives[0].pose.position;
   const Eigen::Quaterniond back = frame.orientation.inverse();
   const auto place = [&](double z) { return Pose(Eigen::Vector3d(0, 0, z) - back * centre, back); };
-  for (const bool embedded : { false, true })
+  for (const bool embedded : {false, true})
   {
     Scene boxes;
     Scene meshes;
     for (int k = 0; k < 3; ++k)
     {
       const double z = kHalf + k * kCube - (embedded && k == 1 ? 0.03 : 0.0) - (embedded && k == 2 ? 0.03 : 0.0);
-      boxes.objects.push_back(test::makeObject("c" + std::to_string(k), box, { Hypothesis(place(z), 1.0) }));
-      meshes.objects.push_back(test::makeObject("c" + std::to_string(k), mesh, { Hypothesis(place(z), 1.0) }));
+      boxes.objects.push_back(test::makeObject("c" + std::to_string(k), box, {Hypothesis(place(z), 1.0)}));
+      meshes.objects.push_back(test::makeObject("c" + std::to_string(k), mesh, {Hypothesis(place(z), 1.0)}));
     }
     testing::internal::CaptureStdout();
     PhysicsValidator b(boxes, PhysicsParameters());
@@ -433,8 +438,8 @@ TEST(ConvexColliderTest, OffCentreMeshPartsBehaveLikeTheirBoxes)
     EXPECT_NEAR(m.staticDepth(0, 0, &owner), b.staticDepth(0, 0, &owner), 1e-6);
     if (!embedded)
     {
-      const StabilityReport sb = b.checkStability({ 0, 0, 0 });
-      const StabilityReport sm = m.checkStability({ 0, 0, 0 });
+      const StabilityReport sb = b.checkStability({0, 0, 0});
+      const StabilityReport sm = m.checkStability({0, 0, 0});
       EXPECT_TRUE(sm.stable);
       for (int i = 0; i < 3; ++i)
         EXPECT_NEAR(sm.jitter[i], sb.jitter[i], 0.001);
@@ -450,7 +455,7 @@ TEST(ConvexColliderTest, MeshPyramidGivesTheBoxPyramidsVerdicts)
   const Scene boxes_base = test::pyramidScene();
   int configurations = 0;
   int valid = 0;
-  for (unsigned seed : { 1u, 2u, 3u })
+  for (unsigned seed : {1u, 2u, 3u})
   {
     std::mt19937 rng(seed);
     std::normal_distribution<double> noise(0.0, 0.01);
@@ -476,10 +481,10 @@ TEST(ConvexColliderTest, MeshPyramidGivesTheBoxPyramidsVerdicts)
     for (const auto& entry : box_verdicts)
     {
       const test::Verdict& mesh = mesh_verdicts.at(entry.first);
-      EXPECT_EQ(mesh.collision, entry.second.collision) << "seed " << seed << " configuration " << entry.first[0]
-                                                        << entry.first[1] << entry.first[2];
-      EXPECT_EQ(mesh.stable, entry.second.stable) << "seed " << seed << " configuration " << entry.first[0]
-                                                  << entry.first[1] << entry.first[2];
+      EXPECT_EQ(mesh.collision, entry.second.collision)
+          << "seed " << seed << " configuration " << entry.first[0] << entry.first[1] << entry.first[2];
+      EXPECT_EQ(mesh.stable, entry.second.stable)
+          << "seed " << seed << " configuration " << entry.first[0] << entry.first[1] << entry.first[2];
       ++configurations;
       valid += entry.second.valid() ? 1 : 0;
     }

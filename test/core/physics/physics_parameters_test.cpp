@@ -2,13 +2,13 @@
  * @file physics_parameters_test.cpp
  * @brief PhysicsParameters::validate names the bad parameter; the defaults are those documented.
  */
+#include "physics_mapper/core/physics/physics_parameters.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
 #include <limits>
-
-#include "physics_mapper/core/physics/physics_parameters.h"
 
 namespace physics_mapper
 {
@@ -39,18 +39,18 @@ TEST(PhysicsParametersTest, BadValuesAreNamed)
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   const std::vector<BadValue> cases{
-    { "penetration_threshold_m", [](PhysicsParameters* p) { p->penetration_threshold_m = 0.0; } },
-    { "penetration_threshold_m", [](PhysicsParameters* p) { p->penetration_threshold_m = -0.01; } },
-    { "penetration_threshold_m", [nan](PhysicsParameters* p) { p->penetration_threshold_m = nan; } },
-    { "jitter_threshold", [](PhysicsParameters* p) { p->jitter_threshold = 0.0; } },
-    { "jitter_threshold", [](PhysicsParameters* p) { p->jitter_threshold = -1.0; } },
-    { "jitter_threshold", [inf](PhysicsParameters* p) { p->jitter_threshold = inf; } },
-    { "settle_time_sec", [](PhysicsParameters* p) { p->settle_time_sec = 0.0; } },
-    { "settle_time_sec", [nan](PhysicsParameters* p) { p->settle_time_sec = nan; } },
-    { "time_step_sec", [](PhysicsParameters* p) { p->time_step_sec = 0.0; } },
-    { "time_step_sec", [](PhysicsParameters* p) { p->time_step_sec = -0.001; } },
-    { "time_step_sec", [](PhysicsParameters* p) { p->time_step_sec = 1.0; } },  // > settle_time_sec
-    { "gravity", [nan](PhysicsParameters* p) { p->gravity = nan; } },
+      {"penetration_threshold_m", [](PhysicsParameters* p) { p->penetration_threshold_m = 0.0; }},
+      {"penetration_threshold_m", [](PhysicsParameters* p) { p->penetration_threshold_m = -0.01; }},
+      {"penetration_threshold_m", [nan](PhysicsParameters* p) { p->penetration_threshold_m = nan; }},
+      {"jitter_threshold", [](PhysicsParameters* p) { p->jitter_threshold = 0.0; }},
+      {"jitter_threshold", [](PhysicsParameters* p) { p->jitter_threshold = -1.0; }},
+      {"jitter_threshold", [inf](PhysicsParameters* p) { p->jitter_threshold = inf; }},
+      {"settle_time_sec", [](PhysicsParameters* p) { p->settle_time_sec = 0.0; }},
+      {"settle_time_sec", [nan](PhysicsParameters* p) { p->settle_time_sec = nan; }},
+      {"time_step_sec", [](PhysicsParameters* p) { p->time_step_sec = 0.0; }},
+      {"time_step_sec", [](PhysicsParameters* p) { p->time_step_sec = -0.001; }},
+      {"time_step_sec", [](PhysicsParameters* p) { p->time_step_sec = 1.0; }},  // > settle_time_sec
+      {"gravity", [nan](PhysicsParameters* p) { p->gravity = nan; }},
   };
   for (const auto& c : cases)
   {

@@ -4,12 +4,13 @@
  * embedded cubes (Fig. 1), a stacked column and a pyramid (Fig. 4, 5), a sphere on a slope
  * (Fig. 7); pair depths, the jitter length and determinism.
  */
+#include "physics_mapper/core/physics/physics_validator.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "physics_mapper/core/common/input_error.h"
-#include "physics_mapper/core/physics/physics_validator.h"
 #include "test_scenes.h"
 
 namespace physics_mapper
@@ -70,12 +71,12 @@ bool hasPair(const CollisionReport& report, int first, int second)
 
 TEST(PhysicsValidatorTest, CubeRestingOnTheGroundIsValid)
 {
-  PhysicsValidator validator(test::cubesScene({ at(0.3, -0.2, kHalf) }), PhysicsParameters());
-  const CollisionReport collision = validator.checkVolumeSeparation({ 0 });
+  PhysicsValidator validator(test::cubesScene({at(0.3, -0.2, kHalf)}), PhysicsParameters());
+  const CollisionReport collision = validator.checkVolumeSeparation({0});
   EXPECT_TRUE(collision.separated);
   EXPECT_TRUE(collision.colliding.empty());
   EXPECT_LE(collision.max_depth, validator.parameters().penetration_threshold_m);
-  const StabilityReport stability = validator.checkStability({ 0 });
+  const StabilityReport stability = validator.checkStability({0});
   EXPECT_TRUE(stability.stable);
   EXPECT_FALSE(stability.diverged);
   ASSERT_EQ(stability.jitter.size(), 1u);
@@ -86,10 +87,10 @@ TEST(PhysicsValidatorTest, CubeRestingOnTheGroundIsValid)
 
 TEST(PhysicsValidatorTest, HoveringCubeIsUnstableAndFallsToTheGround)
 {
-  PhysicsValidator validator(test::cubesScene({ at(0, 0, kHalf + kHover) }), PhysicsParameters());
-  const CollisionReport collision = validator.checkVolumeSeparation({ 0 });
+  PhysicsValidator validator(test::cubesScene({at(0, 0, kHalf + kHover)}), PhysicsParameters());
+  const CollisionReport collision = validator.checkVolumeSeparation({0});
   EXPECT_TRUE(collision.separated) << "hovering is not a collision";
-  const StabilityReport stability = validator.checkStability({ 0 });
+  const StabilityReport stability = validator.checkStability({0});
   EXPECT_FALSE(stability.stable);
   EXPECT_EQ(stability.worst_object, 0);
   EXPECT_GT(stability.jitter[0], validator.parameters().jitter_threshold);
@@ -100,9 +101,8 @@ TEST(PhysicsValidatorTest, HoveringCubeIsUnstableAndFallsToTheGround)
 TEST(PhysicsValidatorTest, EmbeddedCubesCollideAndThePairIsNamed)
 {
   // Two resting cubes overlapping by 3 cm along x.
-  PhysicsValidator validator(test::cubesScene({ at(0, 0, kHalf), at(kCube - kOverlap, 0, kHalf) }),
-                             PhysicsParameters());
-  const CollisionReport report = validator.checkVolumeSeparation({ 0, 0 });
+  PhysicsValidator validator(test::cubesScene({at(0, 0, kHalf), at(kCube - kOverlap, 0, kHalf)}), PhysicsParameters());
+  const CollisionReport report = validator.checkVolumeSeparation({0, 0});
   EXPECT_FALSE(report.separated);
   ASSERT_EQ(report.colliding.size(), 1u) << "only the cube pair collides, not the ground";
   EXPECT_EQ(report.colliding[0].first, 0);
@@ -115,10 +115,9 @@ TEST(PhysicsValidatorTest, EmbeddedCubesCollideAndThePairIsNamed)
 TEST(PhysicsValidatorTest, OnlyTheCollidingPairIsReportedAmongThree)
 {
   // cube_0 stands apart; cube_1 and cube_2 overlap (Fig. 1b).
-  PhysicsValidator validator(
-      test::cubesScene({ at(-1.0, 0, kHalf), at(0, 0, kHalf), at(0, kCube - kOverlap, kHalf) }),
-      PhysicsParameters());
-  const CollisionReport report = validator.checkVolumeSeparation({ 0, 0, 0 });
+  PhysicsValidator validator(test::cubesScene({at(-1.0, 0, kHalf), at(0, 0, kHalf), at(0, kCube - kOverlap, kHalf)}),
+                             PhysicsParameters());
+  const CollisionReport report = validator.checkVolumeSeparation({0, 0, 0});
   EXPECT_FALSE(report.separated);
   ASSERT_EQ(report.colliding.size(), 1u);
   EXPECT_EQ(report.colliding[0].first, 1);
@@ -129,8 +128,8 @@ TEST(PhysicsValidatorTest, OnlyTheCollidingPairIsReportedAmongThree)
 
 TEST(PhysicsValidatorTest, CubeSunkIntoTheGroundCollidesWithTheGround)
 {
-  PhysicsValidator validator(test::cubesScene({ at(0, 0, kHalf - kOverlap) }), PhysicsParameters());
-  const CollisionReport report = validator.checkVolumeSeparation({ 0 });
+  PhysicsValidator validator(test::cubesScene({at(0, 0, kHalf - kOverlap)}), PhysicsParameters());
+  const CollisionReport report = validator.checkVolumeSeparation({0});
   EXPECT_FALSE(report.separated);
   ASSERT_EQ(report.colliding.size(), 1u);
   EXPECT_EQ(report.colliding[0].first, 0);
@@ -147,16 +146,16 @@ TEST(PhysicsValidatorTest, CollidingPairsComeInCanonicalOrder)
   // cube_0/cube_2 overlap; cube_1 is sunk into the ground. Canonical order: for i ascending,
   // i against the static world, then i against every j > i.
   PhysicsValidator validator(
-      test::cubesScene({ at(0, 0, kHalf), at(2.0, 0, kHalf - kOverlap), at(kCube - kOverlap, 0, kHalf) }),
+      test::cubesScene({at(0, 0, kHalf), at(2.0, 0, kHalf - kOverlap), at(kCube - kOverlap, 0, kHalf)}),
       PhysicsParameters());
-  const CollisionReport all = validator.checkVolumeSeparation({ 0, 0, 0 }, false);
+  const CollisionReport all = validator.checkVolumeSeparation({0, 0, 0}, false);
   ASSERT_EQ(all.colliding.size(), 2u);
   EXPECT_EQ(all.colliding[0].first, 0);
   EXPECT_EQ(all.colliding[0].second, 2);
   EXPECT_EQ(all.colliding[1].first, 1);
   EXPECT_EQ(all.colliding[1].second, -1);
   EXPECT_EQ(all.colliding[1].static_id, "ground");
-  const CollisionReport first = validator.checkVolumeSeparation({ 0, 0, 0 }, true);
+  const CollisionReport first = validator.checkVolumeSeparation({0, 0, 0}, true);
   EXPECT_FALSE(first.separated);
   ASSERT_EQ(first.colliding.size(), 1u);
   EXPECT_EQ(first.colliding[0].first, 0);
@@ -167,8 +166,8 @@ TEST(PhysicsValidatorTest, CollidingPairsComeInCanonicalOrder)
 TEST(PhysicsValidatorTest, TouchingIsNotColliding)
 {
   // Face-to-face contact (depth about 0) is below any sensible threshold.
-  PhysicsValidator validator(test::cubesScene({ at(0, 0, kHalf), at(kCube, 0, kHalf) }), PhysicsParameters());
-  const CollisionReport report = validator.checkVolumeSeparation({ 0, 0 });
+  PhysicsValidator validator(test::cubesScene({at(0, 0, kHalf), at(kCube, 0, kHalf)}), PhysicsParameters());
+  const CollisionReport report = validator.checkVolumeSeparation({0, 0});
   EXPECT_TRUE(report.separated);
   EXPECT_LT(report.max_depth, 0.001);
 }
@@ -176,13 +175,13 @@ TEST(PhysicsValidatorTest, TouchingIsNotColliding)
 TEST(PhysicsValidatorTest, PenetrationThresholdDecides)
 {
   // A 3 mm overlap passes the default 5 mm threshold and fails a 2 mm one.
-  const Scene scene = test::cubesScene({ at(0, 0, kHalf), at(kCube - 0.003, 0, kHalf) });
+  const Scene scene = test::cubesScene({at(0, 0, kHalf), at(kCube - 0.003, 0, kHalf)});
   PhysicsValidator lenient(scene, PhysicsParameters());
-  EXPECT_TRUE(lenient.checkVolumeSeparation({ 0, 0 }).separated);
+  EXPECT_TRUE(lenient.checkVolumeSeparation({0, 0}).separated);
   PhysicsParameters strict;
   strict.penetration_threshold_m = 0.002;
   PhysicsValidator validator(scene, strict);
-  const CollisionReport report = validator.checkVolumeSeparation({ 0, 0 });
+  const CollisionReport report = validator.checkVolumeSeparation({0, 0});
   EXPECT_FALSE(report.separated);
   ASSERT_EQ(report.colliding.size(), 1u);
   EXPECT_TRUE(hasPair(report, 0, 1));
@@ -191,9 +190,9 @@ TEST(PhysicsValidatorTest, PenetrationThresholdDecides)
 TEST(PhysicsValidatorTest, WellStackedColumnIsValid)
 {
   PhysicsValidator validator(test::columnScene(), PhysicsParameters());
-  const CollisionReport collision = validator.checkVolumeSeparation({ 0, 0, 0 });
+  const CollisionReport collision = validator.checkVolumeSeparation({0, 0, 0});
   EXPECT_TRUE(collision.separated);
-  const StabilityReport stability = validator.checkStability({ 0, 0, 0 });
+  const StabilityReport stability = validator.checkStability({0, 0, 0});
   EXPECT_TRUE(stability.stable);
   ASSERT_EQ(stability.jitter.size(), 3u);
   ASSERT_EQ(stability.settled_poses.size(), 3u);
@@ -208,8 +207,8 @@ TEST(PhysicsValidatorTest, WellStackedColumnIsValid)
 TEST(PhysicsValidatorTest, PyramidOfThreeCubesIsValid)
 {
   PhysicsValidator validator(test::pyramidScene(), PhysicsParameters());
-  EXPECT_TRUE(validator.checkVolumeSeparation({ 0, 0, 0 }).separated);
-  const StabilityReport stability = validator.checkStability({ 0, 0, 0 });
+  EXPECT_TRUE(validator.checkVolumeSeparation({0, 0, 0}).separated);
+  const StabilityReport stability = validator.checkStability({0, 0, 0});
   EXPECT_TRUE(stability.stable);
   for (int i = 0; i < 3; ++i)
   {
@@ -220,10 +219,10 @@ TEST(PhysicsValidatorTest, PyramidOfThreeCubesIsValid)
 TEST(PhysicsValidatorTest, OverhangingTopCubeIsUnstable)
 {
   // The top cube's centre is 2 cm beyond its support's edge: it tips over (precariously balanced).
-  PhysicsValidator validator(test::cubesScene({ at(0, 0, kHalf), at(kHalf + 0.02, 0, kHalf + kCube) }),
+  PhysicsValidator validator(test::cubesScene({at(0, 0, kHalf), at(kHalf + 0.02, 0, kHalf + kCube)}),
                              PhysicsParameters());
-  EXPECT_TRUE(validator.checkVolumeSeparation({ 0, 0 }).separated);
-  const StabilityReport stability = validator.checkStability({ 0, 0 });
+  EXPECT_TRUE(validator.checkVolumeSeparation({0, 0}).separated);
+  const StabilityReport stability = validator.checkStability({0, 0});
   EXPECT_FALSE(stability.stable);
   EXPECT_EQ(stability.worst_object, 1);
   EXPECT_GT(stability.jitter[1], validator.parameters().jitter_threshold);
@@ -233,8 +232,8 @@ TEST(PhysicsValidatorTest, OverhangingTopCubeIsUnstable)
 TEST(PhysicsValidatorTest, PyramidWithoutOneSupportIsUnstable)
 {
   // Fig. 5a-like: the top cube straddles a gap where its second support is missing.
-  PhysicsValidator validator(test::cubesScene({ at(-0.101 - 0.02, 0, kHalf), at(0, 0, 0.3) }), PhysicsParameters());
-  const StabilityReport stability = validator.checkStability({ 0, 0 });
+  PhysicsValidator validator(test::cubesScene({at(-0.101 - 0.02, 0, kHalf), at(0, 0, 0.3)}), PhysicsParameters());
+  const StabilityReport stability = validator.checkStability({0, 0});
   EXPECT_FALSE(stability.stable);
   EXPECT_EQ(stability.worst_object, 1);
 }
@@ -244,7 +243,7 @@ TEST(PhysicsValidatorTest, SimulatingASubsetLeavesTheOthersOut)
   // Only the top cube of the column takes part: without its supports it falls; the others keep
   // their hypothesised poses and zero jitter.
   PhysicsValidator validator(test::columnScene(), PhysicsParameters());
-  const StabilityReport report = validator.checkStability({ 0, 0, 0 }, { 2 });
+  const StabilityReport report = validator.checkStability({0, 0, 0}, {2});
   EXPECT_FALSE(report.stable);
   EXPECT_EQ(report.worst_object, 2);
   ASSERT_EQ(report.jitter.size(), 3u);
@@ -255,27 +254,27 @@ TEST(PhysicsValidatorTest, SimulatingASubsetLeavesTheOthersOut)
   expectSamePose(report.settled_poses[1], validator.scene().objects[1].hypotheses[0].pose);
   EXPECT_LT(report.settled_poses[2].position.z(), 0.5 - 0.1) << "fell through where its supports were";
   // And all of them together are stable again: the subset run left nothing behind.
-  EXPECT_TRUE(validator.checkStability({ 0, 0, 0 }).stable);
+  EXPECT_TRUE(validator.checkStability({0, 0, 0}).stable);
 }
 
 TEST(PhysicsValidatorTest, GroundHeightAndNoGround)
 {
-  Scene raised = test::cubesScene({ at(0, 0, 0.5 + kHalf) });
+  Scene raised = test::cubesScene({at(0, 0, 0.5 + kHalf)});
   raised.static_world.ground_height = 0.5;
   PhysicsValidator on_raised(raised, PhysicsParameters());
-  EXPECT_TRUE(on_raised.checkVolumeSeparation({ 0 }).separated);
-  EXPECT_TRUE(on_raised.checkStability({ 0 }).stable);
+  EXPECT_TRUE(on_raised.checkVolumeSeparation({0}).separated);
+  EXPECT_TRUE(on_raised.checkStability({0}).stable);
 
-  Scene below = test::cubesScene({ at(0, 0, kHalf) });
+  Scene below = test::cubesScene({at(0, 0, kHalf)});
   below.static_world.ground_height = 0.5;
   PhysicsValidator under(below, PhysicsParameters());
-  EXPECT_FALSE(under.checkVolumeSeparation({ 0 }).separated) << "the cube is under a raised ground";
+  EXPECT_FALSE(under.checkVolumeSeparation({0}).separated) << "the cube is under a raised ground";
 
-  Scene none = test::cubesScene({ at(0, 0, kHalf) });
+  Scene none = test::cubesScene({at(0, 0, kHalf)});
   none.static_world.ground_plane = false;
   PhysicsValidator free_fall(none, PhysicsParameters());
-  EXPECT_TRUE(free_fall.checkVolumeSeparation({ 0 }).separated);
-  const StabilityReport report = free_fall.checkStability({ 0 });
+  EXPECT_TRUE(free_fall.checkVolumeSeparation({0}).separated);
+  const StabilityReport report = free_fall.checkStability({0});
   EXPECT_FALSE(report.stable) << "nothing holds it";
   EXPECT_LT(report.settled_poses[0].position.z(), 0.0);
 }
@@ -305,20 +304,20 @@ TEST(PhysicsValidatorTest, ObjectWhoseFrameIsOffItsVolumeRestsInPlace)
   ObjectModel offset;
   offset.name = "offset";
   offset.primitives.push_back(Primitive::box(0.2, 0.2, 0.2, at(0.3, 0, 0)));
-  Scene scene = test::singleHypothesisScene({ { offset, test::atYaw(0, 0, kHalf, M_PI / 2) } });
+  Scene scene = test::singleHypothesisScene({{offset, test::atYaw(0, 0, kHalf, M_PI / 2)}});
   // A cube where the yawed box really is, (0, 0.3), overlapping it by 3 cm.
-  scene.objects.push_back(test::cubeObject("cube", { Hypothesis(at(0, 0.3 + kCube - kOverlap, kHalf), 1.0) }));
+  scene.objects.push_back(test::cubeObject("cube", {Hypothesis(at(0, 0.3 + kCube - kOverlap, kHalf), 1.0)}));
   PhysicsValidator validator(scene, PhysicsParameters());
-  const CollisionReport report = validator.checkVolumeSeparation({ 0, 0 });
+  const CollisionReport report = validator.checkVolumeSeparation({0, 0});
   ASSERT_EQ(report.colliding.size(), 1u);
   EXPECT_EQ(report.colliding[0].first, 0);
   EXPECT_EQ(report.colliding[0].second, 1);
   EXPECT_NEAR(report.colliding[0].depth, kOverlap, 0.002);
   // Alone, it rests on the ground: its frame stays where it was.
-  PhysicsValidator alone(test::singleHypothesisScene({ { offset, test::atYaw(0, 0, kHalf, M_PI / 2) } }),
+  PhysicsValidator alone(test::singleHypothesisScene({{offset, test::atYaw(0, 0, kHalf, M_PI / 2)}}),
                          PhysicsParameters());
-  EXPECT_TRUE(alone.checkVolumeSeparation({ 0 }).separated);
-  const StabilityReport stability = alone.checkStability({ 0 });
+  EXPECT_TRUE(alone.checkVolumeSeparation({0}).separated);
+  const StabilityReport stability = alone.checkStability({0});
   EXPECT_TRUE(stability.stable);
   EXPECT_LT(stability.jitter[0], kRestTolerance);
   EXPECT_LT((stability.settled_poses[0].position - Eigen::Vector3d(0, 0, kHalf)).norm(), kRestTolerance);
@@ -327,16 +326,15 @@ TEST(PhysicsValidatorTest, ObjectWhoseFrameIsOffItsVolumeRestsInPlace)
 TEST(PhysicsValidatorTest, TableOnFourLegsStandsOnTwoLegsFalls)
 {
   const double c = 0.19;
-  PhysicsValidator four(test::singleHypothesisScene(
-                            { { tableModel({ { c, c }, { -c, c }, { c, -c }, { -c, -c } }), at(0, 0, 0) } }),
+  PhysicsValidator four(test::singleHypothesisScene({{tableModel({{c, c}, {-c, c}, {c, -c}, {-c, -c}}), at(0, 0, 0)}}),
                         PhysicsParameters());
-  EXPECT_TRUE(four.checkVolumeSeparation({ 0 }).separated);
-  EXPECT_TRUE(four.checkStability({ 0 }).stable);
+  EXPECT_TRUE(four.checkVolumeSeparation({0}).separated);
+  EXPECT_TRUE(four.checkStability({0}).stable);
   // Both legs under one edge: the top's weight is beyond them.
-  PhysicsValidator two(test::singleHypothesisScene({ { tableModel({ { c, c }, { c, -c } }), at(0, 0, 0) } }),
+  PhysicsValidator two(test::singleHypothesisScene({{tableModel({{c, c}, {c, -c}}), at(0, 0, 0)}}),
                        PhysicsParameters());
-  EXPECT_TRUE(two.checkVolumeSeparation({ 0 }).separated);
-  EXPECT_FALSE(two.checkStability({ 0 }).stable);
+  EXPECT_TRUE(two.checkVolumeSeparation({0}).separated);
+  EXPECT_FALSE(two.checkStability({0}).stable);
 }
 
 TEST(PhysicsValidatorTest, SphereCylinderAndCapsuleRestOnFlatGround)
@@ -345,15 +343,15 @@ TEST(PhysicsValidatorTest, SphereCylinderAndCapsuleRestOnFlatGround)
   ObjectModel capsule;
   capsule.name = "capsule";
   capsule.primitives.push_back(Primitive::capsule(0.03, 0.1));
-  const Scene scene = test::singleHypothesisScene(
-      { { ObjectModel::sphere("ball", 0.05, 0.5), at(0, 0, 0.05) },
-        { can, at(1, 0, 0.06) },                               // standing
-        { can, Pose::fromXyzRpy(2, 0, 0.035, M_PI / 2, 0, 0) },  // lying on its side
-        { capsule, Pose::fromXyzRpy(3, 0, 0.03, 0, M_PI / 2, 0) } });  // lying
+  const Scene scene =
+      test::singleHypothesisScene({{ObjectModel::sphere("ball", 0.05, 0.5), at(0, 0, 0.05)},
+                                   {can, at(1, 0, 0.06)},                                      // standing
+                                   {can, Pose::fromXyzRpy(2, 0, 0.035, M_PI / 2, 0, 0)},       // lying on its side
+                                   {capsule, Pose::fromXyzRpy(3, 0, 0.03, 0, M_PI / 2, 0)}});  // lying
   PhysicsValidator validator(scene, PhysicsParameters());
-  const CollisionReport collision = validator.checkVolumeSeparation({ 0, 0, 0, 0 });
+  const CollisionReport collision = validator.checkVolumeSeparation({0, 0, 0, 0});
   EXPECT_TRUE(collision.separated) << "max depth " << collision.max_depth;
-  const StabilityReport stability = validator.checkStability({ 0, 0, 0, 0 });
+  const StabilityReport stability = validator.checkStability({0, 0, 0, 0});
   EXPECT_TRUE(stability.stable);
   for (int i = 0; i < 4; ++i)
   {
@@ -363,10 +361,10 @@ TEST(PhysicsValidatorTest, SphereCylinderAndCapsuleRestOnFlatGround)
 
 TEST(PhysicsValidatorTest, CylinderSunkIntoTheGroundCollides)
 {
-  const Scene scene = test::singleHypothesisScene(
-      { { ObjectModel::cylinder("can", 0.035, 0.12, 0.35), at(0, 0, 0.06 - kOverlap) } });
+  const Scene scene =
+      test::singleHypothesisScene({{ObjectModel::cylinder("can", 0.035, 0.12, 0.35), at(0, 0, 0.06 - kOverlap)}});
   PhysicsValidator validator(scene, PhysicsParameters());
-  const CollisionReport report = validator.checkVolumeSeparation({ 0 });
+  const CollisionReport report = validator.checkVolumeSeparation({0});
   EXPECT_FALSE(report.separated);
   EXPECT_NEAR(validator.staticDepth(0, 0), kOverlap, 0.003);
 }
@@ -379,7 +377,7 @@ TEST(PhysicsValidatorTest, PegOverlappingTheWallsOfTheHoleIsRejected)
 {
   // Standing on the ground, 3 cm off the hole's axis: 2.5 cm inside the wall.
   PhysicsValidator validator(test::pegScene(at(0.03, 0, 0.075)), PhysicsParameters());
-  const CollisionReport report = validator.checkVolumeSeparation({ 0 });
+  const CollisionReport report = validator.checkVolumeSeparation({0});
   EXPECT_FALSE(report.separated);
   ASSERT_FALSE(report.colliding.empty());
   EXPECT_EQ(report.colliding[0].first, 0);
@@ -392,7 +390,7 @@ TEST(PhysicsValidatorTest, TiltedPegThroughTheWallsIsRejected)
 {
   // Fig. 3: a peg tilted by 0.5 rad in the hole pokes through the walls.
   PhysicsValidator validator(test::pegScene(Pose::fromXyzRpy(0, 0, 0.09, 0.5, 0, 0)), PhysicsParameters());
-  const CollisionReport report = validator.checkVolumeSeparation({ 0 });
+  const CollisionReport report = validator.checkVolumeSeparation({0});
   EXPECT_FALSE(report.separated);
   ASSERT_FALSE(report.colliding.empty());
   EXPECT_EQ(report.colliding.front().static_id, "hole_block");
@@ -401,8 +399,8 @@ TEST(PhysicsValidatorTest, TiltedPegThroughTheWallsIsRejected)
 TEST(PhysicsValidatorTest, PegStandingInTheHoleIsValid)
 {
   PhysicsValidator validator(test::pegScene(at(0, 0, 0.075)), PhysicsParameters());
-  EXPECT_TRUE(validator.checkVolumeSeparation({ 0 }).separated);
-  const StabilityReport stability = validator.checkStability({ 0 });
+  EXPECT_TRUE(validator.checkVolumeSeparation({0}).separated);
+  const StabilityReport stability = validator.checkStability({0});
   EXPECT_TRUE(stability.stable);
 }
 
@@ -411,8 +409,8 @@ TEST(PhysicsValidatorTest, PegReleasedAboveTheHoleFallsIntoIt)
   // Fig. 9: released 2 cm above the block, the peg drops straight into the hole.
   const double released = test::kHoleHeight + 0.075 + 0.02;
   PhysicsValidator validator(test::pegScene(at(0.002, -0.001, released)), PhysicsParameters());
-  EXPECT_TRUE(validator.checkVolumeSeparation({ 0 }).separated);
-  const StabilityReport stability = validator.checkStability({ 0 });
+  EXPECT_TRUE(validator.checkVolumeSeparation({0}).separated);
+  const StabilityReport stability = validator.checkStability({0});
   EXPECT_FALSE(stability.stable) << "it moved: the released pose was not a rest pose";
   const Pose& settled = stability.settled_poses[0];
   EXPECT_LT(std::abs(settled.position.x()), test::kHoleSide / 2) << "inside the hole";
@@ -421,7 +419,7 @@ TEST(PhysicsValidatorTest, PegReleasedAboveTheHoleFallsIntoIt)
   EXPECT_LT(settled.position.z() - 0.075, test::kHoleHeight) << "its bottom is below the block's top";
   EXPECT_LT(angularDistance(settled.orientation, Eigen::Quaterniond::Identity()), 0.2) << "still upright";
   // Where it comes to rest: on the ground, inside the hole.
-  const StabilityReport rest = validator.settleToRest({ 0 });
+  const StabilityReport rest = validator.settleToRest({0});
   EXPECT_NEAR(rest.settled_poses[0].position.z(), 0.075, kRestTolerance);
   EXPECT_LT(std::abs(rest.settled_poses[0].position.x()), test::kHoleSide / 2);
   EXPECT_LT(std::abs(rest.settled_poses[0].position.y()), test::kHoleSide / 2);
@@ -436,12 +434,12 @@ TEST(PhysicsValidatorTest, SphereOnTheSlopeOfAGrooveIsUnstableAndRollsToTheMinim
   const Eigen::Vector3d origin(0.0, 0.0, 0.1);
   const Eigen::Vector3d start = test::sphereOnGrooveFace(origin, 0.1, test::kSphereRadius);
   PhysicsValidator validator(test::grooveScene(origin, start), PhysicsParameters());
-  const CollisionReport collision = validator.checkVolumeSeparation({ 0 });
+  const CollisionReport collision = validator.checkVolumeSeparation({0});
   EXPECT_TRUE(collision.separated) << "resting on the face, not in it: depth " << collision.max_depth;
-  const StabilityReport stability = validator.checkStability({ 0 });
+  const StabilityReport stability = validator.checkStability({0});
   EXPECT_FALSE(stability.stable);
   EXPECT_GT(stability.jitter[0], validator.parameters().jitter_threshold);
-  const StabilityReport rest = validator.settleToRest({ 0 });
+  const StabilityReport rest = validator.settleToRest({0});
   const Eigen::Vector3d settled = rest.settled_poses[0].position;
   EXPECT_NEAR(settled.y(), origin.y(), 0.01) << "at the groove's minimum";
   EXPECT_NEAR(settled.x(), start.x(), 0.01) << "no reason to roll along the groove";
@@ -454,8 +452,8 @@ TEST(PhysicsValidatorTest, SphereAtTheGroovesMinimumIsValid)
   const Eigen::Vector3d origin(0.2, -0.4, 0.1);
   const Eigen::Vector3d centre = origin + Eigen::Vector3d(0, 0, test::kSphereRadius / std::cos(test::kGrooveSlope));
   PhysicsValidator validator(test::grooveScene(origin, centre), PhysicsParameters());
-  EXPECT_TRUE(validator.checkVolumeSeparation({ 0 }).separated);
-  EXPECT_TRUE(validator.checkStability({ 0 }).stable);
+  EXPECT_TRUE(validator.checkVolumeSeparation({0}).separated);
+  EXPECT_TRUE(validator.checkStability({0}).stable);
 }
 
 TEST(PhysicsValidatorTest, SphereOnTheOtherSlopeOfAMovedGrooveRollsToItsMinimum)
@@ -466,9 +464,9 @@ TEST(PhysicsValidatorTest, SphereOnTheOtherSlopeOfAMovedGrooveRollsToItsMinimum)
   start.y() = -start.y();
   start += origin;
   PhysicsValidator validator(test::grooveScene(origin, start), PhysicsParameters());
-  EXPECT_TRUE(validator.checkVolumeSeparation({ 0 }).separated);
-  EXPECT_FALSE(validator.checkStability({ 0 }).stable);
-  const StabilityReport rest = validator.settleToRest({ 0 });
+  EXPECT_TRUE(validator.checkVolumeSeparation({0}).separated);
+  EXPECT_FALSE(validator.checkStability({0}).stable);
+  const StabilityReport rest = validator.settleToRest({0});
   EXPECT_NEAR(rest.settled_poses[0].position.y(), origin.y(), 0.01);
 }
 
@@ -478,7 +476,7 @@ TEST(PhysicsValidatorTest, SphereInsideTheGrooveCollidesWithIt)
   Eigen::Vector3d centre = test::sphereOnGrooveFace(origin, 0.1, test::kSphereRadius);
   centre.z() -= 0.04;
   PhysicsValidator validator(test::grooveScene(origin, centre), PhysicsParameters());
-  const CollisionReport report = validator.checkVolumeSeparation({ 0 });
+  const CollisionReport report = validator.checkVolumeSeparation({0});
   EXPECT_FALSE(report.separated);
   ASSERT_FALSE(report.colliding.empty());
   EXPECT_EQ(report.colliding[0].static_id, "groove");
@@ -490,7 +488,7 @@ TEST(PhysicsValidatorTest, SphereInsideTheGrooveCollidesWithIt)
 
 TEST(PhysicsValidatorTest, JitterIsTranslationPlusAngleTimesBoundingRadius)
 {
-  PhysicsValidator validator(test::cubesScene({ at(0, 0, kHalf) }), PhysicsParameters());
+  PhysicsValidator validator(test::cubesScene({at(0, 0, kHalf)}), PhysicsParameters());
   const double radius = std::sqrt(3.0) * kHalf;
   const Pose from = at(0, 0, kHalf);
   EXPECT_EQ(validator.jitter(0, from, from), 0.0);
@@ -504,21 +502,22 @@ TEST(PhysicsValidatorTest, JitterIsTranslationPlusAngleTimesBoundingRadius)
 TEST(PhysicsValidatorTest, BadConfigurationsAreInputErrors)
 {
   PhysicsValidator validator(test::columnScene(), PhysicsParameters());
-  EXPECT_THROW(validator.checkVolumeSeparation({ 0, 0 }), InputError);
-  EXPECT_THROW(validator.checkStability({ 0, 0, 0, 0 }), InputError);
+  EXPECT_THROW(validator.checkVolumeSeparation({0, 0}), InputError);
+  EXPECT_THROW(validator.checkStability({0, 0, 0, 0}), InputError);
   try
   {
-    validator.checkVolumeSeparation({ 0, 1, 0 });
+    validator.checkVolumeSeparation({0, 1, 0});
     ADD_FAILURE() << "hypothesis 1 of cube_1 does not exist";
   }
   catch (const InputError& e)
   {
     EXPECT_EQ(e.object(), "cube_1");
   }
-  EXPECT_THROW(validator.checkStability({ 0, 0, -1 }), InputError);
-  EXPECT_THROW(validator.checkStability({ 0, 0, 0 }, { 3 }), InputError);
+  EXPECT_THROW(validator.checkStability({0, 0, -1}), InputError);
+  EXPECT_THROW(validator.checkStability({0, 0, 0}, {3}), InputError);
   EXPECT_THROW(PhysicsValidator(test::columnScene(),
-                                [] {
+                                []
+                                {
                                   PhysicsParameters p;
                                   p.time_step_sec = 0.0;
                                   return p;
@@ -531,70 +530,70 @@ TEST(PhysicsValidatorTest, BadConfigurationsAreInputErrors)
 Scene dynamicScene()
 {
   Scene scene;
+  scene.objects.push_back(
+      test::cubeObject("base", {Hypothesis(at(0, 0, kHalf), 1.0), Hypothesis(at(0.01, 0, kHalf), 0.5),
+                                Hypothesis(at(0, 0, kHalf + 0.03), 0.2)}));
   scene.objects.push_back(test::cubeObject(
-      "base", { Hypothesis(at(0, 0, kHalf), 1.0), Hypothesis(at(0.01, 0, kHalf), 0.5),
-                Hypothesis(at(0, 0, kHalf + 0.03), 0.2) }));
-  scene.objects.push_back(test::cubeObject(
-      "top", { Hypothesis(test::atYaw(kHalf + 0.03, 0.01, kHalf + kCube, 0.2), 1.0),
-               Hypothesis(at(0.02, 0, kHalf + kCube), 0.5), Hypothesis(at(0, 0, kHalf + kCube + 0.04), 0.2) }));
+      "top", {Hypothesis(test::atYaw(kHalf + 0.03, 0.01, kHalf + kCube, 0.2), 1.0),
+              Hypothesis(at(0.02, 0, kHalf + kCube), 0.5), Hypothesis(at(0, 0, kHalf + kCube + 0.04), 0.2)}));
   return scene;
 }
 
 TEST(PhysicsValidatorTest, SameConfigurationGivesBitIdenticalResults)
 {
   PhysicsValidator validator(dynamicScene(), PhysicsParameters());
-  const StabilityReport first = validator.checkStability({ 0, 0 });
+  const StabilityReport first = validator.checkStability({0, 0});
   ASSERT_FALSE(first.stable) << "the scene must move for this test to mean anything";
-  const StabilityReport again = validator.checkStability({ 0, 0 });
+  const StabilityReport again = validator.checkStability({0, 0});
   expectSameReport(first, again);
 }
 
 TEST(PhysicsValidatorTest, ResultsDoNotDependOnWhatWasEvaluatedBefore)
 {
   PhysicsValidator validator(dynamicScene(), PhysicsParameters());
-  const StabilityReport reference = validator.checkStability({ 0, 0 });
-  const StabilityReport reference_rest = validator.checkStability({ 1, 1 });
+  const StabilityReport reference = validator.checkStability({0, 0});
+  const StabilityReport reference_rest = validator.checkStability({1, 1});
   // Other configurations, collision tests and a subset run in between.
-  for (const auto& c : std::vector<std::vector<int>>{ { 2, 2 }, { 1, 0 }, { 0, 2 }, { 2, 1 } })
+  for (const auto& c : std::vector<std::vector<int>>{{2, 2}, {1, 0}, {0, 2}, {2, 1}})
   {
     validator.checkVolumeSeparation(c);
     validator.checkStability(c);
   }
   validator.pairDepth(0, 2, 1, 1);
   validator.staticDepth(1, 2);
-  validator.checkStability({ 0, 0 }, { 1 });
-  validator.settleToRest({ 2, 2 });
-  expectSameReport(reference, validator.checkStability({ 0, 0 }));
-  expectSameReport(reference_rest, validator.checkStability({ 1, 1 }));
+  validator.checkStability({0, 0}, {1});
+  validator.settleToRest({2, 2});
+  expectSameReport(reference, validator.checkStability({0, 0}));
+  expectSameReport(reference_rest, validator.checkStability({1, 1}));
 }
 
 TEST(PhysicsValidatorTest, FreshValidatorGivesBitIdenticalResults)
 {
   PhysicsValidator used(dynamicScene(), PhysicsParameters());
-  for (const auto& c : std::vector<std::vector<int>>{ { 2, 1 }, { 1, 2 }, { 0, 1 } })
+  for (const auto& c : std::vector<std::vector<int>>{{2, 1}, {1, 2}, {0, 1}})
   {
     used.checkStability(c);
   }
-  const StabilityReport from_used = used.checkStability({ 0, 0 });
+  const StabilityReport from_used = used.checkStability({0, 0});
   PhysicsValidator fresh(dynamicScene(), PhysicsParameters());
-  expectSameReport(from_used, fresh.checkStability({ 0, 0 }));
+  expectSameReport(from_used, fresh.checkStability({0, 0}));
   // Validators alive at the same time do not disturb each other either.
   PhysicsValidator other(test::pyramidScene(), PhysicsParameters());
-  other.checkStability({ 0, 0, 0 });
-  expectSameReport(from_used, fresh.checkStability({ 0, 0 }));
-  expectSameReport(from_used, used.checkStability({ 0, 0 }));
+  other.checkStability({0, 0, 0});
+  expectSameReport(from_used, fresh.checkStability({0, 0}));
+  expectSameReport(from_used, used.checkStability({0, 0}));
 }
 
 TEST(PhysicsValidatorTest, PyramidSettlesIdenticallyEveryTime)
 {
   // The pyramid has the most contacts (QuickStep shuffles them with ODE's random generator).
   PhysicsValidator validator(test::pyramidScene(), PhysicsParameters());
-  const StabilityReport first = validator.checkStability({ 0, 0, 0 });
-  validator.checkStability({ 0, 0, 0 }, { 0, 2 });
-  const StabilityReport second = validator.checkStability({ 0, 0, 0 });
+  const StabilityReport first = validator.checkStability({0, 0, 0});
+  validator.checkStability({0, 0, 0}, {0, 2});
+  const StabilityReport second = validator.checkStability({0, 0, 0});
   expectSameReport(first, second);
   PhysicsValidator fresh(test::pyramidScene(), PhysicsParameters());
-  expectSameReport(first, fresh.checkStability({ 0, 0, 0 }));
+  expectSameReport(first, fresh.checkStability({0, 0, 0}));
 }
 
 }  // namespace

@@ -20,8 +20,8 @@
 #include <sstream>
 #include <thread>
 
-#include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/result/internal/search_result_codec.h"
+#include "physics_mapper/core/search/configuration_search.h"
 #include "test_scenes.h"
 
 namespace physics_mapper

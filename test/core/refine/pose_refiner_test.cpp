@@ -10,9 +10,9 @@
 
 #include <random>
 
-#include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/physics/physics_validator.h"
+#include "physics_mapper/core/search/configuration_search.h"
 #include "test_scenes.h"
 
 namespace physics_mapper
@@ -168,8 +168,8 @@ TEST(PoseRefinerTest, AnEstimateSentWithTheObjectIsItsTarget)
   // deviation): with the estimate the cube is refined to within 5 mm of it, without it (or with
   // use_estimate off) to the hypotheses' weighted mean, 3.6 cm away.
   Scene scene;
-  scene.objects.push_back(test::cubeObject("cube", {Hypothesis(at(0.03, 0.0, 0.11), 0.4),
-                                                    Hypothesis(at(0.04, 0.0, 0.11), 0.6)}));
+  scene.objects.push_back(
+      test::cubeObject("cube", {Hypothesis(at(0.03, 0.0, 0.11), 0.4), Hypothesis(at(0.04, 0.0, 0.11), 0.6)}));
   PoseEstimate estimate;
   estimate.mean = at(0.0, 0.0, 0.1);
   estimate.covariance.diagonal() << 1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1e-4;

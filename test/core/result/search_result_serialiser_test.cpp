@@ -5,9 +5,9 @@
 
 #include <limits>
 
+#include "physics_mapper/core/common/schema_error.h"
 #include "physics_mapper/core/result/configuration_code.h"
 #include "physics_mapper/core/search/configuration_search.h"
-#include "physics_mapper/core/common/schema_error.h"
 #include "test_scenes.h"
 
 namespace physics_mapper

@@ -4,9 +4,9 @@
 
 #include <random>
 
+#include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/search/hypothesis_order.h"
-#include "physics_mapper/core/model/input_check.h"
 #include "test_scenes.h"
 
 namespace physics_mapper
@@ -35,7 +35,7 @@ Scene multiClusterScene(unsigned seed, int hypotheses)
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.012);
   std::uniform_real_distribution<double> weight(0.1, 1.0);
-  const std::vector<Eigen::Vector3d> truth = { { 0, 0, 0.1 }, { 0, 0, 0.3 }, { 1.5, 0, 0.1 }, { 0, 1.5, 0.1 } };
+  const std::vector<Eigen::Vector3d> truth = {{0, 0, 0.1}, {0, 0, 0.3}, {1.5, 0, 0.1}, {0, 1.5, 0.1}};
   Scene scene;
   for (std::size_t i = 0; i < truth.size(); ++i)
   {
@@ -173,13 +173,12 @@ TEST(ClusterSearchTest, ThresholdIsSharedThroughTheOtherClustersRoots)
 {
   // Two singles with probabilities 0.6 / 0.4 each. Globally p(C_11) = 0.36; with T = 0.3 only
   // the root is expanded. Per cluster, T_k = T / 0.6 = 0.5: again only each root is expanded.
-  Scene scene = test::cubesScene({ at(0, 0, 0.1), at(2, 0, 0.1) });
+  Scene scene = test::cubesScene({at(0, 0, 0.1), at(2, 0, 0.1)});
   for (SceneObject& o : scene.objects)
   {
     o.hypotheses[0].probability = 0.6;
-    o.hypotheses.emplace_back(Pose(o.hypotheses[0].pose.position + Eigen::Vector3d(0, 0, 0.05),
-                                   Eigen::Quaterniond::Identity()),
-                              0.4);
+    o.hypotheses.emplace_back(
+        Pose(o.hypotheses[0].pose.position + Eigen::Vector3d(0, 0, 0.05), Eigen::Quaterniond::Identity()), 0.4);
   }
   SearchParameters s = exhaustive(Strategy::kFast, Selection::kMinJitter);
   s.probability_threshold = 0.3;
@@ -191,14 +190,14 @@ TEST(ClusterSearchTest, ThresholdIsSharedThroughTheOtherClustersRoots)
     const int rank = e.ranks[e.cluster == 0 ? 0 : 1];
     EXPECT_EQ(e.expanded, rank == 0);
   }
-  EXPECT_EQ(r.selected, (std::vector<int>{ 0, 0 }));  // the hovering alternatives are unstable
+  EXPECT_EQ(r.selected, (std::vector<int>{0, 0}));  // the hovering alternatives are unstable
 }
 
 TEST(ClusterSearchTest, UnchangedComponentIsSimulatedOnce)
 {
   // One cluster: cube A rests; cube B has one hypothesis beside A (linking them) and four far
   // away. Whenever B is far, A's component is the same and its verdict comes from the memo.
-  Scene scene = test::cubesScene({ at(0, 0, 0.1), at(0.201, 0, 0.1) });
+  Scene scene = test::cubesScene({at(0, 0, 0.1), at(0.201, 0, 0.1)});
   for (int k = 1; k <= 4; ++k)
     scene.objects[1].hypotheses.emplace_back(at(0.201 + 0.3 * k, 0, 0.1), 1.0 - 0.1 * k);
   const SearchResult fast =
@@ -218,7 +217,7 @@ TEST(ClusterSearchTest, UnchangedComponentIsSimulatedOnce)
 
 TEST(ClusterSearchTest, MemoOffSimulatesEveryComponent)
 {
-  Scene scene = test::cubesScene({ at(0, 0, 0.1), at(0.201, 0, 0.1) });
+  Scene scene = test::cubesScene({at(0, 0, 0.1), at(0.201, 0, 0.1)});
   for (int k = 1; k <= 4; ++k)
     scene.objects[1].hypotheses.emplace_back(at(0.201 + 0.3 * k, 0, 0.1), 1.0 - 0.1 * k);
   SearchParameters s = exhaustive(Strategy::kFast, Selection::kMinJitter);
@@ -236,14 +235,13 @@ TEST(EarlyVerdictTest, AgreesWithTheFullSettleOnTheReportsExamples)
     bool stable;
   };
   std::vector<Example> examples = {
-    { "column", test::columnScene(), true },
-    { "pyramid", test::pyramidScene(), true },
-    { "hovering cube", test::cubesScene({ at(0, 0, 0.1), at(0, 0, 0.3 + test::kHover) }), false },
-    { "top cube off the pyramid's edge",
-      test::cubesScene({ at(-0.101, 0, 0.1), at(0.101, 0, 0.1), at(0.26, 0, 0.3) }), false },
-    { "sphere on the slope",
-      test::grooveScene(Eigen::Vector3d::Zero(), test::sphereOnGrooveFace(Eigen::Vector3d::Zero(), 0.1, 0.05)),
-      false },
+      {"column", test::columnScene(), true},
+      {"pyramid", test::pyramidScene(), true},
+      {"hovering cube", test::cubesScene({at(0, 0, 0.1), at(0, 0, 0.3 + test::kHover)}), false},
+      {"top cube off the pyramid's edge", test::cubesScene({at(-0.101, 0, 0.1), at(0.101, 0, 0.1), at(0.26, 0, 0.3)}),
+       false},
+      {"sphere on the slope",
+       test::grooveScene(Eigen::Vector3d::Zero(), test::sphereOnGrooveFace(Eigen::Vector3d::Zero(), 0.1, 0.05)), false},
   };
   for (const Example& e : examples)
   {
@@ -262,9 +260,9 @@ TEST(EarlyVerdictTest, AgreesWithTheFullSettleOnTheReportsExamples)
 TEST(EarlyVerdictTest, RejectIsExactBecauseTheVerdictUsesThePeakJitter)
 {
   // A cube hovering 5 cm drops past the threshold: the full settle records that peak too.
-  const Scene scene = test::cubesScene({ at(0, 0, 0.1 + test::kHover) });
+  const Scene scene = test::cubesScene({at(0, 0, 0.1 + test::kHover)});
   PhysicsValidator validator(scene, PhysicsParameters());
-  const StabilityReport full = validator.checkStability({ 0 });
+  const StabilityReport full = validator.checkStability({0});
   ASSERT_EQ(full.peak_jitter.size(), 1u);
   EXPECT_GT(full.peak_jitter[0], validator.parameters().jitter_threshold);
   EXPECT_GE(full.peak_jitter[0], full.jitter[0] - 1e-12);
@@ -277,8 +275,8 @@ TEST(EarlyVerdictTest, SettleShorterThanTheMinimumRestTimeIsTheFullSettle)
   physics.settle_time_sec = 0.04;  // below min_rest_time_sec (0.06): never accepted early
   EXPECT_EQ(physics.validate(), "");
   PhysicsValidator validator(test::columnScene(), physics);
-  const StabilityReport early = validator.checkStability({ 0, 0, 0 }, {}, true);
-  const StabilityReport full = validator.checkStability({ 0, 0, 0 });
+  const StabilityReport early = validator.checkStability({0, 0, 0}, {}, true);
+  const StabilityReport full = validator.checkStability({0, 0, 0});
   EXPECT_TRUE(early.stable);
   EXPECT_EQ(early.steps, full.steps);
   EXPECT_EQ(early.total_jitter, full.total_jitter);
@@ -300,24 +298,24 @@ TEST(EarlyVerdictTest, FullSettleStaysAvailable)
 TEST(EarlyVerdictTest, FastEqualsPaperOnTheReportsThreeCubeScenes)
 {
   // The report's Fig. 4 set-up: 3 cubes, 5 noisy hypotheses each, T = 0.0002.
-  for (const bool pyramid : { false, true })
+  for (const bool pyramid : {false, true})
     for (unsigned seed = 1; seed <= 3; ++seed)
     {
       std::mt19937 rng(seed);
       std::normal_distribution<double> noise(0.0, 0.01);
       std::uniform_real_distribution<double> weight(0.05, 1.0);
       const std::vector<Eigen::Vector3d> truth =
-          pyramid ? std::vector<Eigen::Vector3d>{ { -0.101, 0, 0.1 }, { 0.101, 0, 0.1 }, { 0, 0, 0.3 } }
-                  : std::vector<Eigen::Vector3d>{ { 0, 0, 0.1 }, { 0, 0, 0.3 }, { 0, 0, 0.5 } };
+          pyramid ? std::vector<Eigen::Vector3d>{{-0.101, 0, 0.1}, {0.101, 0, 0.1}, {0, 0, 0.3}}
+                  : std::vector<Eigen::Vector3d>{{0, 0, 0.1}, {0, 0, 0.3}, {0, 0, 0.5}};
       Scene scene;
       for (std::size_t i = 0; i < truth.size(); ++i)
       {
         std::vector<Hypothesis> h;
         for (int k = 0; k < 5; ++k)
-          h.emplace_back(Pose(truth[i] + (k == 2 ? Eigen::Vector3d::Zero()
-                                                 : Eigen::Vector3d(noise(rng), noise(rng), noise(rng))),
-                              Eigen::Quaterniond::Identity()),
-                         weight(rng));
+          h.emplace_back(
+              Pose(truth[i] + (k == 2 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(noise(rng), noise(rng), noise(rng))),
+                   Eigen::Quaterniond::Identity()),
+              weight(rng));
         scene.objects.push_back(test::cubeObject("cube_" + std::to_string(i), h));
       }
       SearchParameters f = exhaustive(Strategy::kFast, Selection::kMinJitter);

@@ -10,8 +10,8 @@
 #include <atomic>
 #include <chrono>
 
-#include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/result/internal/search_result_codec.h"
+#include "physics_mapper/core/search/configuration_search.h"
 #include "test_scenes.h"
 
 namespace physics_mapper

@@ -97,12 +97,12 @@ TEST(CollisionCacheTest, NoKeyCollisionsAcrossTheAllowedRanges)
   std::uniform_int_distribution<int> hypothesis(0, max_hypothesis);
   std::set<std::tuple<int, int, int, int>> pairs;
   std::set<std::pair<int, int>> statics;
-  std::vector<std::tuple<int, int, int, int>> extremes{ { 0, 0, 1, 0 },
-                                                        { 0, 0, max_object, max_hypothesis },
-                                                        { max_object - 1, max_hypothesis, max_object, max_hypothesis },
-                                                        { 0, max_hypothesis, 1, max_hypothesis },
-                                                        { 1, 0, 2, 0 },
-                                                        { 0, 1, 2, 0 } };
+  std::vector<std::tuple<int, int, int, int>> extremes{{0, 0, 1, 0},
+                                                       {0, 0, max_object, max_hypothesis},
+                                                       {max_object - 1, max_hypothesis, max_object, max_hypothesis},
+                                                       {0, max_hypothesis, 1, max_hypothesis},
+                                                       {1, 0, 2, 0},
+                                                       {0, 1, 2, 0}};
   for (const auto& t : extremes)
   {
     pairs.insert(t);
@@ -121,11 +121,11 @@ TEST(CollisionCacheTest, NoKeyCollisionsAcrossTheAllowedRanges)
     }
     pairs.insert(std::make_tuple(i, hypothesis(rng), j, hypothesis(rng)));
   }
-  statics.insert({ max_object, max_hypothesis });
-  statics.insert({ 0, max_hypothesis });
+  statics.insert({max_object, max_hypothesis});
+  statics.insert({0, max_hypothesis});
   while (statics.size() < 5000)
   {
-    statics.insert({ object(rng), hypothesis(rng) });
+    statics.insert({object(rng), hypothesis(rng)});
   }
   CollisionCache cache;
   double value = 0.0;
@@ -149,8 +149,8 @@ TEST(CollisionCacheTest, NoKeyCollisionsAcrossTheAllowedRanges)
     const auto& t = entry.first;
     const CollisionCache::Entry* found = cache.findPair(std::get<0>(t), std::get<1>(t), std::get<2>(t), std::get<3>(t));
     ASSERT_NE(found, nullptr);
-    EXPECT_EQ(found->depth, entry.second) << std::get<0>(t) << "," << std::get<1>(t) << "," << std::get<2>(t) << ","
-                                          << std::get<3>(t);
+    EXPECT_EQ(found->depth, entry.second)
+        << std::get<0>(t) << "," << std::get<1>(t) << "," << std::get<2>(t) << "," << std::get<3>(t);
   }
   for (const auto& entry : static_depth)
   {

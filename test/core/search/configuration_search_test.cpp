@@ -3,6 +3,8 @@
  * @brief ConfigurationSearch (Algorithm 1) against brute force: trace order, threshold semantics,
  * anytime limits, selection policies, fast == paper, counts, fallbacks and bad input.
  */
+#include "physics_mapper/core/search/configuration_search.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,9 +14,8 @@
 #include <random>
 #include <set>
 
-#include "physics_mapper/core/search/configuration_search.h"
-#include "physics_mapper/core/search/hypothesis_order.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/search/hypothesis_order.h"
 #include "test_scenes.h"
 
 namespace physics_mapper
@@ -52,7 +53,7 @@ SearchParameters unlimited(Strategy strategy = Strategy::kFast, Selection select
 
 /** Algorithm 1 literally: the reference for the order tests. `fast` must give the same trace
  *  (docs/performance.md, "Pair cache"); that is tested against `paper` directly further down. */
-const std::vector<Strategy> kReference{ Strategy::kPaper };
+const std::vector<Strategy> kReference{Strategy::kPaper};
 
 SearchResult runSearch(const Scene& scene, const SearchParameters& search,
                        const PhysicsParameters& physics = PhysicsParameters())
@@ -208,7 +209,7 @@ Scene mixedColumnScene(unsigned seed, int objects, int hypotheses)
 
 TEST(ConfigurationSearchTest, TraceOrderEqualsBruteForceSortOfAllConfigurations)
 {
-  const Scene scene = test::farApartScene(randomProbabilities(5, { 4, 3, 5 }));
+  const Scene scene = test::farApartScene(randomProbabilities(5, {4, 3, 5}));
   const ReferenceOrder order(scene);
   const std::set<Ranks> reachable = order.reachable(0.0);
   ASSERT_EQ(reachable.size(), 60u) << "T = 0: everything is reachable";
@@ -233,11 +234,11 @@ TEST(ConfigurationSearchTest, TraceOrderEqualsBruteForceSortOfAllConfigurations)
 
 TEST(ConfigurationSearchTest, TraceOrderWithThresholdEqualsBruteForce)
 {
-  for (unsigned seed : { 1u, 2u, 3u })
+  for (unsigned seed : {1u, 2u, 3u})
   {
-    const Scene scene = test::farApartScene(randomProbabilities(seed, { 5, 4, 4 }));
+    const Scene scene = test::farApartScene(randomProbabilities(seed, {5, 4, 4}));
     const ReferenceOrder order(scene);
-    const double threshold = 0.3 * order.p({ 0, 0, 0 });
+    const double threshold = 0.3 * order.p({0, 0, 0});
     const std::set<Ranks> reachable = order.reachable(threshold);
     ASSERT_LT(reachable.size(), 80u) << "T must bound something for this test to mean anything";
     ASSERT_NO_FATAL_FAILURE(assertNoNearTies(order, reachable, threshold));
@@ -260,11 +261,11 @@ TEST(ConfigurationSearchTest, TraceOrderWithThresholdEqualsBruteForce)
 TEST(ConfigurationSearchTest, EqualProbabilitiesTieByRanksLexicographically)
 {
   // All p = 1: every p(C) ties, so the order is that of the ranks.
-  const Scene scene = test::farApartScene({ { 1, 1, 1 }, { 1, 1 }, { 1, 1, 1 } });
+  const Scene scene = test::farApartScene({{1, 1, 1}, {1, 1}, {1, 1, 1}});
   for (Strategy strategy : kReference)
   {
     const SearchResult r = runSearch(scene, unlimited(strategy));
-    EXPECT_EQ(traceRanks(r), test::allConfigurations({ 3, 2, 3 })) << toString(strategy);
+    EXPECT_EQ(traceRanks(r), test::allConfigurations({3, 2, 3})) << toString(strategy);
   }
 }
 
@@ -273,8 +274,8 @@ TEST(ConfigurationSearchTest, PermutedEqualProbabilitiesTieByRanksLexicographica
   // Three objects with integer weights 4, 3, 2, 1 (used as given): products of small integers are
   // exact, so equal p(C) are real ties, e.g. 4*4*2 = 4*2*4 = 2*4*4 = 32 or 4*3*1 = 3*2*2 = 12.
   // Ties must come in rank order, whatever the rounding of the log sums.
-  const std::vector<double> w{ 4, 3, 2, 1 };
-  const Scene scene = test::farApartScene({ w, w, w });
+  const std::vector<double> w{4, 3, 2, 1};
+  const Scene scene = test::farApartScene({w, w, w});
   const ReferenceOrder order(scene);
   for (Strategy strategy : kReference)
   {
@@ -287,8 +288,8 @@ TEST(ConfigurationSearchTest, EqualProductsOfDifferentWeightsTieByRanksLexicogra
 {
   // Weights 10, 6, 5, 3, 2, 1: exact integer products tie across different factors, e.g.
   // 10*3*1 = 6*5*1 = 30 or 10*6*1 = 10*3*2 = 6*5*2 = 60. These are ties too.
-  const std::vector<double> w{ 10, 6, 5, 3, 2, 1 };
-  const Scene scene = test::farApartScene({ w, w, w });
+  const std::vector<double> w{10, 6, 5, 3, 2, 1};
+  const Scene scene = test::farApartScene({w, w, w});
   const ReferenceOrder order(scene);
   const SearchResult r = runSearch(scene, unlimited(Strategy::kPaper));
   const std::vector<Ranks> expected = order.sorted(order.reachable(0.0));
@@ -309,12 +310,12 @@ TEST(ConfigurationSearchTest, EqualProductsOfDifferentWeightsTieByRanksLexicogra
 TEST(ConfigurationSearchTest, IndicesAsGivenAndRanksAreBothReported)
 {
   // Hypotheses given in a non-sorted order: trace in ranks, selection in indices as given.
-  const Scene scene = test::farApartScene({ { 0.1, 0.7, 0.2 }, { 0.3, 0.6 } });
+  const Scene scene = test::farApartScene({{0.1, 0.7, 0.2}, {0.3, 0.6}});
   SearchParameters params = unlimited(Strategy::kPaper, Selection::kMaxProbability);
   const SearchResult r = runSearch(scene, params);
   ASSERT_TRUE(r.valid);
-  EXPECT_EQ(r.selected_ranks, (std::vector<int>{ 0, 0 }));
-  EXPECT_EQ(r.selected, (std::vector<int>{ 1, 1 }));
+  EXPECT_EQ(r.selected_ranks, (std::vector<int>{0, 0}));
+  EXPECT_EQ(r.selected, (std::vector<int>{1, 1}));
   EXPECT_NEAR(r.probability, 0.7 * 0.6, 1e-12);
   ASSERT_EQ(r.poses.size(), 2u);
   EXPECT_EQ(r.poses[0].position, scene.objects[0].hypotheses[1].pose.position);
@@ -326,7 +327,7 @@ TEST(ConfigurationSearchTest, IndicesAsGivenAndRanksAreBothReported)
 
 TEST(ConfigurationSearchTest, DifferentHypothesisCountsPerObject)
 {
-  const Scene scene = test::farApartScene({ { 1.0 }, { 0.5, 0.3, 0.2 }, { 0.6, 0.4 } });
+  const Scene scene = test::farApartScene({{1.0}, {0.5, 0.3, 0.2}, {0.6, 0.4}});
   const ReferenceOrder order(scene);
   for (Strategy strategy : kReference)
   {
@@ -342,7 +343,7 @@ TEST(ConfigurationSearchTest, DifferentHypothesisCountsPerObject)
 
 TEST(ConfigurationSearchTest, ProbabilitiesAreUsedAsGivenOrNormalised)
 {
-  const Scene scene = test::farApartScene({ { 2.0, 6.0 }, { 1.0, 1.0, 2.0 } });
+  const Scene scene = test::farApartScene({{2.0, 6.0}, {1.0, 1.0, 2.0}});
   SearchParameters params = unlimited(Strategy::kPaper);
   const SearchResult raw = runSearch(scene, params);
   EXPECT_NEAR(raw.trace.front().probability, 12.0, 1e-9) << "particle weights need not sum to one";
@@ -361,7 +362,7 @@ TEST(ConfigurationSearchTest, LongProductsAreOrderedInLogSpace)
 {
   // 60 objects with p about 1e-7: p(C) underflows to 0 but the order must survive. Every
   // configuration collides (each cube is 1 m below the ground), so no physics runs.
-  std::vector<std::vector<double>> p(60, std::vector<double>{ 1e-7, 4e-8, 2e-8 });
+  std::vector<std::vector<double>> p(60, std::vector<double>{1e-7, 4e-8, 2e-8});
   for (int i = 0; i < 60; ++i)
   {
     p[i][1] *= 1.0 + 0.01 * i;  // distinct second ranks
@@ -404,16 +405,16 @@ TEST(ConfigurationSearchTest, BoundedConfigurationsAreTestedButNotExpanded)
   //   (0,0) 0.72 expanded -> (1,0) 0.24 bounded, (0,1) 0.45 expanded -> (1,1) 0.15, (0,2) 0.09.
   // (2,0) is a child of the bounded (1,0) only: never queued. (1,1) is a child of the bounded
   // (1,0) too, but also of the expanded (0,1): it is tested.
-  const Scene scene = test::farApartScene({ { 0.3, 0.9, 0.2 }, { 0.1, 0.8, 0.5 } });
+  const Scene scene = test::farApartScene({{0.3, 0.9, 0.2}, {0.1, 0.8, 0.5}});
   for (Strategy strategy : kReference)
   {
     SearchParameters params = unlimited(strategy);
     params.probability_threshold = 0.3;
     const SearchResult r = runSearch(scene, params);
-    const std::vector<Ranks> expected{ { 0, 0 }, { 0, 1 }, { 1, 0 }, { 1, 1 }, { 0, 2 } };
+    const std::vector<Ranks> expected{{0, 0}, {0, 1}, {1, 0}, {1, 1}, {0, 2}};
     EXPECT_EQ(traceRanks(r), expected) << toString(strategy);
     ASSERT_EQ(r.trace.size(), 5u);
-    const std::vector<bool> expanded{ true, true, false, false, false };
+    const std::vector<bool> expanded{true, true, false, false, false};
     for (std::size_t k = 0; k < r.trace.size(); ++k)
     {
       EXPECT_EQ(r.trace[k].expanded, expanded[k]) << k;
@@ -426,8 +427,8 @@ TEST(ConfigurationSearchTest, BoundedConfigurationsAreTestedButNotExpanded)
 TEST(ConfigurationSearchTest, ConfigurationAtExactlyTheThresholdIsExpanded)
 {
   // Algorithm 1: "if p(v) >= T then Add(V, Children(v))". Powers of two make p(C) == T exact.
-  const Scene scene = test::farApartScene({ { 0.5, 0.25, 0.125, 0.0625 } });
-  for (Strategy strategy : { Strategy::kPaper, Strategy::kFast })
+  const Scene scene = test::farApartScene({{0.5, 0.25, 0.125, 0.0625}});
+  for (Strategy strategy : {Strategy::kPaper, Strategy::kFast})
   {
     SearchParameters params = unlimited(strategy);
     params.probability_threshold = 0.25;
@@ -441,7 +442,7 @@ TEST(ConfigurationSearchTest, ConfigurationAtExactlyTheThresholdIsExpanded)
 
 TEST(ConfigurationSearchTest, ThresholdAboveTheRootTestsOnlyTheRoot)
 {
-  const Scene scene = test::farApartScene({ { 0.5, 0.4 }, { 0.5, 0.4 } });
+  const Scene scene = test::farApartScene({{0.5, 0.4}, {0.5, 0.4}});
   SearchParameters params = unlimited(Strategy::kPaper);
   params.probability_threshold = 0.5;  // p(root) = 0.25 < T
   const SearchResult r = runSearch(scene, params);
@@ -457,8 +458,7 @@ TEST(ConfigurationSearchTest, Fig4StackedCubesWithFiveHypothesesAndT00002)
   const Scene scene = test::randomColumnScene(4, 3, 5);
   // Particle-filter-like weights, given in the (unsorted) order of the scene.
   const std::vector<std::vector<double>> weights{
-    { 0.021, 0.081, 0.047, 0.033, 0.062 }, { 0.069, 0.029, 0.077, 0.041, 0.019 }, { 0.052, 0.093, 0.024, 0.058, 0.037 }
-  };
+      {0.021, 0.081, 0.047, 0.033, 0.062}, {0.069, 0.029, 0.077, 0.041, 0.019}, {0.052, 0.093, 0.024, 0.058, 0.037}};
   Scene weighted = scene;
   for (int i = 0; i < 3; ++i)
   {
@@ -514,48 +514,48 @@ TEST(ConfigurationSearchTest, Fig4StackedCubesWithFiveHypothesesAndT00002)
 
 TEST(ConfigurationSearchTest, NodeLimitGivesExactlyThatManyEntries)
 {
-  const Scene scene = test::farApartScene(randomProbabilities(9, { 4, 4, 4 }));
+  const Scene scene = test::farApartScene(randomProbabilities(9, {4, 4, 4}));
   const ReferenceOrder order(scene);
   ASSERT_NO_FATAL_FAILURE(assertNoNearTies(order, order.reachable(0.0), 0.0));
   const std::vector<Ranks> full = order.sorted(order.reachable(0.0));
-  for (Strategy strategy : { Strategy::kPaper, Strategy::kFast })
-  for (std::size_t limit : { 1u, 2u, 7u, 20u })
-  {
-    SCOPED_TRACE(toString(strategy) + " limit " + std::to_string(limit));
-    SearchParameters params = unlimited(strategy);
-    params.max_configurations = limit;
-    const SearchResult r = runSearch(scene, params);
-    EXPECT_EQ(r.trace.size(), limit);
-    if (r.trace.size() != limit)
+  for (Strategy strategy : {Strategy::kPaper, Strategy::kFast})
+    for (std::size_t limit : {1u, 2u, 7u, 20u})
     {
-      continue;
-    }
-    EXPECT_TRUE(r.node_limit_reached);
-    EXPECT_FALSE(r.timed_out);
-    EXPECT_EQ(traceRanks(r), std::vector<Ranks>(full.begin(), full.begin() + limit)) << "the best first";
-    // What is left in the queue: the root and the children of expanded entries, not tested.
-    std::set<Ranks> queued{ Ranks(3, 0) };
-    for (const auto& e : r.trace)
-    {
-      for (const auto& child : order.children(e.ranks))
+      SCOPED_TRACE(toString(strategy) + " limit " + std::to_string(limit));
+      SearchParameters params = unlimited(strategy);
+      params.max_configurations = limit;
+      const SearchResult r = runSearch(scene, params);
+      EXPECT_EQ(r.trace.size(), limit);
+      if (r.trace.size() != limit)
       {
-        queued.insert(child);
+        continue;
       }
-    }
-    double left = 0.0;
-    const std::vector<Ranks> taken = traceRanks(r);
-    const std::set<Ranks> tested(taken.begin(), taken.end());
-    for (const auto& c : queued)
-    {
-      if (!tested.count(c))
+      EXPECT_TRUE(r.node_limit_reached);
+      EXPECT_FALSE(r.timed_out);
+      EXPECT_EQ(traceRanks(r), std::vector<Ranks>(full.begin(), full.begin() + limit)) << "the best first";
+      // What is left in the queue: the root and the children of expanded entries, not tested.
+      std::set<Ranks> queued{Ranks(3, 0)};
+      for (const auto& e : r.trace)
       {
-        left += order.p(c);
+        for (const auto& child : order.children(e.ranks))
+        {
+          queued.insert(child);
+        }
       }
+      double left = 0.0;
+      const std::vector<Ranks> taken = traceRanks(r);
+      const std::set<Ranks> tested(taken.begin(), taken.end());
+      for (const auto& c : queued)
+      {
+        if (!tested.count(c))
+        {
+          left += order.p(c);
+        }
+      }
+      EXPECT_GT(r.unexplored_probability, 0.0);
+      EXPECT_NEAR(r.unexplored_probability, left, 1e-9 * left) << "limit " << limit;
+      expectConsistentCounts(r);
     }
-    EXPECT_GT(r.unexplored_probability, 0.0);
-    EXPECT_NEAR(r.unexplored_probability, left, 1e-9 * left) << "limit " << limit;
-    expectConsistentCounts(r);
-  }
 }
 
 TEST(ConfigurationSearchTest, TinyTimeBudgetStopsABigSearchEarly)
@@ -578,7 +578,7 @@ TEST(ConfigurationSearchTest, TinyTimeBudgetStopsABigSearchEarly)
 
 TEST(ConfigurationSearchTest, ZeroNodeLimitMeansNoLimit)
 {
-  const Scene scene = test::farApartScene({ { 0.5, 0.3, 0.2 }, { 0.6, 0.4 }, { 0.7, 0.2, 0.1 } });
+  const Scene scene = test::farApartScene({{0.5, 0.3, 0.2}, {0.6, 0.4}, {0.7, 0.2, 0.1}});
   const SearchResult r = runSearch(scene, unlimited(Strategy::kPaper));
   EXPECT_EQ(r.trace.size(), 18u);
   EXPECT_FALSE(r.node_limit_reached);
@@ -596,7 +596,7 @@ struct SmallInstance
   int hypotheses;
 };
 
-const std::vector<SmallInstance> kSmallInstances{ { 1, 2, 4 }, { 2, 3, 3 }, { 3, 3, 4 }, { 4, 2, 3 }, { 5, 3, 4 } };
+const std::vector<SmallInstance> kSmallInstances{{1, 2, 4}, {2, 3, 3}, {3, 3, 4}, {4, 2, 3}, {5, 3, 4}};
 
 /** @brief Brute force over every configuration through PhysicsValidator, then both strategies:
  *  min_jitter must select the least total jitter found (Algorithm 1, "Jitter(S) > Jitter(v)"). */
@@ -622,7 +622,7 @@ void expectMinJitterIsTheTrueMinimum(const Scene& scene, const std::string& what
     ASSERT_GT(collisions, 0) << "scene design, " << what;
     ASSERT_GT(unstable, 0) << "scene design, " << what;
   }
-  for (Strategy strategy : { Strategy::kPaper, Strategy::kFast })
+  for (Strategy strategy : {Strategy::kPaper, Strategy::kFast})
   {
     SCOPED_TRACE(what + " " + toString(strategy));
     const SearchResult r = runSearch(scene, unlimited(strategy));
@@ -675,7 +675,7 @@ TEST(ConfigurationSearchTest, MaxProbabilityPicksTheMostProbableValidConfigurati
       }
     }
     ASSERT_FALSE(best.empty());
-    for (Strategy strategy : { Strategy::kFast, Strategy::kPaper })
+    for (Strategy strategy : {Strategy::kFast, Strategy::kPaper})
     {
       const SearchResult r = runSearch(scene, unlimited(strategy, Selection::kMaxProbability));
       ASSERT_TRUE(r.valid);
@@ -698,16 +698,16 @@ TEST(ConfigurationSearchTest, SelectedPosesAreTheHypothesesAndTheirFullSettle)
 {
   // The selection's jitter and settled poses are those of the stability test of Sec. III-B.2
   // (settle_time_sec under gravity), bit for bit, whichever strategy chose it.
-  std::vector<std::pair<std::string, Scene>> scenes{ { "column", test::columnScene() },
-                                                     { "pyramid", test::pyramidScene() },
-                                                     { "mixed 3", mixedColumnScene(3, 3, 4) },
-                                                     { "mixed 4", mixedColumnScene(4, 2, 3) } };
+  std::vector<std::pair<std::string, Scene>> scenes{{"column", test::columnScene()},
+                                                    {"pyramid", test::pyramidScene()},
+                                                    {"mixed 3", mixedColumnScene(3, 3, 4)},
+                                                    {"mixed 4", mixedColumnScene(4, 2, 3)}};
   Scene dropped = test::columnScene();
   dropped.objects[2].hypotheses[0].pose.position.z() += 0.008;  // valid after an 8 mm drop
   scenes.emplace_back("dropped", dropped);
   for (const auto& named : scenes)
   {
-    for (Strategy strategy : { Strategy::kPaper, Strategy::kFast })
+    for (Strategy strategy : {Strategy::kPaper, Strategy::kFast})
     {
       SCOPED_TRACE(named.first + " " + toString(strategy));
       const Scene& scene = named.second;
@@ -767,7 +767,7 @@ TEST(ConfigurationSearchTest, FastEqualsPaperOnRandomScenes)
   for (unsigned seed = 100; seed < 130; ++seed)
   {
     const Scene scene = test::randomColumnScene(seed, 3, 4);
-    for (double threshold : { 0.0, 0.1 })
+    for (double threshold : {0.0, 0.1})
     {
       if (threshold > 0.0 && seed >= 105)
       {
@@ -792,7 +792,7 @@ TEST(ConfigurationSearchTest, FastEqualsPaperOnRandomScenes)
 TEST(ConfigurationSearchTest, FastAndPaperTraceDetailsAgree)
 {
   // The trace text (collision pair and depth, jitter) is the same whichever strategy ran.
-  for (unsigned seed : { 11u, 12u, 13u })
+  for (unsigned seed : {11u, 12u, 13u})
   {
     const Scene scene = test::randomColumnScene(seed, 3, 4);
     const SearchResult p = runSearch(scene, unlimited(Strategy::kPaper));
@@ -818,8 +818,8 @@ TEST(ConfigurationSearchTest, FastTraceEqualsPaperOnIndependentObjects)
 {
   // Objects far apart never interact; the trace must still be Algorithm 1's (one configuration
   // of all objects per entry, in p(C) order), as for `paper`.
-  const Scene scene = test::farApartScene(randomProbabilities(5, { 4, 3, 5 }));
-  for (double threshold : { 0.0, 0.05 })
+  const Scene scene = test::farApartScene(randomProbabilities(5, {4, 3, 5}));
+  for (double threshold : {0.0, 0.05})
   {
     SearchParameters paper = unlimited(Strategy::kPaper);
     paper.probability_threshold = threshold;
@@ -837,11 +837,11 @@ TEST(ConfigurationSearchTest, FastAndPaperAgreeUnderAThresholdOnIndependentObjec
   // configuration. A search that pieces (1,1) together from per-object results answers a
   // question Algorithm 1 did not ask.
   Scene scene;
-  scene.objects.push_back(test::cubeObject(
-      "left", { Hypothesis(at(0, 0, kHalf + kHover), 0.6), Hypothesis(at(0, 0, kHalf), 0.4) }));
-  scene.objects.push_back(test::cubeObject(
-      "right", { Hypothesis(at(2, 0, kHalf + kHover), 0.6), Hypothesis(at(2, 0, kHalf), 0.4) }));
-  for (Strategy strategy : { Strategy::kPaper, Strategy::kFast })
+  scene.objects.push_back(
+      test::cubeObject("left", {Hypothesis(at(0, 0, kHalf + kHover), 0.6), Hypothesis(at(0, 0, kHalf), 0.4)}));
+  scene.objects.push_back(
+      test::cubeObject("right", {Hypothesis(at(2, 0, kHalf + kHover), 0.6), Hypothesis(at(2, 0, kHalf), 0.4)}));
+  for (Strategy strategy : {Strategy::kPaper, Strategy::kFast})
   {
     SCOPED_TRACE(toString(strategy));
     SearchParameters params = unlimited(strategy);
@@ -851,13 +851,13 @@ TEST(ConfigurationSearchTest, FastAndPaperAgreeUnderAThresholdOnIndependentObjec
     EXPECT_TRUE(r.fallback);
     EXPECT_EQ(r.trace.size(), 3u);
     EXPECT_EQ(r.rejected_unstable, 3u);
-    EXPECT_EQ(r.selected, (std::vector<int>{ 0, 0 })) << "fallback: the most probable collision-free one";
+    EXPECT_EQ(r.selected, (std::vector<int>{0, 0})) << "fallback: the most probable collision-free one";
   }
 }
 
 TEST(ConfigurationSearchTest, FastEqualsPaperUnderANodeLimitAndMaxProbability)
 {
-  for (unsigned seed : { 21u, 22u, 23u })
+  for (unsigned seed : {21u, 22u, 23u})
   {
     const Scene scene = test::randomColumnScene(seed, 3, 5);
     SearchParameters paper = unlimited(Strategy::kPaper);
@@ -924,8 +924,8 @@ TEST(ConfigurationSearchTest, DefaultSearchTakesAtMostMaxConfigurations)
 {
   // SearchParameters::max_configurations: "At most this many configurations are taken from the
   // queue". Three independent objects, limits below and above the number of objects.
-  const Scene scene = test::farApartScene(randomProbabilities(9, { 4, 4, 4 }));
-  for (std::size_t limit : { 1u, 2u, 5u })
+  const Scene scene = test::farApartScene(randomProbabilities(9, {4, 4, 4}));
+  for (std::size_t limit : {1u, 2u, 5u})
   {
     SearchParameters params = shipped();
     params.max_configurations = limit;
@@ -946,16 +946,16 @@ TEST(ConfigurationSearchTest, ThresholdBoundsEachClusterUnderDecomposition)
   // (T_k = T / 0.6 = 0.5 here). Each cube's root (0.6) is expanded, each cube's resting
   // hypothesis (0.4) is tested, and the combination is valid.
   Scene scene;
-  scene.objects.push_back(test::cubeObject(
-      "left", { Hypothesis(at(0, 0, kHalf + kHover), 0.6), Hypothesis(at(0, 0, kHalf), 0.4) }));
-  scene.objects.push_back(test::cubeObject(
-      "right", { Hypothesis(at(2, 0, kHalf + kHover), 0.6), Hypothesis(at(2, 0, kHalf), 0.4) }));
+  scene.objects.push_back(
+      test::cubeObject("left", {Hypothesis(at(0, 0, kHalf + kHover), 0.6), Hypothesis(at(0, 0, kHalf), 0.4)}));
+  scene.objects.push_back(
+      test::cubeObject("right", {Hypothesis(at(2, 0, kHalf + kHover), 0.6), Hypothesis(at(2, 0, kHalf), 0.4)}));
   SearchParameters params = shipped();
   params.probability_threshold = 0.3;
   const SearchResult decomposed = runSearch(scene, params);
   EXPECT_EQ(decomposed.clusters, 2u);
   EXPECT_TRUE(decomposed.valid);
-  EXPECT_EQ(decomposed.selected, (std::vector<int>{ 1, 1 }));
+  EXPECT_EQ(decomposed.selected, (std::vector<int>{1, 1}));
   EXPECT_NEAR(decomposed.probability, 0.16, 1e-12);
   // Without decomposition the default search keeps Algorithm 1's global reachability.
   params.decompose = false;
@@ -970,10 +970,9 @@ TEST(ConfigurationSearchTest, DefaultSearchReportsTheSelectionFromTheFullSettle)
   // SearchParameters::early_verdicts: "The selected configuration is always re-simulated in
   // full". Single-stack scenes (one cluster, one contact component): the full settle of the
   // selection is the validator's checkStability, up to rounding.
-  std::vector<std::pair<std::string, Scene>> scenes{ { "column", test::columnScene() },
-                                                     { "pyramid", test::pyramidScene() },
-                                                     { "mixed 3", mixedColumnScene(3, 3, 4) } };
-  for (Selection selection : { Selection::kMinJitter, Selection::kMaxProbability })
+  std::vector<std::pair<std::string, Scene>> scenes{
+      {"column", test::columnScene()}, {"pyramid", test::pyramidScene()}, {"mixed 3", mixedColumnScene(3, 3, 4)}};
+  for (Selection selection : {Selection::kMinJitter, Selection::kMaxProbability})
   {
     for (const auto& named : scenes)
     {
@@ -1003,9 +1002,9 @@ TEST(ConfigurationSearchTest, CollisionEntriesNameTheirPair)
 {
   // cube_1's best hypothesis is 3 cm into cube_0: the root collides, naming both.
   Scene scene;
-  scene.objects.push_back(test::cubeObject("lower", { Hypothesis(at(0, 0, kHalf), 0.9) }));
+  scene.objects.push_back(test::cubeObject("lower", {Hypothesis(at(0, 0, kHalf), 0.9)}));
   scene.objects.push_back(test::cubeObject(
-      "upper", { Hypothesis(at(0, 0, kHalf + kCube - kOverlap), 0.6), Hypothesis(at(0, 0, kHalf + kCube), 0.4) }));
+      "upper", {Hypothesis(at(0, 0, kHalf + kCube - kOverlap), 0.6), Hypothesis(at(0, 0, kHalf + kCube), 0.4)}));
   const SearchResult r = runSearch(scene, unlimited());
   ASSERT_EQ(r.trace.size(), 2u);
   EXPECT_EQ(r.trace[0].outcome, Outcome::kCollision);
@@ -1015,7 +1014,7 @@ TEST(ConfigurationSearchTest, CollisionEntriesNameTheirPair)
   EXPECT_EQ(r.trace[1].outcome, Outcome::kValid);
   EXPECT_TRUE(r.trace[1].simulated);
   EXPECT_TRUE(r.valid);
-  EXPECT_EQ(r.selected, (std::vector<int>{ 0, 1 }));
+  EXPECT_EQ(r.selected, (std::vector<int>{0, 1}));
 }
 
 TEST(ConfigurationSearchTest, NothingValidFallsBackToTheMostProbableCollisionFreeConfiguration)
@@ -1023,9 +1022,9 @@ TEST(ConfigurationSearchTest, NothingValidFallsBackToTheMostProbableCollisionFre
   // Root: cube 3 cm into the ground (collision). Next: hovering 5 cm (unstable). Last: hovering
   // 8 cm (unstable). The fallback is the most probable collision-free one tested.
   Scene scene;
-  scene.objects.push_back(test::cubeObject(
-      "cube", { Hypothesis(at(0, 0, kHalf + 0.08), 0.2), Hypothesis(at(0, 0, kHalf - kOverlap), 0.5),
-                Hypothesis(at(0, 0, kHalf + kHover), 0.3) }));
+  scene.objects.push_back(
+      test::cubeObject("cube", {Hypothesis(at(0, 0, kHalf + 0.08), 0.2), Hypothesis(at(0, 0, kHalf - kOverlap), 0.5),
+                                Hypothesis(at(0, 0, kHalf + kHover), 0.3)}));
   const SearchResult r = runSearch(scene, unlimited());
   ASSERT_EQ(r.trace.size(), 3u);
   EXPECT_EQ(r.trace[0].outcome, Outcome::kCollision);
@@ -1033,8 +1032,8 @@ TEST(ConfigurationSearchTest, NothingValidFallsBackToTheMostProbableCollisionFre
   EXPECT_EQ(r.trace[2].outcome, Outcome::kUnstable);
   EXPECT_FALSE(r.valid);
   EXPECT_TRUE(r.fallback);
-  EXPECT_EQ(r.selected, (std::vector<int>{ 2 }));
-  EXPECT_EQ(r.selected_ranks, (std::vector<int>{ 1 }));
+  EXPECT_EQ(r.selected, (std::vector<int>{2}));
+  EXPECT_EQ(r.selected_ranks, (std::vector<int>{1}));
   ASSERT_EQ(r.settled_poses.size(), 1u);
   EXPECT_NEAR(r.settled_poses[0].position.z(), kHalf, 0.003) << "where the hovering cube comes to rest";
   EXPECT_EQ(r.rejected_collision, 1u);
@@ -1044,17 +1043,17 @@ TEST(ConfigurationSearchTest, NothingValidFallsBackToTheMostProbableCollisionFre
 TEST(ConfigurationSearchTest, AllCollidingFallsBackToTheRoot)
 {
   Scene scene;
-  scene.objects.push_back(test::cubeObject(
-      "a", { Hypothesis(at(0, 0, kHalf), 0.4), Hypothesis(at(0.01, 0, kHalf), 0.6) }));
-  scene.objects.push_back(test::cubeObject(
-      "b", { Hypothesis(at(0.1, 0, kHalf), 0.7), Hypothesis(at(0.12, 0, kHalf), 0.3) }));
+  scene.objects.push_back(
+      test::cubeObject("a", {Hypothesis(at(0, 0, kHalf), 0.4), Hypothesis(at(0.01, 0, kHalf), 0.6)}));
+  scene.objects.push_back(
+      test::cubeObject("b", {Hypothesis(at(0.1, 0, kHalf), 0.7), Hypothesis(at(0.12, 0, kHalf), 0.3)}));
   const SearchResult r = runSearch(scene, unlimited());
   EXPECT_EQ(r.trace.size(), 4u);
   EXPECT_EQ(r.rejected_collision, 4u);
   EXPECT_EQ(r.configurations_simulated, 0u);
   EXPECT_FALSE(r.valid);
   EXPECT_TRUE(r.fallback);
-  EXPECT_EQ(r.selected, (std::vector<int>{ 1, 0 })) << "the root, in indices as given";
+  EXPECT_EQ(r.selected, (std::vector<int>{1, 0})) << "the root, in indices as given";
   ASSERT_EQ(r.settled_poses.size(), 2u);
   EXPECT_EQ(r.settled_poses[0].position, r.poses[0].position) << "not simulated: settled = hypothesised";
 }
@@ -1098,11 +1097,10 @@ TEST(ConfigurationSearchTest, PegInTheHoleThroughTheSearch)
   // standing in it (least probable). Only the last is valid.
   Scene scene;
   scene.static_world.objects.push_back(test::holeBlock());
-  scene.objects.push_back(test::makeObject(
-      "peg", test::pegModel(),
-      { Hypothesis(at(0, 0, 0.075), 0.2), Hypothesis(at(0.03, 0, 0.075), 0.5),
-        Hypothesis(at(0, 0, test::kHoleHeight + 0.075 + 0.02), 0.3) }));
-  for (Strategy strategy : { Strategy::kPaper, Strategy::kFast })
+  scene.objects.push_back(test::makeObject("peg", test::pegModel(),
+                                           {Hypothesis(at(0, 0, 0.075), 0.2), Hypothesis(at(0.03, 0, 0.075), 0.5),
+                                            Hypothesis(at(0, 0, test::kHoleHeight + 0.075 + 0.02), 0.3)}));
+  for (Strategy strategy : {Strategy::kPaper, Strategy::kFast})
   {
     SCOPED_TRACE(toString(strategy));
     const SearchResult r = runSearch(scene, unlimited(strategy));
@@ -1112,7 +1110,7 @@ TEST(ConfigurationSearchTest, PegInTheHoleThroughTheSearch)
     EXPECT_EQ(r.trace[1].outcome, Outcome::kUnstable);
     EXPECT_EQ(r.trace[2].outcome, Outcome::kValid);
     ASSERT_TRUE(r.valid);
-    EXPECT_EQ(r.selected, (std::vector<int>{ 0 }));
+    EXPECT_EQ(r.selected, (std::vector<int>{0}));
   }
 }
 
@@ -1126,11 +1124,11 @@ TEST(ConfigurationSearchTest, SphereAtTheMinimumIsPreferredToTheMoreProbableSlop
       Pose(origin + Eigen::Vector3d(0, 0, test::kSphereRadius / std::cos(test::kGrooveSlope)),
            Eigen::Quaterniond::Identity()),
       0.3);
-  for (Selection selection : { Selection::kMinJitter, Selection::kMaxProbability })
+  for (Selection selection : {Selection::kMinJitter, Selection::kMaxProbability})
   {
     const SearchResult r = runSearch(scene, unlimited(Strategy::kPaper, selection));
     ASSERT_TRUE(r.valid) << toString(selection);
-    EXPECT_EQ(r.selected, (std::vector<int>{ 1 })) << toString(selection);
+    EXPECT_EQ(r.selected, (std::vector<int>{1})) << toString(selection);
     EXPECT_EQ(r.trace.front().outcome, Outcome::kUnstable);
     EXPECT_FALSE(r.settled_at_rest) << "a valid selection's settle has a fixed length";
   }
@@ -1140,19 +1138,19 @@ TEST(ConfigurationSearchTest, ZeroProbabilitiesAreRankedLastAndStillSearched)
 {
   // Particle weights of zero: p(C) = 0 (log p = -inf). With T = 0 every configuration is still
   // reached, in rank order among the zero ones; with T > 0 a zero configuration is not expanded.
-  const Scene scene = test::farApartScene({ { 0.0, 0.5 }, { 0.0, 0.0, 1.0 } });
+  const Scene scene = test::farApartScene({{0.0, 0.5}, {0.0, 0.0, 1.0}});
   const HypothesisOrder order(scene, false);
   EXPECT_EQ(order.index(0, 0), 1);
   EXPECT_EQ(order.index(1, 0), 2);
   const SearchResult all = runSearch(scene, unlimited(Strategy::kPaper));
-  const std::vector<Ranks> expected{ { 0, 0 }, { 0, 1 }, { 0, 2 }, { 1, 0 }, { 1, 1 }, { 1, 2 } };
+  const std::vector<Ranks> expected{{0, 0}, {0, 1}, {0, 2}, {1, 0}, {1, 1}, {1, 2}};
   EXPECT_EQ(traceRanks(all), expected);
   EXPECT_EQ(all.trace[1].probability, 0.0);
   EXPECT_FALSE(std::isnan(all.trace[1].log_probability));
   SearchParameters bounded = unlimited(Strategy::kPaper);
   bounded.probability_threshold = 0.1;
   const SearchResult r = runSearch(scene, bounded);
-  EXPECT_EQ(traceRanks(r), (std::vector<Ranks>{ { 0, 0 }, { 0, 1 }, { 1, 0 } }));
+  EXPECT_EQ(traceRanks(r), (std::vector<Ranks>{{0, 0}, {0, 1}, {1, 0}}));
   for (std::size_t k = 1; k < r.trace.size(); ++k)
   {
     EXPECT_FALSE(r.trace[k].expanded);
@@ -1161,7 +1159,7 @@ TEST(ConfigurationSearchTest, ZeroProbabilitiesAreRankedLastAndStillSearched)
 
 TEST(ConfigurationSearchTest, MaxProbabilityStopsAtTheFirstValidAndLeavesMassUnexplored)
 {
-  const Scene scene = test::farApartScene({ { 0.5, 0.3, 0.2 }, { 0.6, 0.4 } });
+  const Scene scene = test::farApartScene({{0.5, 0.3, 0.2}, {0.6, 0.4}});
   const SearchResult r = runSearch(scene, unlimited(Strategy::kPaper, Selection::kMaxProbability));
   ASSERT_EQ(r.trace.size(), 1u) << "the root is valid";
   EXPECT_TRUE(r.valid);
@@ -1205,11 +1203,11 @@ TEST(ConfigurationSearchTest, ReportExamplesThroughTheSearch)
   // Column and pyramid: the hypothesised poses are valid. The hovering/embedded variants of
   // Fig. 1 are not, and the search prefers the valid ones even when less probable.
   Scene column = test::columnScene();
-  column.objects[2].hypotheses.emplace_back(at(0, 0, 0.5 + kHover), 2.0);  // more probable, hovering
+  column.objects[2].hypotheses.emplace_back(at(0, 0, 0.5 + kHover), 2.0);       // more probable, hovering
   column.objects[1].hypotheses.emplace_back(at(0.03, 0, 0.3 - kOverlap), 3.0);  // embedded
   const SearchResult r = runSearch(column, unlimited());
   ASSERT_TRUE(r.valid);
-  EXPECT_EQ(r.selected, (std::vector<int>{ 0, 0, 0 }));
+  EXPECT_EQ(r.selected, (std::vector<int>{0, 0, 0}));
   EXPECT_EQ(r.trace.front().outcome, Outcome::kCollision);
   const SearchResult pyramid = runSearch(test::pyramidScene(), unlimited());
   ASSERT_TRUE(pyramid.valid);

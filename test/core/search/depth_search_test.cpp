@@ -9,8 +9,8 @@
 #include <random>
 
 #include "depth/depth_test_images.h"
-#include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/depth/depth_fit.h"
+#include "physics_mapper/core/search/configuration_search.h"
 #include "test_scenes.h"
 
 namespace physics_mapper

@@ -23,7 +23,7 @@ using test::farApartScene;
 
 TEST(HypothesisOrderTest, RanksByDecreasingProbability)
 {
-  const Scene scene = farApartScene({ { 0.1, 0.5, 0.3, 0.05 }, { 0.2, 0.7 } });
+  const Scene scene = farApartScene({{0.1, 0.5, 0.3, 0.05}, {0.2, 0.7}});
   const HypothesisOrder order(scene, false);
   ASSERT_EQ(order.objectCount(), 2);
   ASSERT_EQ(order.hypothesisCount(0), 4);
@@ -41,9 +41,9 @@ TEST(HypothesisOrderTest, RanksByDecreasingProbability)
 
 TEST(HypothesisOrderTest, TiesKeepTheGivenOrder)
 {
-  const Scene scene = farApartScene({ { 0.2, 0.4, 0.2, 0.4, 0.2 } });
+  const Scene scene = farApartScene({{0.2, 0.4, 0.2, 0.4, 0.2}});
   const HypothesisOrder order(scene, false);
-  const std::vector<int> expected{ 1, 3, 0, 2, 4 };
+  const std::vector<int> expected{1, 3, 0, 2, 4};
   for (int r = 0; r < 5; ++r)
   {
     EXPECT_EQ(order.index(0, r), expected[r]) << "rank " << r;
@@ -78,7 +78,7 @@ TEST(HypothesisOrderTest, MatchesAStableSortOnRandomInput)
 TEST(HypothesisOrderTest, ProbabilitiesAreUsedAsGivenUnlessNormalised)
 {
   // Particle weights need not sum to one.
-  const Scene scene = farApartScene({ { 2.0, 6.0 }, { 0.5, 0.25, 0.25 } });
+  const Scene scene = farApartScene({{2.0, 6.0}, {0.5, 0.25, 0.25}});
   const HypothesisOrder raw(scene, false);
   EXPECT_DOUBLE_EQ(raw.probability(0, 0), 6.0);
   EXPECT_DOUBLE_EQ(raw.probability(0, 1), 2.0);
@@ -86,25 +86,25 @@ TEST(HypothesisOrderTest, ProbabilitiesAreUsedAsGivenUnlessNormalised)
   EXPECT_DOUBLE_EQ(normalised.probability(0, 0), 0.75);
   EXPECT_DOUBLE_EQ(normalised.probability(0, 1), 0.25);
   EXPECT_DOUBLE_EQ(normalised.probability(1, 0), 0.5);
-  EXPECT_NEAR(normalised.logProbability({ 0, 0 }), std::log(0.75 * 0.5), 1e-12);
-  EXPECT_NEAR(raw.logProbability({ 1, 2 }), std::log(2.0 * 0.25), 1e-12);
+  EXPECT_NEAR(normalised.logProbability({0, 0}), std::log(0.75 * 0.5), 1e-12);
+  EXPECT_NEAR(raw.logProbability({1, 2}), std::log(2.0 * 0.25), 1e-12);
 }
 
 TEST(HypothesisOrderTest, LogProbabilityAndIndicesOfAConfiguration)
 {
-  const Scene scene = farApartScene({ { 0.1, 0.5, 0.3 }, { 0.2, 0.7 }, { 0.9 } });
+  const Scene scene = farApartScene({{0.1, 0.5, 0.3}, {0.2, 0.7}, {0.9}});
   const HypothesisOrder order(scene, false);
-  EXPECT_NEAR(order.logProbability({ 0, 0, 0 }), std::log(0.5 * 0.7 * 0.9), 1e-12);
-  EXPECT_NEAR(order.logProbability({ 2, 1, 0 }), std::log(0.1 * 0.2 * 0.9), 1e-12);
-  EXPECT_EQ(order.indices({ 0, 0, 0 }), (std::vector<int>{ 1, 1, 0 }));
-  EXPECT_EQ(order.indices({ 2, 1, 0 }), (std::vector<int>{ 0, 0, 0 }));
-  EXPECT_EQ(order.indices({ 1, 0, 0 }), (std::vector<int>{ 2, 1, 0 }));
+  EXPECT_NEAR(order.logProbability({0, 0, 0}), std::log(0.5 * 0.7 * 0.9), 1e-12);
+  EXPECT_NEAR(order.logProbability({2, 1, 0}), std::log(0.1 * 0.2 * 0.9), 1e-12);
+  EXPECT_EQ(order.indices({0, 0, 0}), (std::vector<int>{1, 1, 0}));
+  EXPECT_EQ(order.indices({2, 1, 0}), (std::vector<int>{0, 0, 0}));
+  EXPECT_EQ(order.indices({1, 0, 0}), (std::vector<int>{2, 1, 0}));
 }
 
 TEST(HypothesisOrderTest, LongProductsDoNotUnderflow)
 {
   // 400 objects at p = 1e-3 each: p(C) = 1e-1200 is 0 as a double, its log is not.
-  std::vector<std::vector<double>> p(400, std::vector<double>{ 1e-3, 5e-4 });
+  std::vector<std::vector<double>> p(400, std::vector<double>{1e-3, 5e-4});
   const Scene scene = farApartScene(p);
   const HypothesisOrder order(scene, false);
   std::vector<int> root(400, 0);

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/physics/physics_validator.h"
+#include "physics_mapper/core/search/configuration_search.h"
 #include "test_scenes.h"
 
 using namespace physics_mapper::core;
@@ -122,7 +122,8 @@ TEST(JitterBoundTest, SelectionIsBitIdenticalWithAndWithoutTheBound)
                         &bounded);
     expectSameSelection(test::noisyCubes(false, 5, seed, 0.01), PhysicsParameters(), "stack " + std::to_string(seed),
                         &bounded);
-    expectSameSelection(test::noisyCubes(true, 4, 100 + seed, 0.02), wide, "wide pyramid " + std::to_string(seed), &bounded);
+    expectSameSelection(test::noisyCubes(true, 4, 100 + seed, 0.02), wide, "wide pyramid " + std::to_string(seed),
+                        &bounded);
   }
   for (unsigned seed = 200; seed < 204; ++seed)
   {

@@ -10,9 +10,9 @@
 #include <cmath>
 #include <random>
 
+#include "physics_mapper/core/model/pose_distribution.h"
 #include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/search/hypothesis_order.h"
-#include "physics_mapper/core/model/pose_distribution.h"
 #include "test_scenes.h"
 
 namespace physics_mapper

@@ -18,8 +18,8 @@
 #include <random>
 #include <string>
 
-#include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/search/configuration_search.h"
 #include "test_scenes.h"
 
 namespace physics_mapper

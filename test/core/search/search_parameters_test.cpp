@@ -2,11 +2,11 @@
  * @file search_parameters_test.cpp
  * @brief SearchParameters: defaults, validate() and the text forms of the enums.
  */
+#include "physics_mapper/core/search/search_parameters.h"
+
 #include <gtest/gtest.h>
 
 #include <limits>
-
-#include "physics_mapper/core/search/search_parameters.h"
 
 namespace physics_mapper
 {
@@ -35,9 +35,9 @@ TEST(SearchParametersTest, BadValuesAreNamed)
     double threshold;
     double budget;
   };
-  for (const Case& c : { Case{ "probability_threshold", -0.1, 1.0 }, Case{ "probability_threshold", nan, 1.0 },
-                         Case{ "time_budget_sec", 0.0, 0.0 }, Case{ "time_budget_sec", 0.0, -1.0 },
-                         Case{ "time_budget_sec", 0.0, nan } })
+  for (const Case& c :
+       {Case{"probability_threshold", -0.1, 1.0}, Case{"probability_threshold", nan, 1.0},
+        Case{"time_budget_sec", 0.0, 0.0}, Case{"time_budget_sec", 0.0, -1.0}, Case{"time_budget_sec", 0.0, nan}})
   {
     SearchParameters p;
     p.probability_threshold = c.threshold;
@@ -60,13 +60,13 @@ TEST(SearchParametersTest, EnumsRoundTripThroughText)
   EXPECT_EQ(toString(Selection::kMaxProbability), "max_probability");
   EXPECT_EQ(toString(Strategy::kPaper), "paper");
   EXPECT_EQ(toString(Strategy::kFast), "fast");
-  for (Selection s : { Selection::kMinJitter, Selection::kMaxProbability })
+  for (Selection s : {Selection::kMinJitter, Selection::kMaxProbability})
   {
     Selection parsed = s == Selection::kMinJitter ? Selection::kMaxProbability : Selection::kMinJitter;
     ASSERT_TRUE(parseSelection(toString(s), &parsed));
     EXPECT_EQ(parsed, s);
   }
-  for (Strategy s : { Strategy::kPaper, Strategy::kFast })
+  for (Strategy s : {Strategy::kPaper, Strategy::kFast})
   {
     Strategy parsed = s == Strategy::kPaper ? Strategy::kFast : Strategy::kPaper;
     ASSERT_TRUE(parseStrategy(toString(s), &parsed));

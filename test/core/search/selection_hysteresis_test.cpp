@@ -10,8 +10,8 @@
 
 #include <vector>
 
-#include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/physics/physics_validator.h"
+#include "physics_mapper/core/search/configuration_search.h"
 #include "test_scenes.h"
 
 namespace physics_mapper

@@ -14,7 +14,7 @@ namespace core
 /** @brief Thrown when a value would be meaningless or would abort ODE's debug build. */
 class InputError : public std::runtime_error
 {
-public:
+ public:
   /**
    * @param object object id (or "" when the error concerns the scene or a parameter)
    * @param hypothesis hypothesis index as given, or -1 when none applies
@@ -23,12 +23,24 @@ public:
    */
   InputError(const std::string& object, int hypothesis, const std::string& field, const std::string& problem);
 
-  const std::string& object() const { return object_; }
-  int hypothesis() const { return hypothesis_; }
-  const std::string& field() const { return field_; }
-  const std::string& problem() const { return problem_; }
+  const std::string& object() const
+  {
+    return object_;
+  }
+  int hypothesis() const
+  {
+    return hypothesis_;
+  }
+  const std::string& field() const
+  {
+    return field_;
+  }
+  const std::string& problem() const
+  {
+    return problem_;
+  }
 
-private:
+ private:
   static std::string compose(const std::string& object, int hypothesis, const std::string& field,
                              const std::string& problem);
 

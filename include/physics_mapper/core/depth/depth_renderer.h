@@ -19,8 +19,8 @@ namespace core
 /**
  * @brief Renders what the camera sees of a model placed at a pose (visual validation, the
  * report's Sec. VI). Each model is put into its own Embree scene once, in its own frame: spheres
- * as Embree's analytic spheres, the other primitives tessellated (primitive_tessellation); rendering at a pose casts the camera's rays transformed
- * into that frame, so no acceleration structure is rebuilt per hypothesis.
+ * as Embree's analytic spheres, the other primitives tessellated (primitive_tessellation); rendering at a pose casts
+ * the camera's rays transformed into that frame, so no acceleration structure is rebuilt per hypothesis.
  *
  * Depth is along the optical axis (REP 118); a pixel that sees nothing is +infinity.
  * Not copyable; one renderer is used by one thread at a time.

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,7 +16,7 @@ namespace core
 /** @brief The points cannot make a solid hull (too few, flat, not finite); what() says why. */
 class HullError : public std::runtime_error
 {
-public:
+ public:
   explicit HullError(const std::string& message) : std::runtime_error(message) {}
 };
 
@@ -45,7 +44,7 @@ struct ConvexHull
   std::vector<Eigen::Vector3d> normals;
   std::vector<double> offsets;
   std::vector<Edge> edges;
-  double volume = 0.0;                               ///< m^3
+  double volume = 0.0;                                 ///< m^3
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< centre of volume
   /** Inertia tensor about the centroid at unit density (kg m^2 per kg/m^3). */
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <array>
 #include <cstdint>
 #include <stdexcept>
@@ -22,15 +21,21 @@ namespace mesh
 /** @brief A bad mesh: `field` says where ("resource", "scale", "parts[2]", ...). */
 class MeshError : public std::runtime_error
 {
-public:
+ public:
   MeshError(const std::string& field, const std::string& problem)
-    : std::runtime_error(field + " " + problem), field_(field), problem_(problem)
+      : std::runtime_error(field + " " + problem), field_(field), problem_(problem)
   {
   }
-  const std::string& field() const { return field_; }
-  const std::string& problem() const { return problem_; }
+  const std::string& field() const
+  {
+    return field_;
+  }
+  const std::string& problem() const
+  {
+    return problem_;
+  }
 
-private:
+ private:
   std::string field_;
   std::string problem_;
 };
@@ -55,7 +60,7 @@ struct MeshPart
  */
 class MeshLoader
 {
-public:
+ public:
   static constexpr std::int64_t kMaxFileBytes = 64 * 1024 * 1024;
 
   /** @brief Lower-case extensions read: stl (binary and ASCII), obj, ply, dae. */

@@ -18,12 +18,12 @@ namespace core
  */
 class InputCheck
 {
-public:
-  static constexpr double kMinSize = 1e-4;        ///< m, smallest primitive dimension
-  static constexpr double kMaxSize = 100.0;       ///< m, largest primitive dimension
+ public:
+  static constexpr double kMinSize = 1e-4;          ///< m, smallest primitive dimension
+  static constexpr double kMaxSize = 100.0;         ///< m, largest primitive dimension
   static constexpr double kMaxCoordinate = 1000.0;  ///< m, |x|, |y|, |z| of any pose
-  static constexpr double kMinMass = 1e-6;        ///< kg: below, ODE's inertia checks underflow
-  static constexpr double kMaxMass = 1e6;         ///< kg
+  static constexpr double kMinMass = 1e-6;          ///< kg: below, ODE's inertia checks underflow
+  static constexpr double kMaxMass = 1e6;           ///< kg
   static constexpr double kMaxFriction = 1e3;
   static constexpr double kQuaternionTolerance = 0.01;  ///< accepted | |q| - 1 |
   static constexpr int kMaxObjects = 1000;

@@ -25,11 +25,11 @@
 #include <string>
 #include <vector>
 
-#include "physics_mapper/core/model/object_model.h"
+#include "physics_mapper/core/common/value.h"
 #include "physics_mapper/core/geometry/pose.h"
 #include "physics_mapper/core/geometry/primitive.h"
+#include "physics_mapper/core/model/object_model.h"
 #include "physics_mapper/core/model/static_world.h"
-#include "physics_mapper/core/common/value.h"
 
 namespace physics_mapper
 {

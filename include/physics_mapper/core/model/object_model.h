@@ -25,8 +25,8 @@ struct ObjectModel
 {
   std::string name;
   std::vector<Primitive> primitives;
-  double mass = 1.0;      ///< kg, > 0
-  double friction = 0.8;  ///< Coulomb coefficient, >= 0
+  double mass = 1.0;                                     ///< kg, > 0
+  double friction = 0.8;                                 ///< Coulomb coefficient, >= 0
   std::array<float, 4> color{{0.6F, 0.6F, 0.6F, 1.0F}};  ///< RGBA in [0, 1], for display only
 
   /** @brief A single-box model. */

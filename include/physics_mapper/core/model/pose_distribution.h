@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "physics_mapper/core/model/hypothesis.h"
 #include "physics_mapper/core/geometry/pose.h"
+#include "physics_mapper/core/model/hypothesis.h"
 
 namespace physics_mapper
 {

@@ -20,7 +20,7 @@ namespace core
  */
 class OdeLog
 {
-public:
+ public:
   using Sink = std::function<void(int code, const std::string& message)>;
 
   /** @brief Installs `sink` (an empty one restores stderr). Call before searches start. */
@@ -29,7 +29,7 @@ public:
   /** @brief Installs the handler in ODE; called by OdeWorld on first use. */
   static void install();
 
-private:
+ private:
   static void handle(int code, const char* format, va_list arguments);
 };
 

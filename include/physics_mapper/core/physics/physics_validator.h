@@ -9,9 +9,9 @@
 #include <memory>
 #include <vector>
 
+#include "physics_mapper/core/model/scene.h"
 #include "physics_mapper/core/physics/collision_report.h"
 #include "physics_mapper/core/physics/physics_parameters.h"
-#include "physics_mapper/core/model/scene.h"
 #include "physics_mapper/core/physics/stability_report.h"
 
 namespace physics_mapper
@@ -54,15 +54,21 @@ struct SettleLimits
  */
 class PhysicsValidator
 {
-public:
+ public:
   PhysicsValidator(const Scene& scene, const PhysicsParameters& parameters);
   ~PhysicsValidator();
   PhysicsValidator(const PhysicsValidator&) = delete;
   PhysicsValidator& operator=(const PhysicsValidator&) = delete;
 
   /** @brief The sanitised scene (normalised quaternions). */
-  const Scene& scene() const { return scene_; }
-  const PhysicsParameters& parameters() const { return parameters_; }
+  const Scene& scene() const
+  {
+    return scene_;
+  }
+  const PhysicsParameters& parameters() const
+  {
+    return parameters_;
+  }
 
   /**
    * @brief Volume separation (Sec. III-B.1): every object pair and every object against the
@@ -102,7 +108,7 @@ public:
   /** @brief Jitter of one object between two poses (the length defined in docs/design.md). */
   double jitter(int object, const Pose& from, const Pose& to) const;
 
-private:
+ private:
   void checkConfiguration(const std::vector<int>& configuration) const;
   /** @brief Fills jitter, total, worst object and verdict from start and settled poses. */
   void measure(const std::vector<Pose>& start, const std::vector<bool>& active, StabilityReport* report) const;

@@ -23,9 +23,9 @@ struct StabilityReport
   /** Largest jitter of each object at any time of the settle; the verdict uses it. */
   std::vector<double> peak_jitter;
   std::vector<Pose> settled_poses;
-  int worst_object = -1;  ///< object with the largest J_i
-  bool diverged = false;  ///< the simulation produced non-finite values
-  int steps = 0;          ///< integration steps run
+  int worst_object = -1;    ///< object with the largest J_i
+  bool diverged = false;    ///< the simulation produced non-finite values
+  int steps = 0;            ///< integration steps run
   bool early_stop = false;  ///< an early verdict ended the settle before settle_time_sec
   /** SettleLimits::stop ended the settle (a time budget): there is no verdict, `stable` is
    *  false and nothing else in the report is meaningful. */

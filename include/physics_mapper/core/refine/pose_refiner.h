@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/geometry/pose.h"
 #include "physics_mapper/core/model/pose_distribution.h"
-#include "physics_mapper/core/refine/refine_parameters.h"
 #include "physics_mapper/core/model/scene.h"
+#include "physics_mapper/core/physics/physics_parameters.h"
+#include "physics_mapper/core/refine/refine_parameters.h"
 
 namespace physics_mapper
 {

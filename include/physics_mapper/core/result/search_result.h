@@ -33,10 +33,10 @@ struct TraceEntry
   double probability = 0.0;
   double log_probability = 0.0;
   Outcome outcome = Outcome::kValid;
-  double jitter = 0.0;    ///< total jitter when the stability test ran, else 0
-  bool expanded = false;  ///< p >= T: its children were queued
+  double jitter = 0.0;     ///< total jitter when the stability test ran, else 0
+  bool expanded = false;   ///< p >= T: its children were queued
   bool simulated = false;  ///< the stability simulation actually ran for it (not cached)
-  std::string detail;     ///< e.g. "collision cube_1/cube_2 depth 0.031 m"
+  std::string detail;      ///< e.g. "collision cube_1/cube_2 depth 0.031 m"
   /** Index of the independent cluster this configuration belongs to (`fast` decomposes the
    *  scene, docs/performance.md). Ranks of objects outside the cluster are -1 and the
    *  probability is that of the cluster's sub-configuration. Always 0 for one cluster. */
@@ -51,7 +51,7 @@ struct SearchResult
   /** A valid configuration was found. When false, `selected` holds the fallback: the most
    *  probable collision-free configuration tested, else the root (see docs/design.md). */
   bool valid = false;
-  bool fallback = false;  ///< `selected` is the fallback, not a valid configuration
+  bool fallback = false;            ///< `selected` is the fallback, not a valid configuration
   std::vector<int> selected;        ///< hypothesis index (as given) per object; empty if none
   std::vector<int> selected_ranks;  ///< rank per object
   double probability = 0.0;         ///< p(C) of the selection
@@ -67,12 +67,12 @@ struct SearchResult
   bool settled_at_rest = false;
 
   std::vector<TraceEntry> trace;
-  std::size_t configurations_tested = 0;  ///< taken from the queue and tested
+  std::size_t configurations_tested = 0;     ///< taken from the queue and tested
   std::size_t configurations_simulated = 0;  ///< stability simulations run
   std::size_t rejected_collision = 0;
   std::size_t rejected_unstable = 0;
-  std::size_t collision_tests = 0;  ///< pair tests handed to ODE's collision detection
-  std::size_t cache_hits = 0;       ///< pair verdicts answered by the cache
+  std::size_t collision_tests = 0;        ///< pair tests handed to ODE's collision detection
+  std::size_t cache_hits = 0;             ///< pair verdicts answered by the cache
   std::size_t component_simulations = 0;  ///< contact components simulated (`fast`)
   std::size_t stability_cache_hits = 0;   ///< contact components answered by the memo (`fast`)
   std::size_t clusters = 1;               ///< independent clusters searched

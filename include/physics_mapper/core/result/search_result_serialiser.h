@@ -9,8 +9,8 @@
 
 #include <string>
 
-#include "physics_mapper/core/result/search_result.h"
 #include "physics_mapper/core/common/value.h"
+#include "physics_mapper/core/result/search_result.h"
 
 namespace physics_mapper
 {

@@ -7,10 +7,10 @@
 #include <chrono>
 #include <vector>
 
-#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/model/scene.h"
-#include "physics_mapper/core/search/search_parameters.h"
+#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/result/search_result.h"
+#include "physics_mapper/core/search/search_parameters.h"
 
 namespace physics_mapper
 {
@@ -23,7 +23,7 @@ namespace core
  */
 class ConfigurationSearch
 {
-public:
+ public:
   /** @throws InputError on a bad scene or bad parameters (nothing reaches ODE unchecked) */
   ConfigurationSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search);
 
@@ -33,7 +33,7 @@ public:
    *  in SearchResult::unchecked. */
   SearchResult run();
 
-private:
+ private:
   /** @brief Returns the memory the search freed to the system. */
   static void release();
   /** @brief Posterior and refined poses (PostSearch), then the total elapsed time. */

@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "physics_mapper/core/model/hypothesis.h"
-#include "physics_mapper/core/physics/physics_parameters.h"
-#include "physics_mapper/core/search/proposal_parameters.h"
 #include "physics_mapper/core/model/scene.h"
-#include "physics_mapper/core/search/search_parameters.h"
+#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/result/search_result.h"
+#include "physics_mapper/core/search/proposal_parameters.h"
+#include "physics_mapper/core/search/search_parameters.h"
 
 namespace physics_mapper
 {

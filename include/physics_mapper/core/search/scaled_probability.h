@@ -18,7 +18,7 @@ namespace core
  */
 class ScaledProbability
 {
-public:
+ public:
   ScaledProbability() = default;
   /** @param p a finite number >= 0 */
   static ScaledProbability of(double p);
@@ -50,16 +50,25 @@ public:
   {
     return mantissa_ == other.mantissa_ && exponent_ == other.exponent_;
   }
-  bool operator!=(const ScaledProbability& other) const { return !(*this == other); }
-  bool operator>=(const ScaledProbability& other) const { return !(*this < other); }
+  bool operator!=(const ScaledProbability& other) const
+  {
+    return !(*this == other);
+  }
+  bool operator>=(const ScaledProbability& other) const
+  {
+    return !(*this < other);
+  }
 
-  bool isZero() const { return mantissa_ == 0.0; }
+  bool isZero() const
+  {
+    return mantissa_ == 0.0;
+  }
   /** @brief The value as a double (0 if it underflows). */
   double value() const;
   /** @brief Natural logarithm (-inf for 0). */
   double log() const;
 
-private:
+ private:
   ScaledProbability(double mantissa, long exponent);
   struct Normalised
   {

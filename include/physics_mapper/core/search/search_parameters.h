@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "physics_mapper/core/search/proposal_parameters.h"
 #include "physics_mapper/core/refine/refine_parameters.h"
+#include "physics_mapper/core/search/proposal_parameters.h"
 
 namespace physics_mapper
 {

@@ -7,9 +7,9 @@
 #include <map>
 #include <string>
 
-#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/geometry/pose.h"
 #include "physics_mapper/core/model/scene.h"
+#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/result/search_result.h"
 
 namespace physics_mapper

@@ -18,7 +18,7 @@ namespace core
  */
 class Deadline
 {
-public:
+ public:
   using Clock = std::chrono::steady_clock;
 
   /** @brief Never expires. */
@@ -44,7 +44,7 @@ public:
    *  with the same should_stop. */
   Deadline sub(double budget_sec) const;
 
-private:
+ private:
   bool bounded_ = false;
   Clock::time_point start_;
   Clock::time_point end_;

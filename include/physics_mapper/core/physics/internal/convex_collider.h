@@ -13,7 +13,6 @@
 #include <ode/ode.h>
 
 #include <Eigen/Geometry>
-
 #include <vector>
 
 #include "physics_mapper/core/geometry/convex_hull.h"

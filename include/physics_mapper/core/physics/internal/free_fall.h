@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "physics_mapper/core/model/internal/bounding_box.h"
-#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/model/scene.h"
+#include "physics_mapper/core/physics/physics_parameters.h"
 
 namespace physics_mapper
 {
@@ -29,7 +29,7 @@ namespace core
  */
 class FreeFall
 {
-public:
+ public:
   FreeFall(const Scene& scene, const PhysicsParameters& physics);
 
   /**
@@ -40,7 +40,7 @@ public:
    */
   bool falls(const BoundingBox& box, double* drop) const;
 
-private:
+ private:
   PhysicsParameters physics_;
   bool ground_ = false;
   double ground_height_ = 0.0;

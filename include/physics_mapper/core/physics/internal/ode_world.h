@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/model/scene.h"
+#include "physics_mapper/core/physics/physics_parameters.h"
 
 namespace physics_mapper
 {
@@ -28,7 +28,7 @@ namespace core
  */
 class OdeWorld
 {
-public:
+ public:
   /** @brief Called after every step with the number of steps run; return false to stop. */
   using StepObserver = std::function<bool(int steps)>;
 
@@ -37,7 +37,10 @@ public:
   OdeWorld(const OdeWorld&) = delete;
   OdeWorld& operator=(const OdeWorld&) = delete;
 
-  int objectCount() const { return static_cast<int>(bodies_.size()); }
+  int objectCount() const
+  {
+    return static_cast<int>(bodies_.size());
+  }
 
   /** @brief Puts object i's body at `pose` (of the object frame) with zero velocity. */
   void placeObject(int i, const Pose& pose);
@@ -60,8 +63,8 @@ public:
    *   and for all when the run diverged; the bodies are then put back at their start poses)
    * @return steps actually run; `diverged` is set if non-finite values appeared.
    */
-  int settle(const std::vector<Pose>& start, const std::vector<bool>& active, int steps,
-             std::vector<Pose>* settled, bool* diverged, const StepObserver& observer = StepObserver());
+  int settle(const std::vector<Pose>& start, const std::vector<bool>& active, int steps, std::vector<Pose>* settled,
+             bool* diverged, const StepObserver& observer = StepObserver());
 
   /**
    * @brief Simulates all objects with velocity damping until none moved more than `tolerance`
@@ -74,7 +77,7 @@ public:
                    const std::vector<double>& radius, std::vector<Pose>* settled, bool* diverged,
                    const std::function<bool()>& stop = std::function<bool()>());
 
-private:
+ private:
   void prepare(const std::vector<Pose>& start, const std::vector<bool>& active);
   /** @brief One step; false if an active body left the finite range. */
   bool step(const std::vector<bool>& active);
@@ -83,7 +86,7 @@ private:
 
   struct GeomInfo
   {
-    int object = -1;  ///< owning dynamic object, -1 for static
+    int object = -1;        ///< owning dynamic object, -1 for static
     int static_owner = -1;  ///< index into static_names_, -1 for dynamic
     double friction = 0.8;
     const ConvexHull* hull = nullptr;  ///< convex geoms: their hull (for the contact manifold)

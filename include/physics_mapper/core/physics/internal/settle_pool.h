@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "physics_mapper/core/physics/physics_validator.h"
 #include "physics_mapper/core/common/internal/worker_process.h"
+#include "physics_mapper/core/physics/physics_validator.h"
 
 namespace physics_mapper
 {

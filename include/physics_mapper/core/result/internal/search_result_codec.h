@@ -18,7 +18,7 @@ namespace core
 {
 class SearchResultCodec
 {
-public:
+ public:
   static std::string encode(const SearchResult& result);
   /** @return false if `bytes` is not a whole encoded result */
   static bool decode(const std::string& bytes, SearchResult* result);

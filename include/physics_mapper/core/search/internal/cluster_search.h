@@ -6,11 +6,11 @@
 
 #include <cstddef>
 
-#include "physics_mapper/core/physics/physics_parameters.h"
-#include "physics_mapper/core/search/scaled_probability.h"
 #include "physics_mapper/core/model/scene.h"
-#include "physics_mapper/core/search/search_parameters.h"
+#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/result/search_result.h"
+#include "physics_mapper/core/search/scaled_probability.h"
+#include "physics_mapper/core/search/search_parameters.h"
 
 namespace physics_mapper
 {
@@ -23,7 +23,7 @@ namespace core
  */
 class ClusterSearch
 {
-public:
+ public:
   struct Limits
   {
     ScaledProbability threshold;  ///< T for this cluster: configurations below it are not expanded
@@ -37,7 +37,7 @@ public:
 
   SearchResult run(const Limits& limits);
 
-private:
+ private:
   const Scene& scene_;
   PhysicsParameters physics_;
   SearchParameters search_;

@@ -9,8 +9,8 @@
 #include <memory>
 #include <vector>
 
-#include "physics_mapper/core/search/internal/cluster_search.h"
 #include "physics_mapper/core/common/internal/deadline.h"
+#include "physics_mapper/core/search/internal/cluster_search.h"
 
 namespace physics_mapper
 {
@@ -27,7 +27,7 @@ namespace core
  */
 class ClusterWorkers
 {
-public:
+ public:
   struct Job
   {
     const Scene* scene = nullptr;  ///< the cluster's sub-scene (sanitised)

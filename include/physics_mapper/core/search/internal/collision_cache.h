@@ -20,7 +20,7 @@ namespace core
  */
 class CollisionCache
 {
-public:
+ public:
   struct Entry
   {
     double depth = 0.0;
@@ -32,14 +32,17 @@ public:
   const Entry* findStatic(int i, int a) const;
   void storePair(int i, int a, int j, int b, double depth);
   void storeStatic(int i, int a, double depth, const std::string& static_id);
-  std::size_t size() const { return pairs_.size() + statics_.size(); }
+  std::size_t size() const
+  {
+    return pairs_.size() + statics_.size();
+  }
   /** @brief Bytes held (an estimate of the nodes and bucket arrays, with allocator overhead). */
   std::size_t bytes() const;
   /** @brief Most bytes that storing `count` more entries can add at once (nodes and a rehash). */
   std::size_t growthBytes(std::size_t count) const;
   void clear();
 
-private:
+ private:
   static std::uint64_t pairKey(int i, int a, int j, int b);
   static std::uint64_t staticKey(int i, int a);
 

@@ -31,7 +31,7 @@ namespace core
  */
 class ConfigurationQueue
 {
-public:
+ public:
   /** How the set of everything ever queued is held (kAuto: the bitmap where the space is small). */
   enum class Set
   {
@@ -103,7 +103,7 @@ public:
     return !bitmap_.empty();
   }
 
-private:
+ private:
   struct Entry
   {
     ScaledProbability probability;
@@ -144,11 +144,11 @@ private:
   std::size_t keys_ = 0;
   std::vector<std::uint64_t> scratch_;
   std::vector<Entry> heap_;
-  std::vector<std::uint32_t> table_;  ///< key id per slot, kEmpty when free (arena keys)
-  bool inline_ = false;               ///< keys under 64 bits: held in the entries, no arena
+  std::vector<std::uint32_t> table_;         ///< key id per slot, kEmpty when free (arena keys)
+  bool inline_ = false;                      ///< keys under 64 bits: held in the entries, no arena
   std::vector<std::uint64_t> inline_table_;  ///< keys per slot, kEmptyKey when free (inline keys)
-  std::vector<std::uint64_t> bitmap_;  ///< bit per configuration's mixed-radix number, or empty
-  std::vector<std::uint64_t> strides_;  ///< mixed-radix weight per object (bitmap)
+  std::vector<std::uint64_t> bitmap_;        ///< bit per configuration's mixed-radix number, or empty
+  std::vector<std::uint64_t> strides_;       ///< mixed-radix weight per object (bitmap)
   std::size_t probes_ = 0;
 };
 

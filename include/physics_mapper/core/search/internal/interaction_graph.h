@@ -6,8 +6,8 @@
 
 #include <vector>
 
-#include "physics_mapper/core/model/internal/bounding_box.h"
 #include "physics_mapper/core/common/internal/deadline.h"
+#include "physics_mapper/core/model/internal/bounding_box.h"
 #include "physics_mapper/core/model/scene.h"
 
 namespace physics_mapper
@@ -20,7 +20,7 @@ namespace core
  */
 class InteractionGraph
 {
-public:
+ public:
   /**
    * @brief Clusters of the exact decomposition (docs/performance.md): objects i and j are
    * linked if the bounding box of some hypothesis of i, inflated by `margin`, meets that of
@@ -46,7 +46,7 @@ public:
   /** @brief For each box i, the boxes j > i that meet it, ascending (a sweep and prune). */
   static std::vector<std::vector<int>> neighbours(const std::vector<BoundingBox>& boxes);
 
-private:
+ private:
   static std::vector<std::vector<int>> groups(int n, std::vector<int>& parent);
 };
 

@@ -5,10 +5,10 @@
  */
 #pragma once
 
-#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/model/scene.h"
-#include "physics_mapper/core/search/search_parameters.h"
+#include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/result/search_result.h"
+#include "physics_mapper/core/search/search_parameters.h"
 
 namespace physics_mapper
 {
