@@ -68,7 +68,7 @@ core::DepthImage depthFromMsg(const sensor_msgs::Image& image)
   const bool millimetres = image.encoding == enc::TYPE_16UC1 || image.encoding == enc::MONO16;
   if (!metres && !millimetres)
     throw core::InputError("depth", -1, "encoding",
-                           "is '" + image.encoding + "', must be 32FC1 (m) or 16UC1 (mm) as in REP 118");
+                           "is '" + printable(image.encoding) + "', must be 32FC1 (m) or 16UC1 (mm) as in REP 118");
   if (image.width == 0 || image.height == 0)
     throw core::InputError("depth", -1, image.width == 0 ? "width" : "height", "is 0");
   if (image.width > static_cast<std::uint32_t>(core::DepthCamera::kMaxSize) ||
@@ -113,6 +113,18 @@ core::DepthImage depthFromMsg(const sensor_msgs::Image& image)
     }
   }
   return out;
+}
+
+void checkDepthFrame(const std::string& frame_id)
+{
+  const auto refuse = [&frame_id](const std::string& why)
+  { throw core::InputError("depth", -1, "header.frame_id", "is '" + printable(frame_id) + "': " + why); };
+  if (frame_id.empty())
+    throw core::InputError("depth", -1, "header.frame_id", "is empty: the camera's optical frame is needed");
+  if (frame_id[0] == '/')
+    refuse("tf2 frame ids must not start with '/'");
+  if (printable(frame_id) != frame_id)
+    refuse("contains a control character");
 }
 
 void depthInputFromMsgs(const sensor_msgs::Image& image, const sensor_msgs::CameraInfo& info,

@@ -5,6 +5,7 @@
 
 #include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/ros/depth_conversions.h"
+#include "physics_mapper/ros/scene_converter.h"
 
 namespace physics_mapper
 {
@@ -16,9 +17,16 @@ std::unique_ptr<core::DepthFit> depthFitFromMsgs(const core::Scene& scene, const
 {
   if (depth.data.empty())
     return nullptr;
-  if (depth.header.frame_id.empty())
-    throw core::InputError("depth", -1, "header.frame_id", "is empty: the camera's optical frame is needed");
-  const core::Pose camera_pose = lookup(world_frame, depth.header.frame_id, depth.header.stamp);
+  checkDepthFrame(depth.header.frame_id);
+  core::Pose camera_pose;
+  try
+  {
+    camera_pose = lookup(world_frame, depth.header.frame_id, depth.header.stamp);
+  }
+  catch (const TransformError& error)
+  {
+    throw TransformError(std::string("depth.header.frame_id: ") + error.what());
+  }
   core::DepthCamera camera;
   core::DepthImage image;
   depthInputFromMsgs(depth, info, camera_pose, &camera, &image);
@@ -35,8 +43,12 @@ void fillDepthFit(const core::DepthFit& fit, const core::SearchResult& found, Co
   msg->depth_fit = f.fit;
   msg->object_depth_fit = f.object_fit;
   std::ostringstream text;
-  text << std::fixed << std::setprecision(3) << "; depth fit " << f.fit << ", " << std::setprecision(0)
-       << 100.0 * f.explained << "% of observed object pixels explained";
+  text << std::fixed << std::setprecision(3) << "; depth fit " << f.fit << ", ";
+  if (f.observed_pixels == 0)
+    text << "no observed object pixel (the image shows nothing nearer than the static world and the ground; a "
+            "wrong encoding or unit?)";
+  else
+    text << std::setprecision(0) << 100.0 * f.explained << "% of observed object pixels explained";
   msg->message += text.str();
 }
 

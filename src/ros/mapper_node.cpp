@@ -519,10 +519,7 @@ void MapperNode::onDepthImage(const sensor_msgs::Image::ConstPtr& msg)
 {
   try
   {
-    if (msg->header.frame_id.empty())
-    {
-      throw core::InputError("depth", -1, "header.frame_id", "is empty: the camera's optical frame is needed");
-    }
+    checkDepthFrame(msg->header.frame_id);
     sensor_msgs::CameraInfo::ConstPtr info;
     {
       std::lock_guard<std::mutex> lock(state_mutex_);
@@ -946,8 +943,8 @@ core::Pose MapperNode::lookupTransform(const std::string& target, const std::str
   catch (const tf2::TransformException& error)
   {
     std::ostringstream out;
-    out << "no transform from frame '" << source << "' to world_frame '" << target << "' at t = " << stamp.toSec()
-        << ": " << error.what();
+    out << "no transform from frame '" << printable(source) << "' to world_frame '" << printable(target)
+        << "' at t = " << stamp.toSec() << ": " << error.what();
     throw TransformError(out.str());
   }
 }

@@ -161,6 +161,21 @@ TEST(DepthConversions, BadImagesNameTheirField)
   zero.K[4] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(thrown([&] { cameraFromMsg(zero, pose); }).field(), "K[4] (fy)");
 
+  // A focal length that is finite and positive but whose rays do not fit the image (Embree aborted on them).
+  sensor_msgs::CameraInfo tiny = info();
+  tiny.K[0] = tiny.K[4] = 1e-20;
+  e = thrown([&] { cameraFromMsg(tiny, pose); });
+  EXPECT_EQ(e.field(), "K[0] (fx)");
+  EXPECT_NE(std::string(e.what()).find("slope"), std::string::npos) << e.what();
+
+  // A NUL or control character in the encoding is printed escaped, not cut off.
+  sensor_msgs::Image nul = good;
+  nul.encoding = std::string("32F\0C1", 6);
+  e = thrown([&] { depthFromMsg(nul); });
+  EXPECT_EQ(e.field(), "encoding");
+  EXPECT_NE(std::string(e.what()).find("32F\\x00C1"), std::string::npos) << e.what();
+  EXPECT_EQ(std::string(e.what()).find('\0'), std::string::npos);
+
   // Data shorter than step * height, step shorter than a row, binning.
   sensor_msgs::Image cut = good;
   cut.data.resize(cut.data.size() - 1);
@@ -211,3 +226,29 @@ TEST(DepthConversions, ResultMessagesCarryTheDepthFit)
 
 }  // namespace
 }  // namespace physics_mapper
+
+TEST(DepthConversions, DepthFrameIsCheckedBeforeTf)
+{
+  using physics_mapper::checkDepthFrame;
+  EXPECT_NO_THROW(checkDepthFrame("camera_depth_optical_frame"));
+  const auto field = [](const std::string& frame)
+  {
+    try
+    {
+      checkDepthFrame(frame);
+    }
+    catch (const physics_mapper::core::InputError& e)
+    {
+      EXPECT_EQ(e.object(), "depth");
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(field("").find("header.frame_id"), std::string::npos);
+  const std::string slash = field("/camera");
+  EXPECT_NE(slash.find("header.frame_id"), std::string::npos) << slash;
+  EXPECT_NE(slash.find("must not start with '/'"), std::string::npos) << slash;
+  const std::string nul = field(std::string("cam\0era", 7));
+  EXPECT_NE(nul.find("cam\\x00era"), std::string::npos) << nul;
+  EXPECT_NE(nul.find("control character"), std::string::npos) << nul;
+}

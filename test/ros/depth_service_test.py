@@ -138,6 +138,14 @@ class DepthService(unittest.TestCase):
         self.assertEqual(result.status, ConfigurationResult.SUCCESS, result.message)
         self.assertEqual(list(result.selected), [1])
 
+    def test_float_data_labelled_mono16_does_not_claim_every_object_pixel_explained(self):
+        # 32-bit floats read as 16-bit millimetres: the fit must not claim that every object pixel is explained.
+        wrong = image_32fc1(analytic_depth(PLACES[1]))
+        wrong.encoding = 'mono16'
+        result = self.call(request(1, image=wrong))
+        self.assertIn('depth fit', result.message)
+        self.assertNotIn('100% of observed object pixels explained', result.message)
+
     def test_without_depth_no_depth_term(self):
         r = request(1)
         r.depth = Image()
@@ -159,7 +167,14 @@ class DepthService(unittest.TestCase):
             ('zero focal length', request(1, info=camera_info(fx=0.0)), ConfigurationResult.INVALID_INPUT,
              "field 'K[0] (fx)'"),
             ('frame not in tf', request(1, image=image_32fc1(good, frame='nowhere')),
-             ConfigurationResult.TRANSFORM_FAILED, "'nowhere'"),
+             ConfigurationResult.TRANSFORM_FAILED, "depth.header.frame_id: no transform from frame 'nowhere'"),
+            # Finite and positive, but rays of slope 3e21: Embree aborted the node on them.
+            ('tiny focal length', request(1, info=camera_info(fx=1e-20)), ConfigurationResult.INVALID_INPUT,
+             "field 'K[0] (fx)'"),
+            ('frame with a leading slash', request(1, image=image_32fc1(good, frame='/' + CAMERA_FRAME)),
+             ConfigurationResult.INVALID_INPUT, "must not start with '/'"),
+            ('NUL in the frame id', request(1, image=image_32fc1(good, frame=CAMERA_FRAME + '\0x')),
+             ConfigurationResult.INVALID_INPUT, CAMERA_FRAME + '\\x00x'),
         ]
         for name, req, status, text in cases:
             result = self.call(req)

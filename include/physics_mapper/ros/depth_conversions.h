@@ -34,6 +34,13 @@ core::DepthCamera cameraFromMsg(const sensor_msgs::CameraInfo& info, const core:
 core::DepthImage depthFromMsg(const sensor_msgs::Image& image);
 
 /**
+ * @brief Checks a depth image's frame id before tf sees it: not empty, no leading '/' (tf2 refuses
+ * such ids with a message of its own), no control character (printed escaped).
+ * @throws core::InputError naming "depth" and "header.frame_id"
+ */
+void checkDepthFrame(const std::string& frame_id);
+
+/**
  * @brief Both, checked against each other: the image's size must be the camera info's, and the
  * image must hold at least one measurement.
  * @throws core::InputError naming "depth" or "camera_info" and the field

@@ -1,8 +1,11 @@
 #include "physics_mapper/core/depth/depth_camera.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "physics_mapper/core/model/input_check.h"
 
 namespace physics_mapper
 {
@@ -20,6 +23,15 @@ DepthCamera DepthCamera::pinhole(double fx, double fy, double cx, double cy, int
   c.pose = pose;
   return c;
 }
+
+namespace
+{
+/** @brief The largest |offset| / focal of the pixel centres 0 .. size - 1 about `centre`. */
+double maxSlope(double centre, double focal, int size)
+{
+  return std::max(std::abs(centre), std::abs(size - 1 - centre)) / focal;
+}
+}  // namespace
 
 DepthCamera DepthCamera::lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, int width, int height,
                                 double horizontal_fov_rad)
@@ -60,8 +72,17 @@ std::string DepthCamera::validate() const
     out << "width is " << width << ", must be in [1, " << kMaxSize << "]";
   else if (height < 1 || height > kMaxSize)
     out << "height is " << height << ", must be in [1, " << kMaxSize << "]";
-  else if (!pose.position.allFinite())
-    out << "pose.position is not finite";
+  else if (maxSlope(cx, fx, width) > kMaxRaySlope)
+    out << (std::abs(cx) > width ? "cx" : "fx") << " gives a ray slope of " << maxSlope(cx, fx, width) << " across the "
+        << width << "-pixel width (fx " << fx << ", cx " << cx << "), at most " << kMaxRaySlope
+        << ": not a camera's intrinsics";
+  else if (maxSlope(cy, fy, height) > kMaxRaySlope)
+    out << (std::abs(cy) > height ? "cy" : "fy") << " gives a ray slope of " << maxSlope(cy, fy, height)
+        << " across the " << height << "-pixel height (fy " << fy << ", cy " << cy << "), at most " << kMaxRaySlope
+        << ": not a camera's intrinsics";
+  else if (!pose.position.allFinite() || pose.position.cwiseAbs().maxCoeff() > InputCheck::kMaxCoordinate)
+    out << "pose.position is (" << pose.position.x() << ", " << pose.position.y() << ", " << pose.position.z()
+        << "), must be finite and within " << InputCheck::kMaxCoordinate << " m";
   else if (!pose.orientation.coeffs().allFinite() || pose.orientation.norm() < 1e-6)
     out << "pose.orientation is not a rotation (zero or not finite)";
   return out.str();

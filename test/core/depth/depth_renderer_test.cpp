@@ -226,6 +226,40 @@ TEST(DepthRenderer, BadCameraNamesTheField)
   EXPECT_EQ(obliqueCamera().validate(), "");
 }
 
+TEST(DepthRenderer, IntrinsicsWhoseRaysDoNotFitTheImageAreRefused)
+{
+  // fx = fy = 1e-20 passes "finite and > 0" but its rays are ~1e22 long: Embree aborted the process on
+  // them (its ray validity assertion). Every pixel's ray must have a bounded slope instead.
+  for (const double tiny : {1e-20, 1e-9})
+  {
+    DepthCamera c = obliqueCamera();
+    c.fx = tiny;
+    c.fy = tiny;
+    const std::string problem = c.validate();
+    EXPECT_EQ(problem.rfind("fx", 0), 0u) << problem;
+    EXPECT_NE(problem.find("slope"), std::string::npos) << problem;
+    try
+    {
+      DepthRenderer r(c);
+      FAIL() << "fx = " << tiny << " was accepted";
+    }
+    catch (const InputError& e)
+    {
+      EXPECT_EQ(e.field(), "fx");
+    }
+  }
+  DepthCamera c = obliqueCamera();
+  c.cy = 1e30;  // a principal point far off the image: the same rays
+  EXPECT_EQ(c.validate().rfind("cy", 0), 0u) << c.validate();
+  c = obliqueCamera();
+  c.pose.position.x() = 1e30;
+  EXPECT_EQ(c.validate().rfind("pose.position", 0), 0u) << c.validate();
+  // A wide but real lens (fx = 1 pixel on a 640-pixel image: slope 320) is fine.
+  c = obliqueCamera();
+  c.fx = 1.0;
+  EXPECT_EQ(c.validate(), "");
+}
+
 }  // namespace
 }  // namespace core
 }  // namespace physics_mapper

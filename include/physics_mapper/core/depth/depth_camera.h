@@ -33,6 +33,9 @@ struct DepthCamera
   Pose pose;        ///< optical frame in the world frame
 
   static constexpr int kMaxSize = 16384;
+  /** Largest |x/z| or |y/z| of a pixel's ray (a field of view under 179.98 degrees): intrinsics whose
+   *  rays are steeper do not describe a camera, and their rays are not valid for the renderer. */
+  static constexpr double kMaxRaySlope = 1e4;
 
   /** @brief A camera with the given intrinsics at `pose`. */
   static DepthCamera pinhole(double fx, double fy, double cx, double cy, int width, int height,
@@ -45,7 +48,9 @@ struct DepthCamera
   static DepthCamera lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, int width, int height,
                             double horizontal_fov_rad);
 
-  /** @brief Empty when usable, else a message naming the field ("fx is 0, must be > 0"). */
+  /** @brief Empty when usable, else a message naming the field ("fx is 0, must be > 0"): finite
+   *  positive focal lengths, every pixel's ray within kMaxRaySlope, the size within kMaxSize, the
+   *  pose a rotation with its position within InputCheck::kMaxCoordinate. */
   std::string validate() const;
 
   /** @brief Direction of pixel (u, v)'s ray in the optical frame, with z = 1. */
