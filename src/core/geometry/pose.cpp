@@ -46,5 +46,18 @@ double angularDistance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b)
   return 2.0 * std::acos(dot);
 }
 
+double yawOffset(const Eigen::Quaterniond& from, const Eigen::Quaterniond& to)
+{
+  const Eigen::Quaterniond r = to * from.conjugate();
+  if (std::hypot(r.w(), r.z()) < 1e-9)
+    return 0.0;
+  double angle = 2.0 * std::atan2(r.z(), r.w());
+  if (angle > M_PI)
+    angle -= 2.0 * M_PI;
+  if (angle < -M_PI)
+    angle += 2.0 * M_PI;
+  return angle;
+}
+
 }  // namespace core
 }  // namespace physics_mapper

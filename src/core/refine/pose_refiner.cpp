@@ -42,20 +42,6 @@ Scene sceneAt(const Scene& scene, const std::vector<Pose>& poses)
   return out;
 }
 
-/** Rotation angle about world z taking `from` towards `to` (the twist of to * from^-1). */
-double yawOffset(const Eigen::Quaterniond& from, const Eigen::Quaterniond& to)
-{
-  const Eigen::Quaterniond r = to * from.conjugate();
-  if (std::hypot(r.w(), r.z()) < 1e-9)
-    return 0.0;
-  double angle = 2.0 * std::atan2(r.z(), r.w());
-  if (angle > M_PI)
-    angle -= 2.0 * M_PI;
-  if (angle < -M_PI)
-    angle += 2.0 * M_PI;
-  return angle;
-}
-
 /** A pulled object whose height drops, or whose farthest point tips, by more than this in one
  *  short settle (m) is leaving its support. */
 constexpr double kSlipDrop = 0.001;

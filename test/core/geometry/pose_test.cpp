@@ -1,6 +1,7 @@
 /**
  * @file pose_test.cpp
- * @brief Pose: rpy convention (REP 103, fixed axes x-y-z), composition, inverse, angular distance.
+ * @brief Pose: rpy convention (REP 103, fixed axes x-y-z), composition, inverse, angular distance,
+ * yaw offset.
  */
 #include "physics_mapper/core/geometry/pose.h"
 
@@ -128,6 +129,25 @@ TEST(PoseTest, AngularDistanceIgnoresQuaternionSign)
     EXPECT_NEAR(d, angularDistance(minus, r), 1e-9);
     EXPECT_NEAR(d, Eigen::AngleAxisd(q.inverse() * r).angle(), 1e-7);  // Eigen: angle in [0, pi]
   }
+}
+
+TEST(PoseTest, YawOffsetIsTheTurnAboutWorldZ)
+{
+  // A turn about world z applied on top of any orientation reads back as itself, whatever the
+  // quaternions' signs, and in [-pi, pi].
+  std::mt19937 rng(5);
+  for (double angle : {0.0, 0.3, -1.2, 3.0, -3.0})
+  {
+    const Eigen::Quaterniond from = randomQuaternion(rng);
+    const Eigen::Quaterniond to = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()) * from;
+    const Eigen::Quaterniond minus(-to.w(), -to.x(), -to.y(), -to.z());
+    EXPECT_NEAR(yawOffset(from, to), angle, 1e-9) << angle;
+    EXPECT_NEAR(yawOffset(from, minus), angle, 1e-9) << angle;
+    EXPECT_NEAR(yawOffset(to, from), -angle, 1e-9) << angle;
+  }
+  // A half turn about a horizontal axis has no twist about z.
+  const Eigen::Quaterniond flip(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  EXPECT_EQ(yawOffset(Eigen::Quaterniond::Identity(), flip), 0.0);
 }
 
 TEST(PoseTest, SmallAngleIsAccurate)

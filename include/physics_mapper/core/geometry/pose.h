@@ -39,5 +39,10 @@ struct Pose
 /** @brief Rotation angle (rad, in [0, pi]) between two orientations. */
 double angularDistance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 
+/** @brief Rotation angle (rad, in [-pi, pi]) about world z taking `from` towards `to`: the twist
+ *  about z of to * from^-1; 0 when that rotation has no twist part (a half turn about a
+ *  horizontal axis). */
+double yawOffset(const Eigen::Quaterniond& from, const Eigen::Quaterniond& to);
+
 }  // namespace core
 }  // namespace physics_mapper
