@@ -11,6 +11,7 @@
 #include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/physics/internal/ode_world.h"
 #include "physics_mapper/core/physics/physics_validator.h"
+#include "physics_mapper/core/refine/internal/pose_separator.h"
 
 namespace physics_mapper
 {
@@ -47,17 +48,6 @@ Scene sceneAt(const Scene& scene, const std::vector<Pose>& poses)
 constexpr double kSlipDrop = 0.001;
 /** How many iterations back the pull returns to when an object slips. */
 constexpr std::size_t kSlipHistory = 5;
-
-/** Depth at which a lowered object counts as resting on what is below it (m): about how far a
- *  resting box sinks into its support in ODE. */
-constexpr double kTouchingDepth = 0.0005;
-
-/** Overlap below which a start is left to ODE's own contact correction (m). */
-constexpr double kSeparatedDepth = 0.001;
-/** Largest upward shift out of the static world in separate() (m). */
-constexpr double kStaticLiftReach = 1.0;
-/** At most this many sweeps of the pairwise relaxation in separate(). */
-constexpr int kSeparateSweeps = 30;
 
 bool finitePose(const Pose& p)
 {
@@ -166,214 +156,6 @@ bool PoseRefiner::passesBothTests(const std::vector<Pose>& poses, std::vector<do
   if (jitter)
     *jitter = stability.peak_jitter;
   return separation.separated && stability.stable && !stability.cut;
-}
-
-std::vector<Pose> PoseRefiner::separate(const std::vector<Pose>& poses, const std::vector<bool>& fixed)
-{
-  // A projection onto the separated set that moves every object as little as it can:
-  //   1. each object out of the static world, upwards;
-  //   2. pairwise relaxation: every pair overlapping by more than kSeparatedDepth is cleared
-  //      along the shortest of +-x, +-y (both objects move half the way: two cubes side by side
-  //      part symmetrically, a row of them spreads by a few mm) or up (only the upper object
-  //      moves: gravity brings it back), sweeping until no pair overlaps or kSeparateSweeps;
-  //   3. each object, lowest first, lowered onto whatever is below it.
-  // Placing objects one at a time instead (each shifted clear of those placed before) lifted a
-  // cube whose two neighbours left less than its width between them onto their tops: the
-  // interlocked 10- and 20-cube pyramids then fell apart (docs/design.md, "Refined poses").
-  // Deep overlaps are not left to the contact solver, which may eject an object sideways.
-  const int n = static_cast<int>(poses.size());
-  std::vector<Pose> out = poses;
-  // The shortest shift of `pose` along one of `candidates` after which `depth` is at most
-  // kSeparatedDepth: grown until clear (doubling, the reach itself last), then bisected to
-  // within 0.1 mm.
-  // Only shifts shorter than `bound` are looked for (none found: `direction` is zero).
-  const auto shortestShift = [&](const Pose& pose, double reach, const std::function<double(const Pose&)>& depth,
-                                 const std::vector<Eigen::Vector3d>& candidates, Eigen::Vector3d* direction,
-                                 double bound = std::numeric_limits<double>::infinity())
-  {
-    const double d0 = depth(pose);
-    double best = bound;
-    *direction = Eigen::Vector3d::Zero();
-    if (d0 <= kSeparatedDepth)
-      return 0.0;
-    for (const Eigen::Vector3d& u : candidates)
-    {
-      // Shifts up to the reach and below the shortest found so far (or the bound).
-      const double limit = std::min(reach, best);
-      double lo = 0.0;
-      double hi = d0;
-      while (hi <= limit && depth(Pose(pose.position + hi * u, pose.orientation)) > kSeparatedDepth)
-      {
-        lo = hi;
-        hi *= 2.0;
-      }
-      // Doubling past the limit skipped the shifts between the last one and the limit: a sphere
-      // under a groove's face (in the ground) is clear of it only 0.15 m up, between the
-      // doubling's 0.11 and 0.22 m, within the 0.2 m reach.
-      if (hi > limit)
-      {
-        if (!(lo < limit) || depth(Pose(pose.position + limit * u, pose.orientation)) > kSeparatedDepth)
-          continue;
-        hi = limit;
-      }
-      while (hi - lo > 1e-4)
-      {
-        const double mid = 0.5 * (lo + hi);
-        (depth(Pose(pose.position + mid * u, pose.orientation)) > kSeparatedDepth ? lo : hi) = mid;
-      }
-      if (!(hi < best))
-        continue;
-      best = hi;
-      *direction = u;
-    }
-    return direction->squaredNorm() > 0.0 ? best : 0.0;
-  };
-  const auto reachOf = [&](int i) { return 4.0 * std::max(radius_[i], 1e-3); };
-  // Out of the static world, upwards, as far as it takes (scenes have no ceilings): a sphere
-  // hypothesised 6-15 cm inside the ground under a groove's face is clear 0.2-0.3 m up. Within
-  // 4 radii it stayed stuck, and ODE took 2000 steps to push it out sideways, under the face.
-  const auto liftReachOf = [&](int i) { return std::max(reachOf(i), kStaticLiftReach); };
-  const auto static_depth = [&](int i, const Pose& p)
-  {
-    world_->placeObject(i, p);
-    return world_->staticDepth(i, nullptr);
-  };
-  // Object i out of the static world by the shorter of a lift (+z, liftReachOf) and a sideways
-  // shift (8 horizontal directions, within reachOf): a peg hypothesised 4 and 1 mm into two
-  // walls of its hole is moved 5.5 mm aside, not lifted 10 cm onto the block's top, where it
-  // toppled and the pull dragged it across the top for 22 iterations.
-  const auto outOfStatics = [&](int i)
-  {
-    const auto depth = [&](const Pose& p) { return static_depth(i, p); };
-    Eigen::Vector3d up;
-    Eigen::Vector3d side;
-    const double lift = shortestShift(out[i], liftReachOf(i), depth, {Eigen::Vector3d::UnitZ()}, &up);
-    const bool lifts = up.squaredNorm() > 0.0;
-    // The axes and the diagonals: a peg in a corner of its hole is in two walls at once.
-    std::vector<Eigen::Vector3d> horizontal;
-    for (int k = 0; k < 8; ++k)
-      horizontal.emplace_back(std::cos(k * M_PI / 4.0), std::sin(k * M_PI / 4.0), 0.0);
-    // Only a shift shorter than the lift is looked for.
-    const double aside = shortestShift(out[i], reachOf(i), depth, horizontal, &side,
-                                       lifts ? lift : std::numeric_limits<double>::infinity());
-    const bool moves_aside = side.squaredNorm() > 0.0;
-    if (moves_aside && (!lifts || aside < lift))
-      out[i].position += aside * side;
-    else if (lifts)
-      out[i].position += lift * up;
-  };
-  // 1. Out of the static world.
-  for (int i = 0; i < n; ++i)
-  {
-    if (!fixed[i])
-      outOfStatics(i);
-    world_->placeObject(i, out[i]);
-  }
-  // 2. Pairwise relaxation.
-  const std::vector<Eigen::Vector3d> directions = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
-                                                   -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
-                                                   -Eigen::Vector3d::UnitY()};
-  for (int sweep = 0; sweep < kSeparateSweeps; ++sweep)
-  {
-    bool overlapping = false;
-    for (int a = 0; a < n; ++a)
-      for (int b = a + 1; b < n; ++b)
-      {
-        if (fixed[a] && fixed[b])
-          continue;
-        if ((out[a].position - out[b].position).norm() > radius_[a] + radius_[b])
-          continue;
-        world_->placeObject(a, out[a]);
-        world_->placeObject(b, out[b]);
-        if (world_->objectDepth(a, b) <= kSeparatedDepth)
-          continue;
-        overlapping = true;
-        const int upper = out[a].position.z() >= out[b].position.z() ? a : b;
-        const int lower = upper == a ? b : a;
-        // The shift of the upper object relative to the lower one that clears the pair alone.
-        const auto pair_depth = [&](const Pose& p)
-        {
-          world_->placeObject(upper, p);
-          return world_->objectDepth(upper, lower);
-        };
-        Eigen::Vector3d u;
-        const double s = shortestShift(
-            out[upper], reachOf(upper), pair_depth,
-            fixed[upper] ? std::vector<Eigen::Vector3d>(directions.begin() + 1, directions.end()) : directions, &u);
-        world_->placeObject(upper, out[upper]);
-        if (s <= 0.0)
-          continue;
-        double share_upper = u.z() > 0.5 ? 1.0 : 0.5;  // up: only the upper one moves
-        if (fixed[upper])
-          share_upper = 0.0;
-        else if (fixed[lower])
-          share_upper = 1.0;
-        // A small margin beyond the bisection's bound, so that the sweep converges.
-        const double shift = s + 1e-4;
-        out[upper].position += share_upper * shift * u;
-        out[lower].position -= (1.0 - share_upper) * shift * u;
-        world_->placeObject(upper, out[upper]);
-        world_->placeObject(lower, out[lower]);
-      }
-    if (!overlapping)
-      break;
-  }
-  // 3. Down onto whatever is below (lowest first, so that nothing falls from a height onto
-  // supports that are falling too); the shifts of step 2 may also have pushed one into a wall.
-  std::vector<int> order(n);
-  for (int i = 0; i < n; ++i)
-    order[i] = i;
-  std::stable_sort(order.begin(), order.end(),
-                   [&out](int a, int b) { return out[a].position.z() < out[b].position.z(); });
-  std::vector<int> placed;
-  for (int i : order)
-  {
-    // Only objects within reach can touch it on its way down (a 1000-cube scene asked every
-    // placed object: 500,000 pair tests per descent step, well past the time limit).
-    std::vector<int> near;
-    for (int j : placed)
-      if ((out[i].position - out[j].position).norm() <= radius_[i] + radius_[j] + reachOf(i))
-        near.push_back(j);
-    const auto depth = [&](const Pose& p)
-    {
-      double d = static_depth(i, p);
-      for (int j : near)
-        d = std::max(d, world_->objectDepth(i, j));
-      return d;
-    };
-    if (fixed[i])
-    {
-      world_->placeObject(i, out[i]);
-      placed.push_back(i);
-      continue;
-    }
-    outOfStatics(i);
-    // A side contact already there does not stop the descent: only a deeper one does.
-    const double resting_depth = depth(out[i]);
-    const double reach = reachOf(i);
-    const double stop = std::max(kTouchingDepth, resting_depth + kTouchingDepth);
-    const auto touching = [&](double h)
-    { return depth(Pose(out[i].position - h * Eigen::Vector3d::UnitZ(), out[i].orientation)) > stop; };
-    double lo = 0.0;
-    double hi = 1e-3;
-    while (hi <= reach && !touching(hi))
-    {
-      lo = hi;
-      hi *= 2.0;
-    }
-    if (hi <= reach)
-    {
-      while (hi - lo > 1e-4)
-      {
-        const double mid = 0.5 * (lo + hi);
-        (touching(mid) ? hi : lo) = mid;
-      }
-      out[i].position.z() -= lo;
-    }
-    world_->placeObject(i, out[i]);
-    placed.push_back(i);
-  }
-  return out;
 }
 
 PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const std::vector<PoseDistribution>& targets,
@@ -561,7 +343,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
   const auto restFrom =
       [&](const std::vector<Pose>& from, const std::vector<Pose>& known_rest, std::vector<Pose>* rested)
   {
-    std::vector<Pose> separated = separate(from, report.anchored);
+    std::vector<Pose> separated = PoseSeparator(*world_, radius_, from, report.anchored).separate();
     anchor(&separated);
     if (!known_rest.empty() && sameRest(separated, from))
     {

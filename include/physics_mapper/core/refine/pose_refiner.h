@@ -33,7 +33,7 @@ class OdeWorld;
  *      full settle are anchored: they keep their pose exactly (the search's own verdict on a
  *      valid selection, Known, stands for this test);
  *   2. the others come to rest from the start, first lifted out of the static world and of each
- *      other and lowered onto their supports (separate()), then settled;
+ *      other and lowered onto their supports (PoseSeparator), then settled;
  *      when the search already settled the start to rest (its fallback) and the separation
  *      moves no object by more than the rest tolerance, that rest is used, not recomputed;
  *   3. each iteration moves every free object a fraction of its metric-weighted offset to the
@@ -137,10 +137,6 @@ class PoseRefiner
   /** @brief objective(), plus the height's squared Mahalanobis distance when `with_height`. */
   double objective(const std::vector<Pose>& poses, const std::vector<PoseDistribution>& targets,
                    bool with_height) const;
-  /** @brief `poses` with deep overlaps removed by pairwise shortest axis shifts (objects in
-   *  `fixed` never move), then each object lowered onto what is below it. */
-  std::vector<Pose> separate(const std::vector<Pose>& poses, const std::vector<bool>& fixed);
-
   Scene scene_;
   PhysicsParameters physics_;
   RefineParameters parameters_;
