@@ -12,6 +12,7 @@
 #include "physics_mapper/core/physics/internal/ode_world.h"
 #include "physics_mapper/core/physics/physics_validator.h"
 #include "physics_mapper/core/refine/internal/pose_separator.h"
+#include "physics_mapper/core/refine/internal/pull_proposal.h"
 
 namespace physics_mapper
 {
@@ -24,9 +25,6 @@ using Clock = std::chrono::steady_clock;
 /** The rest criterion of PhysicsValidator::settleToRest: at most 1 mm per 0.1 s. */
 constexpr double kRestWindowSec = 0.1;
 constexpr double kRestTolerance = 0.001;
-/** Smallest weight of the metric-weighted pull relative to the most certain direction. */
-constexpr double kMinPullWeight = 0.1;
-
 /** The scene with one hypothesis per object, at `poses`. */
 Scene sceneAt(const Scene& scene, const std::vector<Pose>& poses)
 {
@@ -249,28 +247,8 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     return !diverged;
   };
 
-  // The pull of each object: a fraction of its offset to the target, weighted by the inverse
-  // covariance relative to the most certain direction of all objects (so that, where two
-  // objects push each other, each gives way in proportion to its variance: the constrained
-  // Mahalanobis minimum), between kMinPullWeight and 1.
-  const double rp = parameters_.position_regularisation_m * parameters_.position_regularisation_m;
-  std::vector<Eigen::Matrix2d> covariance(n);
-  double smallest = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < n; ++i)
-  {
-    covariance[i] = targets[i].position_covariance.topLeftCorner<2, 2>() + rp * Eigen::Matrix2d::Identity();
-    if (!report.anchored[i])
-      smallest = std::min(smallest, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(covariance[i]).eigenvalues()(0));
-  }
-  std::vector<Eigen::Matrix2d> weight(n, Eigen::Matrix2d::Identity());
-  for (int i = 0; i < n; ++i)
-  {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(covariance[i]);
-    Eigen::Vector2d w;
-    for (int k = 0; k < 2; ++k)
-      w(k) = std::min(1.0, std::max(kMinPullWeight, smallest / es.eigenvalues()(k)));
-    weight[i] = es.eigenvectors() * w.asDiagonal() * es.eigenvectors().transpose();
-  }
+  // The pull's move of each object towards its target (PullProposal).
+  const PullProposal proposer(targets, report.anchored, radius_, parameters_);
 
   // Each object within the rest criterion's tolerance (1 mm) of its pose in `b`: position, plus
   // an angle times the bounding radius. With `whole_rotation` the angle is the whole rotation
@@ -297,43 +275,6 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
       if (a[i].position != b[i].position || a[i].orientation.coeffs() != b[i].orientation.coeffs())
         return false;
     return true;
-  };
-
-  // Each object's distance to its target in what the pull moves: horizontal position, and yaw
-  // times the bounding radius (m).
-  const auto distances = [&](const std::vector<Pose>& poses)
-  {
-    std::vector<double> d(n);
-    for (int i = 0; i < n; ++i)
-      d[i] = (targets[i].mean.position - poses[i].position).head<2>().norm() +
-             std::abs(yawOffset(poses[i].orientation, targets[i].mean.orientation)) * radius_[i];
-    return d;
-  };
-
-  const double alpha = parameters_.step_fraction;
-  // The pull's proposal from `x`: each free object moved by a fraction of its metric-weighted
-  // offset to the target (x, y and yaw), capped. Returns the largest move (m, yaw times radius).
-  const auto propose = [&](const std::vector<Pose>& x, const std::vector<bool>& frozen, std::vector<Pose>* proposal)
-  {
-    *proposal = x;
-    double largest = 0.0;
-    for (int i = 0; i < n; ++i)
-    {
-      if (report.anchored[i] || frozen[i])
-        continue;
-      const Eigen::Vector2d offset = (targets[i].mean.position - x[i].position).head<2>();
-      Eigen::Vector2d step = alpha * (weight[i] * offset);
-      if (step.norm() > parameters_.max_step_m)
-        step *= parameters_.max_step_m / step.norm();
-      double yaw = alpha * yawOffset(x[i].orientation, targets[i].mean.orientation);
-      const double max_yaw = parameters_.max_step_m / std::max(radius_[i], 1e-3);
-      yaw = std::max(-max_yaw, std::min(max_yaw, yaw));
-      (*proposal)[i].position.head<2>() += step;
-      (*proposal)[i].orientation =
-          (Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())) * x[i].orientation).normalized();
-      largest = std::max(largest, step.norm() + std::abs(yaw) * radius_[i]);
-    }
-    return largest;
   };
 
   // 2. At rest from one start: overlaps removed, hovering objects lowered, then settled.
@@ -364,7 +305,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     const double pull_began = elapsed();
     std::vector<bool> frozen(n, false);
     std::vector<std::vector<Pose>> history{x};
-    std::vector<std::vector<double>> progress{distances(x)};  // after each iteration kept
+    std::vector<std::vector<double>> progress{proposer.distances(x)};  // after each iteration kept
     std::size_t iterations = 0;
     bool converged = false;  // the last short settle moved nothing: the pulls are balanced at rest
     while (iterations < parameters_.max_iterations)
@@ -375,7 +316,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
         break;
       }
       std::vector<Pose> proposal;
-      if (propose(x, frozen, &proposal) < parameters_.convergence_m)
+      if (proposer.propose(x, frozen, &proposal) < parameters_.convergence_m)
         break;
       std::vector<Pose> settled;
       bool diverged = false;
@@ -405,7 +346,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
       {
         x = history.front();
         history.assign(1, x);
-        progress.assign(1, distances(x));
+        progress.assign(1, proposer.distances(x));
         ++iterations;
         continue;
       }
@@ -430,7 +371,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
       // than convergence_m per iteration. The contacts undo each pull while the configuration
       // still moves: a sphere pulled up a groove's side rolls back after every pull, and crept
       // 1.5 mm in 40 iterations.
-      progress.push_back(distances(x));
+      progress.push_back(proposer.distances(x));
       if (progress.size() > kStallIterations)
       {
         const std::vector<double>& then = progress[progress.size() - 1 - kStallIterations];
@@ -490,7 +431,7 @@ PoseRefiner::Report PoseRefiner::refine(const std::vector<Pose>& start, const st
     std::vector<Pose> proposal;
     if (samePullStart(rested_means, rested))
       means_run = true;
-    else if (propose(rested_means, std::vector<bool>(n, false), &proposal) < parameters_.convergence_m)
+    else if (proposer.propose(rested_means, std::vector<bool>(n, false), &proposal) < parameters_.convergence_m)
     {
       refined_means = rested_means;
       means_run = true;
