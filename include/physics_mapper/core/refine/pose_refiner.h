@@ -21,6 +21,7 @@ namespace physics_mapper
 namespace core
 {
 class OdeWorld;
+class RefinementRun;
 
 /**
  * @brief Refinement by pull and settle (docs/design.md, "Refined poses").
@@ -45,8 +46,7 @@ class OdeWorld;
  *      nearest first, and only until one passes.
  * The pull also stops when it makes no progress: over the last kStallIterations no object came
  * nearer its target (horizontal distance plus yaw times radius) by more than `convergence_m`
- * per iteration (a sphere pulled up a groove's side rolls back after every short settle, a
- * cycle that used to run all the iterations).
+ * per iteration (a sphere pulled up a groove's side rolls back after every short settle).
  * This runs from the selection and from the targets' means, both rests first; the targets' run
  * ends after its rest when that rest is the selection's (each object's position and yaw within
  * 1 mm), whose pull it would repeat; when that rest is at the targets (its pull has nothing to
@@ -129,6 +129,9 @@ class PoseRefiner
                        std::vector<bool>* colliding = nullptr, const std::function<bool()>& stop = {}) const;
 
  private:
+  /** One call of refine(), its steps (refinement_run.h). */
+  friend class RefinementRun;
+
   /** @brief passesBothTests(); with `early_verdicts` the stability test is the search's own
    *  (PhysicsValidator's early verdicts: accepted at rest, rejected beyond the threshold). A
    *  start rejected early whose objects might still be anchored gets the full settle. */
