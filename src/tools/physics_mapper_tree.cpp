@@ -10,7 +10,6 @@
  */
 #include <algorithm>
 #include <cstdlib>
-#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -46,6 +45,47 @@ int usage(const char* argv0)
   return 2;
 }
 
+/** The command line into `o`; false on an unknown option or a missing value. */
+bool parseOptions(int argc, char** argv, Options* o)
+{
+  for (int k = 1; k < argc; ++k)
+  {
+    const std::string arg = argv[k];
+    if (k + 1 >= argc)
+      return false;
+    const std::string value = argv[++k];
+    if (arg == "--scene")
+      o->scene = value;
+    else if (arg == "--hypotheses")
+      o->hypotheses = std::atoi(value.c_str());
+    else if (arg == "--seed")
+      o->seed = static_cast<unsigned>(std::strtoul(value.c_str(), nullptr, 10));
+    else if (arg == "--threshold")
+      o->threshold = std::atof(value.c_str());
+    else if (arg == "--noise")
+      o->noise = std::atof(value.c_str());
+    else if (arg == "--strategy")
+      o->strategy = value;
+    else if (arg == "--selection")
+      o->selection = value;
+    else
+      return false;
+  }
+  return true;
+}
+
+/** The search `o` asks for; false on a value out of range. */
+bool searchParameters(const Options& o, SearchParameters* search)
+{
+  if ((o.scene != "stack" && o.scene != "pyramid") || o.hypotheses < 1 || o.hypotheses > 9 ||
+      !parseStrategy(o.strategy, &search->strategy) || !parseSelection(o.selection, &search->selection))
+    return false;
+  search->probability_threshold = o.threshold;
+  search->time_budget_sec = 60.0;
+  search->max_configurations = 0;
+  return true;
+}
+
 /** Ground truth of Sec. IV-B: 20 cm cubes, either a column or a pyramid of three. */
 std::vector<Eigen::Vector3d> truth(const std::string& scene)
 {
@@ -75,44 +115,12 @@ std::string outcome(const TraceEntry& e)
     out << " [bounded: p < T]";
   return out.str();
 }
-}  // namespace
-
-int main(int argc, char** argv)
+/**
+ * Hypotheses as a particle filter would give them: noisy copies of the truth with random weights
+ * normalised per object; the true pose is among them at a random rank.
+ */
+Scene hypothesisScene(const Options& o)
 {
-  Options o;
-  for (int k = 1; k < argc; ++k)
-  {
-    const std::string arg = argv[k];
-    if (k + 1 >= argc)
-      return usage(argv[0]);
-    const std::string value = argv[++k];
-    if (arg == "--scene")
-      o.scene = value;
-    else if (arg == "--hypotheses")
-      o.hypotheses = std::atoi(value.c_str());
-    else if (arg == "--seed")
-      o.seed = static_cast<unsigned>(std::strtoul(value.c_str(), nullptr, 10));
-    else if (arg == "--threshold")
-      o.threshold = std::atof(value.c_str());
-    else if (arg == "--noise")
-      o.noise = std::atof(value.c_str());
-    else if (arg == "--strategy")
-      o.strategy = value;
-    else if (arg == "--selection")
-      o.selection = value;
-    else
-      return usage(argv[0]);
-  }
-  SearchParameters search;
-  if ((o.scene != "stack" && o.scene != "pyramid") || o.hypotheses < 1 || o.hypotheses > 9 ||
-      !parseStrategy(o.strategy, &search.strategy) || !parseSelection(o.selection, &search.selection))
-    return usage(argv[0]);
-  search.probability_threshold = o.threshold;
-  search.time_budget_sec = 60.0;
-  search.max_configurations = 0;
-
-  // Hypotheses as a particle filter would give them: noisy copies of the truth with random
-  // weights normalised per object; the true pose is among them at a random rank.
   std::mt19937 rng(o.seed);
   std::normal_distribution<double> noise(0.0, o.noise);
   std::uniform_real_distribution<double> weight(0.05, 1.0);
@@ -139,18 +147,12 @@ int main(int argc, char** argv)
       h.probability /= sum;
     scene.objects.push_back(object);
   }
+  return scene;
+}
 
-  SearchResult result;
-  try
-  {
-    result = ConfigurationSearch(scene, PhysicsParameters(), search).run();
-  }
-  catch (const InputError& e)
-  {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
-
+/** The scene's line and each object's hypotheses by rank. */
+void printHypotheses(const Options& o, const Scene& scene)
+{
   std::cout << "Scene: " << o.scene << " of three 20 cm cubes, " << o.hypotheses << " hypotheses per object (seed "
             << o.seed << "), T = " << o.threshold << ", strategy " << o.strategy << ", selection " << o.selection
             << "\n\nHypotheses by rank (p, position in m):\n";
@@ -168,18 +170,28 @@ int main(int argc, char** argv)
                 << sorted[r]->pose.position.z() << ")";
     std::cout << "\n";
   }
+}
 
-  // Rebuild the tree: a node hangs under the first expanded configuration that queued it,
-  // i.e. the earliest-taken expanded parent (one rank lower in one object).
-  std::map<std::vector<int>, std::size_t> position;
-  for (std::size_t k = 0; k < result.trace.size(); ++k)
-    position[result.trace[k].ranks] = k;
-  std::vector<std::vector<std::size_t>> children(result.trace.size());
+/** The branch-and-bound tree of a trace: entries by index into the trace. */
+struct Tree
+{
+  std::vector<std::vector<std::size_t>> children;
   std::vector<std::size_t> roots;
-  for (std::size_t k = 0; k < result.trace.size(); ++k)
+};
+
+/** A node hangs under the first expanded configuration that queued it, i.e. the earliest-taken
+ *  expanded parent (one rank lower in one object). */
+Tree rebuildTree(const std::vector<TraceEntry>& trace)
+{
+  std::map<std::vector<int>, std::size_t> position;
+  for (std::size_t k = 0; k < trace.size(); ++k)
+    position[trace[k].ranks] = k;
+  Tree tree;
+  tree.children.resize(trace.size());
+  for (std::size_t k = 0; k < trace.size(); ++k)
   {
-    const std::vector<int>& ranks = result.trace[k].ranks;
-    std::size_t parent = result.trace.size();
+    const std::vector<int>& ranks = trace[k].ranks;
+    std::size_t parent = trace.size();
     for (std::size_t i = 0; i < ranks.size(); ++i)
     {
       if (ranks[i] == 0)
@@ -187,29 +199,38 @@ int main(int argc, char** argv)
       std::vector<int> p = ranks;
       --p[i];
       const auto it = position.find(p);
-      if (it != position.end() && result.trace[it->second].expanded && it->second < parent)
+      if (it != position.end() && trace[it->second].expanded && it->second < parent)
         parent = it->second;
     }
-    if (parent == result.trace.size())
-      roots.push_back(k);
+    if (parent == trace.size())
+      tree.roots.push_back(k);
     else
-      children[parent].push_back(k);
+      tree.children[parent].push_back(k);
   }
+  return tree;
+}
 
+/** Entry `k` and, indented below it, its subtree. */
+void drawSubtree(const std::vector<TraceEntry>& trace, const Tree& tree, std::size_t k, const std::string& prefix,
+                 bool last)
+{
+  const TraceEntry& e = trace[k];
+  std::cout << prefix << (prefix.empty() ? "" : (last ? "`-- " : "|-- ")) << ConfigurationCode::format(e.ranks) << "  ["
+            << k + 1 << "]  p=" << std::scientific << std::setprecision(3) << e.probability << "  " << outcome(e)
+            << "\n";
+  const std::string next = prefix + (prefix.empty() ? "    " : (last ? "    " : "|   "));
+  const std::vector<std::size_t>& children = tree.children[k];
+  for (std::size_t c = 0; c < children.size(); ++c)
+    drawSubtree(trace, tree, children[c], next.empty() ? "    " : next, c + 1 == children.size());
+}
+
+/** The tree, the expansion order and what the search selected. */
+void printResult(const SearchResult& result, const SearchParameters& search)
+{
   std::cout << "\nBranch-and-bound tree (Fig. 4 style; [n] = expansion order):\n";
-  std::function<void(std::size_t, const std::string&, bool)> draw =
-      [&](std::size_t k, const std::string& prefix, bool last)
-  {
-    const TraceEntry& e = result.trace[k];
-    std::cout << prefix << (prefix.empty() ? "" : (last ? "`-- " : "|-- ")) << ConfigurationCode::format(e.ranks)
-              << "  [" << k + 1 << "]  p=" << std::scientific << std::setprecision(3) << e.probability << "  "
-              << outcome(e) << "\n";
-    const std::string next = prefix + (prefix.empty() ? "    " : (last ? "    " : "|   "));
-    for (std::size_t c = 0; c < children[k].size(); ++c)
-      draw(children[k][c], next.empty() ? "    " : next, c + 1 == children[k].size());
-  };
-  for (std::size_t r : roots)
-    draw(r, "", true);
+  const Tree tree = rebuildTree(result.trace);
+  for (std::size_t r : tree.roots)
+    drawSubtree(result.trace, tree, r, "", true);
 
   std::cout << "\nExpansion order:";
   for (const TraceEntry& e : result.trace)
@@ -227,5 +248,27 @@ int main(int argc, char** argv)
             << ", rejected " << result.rejected_collision << " by collision and " << result.rejected_unstable
             << " as unstable, " << result.collision_tests << " pair tests, " << std::fixed << std::setprecision(3)
             << result.elapsed_sec * 1000.0 << " ms.\n";
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  Options o;
+  SearchParameters search;
+  if (!parseOptions(argc, argv, &o) || !searchParameters(o, &search))
+    return usage(argv[0]);
+  const Scene scene = hypothesisScene(o);
+  SearchResult result;
+  try
+  {
+    result = ConfigurationSearch(scene, PhysicsParameters(), search).run();
+  }
+  catch (const InputError& e)
+  {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  printHypotheses(o, scene);
+  printResult(result, search);
   return 0;
 }
