@@ -424,89 +424,90 @@ void refinementRows(const std::vector<Case>& cases, int repeats)
   seededRefinementLine(
       "Peg in hole", [](unsigned seed) { return benchmark::pegInHole(5, seed); }, repeats);
 }
-}  // namespace
-
-int main(int argc, char** argv)
+struct Options
 {
   int repeats = 5;
   double paper_budget = 10.0;
   int corpus = 1000;
   bool quick = false;
-  bool meshes_only = false;  // only the mesh rows (mesh_benchmark.cpp)
-  bool ycb_only = false;     // only the YCB pile's exhaustive searches (with --no-bound / --bound-only: one)
+  bool meshes_only = false;  ///< only the mesh rows (mesh_benchmark.cpp)
+  bool ycb_only = false;     ///< only the YCB pile's exhaustive searches (with --no-bound / --bound-only: one)
   bool bound_only = false;
-  bool both_cores_only = false;  // only the both-cores rows (both_cores_benchmark.cpp)
-  int ycb_max_vertices = 0;      // also the YCB pile with parts cut to this many vertices
-  bool pyramid_only = false;     // only the perception-noise pyramid (for profiling)
-  bool refine_only = false;      // only the refinement rows of the report's scenes
-  int pyramid_seeds = 0;         // 0: 20, or 3 with --quick
-  bool pyramid_bound = true;     // --no-bound: the pyramid's fast search without the jitter bound
-  bool pyramid_check = true;     // --no-check: skip its full-settle reference (profiling only)
+  bool both_cores_only = false;  ///< only the both-cores rows (both_cores_benchmark.cpp)
+  int ycb_max_vertices = 0;      ///< also the YCB pile with parts cut to this many vertices
+  bool pyramid_only = false;     ///< only the perception-noise pyramid (for profiling)
+  bool refine_only = false;      ///< only the refinement rows of the report's scenes
+  int pyramid_seeds = 0;         ///< 0: 20, or 3 with --quick
+  bool pyramid_bound = true;     ///< --no-bound: the pyramid's fast search without the jitter bound
+  bool pyramid_check = true;     ///< --no-check: skip its full-settle reference (profiling only)
   std::string json_path;
-  std::string peer_path;  // scenes and fast's times for the MuJoCo peer (mujoco_peer.py)
-  std::ostringstream peer;
+  std::string peer_path;  ///< scenes and fast's times for the MuJoCo peer (mujoco_peer.py)
+};
+
+/** The command line into `o` (--quick lowers repeats, paper budget and corpus last); false on
+ *  an unknown option. */
+bool parseOptions(int argc, char** argv, Options* o)
+{
   for (int k = 1; k < argc; ++k)
   {
     const std::string arg = argv[k];
     if (arg == "--quick")
-      quick = true;
+      o->quick = true;
     else if (arg == "--meshes-only")
-      meshes_only = true;
+      o->meshes_only = true;
     else if (arg == "--ycb-only")
-      ycb_only = true;
+      o->ycb_only = true;
     else if (arg == "--bound-only")
-      bound_only = true;
+      o->bound_only = true;
     else if (arg == "--both-cores-only")
-      both_cores_only = true;
+      o->both_cores_only = true;
     else if (k + 1 < argc && arg == "--ycb-max-vertices")
-      ycb_max_vertices = std::atoi(argv[++k]);
+      o->ycb_max_vertices = std::atoi(argv[++k]);
     else if (arg == "--pyramid-only")
-      pyramid_only = true;
+      o->pyramid_only = true;
     else if (arg == "--refine-only")
-      refine_only = true;
+      o->refine_only = true;
     else if (arg == "--no-bound")
-      pyramid_bound = false;
+      o->pyramid_bound = false;
     else if (arg == "--no-check")
-      pyramid_check = false;
+      o->pyramid_check = false;
     else if (k + 1 < argc && arg == "--pyramid-seeds")
-      pyramid_seeds = std::max(1, std::atoi(argv[++k]));
+      o->pyramid_seeds = std::max(1, std::atoi(argv[++k]));
     else if (k + 1 < argc && arg == "--repeats")
-      repeats = std::max(1, std::atoi(argv[++k]));
+      o->repeats = std::max(1, std::atoi(argv[++k]));
     else if (k + 1 < argc && arg == "--paper-budget")
-      paper_budget = std::atof(argv[++k]);
+      o->paper_budget = std::atof(argv[++k]);
     else if (k + 1 < argc && arg == "--corpus")
-      corpus = std::atoi(argv[++k]);
+      o->corpus = std::atoi(argv[++k]);
     else if (k + 1 < argc && arg == "--json")
-      json_path = argv[++k];
+      o->json_path = argv[++k];
     else if (k + 1 < argc && arg == "--export-peer")
-      peer_path = argv[++k];
+      o->peer_path = argv[++k];
     else
-    {
-      std::cerr << "usage: " << argv[0]
-                << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--meshes-only] [--both-cores-only] "
-                   "[--ycb-max-vertices N] [--json FILE] [--export-peer FILE] [--pyramid-only] [--pyramid-seeds S] "
-                   "[--no-bound] [--no-check] [--refine-only] [--ycb-only [--bound-only | --no-bound]]\n";
-      return 2;
-    }
+      return false;
   }
-  if (both_cores_only)
-    return benchmark::bothCoresRows(quick, quick ? 1 : 3, std::cout) ? 0 : 1;
-  if (ycb_only)
+  if (o->quick)
   {
-    const benchmark::YcbRuns runs = bound_only       ? benchmark::YcbRuns::kBound
-                                    : !pyramid_bound ? benchmark::YcbRuns::kNoBound
-                                                     : benchmark::YcbRuns::kBoth;
-    return benchmark::meshRows(quick, std::cout, nullptr, 0, runs) ? 0 : 1;
+    o->repeats = 1;
+    o->paper_budget = std::min(o->paper_budget, 2.0);
+    o->corpus = std::min(o->corpus, 200);
   }
-  if (meshes_only)
-    return benchmark::meshRows(quick, std::cout, nullptr, ycb_max_vertices) ? 0 : 1;
-  if (quick)
-  {
-    repeats = 1;
-    paper_budget = std::min(paper_budget, 2.0);
-    corpus = std::min(corpus, 200);
-  }
+  return true;
+}
 
+int usage(const char* argv0)
+{
+  std::cerr << "usage: " << argv0
+            << " [--repeats R] [--paper-budget S] [--corpus K] [--quick] [--meshes-only] [--both-cores-only] "
+               "[--ycb-max-vertices N] [--json FILE] [--export-peer FILE] [--pyramid-only] [--pyramid-seeds S] "
+               "[--no-bound] [--no-check] [--refine-only] [--ycb-only [--bound-only | --no-bound]]\n";
+  return 2;
+}
+
+/** The search table's scenes: the report's stack and pyramid, the sphere in the groove and the
+ *  tabletops (up to N = 10 with --quick). */
+std::vector<Case> searchCases(bool quick)
+{
   const benchmark::HypothesisNoise noise;
   std::vector<Case> cases;
   cases.push_back({"report stack", benchmark::threeCubes("stack", 5, 4, noise), 0.0002});
@@ -520,18 +521,39 @@ int main(int argc, char** argv)
       cases.push_back({"tabletop N=" + std::to_string(n) + " M=" + std::to_string(m),
                        benchmark::tabletop(n, m, 100 + n, noise), 0.0});
     }
+  return cases;
+}
 
-  // The refinement rows add the report's peg in the hole (Sec. IV-A), not a row of the search
-  // table (its search is a few configurations).
-  const Case peg{"peg in hole", benchmark::pegInHole(5, 1), 0.0};
-  if (refine_only)
-  {
-    std::vector<Case> report(cases.begin(), cases.begin() + 3);
-    report.push_back(peg);
-    refinementRows(report, repeats);
-    return 0;
-  }
+/** The refinement rows add the report's peg in the hole (Sec. IV-A), not a row of the search
+ *  table (its search is a few configurations). */
+Case pegCase()
+{
+  return {"peg in hole", benchmark::pegInHole(5, 1), 0.0};
+}
+
+/** What the search table adds up: agreements, JSON records and the peer's scenes. */
+struct Totals
+{
+  bool all_agree = true;
+  bool all_full = true;
+  std::size_t free_falls = 0;
   std::ostringstream records;
+  std::ostringstream peer;
+};
+
+/** The searches of one case and how they compare (see caseRows()). */
+struct CaseRuns
+{
+  Run fast;
+  Run paper;
+  Run full;
+  Run single;
+  bool full_same = false;
+  std::string agree = "-";
+};
+
+void printSearchHeader()
+{
   std::cout << std::left << std::setw(22) << "scene" << std::right << std::setw(4) << "N" << std::setw(4) << "M"
             << std::setw(8) << "T" << std::setw(7) << "strat" << std::setw(11) << "median ms" << std::setw(10)
             << "tested" << std::setw(8) << "sims" << std::setw(9) << "comp." << std::setw(9) << "coll." << std::setw(5)
@@ -539,143 +561,170 @@ int main(int argc, char** argv)
             << "agree" << std::setw(6) << "=full" << std::setw(10) << "1-core ms" << std::setw(9) << "cpu ms"
             << std::setw(8) << "cpu p/f" << std::setw(7) << "bound"
             << "\n";
-  bool all_agree = true;
-  bool all_full = true;
-  std::size_t free_falls = 0;
+}
+
+/** `fast`, `paper`, the full-settle search, one core and pooled settles on one case, compared;
+ *  the totals updated. */
+CaseRuns runCase(const Case& c, const Options& o, Totals* totals)
+{
+  CaseRuns runs;
+  runs.fast = measure(c, Strategy::kFast, 60.0, o.repeats);
+  if (c.name.compare(0, 6, "report") == 0)
+    totals->peer << (totals->peer.tellp() > 0 ? ",\n" : "") << peerScene(c, runs.fast);
+  runs.paper = measure(c, Strategy::kPaper, o.paper_budget, o.repeats);
+  // The full-settle search: `fast` with every settle run for settle_time_sec (no early
+  // verdict), which finishes where `paper` does not. Every speed-up must keep its selection
+  // and its verdicts.
+  runs.full = measure(c, Strategy::kFast, 600.0, 1, false, 0, false);
+  // One core: the same search in this process alone (threads 1), bit-identical by design.
+  runs.single = measure(c, Strategy::kFast, 60.0, o.repeats, true, 1);
+  // Two cores with the settles within each cluster run ahead in a worker from the first
+  // configuration (parallel_settle_min_ms 0), whatever the policy: bit-identical too.
+  const Run pooled = measure(c, Strategy::kFast, 60.0, 1, true, 2, true, 0.0);
+  const SearchResult& fast = runs.fast.result;
+  const bool single_same = !runs.single.result.timed_out && identical(runs.single.result, fast) &&
+                           runs.single.result.jitter == fast.jitter &&
+                           (pooled.result.timed_out || identical(runs.single.result, pooled.result));
+  totals->all_full = totals->all_full && single_same;
+  runs.full_same = !fast.timed_out && !runs.full.result.timed_out && sameVerdicts(fast, runs.full.result);
+  totals->all_full = totals->all_full && runs.full_same;
+  totals->free_falls += fast.free_fall_verdicts;
+  if (!fast.timed_out && !runs.paper.result.timed_out)
+  {
+    bool same = fast.selected == runs.paper.result.selected && fast.valid == runs.paper.result.valid;
+    if (fast.clusters == 1)
+      same = same && sameTraceOrder(fast, runs.paper.result);
+    runs.agree = same ? "yes" : "NO";
+    totals->all_agree = totals->all_agree && same;
+  }
+  return runs;
+}
+
+/** The table row of `r` (runs.paper or runs.fast). */
+void printSearchRow(const Case& c, const CaseRuns& runs, const Run& r)
+{
+  const bool is_fast = &r == &runs.fast;
+  const SearchResult& s = r.result;
+  const double ratio = runs.paper.median_ms / std::max(runs.fast.median_ms, 1e-6);
+  const double cpu_ratio = runs.paper.cpu_ms / std::max(runs.fast.cpu_ms, 1e-6);
+  std::cout << std::left << std::setw(22) << c.name << std::right << std::setw(4) << c.scene.objects.size()
+            << std::setw(4) << c.scene.objects.front().hypotheses.size() << std::setw(8) << std::defaultfloat
+            << c.threshold << std::setw(7) << (is_fast ? "fast" : "paper") << std::setw(11) << std::fixed
+            << std::setprecision(2) << r.median_ms << std::setw(10) << s.configurations_tested << std::setw(8)
+            << s.configurations_simulated << std::setw(9) << s.component_simulations << std::setw(9)
+            << s.collision_tests << std::setw(5) << (s.timed_out ? "no" : "yes") << std::setw(9) << std::setprecision(4)
+            << s.jitter << std::setw(6) << (s.valid ? "yes" : "no") << std::setw(9) << std::setprecision(1)
+            << (is_fast ? ratio : 1.0) << std::setw(7) << (is_fast ? runs.agree : "") << std::setw(6)
+            << (is_fast ? (runs.full_same ? "yes" : "NO") : "") << std::setw(10) << std::setprecision(2)
+            << (is_fast ? runs.single.median_ms : 0.0) << std::setw(9) << r.cpu_ms << std::setw(8)
+            << std::setprecision(1) << (is_fast ? cpu_ratio : 1.0) << std::setw(7) << s.rejected_bounded << "\n";
+}
+
+/** The JSON record of `r` (runs.paper or runs.fast), appended to `records`. */
+void appendSearchRecord(const Case& c, const CaseRuns& runs, const Run& r, std::ostringstream* records)
+{
+  const bool is_fast = &r == &runs.fast;
+  const SearchResult& s = r.result;
+  const double ratio = runs.paper.median_ms / std::max(runs.fast.median_ms, 1e-6);
+  const double cpu_ratio = runs.paper.cpu_ms / std::max(runs.fast.cpu_ms, 1e-6);
+  *records << (records->tellp() > 0 ? ",\n" : "") << "  {\"scene\": " << json(c.name)
+           << ", \"objects\": " << c.scene.objects.size()
+           << ", \"hypotheses\": " << c.scene.objects.front().hypotheses.size() << ", \"threshold\": " << c.threshold
+           << ", \"strategy\": " << json(is_fast ? "fast" : "paper") << ", \"median_ms\": " << r.median_ms
+           << ", \"tested\": " << s.configurations_tested << ", \"simulated\": " << s.configurations_simulated
+           << ", \"component_simulations\": " << s.component_simulations
+           << ", \"collision_tests\": " << s.collision_tests << ", \"clusters\": " << s.clusters
+           << ", \"finished\": " << (s.timed_out ? "false" : "true") << ", \"jitter\": " << s.jitter
+           << ", \"valid\": " << (s.valid ? "true" : "false") << ", \"ratio_paper_over_fast\": " << ratio
+           << ", \"agree\": " << json(runs.agree)
+           << ", \"same_as_full_settle\": " << (is_fast ? (runs.full_same ? "true" : "false") : "null")
+           << ", \"full_settle_ms\": " << runs.full.median_ms << ", \"one_core_ms\": " << runs.single.median_ms
+           << ", \"cpu_ms\": " << r.cpu_ms << ", \"ratio_cpu_paper_over_fast\": " << cpu_ratio
+           << ", \"one_core_cpu_ms\": " << runs.single.cpu_ms << ", \"bounded\": " << s.rejected_bounded
+           << ", \"free_fall_verdicts\": " << s.free_fall_verdicts << "}";
+}
+
+/** The search table: `paper` and `fast` on every case (its header only with --pyramid-only). */
+void searchTable(const std::vector<Case>& cases, const Options& o, Totals* totals)
+{
+  printSearchHeader();
+  if (o.pyramid_only)
+    return;
   for (const Case& c : cases)
   {
-    if (pyramid_only)
-      break;
-    const Run fast = measure(c, Strategy::kFast, 60.0, repeats);
-    if (c.name.compare(0, 6, "report") == 0)
-      peer << (peer.tellp() > 0 ? ",\n" : "") << peerScene(c, fast);
-    const Run paper = measure(c, Strategy::kPaper, paper_budget, repeats);
-    // The full-settle search: `fast` with every settle run for settle_time_sec (no early
-    // verdict), which finishes where `paper` does not. Every speed-up must keep its selection
-    // and its verdicts.
-    const Run full = measure(c, Strategy::kFast, 600.0, 1, false, 0, false);
-    // One core: the same search in this process alone (threads 1), bit-identical by design.
-    const Run single = measure(c, Strategy::kFast, 60.0, repeats, true, 1);
-    // Two cores with the settles within each cluster run ahead in a worker from the first
-    // configuration (parallel_settle_min_ms 0), whatever the policy: bit-identical too.
-    const Run pooled = measure(c, Strategy::kFast, 60.0, 1, true, 2, true, 0.0);
-    const bool single_same = !single.result.timed_out && identical(single.result, fast.result) &&
-                             single.result.jitter == fast.result.jitter &&
-                             (pooled.result.timed_out || identical(single.result, pooled.result));
-    all_full = all_full && single_same;
-    const bool full_same = !fast.result.timed_out && !full.result.timed_out && sameVerdicts(fast.result, full.result);
-    all_full = all_full && full_same;
-    free_falls += fast.result.free_fall_verdicts;
-    const bool both = !fast.result.timed_out && !paper.result.timed_out;
-    std::string agree = "-";
-    if (both)
+    const CaseRuns runs = runCase(c, o, totals);
+    for (const Run* r : {&runs.paper, &runs.fast})
     {
-      bool same = fast.result.selected == paper.result.selected && fast.result.valid == paper.result.valid;
-      if (fast.result.clusters == 1)
-        same = same && sameTraceOrder(fast.result, paper.result);
-      agree = same ? "yes" : "NO";
-      all_agree = all_agree && same;
-    }
-    const double ratio = paper.median_ms / std::max(fast.median_ms, 1e-6);
-    const double cpu_ratio = paper.cpu_ms / std::max(fast.cpu_ms, 1e-6);
-    for (const Run* r : {&paper, &fast})
-    {
-      const bool is_fast = r == &fast;
-      const SearchResult& s = r->result;
-      std::cout << std::left << std::setw(22) << c.name << std::right << std::setw(4) << c.scene.objects.size()
-                << std::setw(4) << c.scene.objects.front().hypotheses.size() << std::setw(8) << std::defaultfloat
-                << c.threshold << std::setw(7) << (is_fast ? "fast" : "paper") << std::setw(11) << std::fixed
-                << std::setprecision(2) << r->median_ms << std::setw(10) << s.configurations_tested << std::setw(8)
-                << s.configurations_simulated << std::setw(9) << s.component_simulations << std::setw(9)
-                << s.collision_tests << std::setw(5) << (s.timed_out ? "no" : "yes") << std::setw(9)
-                << std::setprecision(4) << s.jitter << std::setw(6) << (s.valid ? "yes" : "no") << std::setw(9)
-                << std::setprecision(1) << (is_fast ? ratio : 1.0) << std::setw(7) << (is_fast ? agree : "")
-                << std::setw(6) << (is_fast ? (full_same ? "yes" : "NO") : "") << std::setw(10) << std::setprecision(2)
-                << (is_fast ? single.median_ms : 0.0) << std::setw(9) << r->cpu_ms << std::setw(8)
-                << std::setprecision(1) << (is_fast ? cpu_ratio : 1.0) << std::setw(7) << s.rejected_bounded << "\n";
-      records << (records.tellp() > 0 ? ",\n" : "") << "  {\"scene\": " << json(c.name)
-              << ", \"objects\": " << c.scene.objects.size()
-              << ", \"hypotheses\": " << c.scene.objects.front().hypotheses.size() << ", \"threshold\": " << c.threshold
-              << ", \"strategy\": " << json(is_fast ? "fast" : "paper") << ", \"median_ms\": " << r->median_ms
-              << ", \"tested\": " << s.configurations_tested << ", \"simulated\": " << s.configurations_simulated
-              << ", \"component_simulations\": " << s.component_simulations
-              << ", \"collision_tests\": " << s.collision_tests << ", \"clusters\": " << s.clusters
-              << ", \"finished\": " << (s.timed_out ? "false" : "true") << ", \"jitter\": " << s.jitter
-              << ", \"valid\": " << (s.valid ? "true" : "false") << ", \"ratio_paper_over_fast\": " << ratio
-              << ", \"agree\": " << json(agree)
-              << ", \"same_as_full_settle\": " << (is_fast ? (full_same ? "true" : "false") : "null")
-              << ", \"full_settle_ms\": " << full.median_ms << ", \"one_core_ms\": " << single.median_ms
-              << ", \"cpu_ms\": " << r->cpu_ms << ", \"ratio_cpu_paper_over_fast\": " << cpu_ratio
-              << ", \"one_core_cpu_ms\": " << single.cpu_ms << ", \"bounded\": " << s.rejected_bounded
-              << ", \"free_fall_verdicts\": " << s.free_fall_verdicts << "}";
+      printSearchRow(c, runs, *r);
+      appendSearchRecord(c, runs, *r, &totals->records);
     }
   }
+}
 
-  // The perception-noise pyramid (docs/results.md's protocol, approximated): 10 hypotheses per
-  // cube, 2 cm position noise, a 2 cm penetration threshold, T = 0, every seed checked against
-  // the full-settle search.
+/**
+ * The perception-noise pyramid (docs/results.md's protocol, approximated): 10 hypotheses per
+ * cube, 2 cm position noise, a 2 cm penetration threshold, T = 0, every seed checked against the
+ * full-settle search (unless --no-check). Returns whether each agreed with it.
+ */
+bool pyramidRows(const Options& o, std::ostringstream* records)
+{
+  core::PhysicsParameters physics;
+  physics.penetration_threshold_m = 0.02;
+  benchmark::HypothesisNoise wide;
+  wide.position_sigma_m = 0.02;
+  wide.yaw_sigma_rad = 0.0175;
+  const int seeds = o.pyramid_seeds > 0 ? o.pyramid_seeds : o.quick ? 3 : 20;
+  double sum_ms = 0.0, max_ms = 0.0, sims = 0.0, sum_cpu = 0.0, max_cpu = 0.0, bounded = 0.0, steps = 0.0;
+  bool pyramid_same = true;
+  for (int seed = 1; seed <= seeds; ++seed)
   {
-    core::PhysicsParameters physics;
-    physics.penetration_threshold_m = 0.02;
-    benchmark::HypothesisNoise wide;
-    wide.position_sigma_m = 0.02;
-    wide.yaw_sigma_rad = 0.0175;
-    const int seeds = pyramid_seeds > 0 ? pyramid_seeds : quick ? 3 : 20;
-    double sum_ms = 0.0, max_ms = 0.0, sims = 0.0, sum_cpu = 0.0, max_cpu = 0.0, bounded = 0.0, steps = 0.0;
-    bool pyramid_same = true;
-    for (int seed = 1; seed <= seeds; ++seed)
+    const core::Scene scene = benchmark::threeCubes("pyramid", 10, 1000 + seed, wide);
+    SearchParameters search;
+    search.max_configurations = 0;
+    search.time_budget_sec = 60.0;
+    search.refine.enabled = false;
+    search.jitter_bound = o.pyramid_bound;
+    const double cpu0 = cpuMs();
+    const auto t0 = std::chrono::steady_clock::now();
+    const SearchResult fast = core::ConfigurationSearch(scene, physics, search).run();
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = cpuMs() - cpu0;
+    search.early_verdicts = false;
+    search.jitter_bound = false;
+    if (o.pyramid_check)
     {
-      const core::Scene scene = benchmark::threeCubes("pyramid", 10, 1000 + seed, wide);
-      SearchParameters search;
-      search.max_configurations = 0;
-      search.time_budget_sec = 60.0;
-      search.refine.enabled = false;
-      search.jitter_bound = pyramid_bound;
-      const double cpu0 = cpuMs();
-      const auto t0 = std::chrono::steady_clock::now();
-      const SearchResult fast = core::ConfigurationSearch(scene, physics, search).run();
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      const double cpu = cpuMs() - cpu0;
-      search.early_verdicts = false;
-      search.jitter_bound = false;
-      if (pyramid_check)
-      {
-        const SearchResult full = core::ConfigurationSearch(scene, physics, search).run();
-        pyramid_same = pyramid_same && !fast.timed_out && sameVerdicts(fast, full);
-      }
-      sum_ms += ms;
-      max_ms = std::max(max_ms, ms);
-      sum_cpu += cpu;
-      max_cpu = std::max(max_cpu, cpu);
-      sims += static_cast<double>(fast.configurations_simulated);
-      bounded += static_cast<double>(fast.rejected_bounded);
-      steps += static_cast<double>(fast.simulated_steps);
+      const SearchResult full = core::ConfigurationSearch(scene, physics, search).run();
+      pyramid_same = pyramid_same && !fast.timed_out && sameVerdicts(fast, full);
     }
-    all_full = all_full && pyramid_same;
-    std::cout << std::fixed << std::setprecision(1) << "\nPyramid, 10 hypotheses per cube, 2 cm threshold (" << seeds
-              << " seeds, 1000 configurations each): mean " << sum_ms / seeds << " ms, max " << max_ms
-              << " ms (CPU: mean " << sum_cpu / seeds << " ms, max " << max_cpu << " ms), " << sims / seeds
-              << " simulated and " << bounded / seeds << " stopped at the jitter bound on average, " << steps / seeds
-              << " integration steps; same selection and verdicts as the "
-              << "full-settle search: "
-              << (!pyramid_check ? "not checked"
-                  : pyramid_same ? "yes"
-                                 : "NO")
-              << "\n";
-    records << ",\n  {\"scene\": \"pyramid M=10 2cm\", \"seeds\": " << seeds << ", \"mean_ms\": " << sum_ms / seeds
-            << ", \"max_ms\": " << max_ms << ", \"mean_cpu_ms\": " << sum_cpu / seeds << ", \"max_cpu_ms\": " << max_cpu
-            << ", \"bounded\": " << bounded / seeds
-            << ", \"same_as_full_settle\": " << (pyramid_same ? "true" : "false") << "}";
+    sum_ms += ms;
+    max_ms = std::max(max_ms, ms);
+    sum_cpu += cpu;
+    max_cpu = std::max(max_cpu, cpu);
+    sims += static_cast<double>(fast.configurations_simulated);
+    bounded += static_cast<double>(fast.rejected_bounded);
+    steps += static_cast<double>(fast.simulated_steps);
   }
-  if (pyramid_only)
-    return all_full ? 0 : 1;
-  std::vector<Case> refined = cases;
-  refined.push_back(peg);
-  refinementRows(refined, repeats);
+  std::cout << std::fixed << std::setprecision(1) << "\nPyramid, 10 hypotheses per cube, 2 cm threshold (" << seeds
+            << " seeds, 1000 configurations each): mean " << sum_ms / seeds << " ms, max " << max_ms
+            << " ms (CPU: mean " << sum_cpu / seeds << " ms, max " << max_cpu << " ms), " << sims / seeds
+            << " simulated and " << bounded / seeds << " stopped at the jitter bound on average, " << steps / seeds
+            << " integration steps; same selection and verdicts as the "
+            << "full-settle search: "
+            << (!o.pyramid_check ? "not checked"
+                : pyramid_same   ? "yes"
+                                 : "NO")
+            << "\n";
+  *records << ",\n  {\"scene\": \"pyramid M=10 2cm\", \"seeds\": " << seeds << ", \"mean_ms\": " << sum_ms / seeds
+           << ", \"max_ms\": " << max_ms << ", \"mean_cpu_ms\": " << sum_cpu / seeds << ", \"max_cpu_ms\": " << max_cpu
+           << ", \"bounded\": " << bounded / seeds << ", \"same_as_full_settle\": " << (pyramid_same ? "true" : "false")
+           << "}";
+  return pyramid_same;
+}
 
-  // Stability throughput on the 3-cube pyramid and agreement of the early verdicts.
-  const Agreement random = randomCorpus(corpus, 1);
-  const Agreement report = reportScenes(quick ? 3 : 20);
+/** Stability throughput on the 3-cube pyramid, agreement of the early verdicts, and the
+ *  summary of the search table. */
+void printAgreement(const Agreement& random, const Agreement& report, bool quick, const Totals& totals)
+{
   std::cout << std::setprecision(2) << "\nEarly verdicts vs full settle:\n"
             << "  random 3-cube corpus: " << random.agree << "/" << random.total << " agree ("
             << 100.0 * random.agree / random.total << "%), " << random.early_steps / random.total << " vs "
@@ -686,10 +735,15 @@ int main(int argc, char** argv)
             << "Stability throughput on one core (3-cube configurations per second): early verdicts "
             << std::setprecision(0) << 1000.0 * random.total / random.early_ms << ", full settle "
             << 1000.0 * random.total / random.full_ms << "\n"
-            << "Both strategies agree wherever both finish: " << (all_agree ? "yes" : "NO") << "\n"
-            << "fast keeps the selection and every verdict of the full-settle search: " << (all_full ? "yes" : "NO")
-            << " (including " << free_falls << " free-fall verdicts taken without simulation)\n";
+            << "Both strategies agree wherever both finish: " << (totals.all_agree ? "yes" : "NO") << "\n"
+            << "fast keeps the selection and every verdict of the full-settle search: "
+            << (totals.all_full ? "yes" : "NO") << " (including " << totals.free_falls
+            << " free-fall verdicts taken without simulation)\n";
+}
 
+/** Where a step of a 3- and a 10-box pyramid spends its time. */
+void stepShareRows(bool quick)
+{
   for (int rows : {2, 4})
   {
     const core::StepShare share = core::stepShare(rows, quick ? 2000 : 20000);
@@ -698,29 +752,80 @@ int main(int argc, char** argv)
               << share.collide_us << " us, QuickStep " << share.quickstep_us << " us (" << std::setprecision(0)
               << 100.0 * share.quickstep_us / total << "% in the call that draws from ODE's generator)\n";
   }
+}
 
-  if (!peer_path.empty())
+void writeJson(const std::string& path, const Totals& totals, const Agreement& random, const Agreement& report,
+               const std::ostringstream& mesh_json)
+{
+  std::ofstream out(path);
+  out << "{\n\"cases\": [\n"
+      << totals.records.str() << "\n],\n\"agreement\": {\"random_total\": " << random.total
+      << ", \"random_agree\": " << random.agree << ", \"report_total\": " << report.total
+      << ", \"report_agree\": " << report.agree << ", \"early_steps\": " << random.early_steps / random.total
+      << ", \"full_steps\": " << random.full_steps / random.total
+      << ", \"early_per_sec\": " << 1000.0 * random.total / random.early_ms
+      << ", \"full_per_sec\": " << 1000.0 * random.total / random.full_ms << "},\n\"meshes\": " << mesh_json.str()
+      << "\n}\n";
+}
+
+/** Only the YCB pile's searches (--ycb-only): both, or the one --bound-only / --no-bound asks. */
+int ycbOnly(const Options& o)
+{
+  const benchmark::YcbRuns runs = o.bound_only       ? benchmark::YcbRuns::kBound
+                                  : !o.pyramid_bound ? benchmark::YcbRuns::kNoBound
+                                                     : benchmark::YcbRuns::kBoth;
+  return benchmark::meshRows(o.quick, std::cout, nullptr, 0, runs) ? 0 : 1;
+}
+
+/** Only the refinement rows of the report's scenes and the peg (--refine-only). */
+int refineOnly(const std::vector<Case>& cases, const Options& o)
+{
+  std::vector<Case> report(cases.begin(), cases.begin() + 3);
+  report.push_back(pegCase());
+  refinementRows(report, o.repeats);
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  Options o;
+  if (!parseOptions(argc, argv, &o))
+    return usage(argv[0]);
+  if (o.both_cores_only)
+    return benchmark::bothCoresRows(o.quick, o.quick ? 1 : 3, std::cout) ? 0 : 1;
+  if (o.ycb_only)
+    return ycbOnly(o);
+  if (o.meshes_only)
+    return benchmark::meshRows(o.quick, std::cout, nullptr, o.ycb_max_vertices) ? 0 : 1;
+  const std::vector<Case> cases = searchCases(o.quick);
+  if (o.refine_only)
+    return refineOnly(cases, o);
+  Totals totals;
+  searchTable(cases, o, &totals);
+  const bool pyramid_same = pyramidRows(o, &totals.records);
+  totals.all_full = totals.all_full && pyramid_same;
+  if (o.pyramid_only)
+    return totals.all_full ? 0 : 1;
+  std::vector<Case> refined = cases;
+  refined.push_back(pegCase());
+  refinementRows(refined, o.repeats);
+
+  const Agreement random = randomCorpus(o.corpus, 1);
+  const Agreement report = reportScenes(o.quick ? 3 : 20);
+  printAgreement(random, report, o.quick, totals);
+  stepShareRows(o.quick);
+  if (!o.peer_path.empty())
   {
-    std::ofstream out(peer_path);
-    out << "{\"scenes\": [\n" << peer.str() << "\n]}\n";
+    std::ofstream out(o.peer_path);
+    out << "{\"scenes\": [\n" << totals.peer.str() << "\n]}\n";
   }
   std::ostringstream mesh_json;
-  const bool meshes_agree = benchmark::meshRows(quick, std::cout, &mesh_json, ycb_max_vertices);
-
-  if (!json_path.empty())
-  {
-    std::ofstream out(json_path);
-    out << "{\n\"cases\": [\n"
-        << records.str() << "\n],\n\"agreement\": {\"random_total\": " << random.total
-        << ", \"random_agree\": " << random.agree << ", \"report_total\": " << report.total
-        << ", \"report_agree\": " << report.agree << ", \"early_steps\": " << random.early_steps / random.total
-        << ", \"full_steps\": " << random.full_steps / random.total
-        << ", \"early_per_sec\": " << 1000.0 * random.total / random.early_ms
-        << ", \"full_per_sec\": " << 1000.0 * random.total / random.full_ms << "},\n\"meshes\": " << mesh_json.str()
-        << "\n}\n";
-  }
+  const bool meshes_agree = benchmark::meshRows(o.quick, std::cout, &mesh_json, o.ycb_max_vertices);
+  if (!o.json_path.empty())
+    writeJson(o.json_path, totals, random, report, mesh_json);
   // Non-zero on any disagreement: with `paper`, with the full-settle search, or of an early
   // verdict with the full settle on the corpora.
   const bool corpora = random.agree == random.total && report.agree == report.total;
-  return all_agree && all_full && corpora && meshes_agree ? 0 : 1;
+  return totals.all_agree && totals.all_full && corpora && meshes_agree ? 0 : 1;
 }
