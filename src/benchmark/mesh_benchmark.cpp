@@ -363,6 +363,120 @@ bool ycbSearches(const core::Scene& ycb, int parts, bool quick, std::ostream& ou
       << " selection, jitter, settled poses and verdicts\n";
   return same;
 }
+
+/** The figures of meshRows(), for its JSON record; -1 where not measured. */
+struct MeshFigures
+{
+  double pair_box_us = 0.0;
+  double pair_mesh_us = 0.0;
+  double settle_box_ms = 0.0;
+  double settle_mesh_ms = 0.0;
+  double search_box_ms = 0.0;
+  double search_mesh_ms = 0.0;
+  bool same_selection = false;
+  double ycb_ms = -1.0;
+  double ycb_wall_ms = -1.0;
+  double ycb_free_ms = -1.0;
+  double ycb_free_wall_ms = -1.0;
+  core::SearchResult ycb_result;
+  double ycb_settle_ms = -1.0;
+  double ycb_pair_us = -1.0;
+  double ycb_pair_full_us = -1.0;
+};
+
+/** Mesh cubes against boxes: a pair test, the 3-cube stack's settle, the report's pyramid's
+ *  exhaustive search. */
+void meshCubeRows(bool quick, std::ostream& out, MeshFigures* f)
+{
+  const int repeats = quick ? 2000 : 20000;
+  const int settles = quick ? 10 : 50;
+  const HypothesisNoise noise;
+  const core::Scene stack = threeCubes("stack", 1, 1, HypothesisNoise{0.0, 0.0});
+  const core::Scene mesh_stack = asMesh(stack);
+  out << "\nMesh cubes (convex hulls, contact manifold) against boxes, one core, CPU time:\n";
+  f->pair_box_us = pairTestMicros(stack, repeats);
+  f->pair_mesh_us = pairTestMicros(mesh_stack, repeats);
+  out << std::fixed << std::setprecision(2) << "  pair test, cubes face to face: box " << f->pair_box_us
+      << " us, convex " << f->pair_mesh_us << " us (" << std::setprecision(1) << f->pair_mesh_us / f->pair_box_us
+      << "x)\n";
+  f->settle_box_ms = settleMillis(stack, settles);
+  f->settle_mesh_ms = settleMillis(mesh_stack, settles);
+  out << std::setprecision(2) << "  settle of the 3-cube stack (0.5 s): box " << f->settle_box_ms << " ms, convex "
+      << f->settle_mesh_ms << " ms (" << std::setprecision(1) << f->settle_mesh_ms / f->settle_box_ms << "x)\n";
+  const core::Scene pyramid = threeCubes("pyramid", 5, 4, noise);
+  core::SearchResult box_result;
+  core::SearchResult mesh_result;
+  f->search_box_ms = searchMillis(pyramid, quick ? 1 : 5, &box_result);
+  f->search_mesh_ms = searchMillis(asMesh(pyramid), quick ? 1 : 5, &mesh_result);
+  f->same_selection = box_result.selected == mesh_result.selected && box_result.valid == mesh_result.valid;
+  out << std::setprecision(2) << "  report pyramid M=5 exhaustive (fast): box " << f->search_box_ms << " ms, convex "
+      << f->search_mesh_ms << " ms, same selection: " << (f->same_selection ? "yes" : "NO") << "\n";
+}
+
+/** What a vertex limit would give (not the shipped files): the pile with its parts cut to
+ *  `max_vertices`. */
+void fewerVerticesRow(const core::Scene& ycb, int max_vertices, bool quick, std::ostream& out)
+{
+  const core::Scene fewer = withFewerVertices(ycb, static_cast<std::size_t>(max_vertices));
+  int touching_fewer = 0;
+  const double pair_fewer = hullPairMicros(fewer, core::HullQuery(), quick ? 200 : 2000, &touching_fewer);
+  core::SearchResult fewer_result;
+  double fewer_wall = 0.0;
+  const double fewer_ms = searchMillis(fewer, 1, &fewer_result, quick ? 30.0 : 120.0, &fewer_wall);
+  out << std::setprecision(2) << "  YCB pile, parts cut to " << max_vertices
+      << " vertices (farthest-point subset, not the shipped files): collideHulls " << pair_fewer << " us ("
+      << touching_fewer << " touching), exhaustive search " << fewer_ms << " ms CPU (" << fewer_wall
+      << " ms wall), tested " << fewer_result.configurations_tested << ", simulated "
+      << fewer_result.configurations_simulated << ", valid " << (fewer_result.valid ? "yes" : "no") << ", finished "
+      << (fewer_result.timed_out ? "no (budget)" : "yes") << "\n";
+}
+
+/** The YCB pile's rows: its part pairs, its two searches, the settle of its selection and, with
+ *  `max_vertices` >= 4, the pile cut to that many vertices. False as ycbSearches(). */
+bool ycbRows(const core::Scene& ycb, int parts, bool quick, int max_vertices, std::ostream& out, MeshFigures* f)
+{
+  // Part pairs of the pile at its first hypotheses: the collider as it runs, and with every
+  // face and edge pair visited (the plain loops).
+  int touching = 0;
+  core::HullQuery plain;
+  plain.prune = false;
+  f->ycb_pair_us = hullPairMicros(ycb, core::HullQuery(), quick ? 200 : 2000, &touching);
+  f->ycb_pair_full_us = hullPairMicros(ycb, plain, quick ? 20 : 200, &touching);
+  out << std::setprecision(2) << "  YCB pile part pairs with overlapping boxes (" << touching
+      << " touching): collideHulls " << f->ycb_pair_us << " us, plain loops " << f->ycb_pair_full_us << " us\n";
+  const bool agree = ycbSearches(ycb, parts, quick, out, YcbRuns::kAll, &f->ycb_result, &f->ycb_ms, &f->ycb_wall_ms,
+                                 &f->ycb_free_ms, &f->ycb_free_wall_ms);
+  if (f->ycb_result.valid)
+  {
+    // One full settle (0.5 s) of the selected pile.
+    core::PhysicsValidator validator(ycb, core::PhysicsParameters());
+    const double start = cpuSeconds();
+    const int runs = quick ? 3 : 10;
+    for (int r = 0; r < runs; ++r)
+      validator.checkStability(f->ycb_result.selected);
+    f->ycb_settle_ms = 1e3 * (cpuSeconds() - start) / runs;
+    out << std::setprecision(2) << "  settle of the selected YCB pile (0.5 s, 250 steps): " << f->ycb_settle_ms
+        << " ms CPU\n";
+  }
+  if (max_vertices >= 4)
+    fewerVerticesRow(ycb, max_vertices, quick, out);
+  return agree;
+}
+
+void writeMeshJson(const MeshFigures& f, std::ostream* json)
+{
+  *json << "{\"ycb_cpu_ms\": " << f.ycb_ms << ", \"ycb_wall_ms\": " << f.ycb_wall_ms
+        << ", \"ycb_no_bound_cpu_ms\": " << f.ycb_free_ms << ", \"ycb_no_bound_wall_ms\": " << f.ycb_free_wall_ms
+        << ", \"ycb_tested\": " << f.ycb_result.configurations_tested
+        << ", \"ycb_simulated\": " << f.ycb_result.configurations_simulated
+        << ", \"ycb_finished\": " << (f.ycb_result.timed_out ? "false" : "true")
+        << ", \"ycb_settle_ms\": " << f.ycb_settle_ms << ", \"ycb_pair_us\": " << f.ycb_pair_us
+        << ", \"ycb_pair_plain_us\": " << f.ycb_pair_full_us << ", \"pair_box_us\": " << f.pair_box_us
+        << ", \"pair_convex_us\": " << f.pair_mesh_us << ", \"settle_box_ms\": " << f.settle_box_ms
+        << ", \"settle_convex_ms\": " << f.settle_mesh_ms << ", \"pyramid_box_ms\": " << f.search_box_ms
+        << ", \"pyramid_convex_ms\": " << f.search_mesh_ms
+        << ", \"pyramid_same_selection\": " << (f.same_selection ? "true" : "false") << "}";
+}
 }  // namespace
 
 bool meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_vertices, YcbRuns ycb_runs)
@@ -373,11 +487,7 @@ bool meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_ver
   if (have_ycb)
     for (const auto& o : ycb.objects)
       parts += static_cast<int>(o.model.primitives.size());
-  double ycb_ms = -1.0;
-  double ycb_wall_ms = -1.0;
-  double ycb_free_ms = -1.0;
-  double ycb_free_wall_ms = -1.0;
-  core::SearchResult ycb_result;
+  MeshFigures f;
   if (ycb_runs != YcbRuns::kAll)
   {
     if (!have_ycb)
@@ -385,95 +495,18 @@ bool meshRows(bool quick, std::ostream& out, std::ostream* json, int ycb_max_ver
       out << "  YCB pile: " << PHYSICS_MAPPER_YCB_DIR << "/pile.json not found\n";
       return false;
     }
-    return ycbSearches(ycb, parts, quick, out, ycb_runs, &ycb_result, &ycb_ms, &ycb_wall_ms, &ycb_free_ms,
-                       &ycb_free_wall_ms);
+    return ycbSearches(ycb, parts, quick, out, ycb_runs, &f.ycb_result, &f.ycb_ms, &f.ycb_wall_ms, &f.ycb_free_ms,
+                       &f.ycb_free_wall_ms);
   }
+  meshCubeRows(quick, out, &f);
   bool agree = true;
-  const int repeats = quick ? 2000 : 20000;
-  const int settles = quick ? 10 : 50;
-  const HypothesisNoise noise;
-  const core::Scene stack = threeCubes("stack", 1, 1, HypothesisNoise{0.0, 0.0});
-  const core::Scene mesh_stack = asMesh(stack);
-  out << "\nMesh cubes (convex hulls, contact manifold) against boxes, one core, CPU time:\n";
-  const double pair_box = pairTestMicros(stack, repeats);
-  const double pair_mesh = pairTestMicros(mesh_stack, repeats);
-  out << std::fixed << std::setprecision(2) << "  pair test, cubes face to face: box " << pair_box << " us, convex "
-      << pair_mesh << " us (" << std::setprecision(1) << pair_mesh / pair_box << "x)\n";
-  const double settle_box = settleMillis(stack, settles);
-  const double settle_mesh = settleMillis(mesh_stack, settles);
-  out << std::setprecision(2) << "  settle of the 3-cube stack (0.5 s): box " << settle_box << " ms, convex "
-      << settle_mesh << " ms (" << std::setprecision(1) << settle_mesh / settle_box << "x)\n";
-  const core::Scene pyramid = threeCubes("pyramid", 5, 4, noise);
-  core::SearchResult box_result;
-  core::SearchResult mesh_result;
-  const double search_box = searchMillis(pyramid, quick ? 1 : 5, &box_result);
-  const double search_mesh = searchMillis(asMesh(pyramid), quick ? 1 : 5, &mesh_result);
-  const bool same = box_result.selected == mesh_result.selected && box_result.valid == mesh_result.valid;
-  out << std::setprecision(2) << "  report pyramid M=5 exhaustive (fast): box " << search_box << " ms, convex "
-      << search_mesh << " ms, same selection: " << (same ? "yes" : "NO") << "\n";
   // The YCB pile: 8 objects, M = 5, exhaustive.
-  double ycb_settle_ms = -1.0;
-  double ycb_pair_us = -1.0;
-  double ycb_pair_full_us = -1.0;
   if (have_ycb)
-  {
-    // Part pairs of the pile at its first hypotheses: the collider as it runs, and with every
-    // face and edge pair visited (the plain loops).
-    int touching = 0;
-    core::HullQuery plain;
-    plain.prune = false;
-    ycb_pair_us = hullPairMicros(ycb, core::HullQuery(), quick ? 200 : 2000, &touching);
-    ycb_pair_full_us = hullPairMicros(ycb, plain, quick ? 20 : 200, &touching);
-    out << std::setprecision(2) << "  YCB pile part pairs with overlapping boxes (" << touching
-        << " touching): collideHulls " << ycb_pair_us << " us, plain loops " << ycb_pair_full_us << " us\n";
-    agree = ycbSearches(ycb, parts, quick, out, YcbRuns::kAll, &ycb_result, &ycb_ms, &ycb_wall_ms, &ycb_free_ms,
-                        &ycb_free_wall_ms) &&
-            agree;
-    if (ycb_result.valid)
-    {
-      // One full settle (0.5 s) of the selected pile.
-      core::PhysicsValidator validator(ycb, core::PhysicsParameters());
-      const double start = cpuSeconds();
-      const int runs = quick ? 3 : 10;
-      for (int r = 0; r < runs; ++r)
-        validator.checkStability(ycb_result.selected);
-      ycb_settle_ms = 1e3 * (cpuSeconds() - start) / runs;
-      out << std::setprecision(2) << "  settle of the selected YCB pile (0.5 s, 250 steps): " << ycb_settle_ms
-          << " ms CPU\n";
-    }
-    if (ycb_max_vertices >= 4)
-    {
-      // What a vertex limit would give (not the shipped files).
-      const core::Scene fewer = withFewerVertices(ycb, static_cast<std::size_t>(ycb_max_vertices));
-      int touching_fewer = 0;
-      const double pair_fewer = hullPairMicros(fewer, core::HullQuery(), quick ? 200 : 2000, &touching_fewer);
-      core::SearchResult fewer_result;
-      double fewer_wall = 0.0;
-      const double fewer_ms = searchMillis(fewer, 1, &fewer_result, quick ? 30.0 : 120.0, &fewer_wall);
-      out << std::setprecision(2) << "  YCB pile, parts cut to " << ycb_max_vertices
-          << " vertices (farthest-point subset, not the shipped files): collideHulls " << pair_fewer << " us ("
-          << touching_fewer << " touching), exhaustive search " << fewer_ms << " ms CPU (" << fewer_wall
-          << " ms wall), tested " << fewer_result.configurations_tested << ", simulated "
-          << fewer_result.configurations_simulated << ", valid " << (fewer_result.valid ? "yes" : "no") << ", finished "
-          << (fewer_result.timed_out ? "no (budget)" : "yes") << "\n";
-    }
-  }
+    agree = ycbRows(ycb, parts, quick, ycb_max_vertices, out, &f);
   else
-  {
     out << "  YCB pile: " << PHYSICS_MAPPER_YCB_DIR << "/pile.json not found (scripts/make_ycb_scene.py)\n";
-  }
   if (json)
-    *json << "{\"ycb_cpu_ms\": " << ycb_ms << ", \"ycb_wall_ms\": " << ycb_wall_ms
-          << ", \"ycb_no_bound_cpu_ms\": " << ycb_free_ms << ", \"ycb_no_bound_wall_ms\": " << ycb_free_wall_ms
-          << ", \"ycb_tested\": " << ycb_result.configurations_tested
-          << ", \"ycb_simulated\": " << ycb_result.configurations_simulated
-          << ", \"ycb_finished\": " << (ycb_result.timed_out ? "false" : "true")
-          << ", \"ycb_settle_ms\": " << ycb_settle_ms << ", \"ycb_pair_us\": " << ycb_pair_us
-          << ", \"ycb_pair_plain_us\": " << ycb_pair_full_us << ", \"pair_box_us\": " << pair_box
-          << ", \"pair_convex_us\": " << pair_mesh << ", \"settle_box_ms\": " << settle_box
-          << ", \"settle_convex_ms\": " << settle_mesh << ", \"pyramid_box_ms\": " << search_box
-          << ", \"pyramid_convex_ms\": " << search_mesh << ", \"pyramid_same_selection\": " << (same ? "true" : "false")
-          << "}";
+    writeMeshJson(f, json);
   return agree;
 }
 
