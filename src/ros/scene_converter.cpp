@@ -81,6 +81,92 @@ std::vector<core::Primitive> inlinePrimitives(const Msg& msg, const std::string&
   primitives.insert(primitives.end(), parts.begin(), parts.end());
   return primitives;
 }
+
+/** The hypotheses H_i = {(h_k, p_k)} of a message (Sec. III-A), in its frame, checked: at least
+ *  one, at most kMaxHypothesesPerObject, finite non-negative probabilities not all zero. */
+std::vector<core::Pose> localHypotheses(const ObjectHypotheses& msg, const std::string& name)
+{
+  if (msg.hypotheses.empty())
+  {
+    throw InputError(name, -1, "hypotheses", "is empty: an object needs at least one hypothesis (M >= 1)");
+  }
+  if (msg.hypotheses.size() > static_cast<std::size_t>(InputCheck::kMaxHypothesesPerObject))
+  {
+    throw InputError(name, -1, "hypotheses",
+                     "has " + std::to_string(msg.hypotheses.size()) + " entries, at most " +
+                         std::to_string(InputCheck::kMaxHypothesesPerObject) + " allowed");
+  }
+  double total = 0.0;
+  std::vector<core::Pose> local;
+  local.reserve(msg.hypotheses.size());
+  for (std::size_t k = 0; k < msg.hypotheses.size(); ++k)
+  {
+    const int h = static_cast<int>(k);
+    const double p = msg.hypotheses[k].probability;
+    if (!std::isfinite(p) || p < 0.0)
+    {
+      throw InputError(name, h, "probability", "is " + formatNumber(p) + ", must be finite and >= 0");
+    }
+    total += p;
+    local.push_back(poseFromMsgChecked(msg.hypotheses[k].pose, name, h, "pose"));
+  }
+  if (!(total > 0.0))
+  {
+    throw InputError(name, -1, "hypotheses.probability", "are all 0: every configuration would have p(C) = 0");
+  }
+  return local;
+}
+
+/**
+ * The estimator's own distribution (optional, at most one) in the message's frame: every value
+ * checked here, before Eigen sees it, and the covariance's symmetry and definiteness as sent,
+ * before the frame turns them. Returns whether the message has one.
+ */
+bool localEstimate(const ObjectHypotheses& msg, const std::string& name, core::Pose* mean,
+                   Eigen::Matrix<double, 6, 6>* covariance)
+{
+  if (msg.estimate.size() > 1)
+  {
+    throw InputError(
+        name, -1, "estimate",
+        "has " + std::to_string(msg.estimate.size()) + " entries, at most 1 (one distribution per object)");
+  }
+  if (msg.estimate.empty())
+  {
+    return false;
+  }
+  *mean = poseFromMsgChecked(msg.estimate[0].pose, name, -1, "estimate[0].pose");
+  for (std::size_t k = 0; k < 36; ++k)
+  {
+    const double c = msg.estimate[0].covariance[k];
+    if (!std::isfinite(c))
+    {
+      throw InputError(name, -1, "estimate[0].covariance[" + std::to_string(k) + "]",
+                       "is " + formatNumber(c) + ", must be finite");
+    }
+    (*covariance)(k / 6, k % 6) = c;
+  }
+  core::PoseEstimate as_sent;
+  as_sent.covariance = *covariance;
+  InputCheck::checkEstimate(as_sent, name);
+  return true;
+}
+
+/** An estimate into the world frame: the mean as the hypotheses, the covariance's position and
+ *  rotation blocks (fixed axes) turned by the frame's rotation; then the core's checks
+ *  (symmetric, positive semi-definite). */
+core::PoseEstimate estimateInWorld(const core::Pose& mean, const Eigen::Matrix<double, 6, 6>& covariance,
+                                   const core::Pose& world_from_frame, const std::string& name)
+{
+  core::PoseEstimate e;
+  e.mean = world_from_frame * mean;
+  e.mean.orientation.normalize();
+  Eigen::Matrix<double, 6, 6> turn = Eigen::Matrix<double, 6, 6>::Zero();
+  turn.topLeftCorner<3, 3>() = world_from_frame.orientation.normalized().toRotationMatrix();
+  turn.bottomRightCorner<3, 3>() = turn.topLeftCorner<3, 3>();
+  e.covariance = turn * covariance * turn.transpose();
+  return InputCheck::checkEstimate(e, name);
+}
 }  // namespace
 
 std::string SceneConverter::objectName(const ObjectHypotheses& msg, std::size_t index)
@@ -219,6 +305,35 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
   core::SceneObject object;
   object.id = msg.object_id;
   const std::string name = objectName(msg, index);
+  checkObjectId(msg, name, frames);
+  object.model = objectModel(msg, name);
+  const std::vector<core::Pose> local = localHypotheses(msg, name);
+  core::Pose local_estimate;
+  Eigen::Matrix<double, 6, 6> local_covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  const bool estimate = localEstimate(msg, name, &local_estimate, &local_covariance);
+  // Only now is the frame looked up: bad values are reported before a missing transform.
+  const std::string frame = msg.header.frame_id.empty() ? scene_frame : msg.header.frame_id;
+  const ros::Time stamp = msg.header.stamp.isZero() ? scene_stamp : msg.header.stamp;
+  const core::Pose world_from_frame =
+      lookupChecked(frame, name, msg.header.frame_id.empty() ? "header.frame_id (and the scene's)" : "header.frame_id",
+                    stamp, lookup);
+  object.hypotheses.reserve(local.size());
+  for (std::size_t k = 0; k < local.size(); ++k)
+  {
+    core::Pose world = world_from_frame * local[k];
+    world.orientation.normalize();
+    object.hypotheses.emplace_back(world, msg.hypotheses[k].probability);
+  }
+  if (estimate)
+  {
+    object.estimate.push_back(estimateInWorld(local_estimate, local_covariance, world_from_frame, name));
+  }
+  return object;
+}
+
+void SceneConverter::checkObjectId(const ObjectHypotheses& msg, const std::string& name,
+                                   const std::map<std::string, std::string>& frames) const
+{
   if (msg.object_id.empty())
   {
     throw InputError(name, -1, "object_id", "is empty: every object needs a unique id (also its tf frame)");
@@ -251,18 +366,22 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
       throw InputError(name, -1, "object_id", "is '" + msg.object_id + "', the id of a static_world object");
     }
   }
+}
 
-  // Geometry: a model of the library, or inline shapes.
-  if (const core::ObjectModel* model =
+core::ObjectModel SceneConverter::objectModel(const ObjectHypotheses& msg, const std::string& name) const
+{
+  // A model of the library, or inline shapes.
+  core::ObjectModel model;
+  if (const core::ObjectModel* known =
           modelOrShapes(models_, msg.model, !msg.shapes.empty() || !msg.meshes.empty(), name, "object"))
   {
-    object.model = *model;
+    model = *known;
   }
   else
   {
-    object.model.name = name;
-    object.model.primitives = inlinePrimitives(msg, name);
-    object.model.mass = 1.0;
+    model.name = name;
+    model.primitives = inlinePrimitives(msg, name);
+    model.mass = 1.0;
   }
   if (msg.mass != 0.0)
   {
@@ -272,95 +391,9 @@ core::SceneObject SceneConverter::convertObject(const ObjectHypotheses& msg, std
                        "is " + formatNumber(msg.mass) + " kg, must be 0 (the model's) or in [" +
                            formatNumber(InputCheck::kMinMass) + ", " + formatNumber(InputCheck::kMaxMass) + "]");
     }
-    object.model.mass = msg.mass;
+    model.mass = msg.mass;
   }
-
-  // Hypotheses H_i = {(h_k, p_k)} (Sec. III-A).
-  if (msg.hypotheses.empty())
-  {
-    throw InputError(name, -1, "hypotheses", "is empty: an object needs at least one hypothesis (M >= 1)");
-  }
-  if (msg.hypotheses.size() > static_cast<std::size_t>(InputCheck::kMaxHypothesesPerObject))
-  {
-    throw InputError(name, -1, "hypotheses",
-                     "has " + std::to_string(msg.hypotheses.size()) + " entries, at most " +
-                         std::to_string(InputCheck::kMaxHypothesesPerObject) + " allowed");
-  }
-  const std::string frame = msg.header.frame_id.empty() ? scene_frame : msg.header.frame_id;
-  const ros::Time stamp = msg.header.stamp.isZero() ? scene_stamp : msg.header.stamp;
-  double total = 0.0;
-  std::vector<core::Pose> local;
-  local.reserve(msg.hypotheses.size());
-  for (std::size_t k = 0; k < msg.hypotheses.size(); ++k)
-  {
-    const int h = static_cast<int>(k);
-    const double p = msg.hypotheses[k].probability;
-    if (!std::isfinite(p) || p < 0.0)
-    {
-      throw InputError(name, h, "probability", "is " + formatNumber(p) + ", must be finite and >= 0");
-    }
-    total += p;
-    local.push_back(poseFromMsgChecked(msg.hypotheses[k].pose, name, h, "pose"));
-  }
-  if (!(total > 0.0))
-  {
-    throw InputError(name, -1, "hypotheses.probability", "are all 0: every configuration would have p(C) = 0");
-  }
-  // The estimator's own distribution (optional, at most one): every value checked here, before
-  // Eigen sees it.
-  if (msg.estimate.size() > 1)
-  {
-    throw InputError(
-        name, -1, "estimate",
-        "has " + std::to_string(msg.estimate.size()) + " entries, at most 1 (one distribution per object)");
-  }
-  const bool estimate = !msg.estimate.empty();
-  core::Pose local_estimate;
-  Eigen::Matrix<double, 6, 6> local_covariance = Eigen::Matrix<double, 6, 6>::Zero();
-  if (estimate)
-  {
-    local_estimate = poseFromMsgChecked(msg.estimate[0].pose, name, -1, "estimate[0].pose");
-    for (std::size_t k = 0; k < 36; ++k)
-    {
-      const double c = msg.estimate[0].covariance[k];
-      if (!std::isfinite(c))
-      {
-        throw InputError(name, -1, "estimate[0].covariance[" + std::to_string(k) + "]",
-                         "is " + formatNumber(c) + ", must be finite");
-      }
-      local_covariance(k / 6, k % 6) = c;
-    }
-    // Symmetry and definiteness as sent, before the frame turns them.
-    core::PoseEstimate as_sent;
-    as_sent.covariance = local_covariance;
-    InputCheck::checkEstimate(as_sent, name);
-  }
-  // Only now is the frame looked up: bad values are reported before a missing transform.
-  const core::Pose world_from_frame =
-      lookupChecked(frame, name, msg.header.frame_id.empty() ? "header.frame_id (and the scene's)" : "header.frame_id",
-                    stamp, lookup);
-  object.hypotheses.reserve(local.size());
-  for (std::size_t k = 0; k < local.size(); ++k)
-  {
-    core::Pose world = world_from_frame * local[k];
-    world.orientation.normalize();
-    object.hypotheses.emplace_back(world, msg.hypotheses[k].probability);
-  }
-  if (estimate)
-  {
-    // Into the world frame: the mean as the hypotheses, the covariance's position and rotation
-    // blocks (fixed axes) turned by the frame's rotation; then the core's checks (symmetric,
-    // positive semi-definite).
-    core::PoseEstimate e;
-    e.mean = world_from_frame * local_estimate;
-    e.mean.orientation.normalize();
-    Eigen::Matrix<double, 6, 6> turn = Eigen::Matrix<double, 6, 6>::Zero();
-    turn.topLeftCorner<3, 3>() = world_from_frame.orientation.normalized().toRotationMatrix();
-    turn.bottomRightCorner<3, 3>() = turn.topLeftCorner<3, 3>();
-    e.covariance = turn * local_covariance * turn.transpose();
-    object.estimate.push_back(InputCheck::checkEstimate(e, name));
-  }
-  return object;
+  return model;
 }
 
 core::StaticObject SceneConverter::convertStatic(const StaticObject& msg, std::size_t index,

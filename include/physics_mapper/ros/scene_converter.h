@@ -73,6 +73,12 @@ class SceneConverter
   core::SceneObject convertObject(const ObjectHypotheses& msg, std::size_t index, const std::string& scene_frame,
                                   const ros::Time& scene_stamp, const std::map<std::string, std::string>& frames,
                                   const TransformLookup& lookup) const;
+  /** @brief The id checks of objects[index] (named `name`): non-empty, printable, a valid frame
+   *  id that is not world_frame, "ground", a frame of `frames` or a static_world id. */
+  void checkObjectId(const ObjectHypotheses& msg, const std::string& name,
+                     const std::map<std::string, std::string>& frames) const;
+  /** @brief The model of the library or the inline shapes, with the message's mass if given. */
+  core::ObjectModel objectModel(const ObjectHypotheses& msg, const std::string& name) const;
   core::StaticObject convertStatic(const StaticObject& msg, std::size_t index,
                                    const core::Pose& world_from_scene) const;
   /** @brief world_frame <- frame; identity when frame is world_frame. */
