@@ -550,6 +550,8 @@ struct CaseRuns
   Run single;
   bool full_same = false;
   std::string agree = "-";
+  double ratio = 0.0;      ///< paper's median time over fast's
+  double cpu_ratio = 0.0;  ///< the same in CPU time
 };
 
 void printSearchHeader()
@@ -597,6 +599,8 @@ CaseRuns runCase(const Case& c, const Options& o, Totals* totals)
     runs.agree = same ? "yes" : "NO";
     totals->all_agree = totals->all_agree && same;
   }
+  runs.ratio = runs.paper.median_ms / std::max(runs.fast.median_ms, 1e-6);
+  runs.cpu_ratio = runs.paper.cpu_ms / std::max(runs.fast.cpu_ms, 1e-6);
   return runs;
 }
 
@@ -605,8 +609,6 @@ void printSearchRow(const Case& c, const CaseRuns& runs, const Run& r)
 {
   const bool is_fast = &r == &runs.fast;
   const SearchResult& s = r.result;
-  const double ratio = runs.paper.median_ms / std::max(runs.fast.median_ms, 1e-6);
-  const double cpu_ratio = runs.paper.cpu_ms / std::max(runs.fast.cpu_ms, 1e-6);
   std::cout << std::left << std::setw(22) << c.name << std::right << std::setw(4) << c.scene.objects.size()
             << std::setw(4) << c.scene.objects.front().hypotheses.size() << std::setw(8) << std::defaultfloat
             << c.threshold << std::setw(7) << (is_fast ? "fast" : "paper") << std::setw(11) << std::fixed
@@ -614,10 +616,10 @@ void printSearchRow(const Case& c, const CaseRuns& runs, const Run& r)
             << s.configurations_simulated << std::setw(9) << s.component_simulations << std::setw(9)
             << s.collision_tests << std::setw(5) << (s.timed_out ? "no" : "yes") << std::setw(9) << std::setprecision(4)
             << s.jitter << std::setw(6) << (s.valid ? "yes" : "no") << std::setw(9) << std::setprecision(1)
-            << (is_fast ? ratio : 1.0) << std::setw(7) << (is_fast ? runs.agree : "") << std::setw(6)
+            << (is_fast ? runs.ratio : 1.0) << std::setw(7) << (is_fast ? runs.agree : "") << std::setw(6)
             << (is_fast ? (runs.full_same ? "yes" : "NO") : "") << std::setw(10) << std::setprecision(2)
             << (is_fast ? runs.single.median_ms : 0.0) << std::setw(9) << r.cpu_ms << std::setw(8)
-            << std::setprecision(1) << (is_fast ? cpu_ratio : 1.0) << std::setw(7) << s.rejected_bounded << "\n";
+            << std::setprecision(1) << (is_fast ? runs.cpu_ratio : 1.0) << std::setw(7) << s.rejected_bounded << "\n";
 }
 
 /** The JSON record of `r` (runs.paper or runs.fast), appended to `records`. */
@@ -625,8 +627,6 @@ void appendSearchRecord(const Case& c, const CaseRuns& runs, const Run& r, std::
 {
   const bool is_fast = &r == &runs.fast;
   const SearchResult& s = r.result;
-  const double ratio = runs.paper.median_ms / std::max(runs.fast.median_ms, 1e-6);
-  const double cpu_ratio = runs.paper.cpu_ms / std::max(runs.fast.cpu_ms, 1e-6);
   *records << (records->tellp() > 0 ? ",\n" : "") << "  {\"scene\": " << json(c.name)
            << ", \"objects\": " << c.scene.objects.size()
            << ", \"hypotheses\": " << c.scene.objects.front().hypotheses.size() << ", \"threshold\": " << c.threshold
@@ -635,11 +635,11 @@ void appendSearchRecord(const Case& c, const CaseRuns& runs, const Run& r, std::
            << ", \"component_simulations\": " << s.component_simulations
            << ", \"collision_tests\": " << s.collision_tests << ", \"clusters\": " << s.clusters
            << ", \"finished\": " << (s.timed_out ? "false" : "true") << ", \"jitter\": " << s.jitter
-           << ", \"valid\": " << (s.valid ? "true" : "false") << ", \"ratio_paper_over_fast\": " << ratio
+           << ", \"valid\": " << (s.valid ? "true" : "false") << ", \"ratio_paper_over_fast\": " << runs.ratio
            << ", \"agree\": " << json(runs.agree)
            << ", \"same_as_full_settle\": " << (is_fast ? (runs.full_same ? "true" : "false") : "null")
            << ", \"full_settle_ms\": " << runs.full.median_ms << ", \"one_core_ms\": " << runs.single.median_ms
-           << ", \"cpu_ms\": " << r.cpu_ms << ", \"ratio_cpu_paper_over_fast\": " << cpu_ratio
+           << ", \"cpu_ms\": " << r.cpu_ms << ", \"ratio_cpu_paper_over_fast\": " << runs.cpu_ratio
            << ", \"one_core_cpu_ms\": " << runs.single.cpu_ms << ", \"bounded\": " << s.rejected_bounded
            << ", \"free_fall_verdicts\": " << s.free_fall_verdicts << "}";
 }
