@@ -4,6 +4,8 @@
 
 - :mod:`.solver`: the ``physics_mapper_solve`` process that problems stream through.
 - :mod:`.problem`: JSON problems from the demo's scenes, object models and particle filters.
+- :mod:`.perception_rounds`: the seeded particle-filter runs whose hypotheses every protocol
+  searches.
 - :mod:`.scene_generators`: stacks, pyramids and tables of 3 to 20 objects.
 - :mod:`.box_overlap`: an independent box-box penetration depth (separating axes) for Fig. 3.
 - :mod:`.statistics`: confidence intervals and tests.

@@ -25,8 +25,7 @@ from physics_mapper_demo.perception import PerceptionSettings, SimulatedPercepti
 from physics_mapper_demo.scene import load_scene
 from physics_mapper_demo.selection_flips import count_flips
 
-from . import pyramid_experiment
-from .hypothesis_sets import scene_hypotheses
+from .perception_rounds import rounds
 from .problem import result_positions, scene_problem
 from .refinement_experiment import REFINE_TIME_LIMIT_SEC, total_cm
 from .statistics import mean_ci
@@ -79,16 +78,10 @@ def protocol_problems(scene, models, settings, runs, every_iteration, records):
     physics = {"penetration_threshold_m": settings["penetration_threshold_m"]}
     for run in range(runs):
         seed = settings["seed"] + run
-        perception = SimulatedPerception(scene, pyramid_experiment.perception_settings(seed, settings))
         camera = camera_for(scene, models, seed)
-        pick = np.random.default_rng([seed, 1])
-        for iteration in range(settings["iterations"]):
-            perception.step()
-            if not every_iteration and iteration + 1 < settings["iterations"]:
-                continue
-            hypotheses = scene_hypotheses(perception, settings["hypotheses"], settings["hypothesis_mode"], pick)
-            problem_id = "depth/%s/run%02d/it%02d" % (scene.name, run, iteration + 1)
-            records[problem_id] = {"run": run, "iteration": iteration + 1, "hypotheses": hypotheses,
+        for iteration, perception, hypotheses in rounds(scene, settings, seed, last_only=not every_iteration):
+            problem_id = "depth/%s/run%02d/it%02d" % (scene.name, run, iteration)
+            records[problem_id] = {"run": run, "iteration": iteration, "hypotheses": hypotheses,
                                    "means": [pf.mean() for pf in perception.filters]}
             for problem in paired(problem_id, scene, models, hypotheses, search, physics,
                                   depth_json(camera, camera.capture())):

@@ -9,36 +9,23 @@ import time
 import numpy as np
 
 from physics_mapper_demo.errors import configuration_error
-from physics_mapper_demo.perception import PerceptionSettings, SimulatedPerception
 from physics_mapper_demo.scene import load_scene
 
-from .hypothesis_sets import scene_hypotheses
+from .perception_rounds import rounds
 from .problem import result_positions, scene_problem
 from .statistics import kruskal, mean_ci
-
-
-def perception_settings(seed, settings):
-    """The report's perception: sigma = 3 cm per axis, 1000 particles, M hypotheses."""
-    return PerceptionSettings(seed=seed, num_particles=settings["particles"], num_hypotheses=settings["hypotheses"],
-                              position_sigma_m=[settings["sigma_m"]] * 3,
-                              rotation_sigma_rad=[settings["rotation_sigma_rad"]] * 3)
 
 
 def problems(scene, models, settings, records):
     """Yields one problem per run and iteration; ``records`` receives what errors need."""
     for run in range(settings["runs"]):
-        seed = settings["seed"] + run
-        perception = SimulatedPerception(scene, perception_settings(seed, settings))
-        pick = np.random.default_rng([seed, 1])  # the 'spread' draws, apart from the filters' streams
-        for iteration in range(settings["iterations"]):
-            perception.step()
-            hypotheses = scene_hypotheses(perception, settings["hypotheses"], settings["hypothesis_mode"], pick)
+        for iteration, perception, hypotheses in rounds(scene, settings, settings["seed"] + run):
             problem_id = "pyramid/%s/%g/%g/run%02d/it%02d" % (settings["hypothesis_mode"],
                                                                settings["penetration_threshold_m"],
-                                                               settings["rotation_sigma_rad"], run, iteration + 1)
+                                                               settings["rotation_sigma_rad"], run, iteration)
             means = [pf.mean() for pf in perception.filters]  # the filters' weighted means, for reference
             resamples = float(np.mean([pf.resamples for pf in perception.filters]))
-            records[problem_id] = {"run": run, "iteration": iteration + 1, "hypotheses": hypotheses, "means": means,
+            records[problem_id] = {"run": run, "iteration": iteration, "hypotheses": hypotheses, "means": means,
                                    "resamples": resamples}
             # With send_estimate, each filter's own mean and covariance go with its hypotheses.
             estimates = [pf.estimate() for pf in perception.filters] if settings.get("send_estimate") else None

@@ -12,11 +12,10 @@ import numpy as np
 
 from physics_mapper_demo.errors import configuration_error
 from physics_mapper_demo.feedback import FeedbackSettings, apply_feedback
-from physics_mapper_demo.perception import PerceptionSettings, SimulatedPerception
 from physics_mapper_demo.scene import load_scene
 
 from . import pyramid_experiment, sphere_experiment
-from .hypothesis_sets import scene_hypotheses
+from .perception_rounds import last_round, rounds
 from .problem import result_positions, scene_problem
 from .scene_generators import scaling_scenes
 from .statistics import mean_ci
@@ -51,16 +50,10 @@ def estimates_of(perception, settings):
 def sphere_problems(scene, models, settings, variant, records):
     """The sphere protocol (sphere_experiment) with the filter's mean recorded too."""
     for run in range(settings["runs"]):
-        seed = settings["seed"] + run
-        perception = SimulatedPerception(scene, PerceptionSettings(
-            seed=seed, num_particles=settings["particles"], num_hypotheses=settings["hypotheses"],
-            position_sigma_m=[variant["sigma_m"]] * 3, rotation_sigma_rad=[0.0] * 3))
-        pick = np.random.default_rng([seed, 1])
-        for iteration in range(settings["iterations"]):
-            perception.step()
-            hypotheses = scene_hypotheses(perception, settings["hypotheses"], settings["hypothesis_mode"], pick)
-            problem_id = "refine/sphere/run%02d/it%02d" % (run, iteration + 1)
-            records[problem_id] = {"run": run, "iteration": iteration + 1, "hypotheses": hypotheses,
+        for iteration, perception, hypotheses in rounds(scene, settings, settings["seed"] + run,
+                                                        sigma_m=variant["sigma_m"], rotation_sigma_rad=0.0):
+            problem_id = "refine/sphere/run%02d/it%02d" % (run, iteration)
+            records[problem_id] = {"run": run, "iteration": iteration, "hypotheses": hypotheses,
                                    "means": [pf.mean() for pf in perception.filters], "scene": scene}
             problem = scene_problem(problem_id, scene, models, hypotheses, refine_search(settings["search"]),
                                     physics={"penetration_threshold_m": variant["penetration_threshold_m"]},
@@ -77,13 +70,7 @@ def scaling_problems(models, settings, records):
             index += 1
             for run in range(settings["runs"]):
                 seed = settings["seed"] + 100 * index + run
-                perception = SimulatedPerception(scene, PerceptionSettings(
-                    seed=seed, num_particles=settings["particles"], num_hypotheses=settings["hypotheses"],
-                    position_sigma_m=[settings["sigma_m"]] * 3, rotation_sigma_rad=[settings["rotation_sigma_rad"]] * 3))
-                for _ in range(settings["iterations"]):
-                    perception.step()
-                hypotheses = scene_hypotheses(perception, settings["hypotheses"], settings["hypothesis_mode"],
-                                              np.random.default_rng([seed, 1]))
+                _, perception, hypotheses = last_round(scene, settings, seed)
                 search = refine_search(settings["search"])
                 search.update(settings["search_by_size"].get(n, {}))
                 problem_id = "refine/scaling/%s/run%02d" % (scene.name, run)
@@ -179,18 +166,14 @@ def closed_loop(solver, scene, models, settings):
     rows = []
     for run in range(s["runs"]):
         seed = s["seed"] + run
-        perception = SimulatedPerception(scene, pyramid_experiment.perception_settings(seed, s))
-        pick = np.random.default_rng([seed, 1])
         feedback_rng = np.random.default_rng([seed, 2])
-        for iteration in range(s["iterations"]):
-            perception.step()
-            hyps = scene_hypotheses(perception, s["hypotheses"], s["hypothesis_mode"], pick)
-            problem = scene_problem("refine/closed/run%02d/it%02d" % (run, iteration + 1), scene, models, hyps,
+        for iteration, perception, hyps in rounds(scene, s, seed):
+            problem = scene_problem("refine/closed/run%02d/it%02d" % (run, iteration), scene, models, hyps,
                                     s["search"], physics={"penetration_threshold_m": s["penetration_threshold_m"]},
                                     estimates=estimates_of(perception, s))
             result = solver.solve(problem)
             means = [pf.mean() for pf in perception.filters]
-            rows.append({"run": run, "iteration": iteration + 1,
+            rows.append({"run": run, "iteration": iteration,
                          "c1": total_cm(np.array([h[0][0] for h in hyps]), np.array([h[1][0] for h in hyps]), scene),
                          "mean": total_cm(np.array([m[0] for m in means]), np.array([m[1] for m in means]), scene),
                          "refined": total_cm(*shown_positions(result), scene=scene),

@@ -14,9 +14,8 @@ import time
 import numpy as np
 
 from physics_mapper_demo.errors import configuration_error
-from physics_mapper_demo.perception import PerceptionSettings, SimulatedPerception
 
-from .hypothesis_sets import scene_hypotheses
+from .perception_rounds import last_round
 from .problem import result_positions, scene_problem
 from .scene_generators import scaling_scenes
 from .statistics import mean_ci, share_ci, wilcoxon
@@ -29,13 +28,7 @@ def problems(scenes, models, settings, records):
             index += 1
             for run in range(settings["runs"]):
                 seed = settings["seed"] + 100 * index + run  # one stream per scene and run
-                perception = SimulatedPerception(scene, PerceptionSettings(
-                    seed=seed, num_particles=settings["particles"], num_hypotheses=settings["hypotheses"],
-                    position_sigma_m=[settings["sigma_m"]] * 3, rotation_sigma_rad=[settings["rotation_sigma_rad"]] * 3))
-                for _ in range(settings["iterations"]):
-                    perception.step()
-                hypotheses = scene_hypotheses(perception, settings["hypotheses"], settings["hypothesis_mode"],
-                                              np.random.default_rng([seed, 1]))
+                _, _, hypotheses = last_round(scene, settings, seed)
                 search = dict(settings["search"])
                 search.update(settings["search_by_size"].get(n, {}))
                 problem_id = "scaling/%s/run%02d" % (scene.name, run)

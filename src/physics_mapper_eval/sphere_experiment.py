@@ -9,26 +9,19 @@ import time
 
 import numpy as np
 
-from physics_mapper_demo.perception import PerceptionSettings, SimulatedPerception
 from physics_mapper_demo.scene import load_scene
 
-from .hypothesis_sets import scene_hypotheses
+from .perception_rounds import rounds
 from .problem import result_positions, scene_problem
 from .statistics import kruskal, mean_ci, wilcoxon
 
 
 def problems(scene, models, settings, variant, records):
     for run in range(settings["runs"]):
-        seed = settings["seed"] + run
-        perception = SimulatedPerception(scene, PerceptionSettings(
-            seed=seed, num_particles=settings["particles"], num_hypotheses=settings["hypotheses"],
-            position_sigma_m=[variant["sigma_m"]] * 3, rotation_sigma_rad=[0.0] * 3))
-        pick = np.random.default_rng([seed, 1])
-        for iteration in range(settings["iterations"]):
-            perception.step()
-            hypotheses = scene_hypotheses(perception, settings["hypotheses"], settings["hypothesis_mode"], pick)
-            problem_id = "sphere/%s/run%02d/it%02d" % (variant["name"], run, iteration + 1)
-            records[problem_id] = {"run": run, "iteration": iteration + 1, "hypotheses": hypotheses}
+        for iteration, _, hypotheses in rounds(scene, settings, settings["seed"] + run, sigma_m=variant["sigma_m"],
+                                               rotation_sigma_rad=0.0):
+            problem_id = "sphere/%s/run%02d/it%02d" % (variant["name"], run, iteration)
+            records[problem_id] = {"run": run, "iteration": iteration, "hypotheses": hypotheses}
             problem = scene_problem(problem_id, scene, models, hypotheses, settings["search"],
                                     physics={"penetration_threshold_m": variant["penetration_threshold_m"]})
             lengthen_groove(problem, settings["groove_length_m"])
