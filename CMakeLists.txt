@@ -349,6 +349,9 @@ if(CATKIN_ENABLE_TESTING)
   # ROS layer, each third-party library in one core library.
   catkin_run_tests_target(python_unittest architecture rosunit-architecture.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/architecture_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-architecture.xml")
+  # No function in src/ over 120 lines, but those listed under "Long functions" in docs/design.md.
+  catkin_run_tests_target(python_unittest function_length rosunit-function_length.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/function_length_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-function_length.xml")
   # Every C++ file as .clang-format says (clang-format-14 --dry-run).
   catkin_run_tests_target(python_unittest format rosunit-format.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/format_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-format.xml")
