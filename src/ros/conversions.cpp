@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "physics_mapper/core/common/format_number.h"
 #include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/core/result/configuration_code.h"
@@ -14,6 +15,7 @@ namespace physics_mapper
 {
 namespace
 {
+using core::formatNumber;
 using core::InputCheck;
 using core::InputError;
 
@@ -41,13 +43,6 @@ std::string trimmedNumber(std::size_t value)
   return std::to_string(value);
 }
 }  // namespace
-
-std::string formatNumber(double value)
-{
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
 
 bool stampIsValid(const ros::Time& stamp)
 {

@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "physics_mapper/core/common/format_number.h"
 #include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/search/proposing_search.h"
@@ -23,6 +24,8 @@ namespace physics_mapper
 {
 namespace
 {
+using core::formatNumber;
+
 /** @brief Override of a positive number: <= 0 means "the node's parameter"; NaN/Inf rejected. */
 std::string overridePositive(double value, const char* field, double* target)
 {

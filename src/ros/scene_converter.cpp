@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "physics_mapper/core/common/format_number.h"
 #include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/core/model/input_check.h"
 #include "physics_mapper/ros/conversions.h"
@@ -14,6 +15,7 @@ namespace physics_mapper
 {
 namespace
 {
+using core::formatNumber;
 using core::InputCheck;
 using core::InputError;
 

@@ -26,9 +26,6 @@
 
 namespace physics_mapper
 {
-/** @brief A number as it reads in an error message ("0.005", "1e-06", "nan"). */
-std::string formatNumber(double value);
-
 /**
  * @brief Latest stamp (s since the epoch) accepted in any input header: 4e9 s (October 2096).
  * tf2 adds its cache duration (10 s by default, any length in another node) to the stamps it

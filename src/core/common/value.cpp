@@ -1,24 +1,14 @@
 #include "physics_mapper/core/common/value.h"
 
 #include <cmath>
-#include <sstream>
 
+#include "physics_mapper/core/common/format_number.h"
 #include "physics_mapper/core/common/schema_error.h"
 
 namespace physics_mapper
 {
 namespace core
 {
-namespace
-{
-std::string formatNumber(double value)
-{
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-}  // namespace
-
 Value::Value(const std::string& key, char separator) : key_(key), separator_(separator) {}
 
 Value Value::boolean(bool value, const std::string& key, char separator)

@@ -15,8 +15,8 @@
 #include <map>
 #include <memory>
 #include <numeric>
-#include <sstream>
 
+#include "physics_mapper/core/common/format_number.h"
 #include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/core/model/input_check.h"
 
@@ -26,6 +26,7 @@ namespace mesh
 {
 namespace
 {
+using core::formatNumber;
 using core::InputCheck;
 
 std::string lower(std::string text)
@@ -58,13 +59,6 @@ void requireSupported(const std::string& name)
   if (std::find(known.begin(), known.end(), extension) == known.end())
     throw MeshError("resource", "'" + name + "' has an unsupported format '" + extension +
                                     "' (supported: " + supportedList() + ")");
-}
-
-std::string number(double v)
-{
-  std::ostringstream out;
-  out << v;
-  return out.str();
 }
 
 /** Appends the meshes of `node` and its children, transformed to the file's root frame. */
@@ -251,7 +245,7 @@ std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>
   for (int k = 0; k < 3; ++k)
     if (!(std::isfinite(scale[k]) && scale[k] > 0.0))
       throw MeshError(std::string("scale[") + std::to_string(k) + "]",
-                      "is " + number(scale[k]) + ", must be finite and > 0");
+                      "is " + formatNumber(scale[k]) + ", must be finite and > 0");
   if (parts.empty())
     throw MeshError("parts", "is empty: the mesh has no triangles");
   if (parts.size() > static_cast<std::size_t>(InputCheck::kMaxPrimitivesPerObject))
@@ -278,8 +272,8 @@ std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>
           throw MeshError(field + ".vertices[" +
                               std::to_string(part.source_index.empty() ? static_cast<int>(v) : part.source_index[v]) +
                               "]." + kAxes[k],
-                          named + "is " + number(point[k]) + " m (scaled), must be finite and within " +
-                              number(InputCheck::kMaxSize) + " m of the mesh origin");
+                          named + "is " + formatNumber(point[k]) + " m (scaled), must be finite and within " +
+                              formatNumber(InputCheck::kMaxSize) + " m of the mesh origin");
       points.push_back(point);
     }
     for (const auto& t : part.triangles)

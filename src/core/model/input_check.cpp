@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
-#include <sstream>
 
+#include "physics_mapper/core/common/format_number.h"
 #include "physics_mapper/core/common/input_error.h"
 
 namespace physics_mapper
@@ -14,13 +14,6 @@ namespace core
 {
 namespace
 {
-std::string number(double v)
-{
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 std::string indexed(const std::string& name, std::size_t i)
 {
   return name + "[" + std::to_string(i) + "]";
@@ -44,10 +37,10 @@ void InputCheck::checkRange(double value, double min, double max, const std::str
                             const std::string& field)
 {
   if (!std::isfinite(value))
-    throw InputError(object, hypothesis, field, "is not finite (" + number(value) + ")");
+    throw InputError(object, hypothesis, field, "is not finite (" + formatNumber(value) + ")");
   if (value < min || value > max)
     throw InputError(object, hypothesis, field,
-                     "is " + number(value) + ", outside [" + number(min) + ", " + number(max) + "]");
+                     "is " + formatNumber(value) + ", outside [" + formatNumber(min) + ", " + formatNumber(max) + "]");
 }
 
 Pose InputCheck::checkPose(const Pose& pose, const std::string& object, int hypothesis, const std::string& field)
@@ -61,12 +54,12 @@ Pose InputCheck::checkPose(const Pose& pose, const std::string& object, int hypo
   for (int k = 0; k < 4; ++k)
     if (!std::isfinite(values[k]))
       throw InputError(object, hypothesis, field + ".orientation." + kComponents[k],
-                       "is not finite (" + number(values[k]) + ")");
+                       "is not finite (" + formatNumber(values[k]) + ")");
   const double norm = q.norm();
   if (std::abs(norm - 1.0) > kQuaternionTolerance)
     throw InputError(object, hypothesis, field + ".orientation",
-                     "is not a unit quaternion (norm " + number(norm) + ", must be within " +
-                         number(kQuaternionTolerance) + " of 1)");
+                     "is not a unit quaternion (norm " + formatNumber(norm) + ", must be within " +
+                         formatNumber(kQuaternionTolerance) + " of 1)");
   return Pose(pose.position, q.normalized());
 }
 
@@ -112,8 +105,8 @@ void InputCheck::checkHull(const ConvexHull* hull, const std::string& object, co
       checkRange(hull->vertices[v][k], -kMaxSize, kMaxSize, object, -1, field + ".vertices[" + std::to_string(v) + "]");
   if (!(hull->min_width >= kMinSize) || !(hull->volume > 0.0) || !std::isfinite(hull->volume))
     throw InputError(object, -1, field,
-                     "is flat: its thinnest extent is " + number(hull->min_width) + " m, at least " + number(kMinSize) +
-                         " m needed");
+                     "is flat: its thinnest extent is " + formatNumber(hull->min_width) + " m, at least " +
+                         formatNumber(kMinSize) + " m needed");
 }
 
 void InputCheck::checkModel(const ObjectModel& model, const std::string& object)
@@ -125,7 +118,7 @@ void InputCheck::checkModel(const ObjectModel& model, const std::string& object)
                      "has " + std::to_string(model.primitives.size()) + " entries, more than " +
                          std::to_string(kMaxPrimitivesPerObject));
   if (std::isfinite(model.mass) && model.mass <= 0.0)
-    throw InputError(object, -1, "model.mass", "must be positive (is " + number(model.mass) + ")");
+    throw InputError(object, -1, "model.mass", "must be positive (is " + formatNumber(model.mass) + ")");
   checkRange(model.mass, kMinMass, kMaxMass, object, -1, "model.mass");
   checkRange(model.friction, 0.0, kMaxFriction, object, -1, "model.friction");
   for (std::size_t k = 0; k < model.primitives.size(); ++k)
@@ -198,9 +191,9 @@ Scene InputCheck::sanitise(const Scene& scene)
       const int hi = static_cast<int>(h);
       const double p = o.hypotheses[h].probability;
       if (!std::isfinite(p))
-        throw InputError(id, hi, "probability", "is not finite (" + number(p) + ")");
+        throw InputError(id, hi, "probability", "is not finite (" + formatNumber(p) + ")");
       if (p < 0.0)
-        throw InputError(id, hi, "probability", "is negative (" + number(p) + ")");
+        throw InputError(id, hi, "probability", "is negative (" + formatNumber(p) + ")");
       so.hypotheses[h].pose = checkPose(o.hypotheses[h].pose, id, hi, "pose");
     }
     if (o.estimate.size() > 1)
@@ -226,9 +219,10 @@ PoseEstimate InputCheck::checkEstimate(const PoseEstimate& estimate, const std::
     {
       const std::string at = field + "[" + std::to_string(6 * r + k) + "]";
       if (!std::isfinite(c(r, k)))
-        throw InputError(object, -1, at, "is not finite (" + number(c(r, k)) + ")");
+        throw InputError(object, -1, at, "is not finite (" + formatNumber(c(r, k)) + ")");
       if (std::abs(c(r, k)) > kMaxCovariance)
-        throw InputError(object, -1, at, "is " + number(c(r, k)) + ", |value| must be <= " + number(kMaxCovariance));
+        throw InputError(object, -1, at,
+                         "is " + formatNumber(c(r, k)) + ", |value| must be <= " + formatNumber(kMaxCovariance));
       largest = std::max(largest, std::abs(c(r, k)));
     }
   const double tolerance = 1e-9 * std::max(1.0, largest);
@@ -237,11 +231,13 @@ PoseEstimate InputCheck::checkEstimate(const PoseEstimate& estimate, const std::
       if (std::abs(c(r, k) - c(k, r)) > tolerance)
         throw InputError(object, -1, field,
                          "is not symmetric (entries " + std::to_string(6 * r + k) + " and " +
-                             std::to_string(6 * k + r) + ": " + number(c(r, k)) + " and " + number(c(k, r)) + ")");
+                             std::to_string(6 * k + r) + ": " + formatNumber(c(r, k)) + " and " +
+                             formatNumber(c(k, r)) + ")");
   const Eigen::Matrix<double, 6, 6> symmetric = 0.5 * (c + c.transpose());
   const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>>(symmetric).eigenvalues()(0);
   if (smallest < -tolerance)
-    throw InputError(object, -1, field, "is not positive semi-definite (smallest eigenvalue " + number(smallest) + ")");
+    throw InputError(object, -1, field,
+                     "is not positive semi-definite (smallest eigenvalue " + formatNumber(smallest) + ")");
   out.covariance = symmetric;
   return out;
 }

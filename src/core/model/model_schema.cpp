@@ -1,8 +1,8 @@
 #include "physics_mapper/core/model/model_schema.h"
 
 #include <cmath>
-#include <sstream>
 
+#include "physics_mapper/core/common/format_number.h"
 #include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/core/common/schema_error.h"
 #include "physics_mapper/core/model/input_check.h"
@@ -13,13 +13,6 @@ namespace core
 {
 namespace
 {
-std::string formatNumber(double value)
-{
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-
 /** @param count the required length, or -1 for any; `key` names the list in type and length
  *  errors (it may carry a hint such as " (box [x, y, z])"). */
 std::vector<double> numbers(const Value& value, const std::string& key, int count)
