@@ -272,11 +272,12 @@ if(CATKIN_ENABLE_TESTING)
       PHYSICS_MAPPER_CORE_LIBRARIES="${core_library_files}")
     add_dependencies(${PROJECT_NAME}_core_library_test ${CORE_LIBRARIES})
   endif()
-  # ROS layer: conversion gtests (no roscore), a parameter-server gtest and node rostests that
-  # use only the node's topics, service and tf.
+  # ROS layer: the gtests of test/ros/unit/ need no roscore (conversions, parameters, markers,
+  # the node's parts); test/ros/node/ holds what needs a master: the parameter-server gtest and
+  # the node's rostests, which use only its topics, service and tf.
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
-  file(GLOB ROS_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*_test.cpp)
+  file(GLOB ROS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/ros/unit/*_test.cpp)
   catkin_add_gtest(${PROJECT_NAME}_ros_test ${ROS_TEST_SOURCES})
   if(TARGET ${PROJECT_NAME}_ros_test)
     target_include_directories(${PROJECT_NAME}_ros_test SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -288,31 +289,31 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${PROJECT_NAME}_ros_test PRIVATE
       PHYSICS_MAPPER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
   endif()
-  add_rostest_gtest(${PROJECT_NAME}_parameters_rostest test/ros/parameters_loading.test
-    test/ros/parameters_loading_rostest.cpp)
+  add_rostest_gtest(${PROJECT_NAME}_parameters_rostest test/ros/node/parameters_loading.test
+    test/ros/node/parameters_loading_rostest.cpp)
   target_include_directories(${PROJECT_NAME}_parameters_rostest SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(${PROJECT_NAME}_parameters_rostest ${PROJECT_NAME}_ros)
-  add_rostest(test/ros/bad_inputs.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/report_scenes.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/topics.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/bad_inputs.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/report_scenes.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/topics.test DEPENDENCIES ${PROJECT_NAME}_node)
   # physics_mapper.launch keeps an overlay's world_frame unless its argument is given.
-  add_rostest(test/ros/world_frame_overlay.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/world_frame_argument.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/node_threads.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/node_startup.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/reconfigure.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/sync_stamp.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/world_frame_overlay.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/world_frame_argument.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/node_threads.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/node_startup.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/reconfigure.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/sync_stamp.test DEPENDENCIES ${PROJECT_NAME}_node)
   # Reliability: inputs that crashed the node or poisoned later searches, memory per new id,
   # looped fast replay, and a short seeded fuzzer run.
-  add_rostest(test/ros/bad_inputs_topics.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/memory_fresh_ids.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/replay_loop.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/bad_inputs_topics.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/memory_fresh_ids.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/replay_loop.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/fuzz/fuzz.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/hysteresis.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/output.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/nodelet.test DEPENDENCIES ${PROJECT_NAME}_nodelet)
-  add_rostest(test/ros/depth_service.test DEPENDENCIES ${PROJECT_NAME}_node)
-  add_rostest(test/ros/depth_topics.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/hysteresis.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/output.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/nodelet.test DEPENDENCIES ${PROJECT_NAME}_nodelet)
+  add_rostest(test/ros/node/depth_service.test DEPENDENCIES ${PROJECT_NAME}_node)
+  add_rostest(test/ros/node/depth_topics.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).

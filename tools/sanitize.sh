@@ -4,8 +4,8 @@
 # memory errors, undefined behaviour and leaks found in the reports of every process the tests
 # started (the node under rostest included).
 #
-#   tools/sanitize.sh            gtests (core and ROS layer) and the node's rostests
-#   tools/sanitize.sh --gtests   the gtests only
+#   tools/sanitize.sh            gtests (test/core, test/ros/unit) and the node's rostests (test/ros/node, test/fuzz)
+#   tools/sanitize.sh --gtests   the gtests only (none needs a roscore)
 #
 # Environment: PHYSICS_MAPPER_SANITIZE_WS (default /tmp/physics_mapper_sanitize_ws), JOBS (2).
 # Sanitizer reports go to $WS/sanitizer/<program>.<pid>; the run fails when one reports an error.
@@ -65,6 +65,7 @@ bin="$ws/devel/lib/physics_mapper"
 for concern in common geometry model mesh physics depth result refine search; do
   run "${concern}_gtest" "$bin/physics_mapper_${concern}_test"
 done
+# The ROS layer's master-free gtests (test/ros/unit).
 run ros_gtest "$bin/physics_mapper_ros_test"
 if ! $only_gtests; then
   for t in bad_inputs bad_inputs_topics report_scenes topics; do

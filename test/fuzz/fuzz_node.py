@@ -29,7 +29,7 @@ import unittest
 
 HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
-sys.path.insert(0, os.path.join(HERE, '..', 'ros'))
+sys.path.insert(0, os.path.join(HERE, '..', 'ros', 'node'))
 
 import rospy  # noqa: E402
 import rostest  # noqa: E402

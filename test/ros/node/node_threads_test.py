@@ -142,7 +142,7 @@ class NodeThreadsTest(unittest.TestCase):
 
     def test_3_sigint_ends_the_node_during_a_long_search(self):
         name = '/sigint_mapper'
-        for overlay in ('config/default.yaml', 'test/ros/config/node_threads.yaml'):
+        for overlay in ('config/default.yaml', 'test/ros/node/config/node_threads.yaml'):
             path = os.path.join(roslib.packages.get_pkg_dir('physics_mapper'), overlay)
             with open(path) as stream:
                 for key, value in yaml.safe_load(stream).items():

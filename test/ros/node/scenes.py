@@ -105,7 +105,7 @@ def peg_in_hole(block_x, send_block):
 
 
 PEG_SELECTED = [1]
-# The configured block of test/ros/config/report_scenes.yaml, and one sent in the request.
+# The configured block of test/ros/node/config/report_scenes.yaml, and one sent in the request.
 CONFIGURED_BLOCK_X = 1.0
 REQUEST_BLOCK_X = 2.0
 
