@@ -23,7 +23,7 @@ namespace physics_mapper
  * - Transforms published by this node itself (its object frames, world_frame -> object_id) are
  *   not stored. The node looks up only the frames its inputs are given in, never its outputs,
  *   and tf2 keeps every frame id it ever stored for the life of the buffer: storing its own
- *   broadcasts made each new object id cost memory for ever.
+ *   broadcasts would make each new object id cost memory for ever.
  * - A transform stamped beyond kMaxStampSec is dropped and counted: tf2 adds its cache length
  *   to stamps while pruning and throws past 2^32 s, in this listener thread, which would abort
  *   the node (another node on the graph may publish such a stamp).

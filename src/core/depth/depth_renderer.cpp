@@ -28,8 +28,9 @@ void check(RTCDevice device, const char* what)
     throw std::runtime_error(std::string("Embree failed to ") + what + " (error " + std::to_string(error) + ")");
 }
 
-/** One Embree device for the process: creating one costs milliseconds (measured in the depth
- *  benchmark), more than rendering every layer of a report scene. Devices are thread-safe. */
+/** One Embree device for the process, shared by every renderer (devices are thread-safe):
+ *  creating one costs more than rendering every layer of a report scene (docs/performance.md,
+ *  "The depth term"). */
 RTCDevice sharedDevice()
 {
   // One thread: the search is single-threaded and the machine's cores are shared.
@@ -92,8 +93,8 @@ int DepthRenderer::addModel(const std::vector<Primitive>& primitives)
   RTCScene scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(scene, RTC_SCENE_FLAG_ROBUST);  // no cracks along shared triangle edges
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
-  // Spheres are Embree's own analytic sphere primitives (exact, and no mesh to build: a
-  // tessellated sphere's BVH took 0.45 ms); everything else is a triangle mesh.
+  // Spheres are Embree's own analytic sphere primitives (exact, and no mesh or BVH of a mesh to
+  // build, docs/performance.md); everything else is a triangle mesh.
   TriangleMesh mesh;
   std::vector<const Primitive*> spheres;
   for (const Primitive& p : primitives)
@@ -155,8 +156,7 @@ void DepthRenderer::render(int model, const Pose& pose, const PixelGrid& grid, c
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // neighbouring pixels, one origin
-  // Packets of 8 neighbouring rays of a row (measured about twice as fast as single rays,
-  // docs/performance.md).
+  // Packets of 8 neighbouring rays of a row (their cost against single rays: docs/performance.md).
   constexpr int kPacket = 8;
   RTCRayHit8 rh;
   alignas(32) int valid[kPacket];

@@ -14,7 +14,7 @@ namespace core
 namespace
 {
 constexpr int kMaxContacts = 8;
-// Contact model that behaved well on this ODE build (docs/ode.md): soft, no bounce, and a 1 mm
+// Contact model (its behaviour in this ODE build: docs/ode.md): soft, no bounce, and a 1 mm
 // surface layer so resting contacts do not chatter.
 constexpr double kSoftErp = 0.2;
 constexpr double kSoftCfm = 1e-5;
@@ -137,9 +137,8 @@ OdeWorld::OdeWorld(const Scene& scene, const PhysicsParameters& parameters) : pa
     geom_count += o.model.primitives.size();
   geom_info_.reserve(geom_count);
   // Broad phase: a simple space tests all pairs of geoms at every step, which is quadratic;
-  // above kSimpleSpaceMaxGeoms, a sweep and prune on the geoms' boxes. Small scenes keep the
-  // simple space and so their former contact order. The choice depends on the scene alone, so
-  // results stay deterministic (docs/design.md, "Time budget and memory bound").
+  // above kSimpleSpaceMaxGeoms, a sweep and prune on the geoms' boxes. The choice depends on the
+  // scene alone, so results stay deterministic (docs/design.md, "Time budget and memory bound").
   space_ = geom_count > kSimpleSpaceMaxGeoms ? dSweepAndPruneSpaceCreate(nullptr, dSAP_AXES_XYZ)
                                              : dSimpleSpaceCreate(nullptr);
 

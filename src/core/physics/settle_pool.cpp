@@ -315,7 +315,7 @@ bool SettlePool::offer(const std::vector<int>& configuration, const std::vector<
   {
     if (known->second.state == State::kWaiting)
     {
-      // Handed out now if a worker has room, under today's bound (lower: fewer steps).
+      // Handed out now if a worker has room, under the current bound (lower: fewer steps).
       known->second.bound = std::min(known->second.bound, limits.jitter_bound);
       dispatch(known->second, depth);
     }
