@@ -30,7 +30,7 @@ find_package(catkin REQUIRED COMPONENTS
   visualization_msgs
 )
 find_package(Eigen3 REQUIRED)
-# Python packages physics_mapper_demo and physics_mapper_eval (src/, setup.py).
+# Python packages physics_mapper_adapters, physics_mapper_demo and physics_mapper_eval (src/, setup.py).
 catkin_python_setup()
 # ODE: Debian's libode-dev (double precision). Found as a plain library so that catkin can export it.
 find_path(ODE_INCLUDE_DIR ode/ode.h)
@@ -334,6 +334,12 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   add_rostest(test/demo/replay_bag.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/demo/demo_depth.test DEPENDENCIES ${PROJECT_NAME}_node)
+  # Adapters (docs/connect_your_detector.md): unit tests of the ROS-free package
+  # physics_mapper_adapters.
+  foreach(adapters_test score_rule identity_tracker sigma_points detection_adapter)
+    catkin_run_tests_target(python_unittest adapters_${adapters_test} rosunit-adapters_${adapters_test}.xml
+      COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/adapters/${adapters_test}_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-adapters_${adapters_test}.xml")
+  endforeach()
   # The Quick start: roslaunch demo.launch duration:=8 ends by itself and prints the summaries.
   catkin_run_tests_target(python_unittest demo_quick_start rosunit-demo_quick_start.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/quick_start_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_quick_start.xml"
