@@ -226,6 +226,10 @@ install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros
 # physics_mapper_demo is installed by catkin_python_setup() above.
 catkin_install_python(PROGRAMS scripts/demo_console.py scripts/simulated_perception.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# Adapters from a detector's vision_msgs/Detection3DArray and trackers' poses with covariance
+# (docs/connect_your_detector.md); their package physics_mapper_adapters, as above.
+catkin_install_python(PROGRAMS scripts/detection_adapter scripts/pose_adapter
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/record_demo_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ${PROJECT_NAME}_benchmark ${CORE_LIBRARIES} ${PROJECT_NAME}_tree
@@ -335,11 +339,18 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/demo/replay_bag.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/demo/demo_depth.test DEPENDENCIES ${PROJECT_NAME}_node)
   # Adapters (docs/connect_your_detector.md): unit tests of the ROS-free package
-  # physics_mapper_adapters.
-  foreach(adapters_test score_rule identity_tracker sigma_points detection_adapter)
+  # physics_mapper_adapters, then the nodes through their topics.
+  foreach(adapters_test score_rule identity_tracker sigma_points detection_adapter message_classes)
     catkin_run_tests_target(python_unittest adapters_${adapters_test} rosunit-adapters_${adapters_test}.xml
       COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/adapters/${adapters_test}_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-adapters_${adapters_test}.xml")
   endforeach()
+  # 200 detection arrays (noisy, reordered, some detections missing) of the pyramid and the YCB
+  # pile: ids never swap and the node's results are near the truth.
+  foreach(scene pyramid ycb)
+    add_rostest(test/adapters/detection_scene.test ARGS scene:=${scene} DEPENDENCIES ${PROJECT_NAME}_node)
+  endforeach()
+  add_rostest(test/adapters/detection_bad_inputs.test)
+  add_rostest(test/adapters/pose_adapter.test DEPENDENCIES ${PROJECT_NAME}_node)
   # The Quick start: roslaunch demo.launch duration:=8 ends by itself and prints the summaries.
   catkin_run_tests_target(python_unittest demo_quick_start rosunit-demo_quick_start.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/quick_start_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_quick_start.xml"

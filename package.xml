@@ -55,9 +55,15 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
+  <!-- The adapters (scripts/detection_adapter, pose_adapter): vision_msgs classes built at run
+       time by ROS' message generators, their diagnostics, the Hungarian assignment (SciPy, below). -->
+  <exec_depend>genmsg</exec_depend>
+  <exec_depend>genpy</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
   <!-- tf2_tools' view_frames, to check the tf tree the node needs (README, tf frames). -->
   <exec_depend>tf2_tools</exec_depend>
-  <!-- The evaluation (scripts/evaluate.py, physics_mapper_eval) and scripts/plot_benchmark.py. -->
+  <!-- The evaluation (scripts/evaluate.py, physics_mapper_eval), scripts/plot_benchmark.py and
+       the adapters' identities (physics_mapper_adapters.gated_assignment). -->
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
 
@@ -65,8 +71,6 @@
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>roslaunch</test_depend>
-  <!-- What the rostests and Python tests import or run besides the above. -->
-  <test_depend>diagnostic_msgs</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

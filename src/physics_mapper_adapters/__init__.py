@@ -11,4 +11,8 @@ ROS-free (numpy, scipy), tested without a ROS graph:
   with a ``vision_msgs/Detection3DArray``.
 - :mod:`.pose_adapter`: what the ``pose_adapter`` node does with a
   ``geometry_msgs/PoseWithCovarianceStamped``.
+
+With ROS: :mod:`.message_classes` (vision_msgs classes without vision_msgs; genmsg, genpy) and
+:mod:`.ros_messages` (the results as physics_mapper messages). The nodes are
+``scripts/detection_adapter`` and ``scripts/pose_adapter``.
 """
