@@ -6,7 +6,10 @@
      With rviz:
        roslaunch physics_mapper demo.launch scene:=pyramid rviz:=true
      With the simulated depth camera (the search scored against its image, selection best_fit):
-       roslaunch physics_mapper demo.launch scene:=pyramid depth:=true rviz:=true -->
+       roslaunch physics_mapper demo.launch scene:=pyramid depth:=true rviz:=true
+     With the perception as a 3D object detector (vision_msgs/Detection3DArray) and the
+     detection_adapter between it and the node (docs/connect_your_detector.md):
+       roslaunch physics_mapper demo.launch input:=detections -->
 <launch>
   <arg name="scene" default="pyramid" doc="config/scenes/NAME.yaml: stack, pyramid, peg_in_hole, sphere_groove, table, ycb"/>
   <arg name="scene_file" default="$(find physics_mapper)/config/scenes/$(arg scene).yaml"
@@ -29,6 +32,11 @@
   <arg name="feedback" default="false" doc="true: the perception's filters take the node's result back (physics_mapper_demo/feedback.py)"/>
   <arg name="debug" default="false" doc="true: DEBUG log level of the node"/>
   <arg name="node_output" default="log" doc="output of the node: log (the console view is the screen) or screen"/>
+  <arg name="input" default="hypotheses"
+       doc="hypotheses: one ObjectHypotheses topic per object; detections: one Detection3DArray through the detection_adapter"/>
+  <arg name="class_map" default="$(find physics_mapper)/config/demo_class_map.yaml"
+       doc="with input:=detections: the class ids of the detector and the adapter"/>
+  <arg name="use_detections" value="$(eval arg('input') == 'detections')"/>
 
   <!-- Wall time: a replay.launch run before on the same master leaves /use_sim_time true, and
        without a /clock the perception would then wait forever. -->
@@ -51,7 +59,20 @@
     <param if="$(eval arg('seed') != '')" name="seed" value="$(arg seed)"/>
     <param if="$(eval arg('num_hypotheses') != '')" name="num_hypotheses" value="$(arg num_hypotheses)"/>
     <param if="$(eval arg('num_particles') != '')" name="num_particles" value="$(arg num_particles)"/>
+    <param name="output" value="$(arg input)"/>
+    <rosparam if="$(arg use_detections)" command="load" file="$(arg class_map)"/>
   </node>
+
+  <!-- input:=detections: the node takes the adapter's scenes instead of the scene file's topics. -->
+  <group if="$(eval arg('use_detections') and arg('mapper'))">
+    <node pkg="physics_mapper" type="detection_adapter" name="detection_adapter" output="$(arg node_output)">
+      <remap from="detections" to="/perception/detections"/>
+      <remap from="scene_hypotheses" to="/physics_mapper/scene_hypotheses"/>
+      <rosparam command="load" file="$(arg class_map)"/>
+    </node>
+    <rosparam param="physics_mapper/object_topics">[]</rosparam>
+    <param name="physics_mapper/sync" value="latest"/>
+  </group>
 
   <!-- depth:=true: the node scores each search against the camera's image (after the include, so
        these override config/default.yaml and the scene file). -->
@@ -65,6 +86,7 @@
         required="$(eval float(arg('duration')) > 0)">
     <rosparam command="load" file="$(arg scene_file)"/>
     <param name="duration_sec" value="$(arg duration)" type="double"/>
+    <param if="$(arg use_detections)" name="scene_topic" value="/physics_mapper/scene_hypotheses"/>
   </node>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>

@@ -12,9 +12,14 @@ Subscribed topics
   ~result_topic (physics_mapper/ConfigurationResult, default /physics_mapper/result)
   ~ground_truth_topic (physics_mapper/SceneHypotheses, default /simulated_perception/ground_truth)
   every topic in ~object_topics (physics_mapper/ObjectHypotheses)
+  ~scene_topic (physics_mapper/SceneHypotheses, when set): hypotheses of several objects at once
+      (the detection_adapter's output with demo.launch input:=detections)
 
 Parameters (private)
   ~object_topics (string list, default []): the hypothesis topics (the scene file's key).
+  ~scene_topic (string, default ""): see above. Objects whose ids are not the scene's (a
+      detector's <model>_<n>) are compared with the true object of their model nearest their
+      chosen pose (one each; gated_assignment within MATCH_GATE_M).
   ~duration_sec (double, default 0 = run until shut down, >= 0): wall time before exiting.
   ~max_searches (int, default 0 = no limit): exit after printing this many searches.
 """
@@ -27,6 +32,7 @@ import numpy as np  # noqa: E402
 import rospy  # noqa: E402
 
 from physics_mapper.msg import ConfigurationResult, ObjectHypotheses, SceneHypotheses  # noqa: E402
+from physics_mapper_adapters.gated_assignment import gated_assignment  # noqa: E402
 from physics_mapper_demo.configuration_code import configuration_code  # noqa: E402
 from physics_mapper_demo.errors import configuration_error  # noqa: E402
 
@@ -39,6 +45,8 @@ STATUS_NAMES = {
 }
 #: Hypothesis messages kept per object, to find the one a result was computed from.
 HISTORY = 50
+#: Largest distance (m) of a detected object from the true object it is compared with.
+MATCH_GATE_M = 1.0
 
 
 def position(pose):
@@ -58,6 +66,7 @@ class DemoConsole(object):
     def __init__(self):
         self.lock = threading.Lock()
         self.truth = {}  # object id -> (position, orientation)
+        self.truth_models = {}  # object id -> model
         self.hypotheses = {}  # object id -> list of ObjectHypotheses, oldest first
         self.searches = 0
         self.status_counts = {}
@@ -73,6 +82,10 @@ class DemoConsole(object):
             sys.exit(1)
         topics = rospy.get_param("~object_topics", [])
         self.subscribers = [rospy.Subscriber(t, ObjectHypotheses, self.on_hypotheses, queue_size=20) for t in topics]
+        scene_topic = rospy.get_param("~scene_topic", "")
+        if scene_topic:
+            self.subscribers.append(rospy.Subscriber(scene_topic, SceneHypotheses, self.on_scene, queue_size=20))
+            topics = topics + [scene_topic]
         self.subscribers.append(rospy.Subscriber(rospy.get_param("~ground_truth_topic", "/simulated_perception/ground_truth"),
                                                  SceneHypotheses, self.on_truth, queue_size=2))
         self.subscribers.append(rospy.Subscriber(rospy.get_param("~result_topic", "/physics_mapper/result"),
@@ -87,12 +100,32 @@ class DemoConsole(object):
             for obj in msg.objects:
                 if obj.hypotheses:
                     self.truth[obj.object_id] = (position(obj.hypotheses[0].pose), orientation(obj.hypotheses[0].pose))
+                    self.truth_models[obj.object_id] = obj.model
 
     def on_hypotheses(self, msg):
         with self.lock:
             history = self.hypotheses.setdefault(msg.object_id, [])
             history.append(msg)
             del history[:-HISTORY]
+
+    def on_scene(self, msg):
+        for obj in msg.objects:
+            self.on_hypotheses(obj)
+
+    def true_ids(self, r):
+        """The true object each of a result's objects is compared with, in object_ids order (None
+        when none): itself when the scene has its id, else the nearest unmatched true object of
+        its model (a detector's ids are not the scene's)."""
+        ids = [i if i in self.truth else None for i in r.object_ids]
+        models = list(r.models) if len(r.models) == len(ids) else [""] * len(ids)
+        for model in set(models):
+            mine = [k for k, i in enumerate(ids) if i is None and models[k] == model]
+            free = [t for t, m in self.truth_models.items() if m == model and t not in ids]
+            pairs = gated_assignment([self.truth[t][0] for t in free], [position(r.poses[k]) for k in mine],
+                                     MATCH_GATE_M)
+            for i, j in pairs:
+                ids[mine[j]] = free[i]
+        return ids
 
     def input_of(self, object_id, stamp, selected=None, pose=None):
         """The hypotheses message of an object that a result was computed from: the newest one
@@ -138,7 +171,8 @@ class DemoConsole(object):
                                                                  1000.0 * r.jitter)
         if r.depth_fit >= 0.0:  # scored against a depth image
             lines[0] += ", depth fit %.3f" % r.depth_fit
-        have_truth = all(i in self.truth for i in r.object_ids)
+        true_ids = self.true_ids(r)
+        have_truth = None not in true_ids
         c111 = []
         for k, object_id in enumerate(r.object_ids):
             msg = self.input_of(object_id, r.header.stamp, r.selected[k] if len(r.selected) == n else None,
@@ -153,8 +187,8 @@ class DemoConsole(object):
             for object_id, rank in zip(r.object_ids, ranks):
                 lines.append("  %-14s rank %d" % (object_id, rank))
             return lines
-        true_p = [self.truth[i][0] for i in r.object_ids]
-        true_q = [self.truth[i][1] for i in r.object_ids]
+        true_p = [self.truth[i][0] for i in true_ids]
+        true_q = [self.truth[i][1] for i in true_ids]
         chosen = configuration_error([position(p) for p in r.poses], [orientation(p) for p in r.poses], true_p, true_q)
         settled = None
         if len(r.settled_poses) == n:

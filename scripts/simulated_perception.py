@@ -31,6 +31,15 @@ Parameters (private)
       Precedence: this parameter if set, else the scene's ground_truth.perception, else the
       default.
 
+Detections (~output: detections; class DetectionPublisher below): instead of the per-object
+topics, one vision_msgs/Detection3DArray per cycle on ~detections_topic (default
+/perception/detections), as a 3D object detector publishes (vision_msgs need not be installed:
+physics_mapper_adapters.message_classes). One Detection3D per object, in a seeded random order;
+its results are the object's best particles (id: the object's class in ~class_models, score: the
+particle weight, covariance: the filter's own); the detection_adapter turns them back into
+hypotheses (docs/connect_your_detector.md).
+  ~class_models (dict, required with detections): class id -> model, as the adapter's.
+
 Depth camera (~depth_camera: true; class DepthCameraPublisher below): the true scene rendered
 from a camera on a stand (physics_mapper_demo.depth_camera), published each cycle before the
 hypotheses, with the cycle's stamp, on camera/depth/image_rect (sensor_msgs/Image, 32FC1 in m,
@@ -93,7 +102,18 @@ class SimulatedPerceptionNode(object):
         if not self.ok:
             return
         self.perception = SimulatedPerception(self.scene, self.settings)
-        self.publishers = [rospy.Publisher(o.topic, ObjectHypotheses, queue_size=5) for o in self.scene.objects]
+        self.detections = None
+        if rospy.get_param("~output", "hypotheses") == "detections":
+            self.detections = DetectionPublisher(self)
+            if not self.detections.ok:
+                self.ok = False
+                return
+        elif rospy.get_param("~output", "hypotheses") != "hypotheses":
+            self.ok = self.fail("%s is '%s': must be hypotheses or detections" %
+                                (rospy.resolve_name("~output"), rospy.get_param("~output")))
+            return
+        self.publishers = [] if self.detections else [
+            rospy.Publisher(o.topic, ObjectHypotheses, queue_size=5) for o in self.scene.objects]
         self.truth_pub = rospy.Publisher("~ground_truth", SceneHypotheses, queue_size=1, latch=True)
         self.marker_pub = rospy.Publisher("~ground_truth_markers", MarkerArray, queue_size=1, latch=True)
         self.cycles = 0
@@ -192,6 +212,8 @@ class SimulatedPerceptionNode(object):
                 self.feedback.remember(stamp.to_nsec(), estimates)
         else:
             estimates = self.perception.step()
+        if self.detections is not None:
+            self.detections.publish(self.header(stamp), estimates)
         for publisher, estimate in zip(self.publishers, estimates):
             msg = ObjectHypotheses(header=self.header(stamp), object_id=estimate.object_id, model=estimate.model)
             msg.hypotheses = [
@@ -251,6 +273,46 @@ class SimulatedPerceptionNode(object):
             label.color = ColorRGBA(1.0, 0.0, 1.0, 1.0)
             array.markers.append(label)
         self.marker_pub.publish(array)
+
+
+class DetectionPublisher(object):
+    """The demo as a 3D object detector: one vision_msgs/Detection3DArray per cycle."""
+
+    def __init__(self, node):
+        from physics_mapper_adapters.message_classes import vision_msgs_classes  # noqa: E402
+        self.ok = False
+        class_models = rospy.get_param("~class_models", {})
+        self.class_ids = dict((str(model), int(class_id)) for class_id, model in class_models.items())
+        missing = sorted(set(o.model for o in node.scene.objects) - set(self.class_ids))
+        if missing:
+            node.fail("%s has no class id for the models %s of scene '%s'" %
+                      (rospy.resolve_name("~class_models"), missing, node.scene.name))
+            return
+        self.types = vision_msgs_classes()
+        # A detector's order is its own: a seeded shuffle per cycle, apart from the filters' streams.
+        self.rng = np.random.default_rng([int(node.settings.seed), 24])
+        self.publisher = rospy.Publisher(rospy.get_param("~detections_topic", "/perception/detections"),
+                                         self.types["vision_msgs/Detection3DArray"], queue_size=5)
+        self.ok = True
+
+    def detection(self, header, estimate):
+        """One Detection3D: the object's hypotheses as results, the filter's covariance on each."""
+        detection = self.types["vision_msgs/Detection3D"](header=header)
+        covariance = [0.0] * 36
+        if estimate.distribution is not None:
+            covariance = [float(v) for v in np.reshape(estimate.distribution[2], 36)]
+        for p, q, w in zip(estimate.positions, estimate.orientations, estimate.probabilities):
+            result = self.types["vision_msgs/ObjectHypothesisWithPose"](id=self.class_ids[estimate.model],
+                                                                       score=float(w))
+            result.pose = PoseWithCovariance(pose=to_pose(p, q), covariance=covariance)
+            detection.results.append(result)
+        detection.bbox.center = to_pose(estimate.positions[0], estimate.orientations[0])
+        return detection
+
+    def publish(self, header, estimates):
+        array = self.types["vision_msgs/Detection3DArray"](header=header)
+        array.detections = [self.detection(header, estimates[k]) for k in self.rng.permutation(len(estimates))]
+        self.publisher.publish(array)
 
 
 class DepthCameraPublisher(object):

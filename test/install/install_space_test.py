@@ -7,6 +7,7 @@ written), then, in a clean environment with only that install space's setup.bash
 /opt/ros/<distro>/setup.bash first, where ROS lives there, as on Ubuntu), runs
 
     roslaunch physics_mapper demo.launch duration:=10
+    roslaunch physics_mapper demo.launch input:=detections duration:=10
     roslaunch physics_mapper replay.launch exit_at_end:=true
 
 each with its own master on a free port, and checks that they end by themselves and print
@@ -126,12 +127,14 @@ class InstallSpaceTest(unittest.TestCase):
     def test_package_resolves_into_the_install_space(self):
         code, out, _ = self.run_in_install_space(
             "rospack find physics_mapper\n"
-            "python3 -c 'import physics_mapper_demo, physics_mapper_eval, physics_mapper.msg as m; "
-            "print(physics_mapper_demo.__file__); print(physics_mapper_eval.__file__); print(m.__file__)'\n"
+            "python3 -c 'import physics_mapper_adapters, physics_mapper_demo, physics_mapper_eval; "
+            "import physics_mapper.msg as m; print(physics_mapper_adapters.__file__); "
+            "print(physics_mapper_demo.__file__); "
+            "print(physics_mapper_eval.__file__); print(m.__file__)'\n"
             "ls \"$(rospack find physics_mapper)/data/pyramid_hypotheses.bag\"", 60)
         self.assertEqual(code, 0, out)
         lines = [line for line in out.splitlines() if line.startswith("/")]
-        self.assertEqual(len(lines), 5, out)
+        self.assertEqual(len(lines), 6, out)
         for line in lines:
             self.assertTrue(line.startswith(self.install + "/"), "%s is not in the install space %s" % (line, self.install))
 
@@ -175,6 +178,13 @@ class InstallSpaceTest(unittest.TestCase):
         self.assertEqual(code, 0, out[-3000:])
         searches = re.findall(r"^\[search (\d+)\] (SUCCESS|NO_VALID_CONFIGURATION)", out, re.M)
         self.assertGreaterEqual(len(searches), 3, out[-3000:])
+
+    def test_demo_with_the_detection_adapter_runs_from_the_install_space(self):
+        code, out, ended = self.run_in_install_space(
+            "exec roslaunch -p PORT physics_mapper demo.launch input:=detections duration:=10", LAUNCH_WITHIN_SEC)
+        self.assertTrue(ended, "the demo did not end within %d s:\n%s" % (LAUNCH_WITHIN_SEC, out[-3000:]))
+        self.assertEqual(code, 0, out[-3000:])
+        self.assertGreaterEqual(len(re.findall(r"^  cube_20cm_[123] ", out, re.M)), 3, out[-3000:])
 
     def test_replay_of_the_installed_bag_runs_from_the_install_space(self):
         code, out, ended = self.run_in_install_space(
