@@ -351,6 +351,10 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   add_rostest(test/adapters/detection_bad_inputs.test)
   add_rostest(test/adapters/pose_adapter.test DEPENDENCIES ${PROJECT_NAME}_node)
+  # Every command of docs/connect_your_detector.md, in order, against a roscore of its own (~70 s).
+  catkin_run_tests_target(python_unittest adapters_tutorial rosunit-adapters_tutorial.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/adapters/tutorial_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-adapters_tutorial.xml"
+    DEPENDENCIES ${PROJECT_NAME}_node)
   # The Quick start: roslaunch demo.launch duration:=8 ends by itself and prints the summaries.
   catkin_run_tests_target(python_unittest demo_quick_start rosunit-demo_quick_start.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/quick_start_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_quick_start.xml"
