@@ -36,8 +36,8 @@ topics, one vision_msgs/Detection3DArray per cycle on ~detections_topic (default
 /perception/detections), as a 3D object detector publishes (vision_msgs need not be installed:
 physics_mapper_adapters.message_classes). One Detection3D per object, in a seeded random order;
 its results are the object's best particles (id: the object's class in ~class_models, score: the
-particle weight, covariance: the filter's own); the detection_adapter turns them back into
-hypotheses (docs/connect_your_detector.md).
+particle weight, covariance: the filter's own with ~send_estimate); the detection_adapter turns
+them back into hypotheses (docs/connect_your_detector.md).
   ~class_models (dict, required with detections): class id -> model, as the adapter's.
 
 Depth camera (~depth_camera: true; class DepthCameraPublisher below): the true scene rendered
@@ -289,17 +289,21 @@ class DetectionPublisher(object):
                       (rospy.resolve_name("~class_models"), missing, node.scene.name))
             return
         self.types = vision_msgs_classes()
-        # A detector's order is its own: a seeded shuffle per cycle, apart from the filters' streams.
-        self.rng = np.random.default_rng([int(node.settings.seed), 24])
+        # A detector's order is its own: shuffled every cycle by the stream after the objects' own
+        # (SimulatedPerception spawns keys 0 .. n-1 of SeedSequence(seed)).
+        self.rng = np.random.default_rng(np.random.SeedSequence(int(node.settings.seed),
+                                                                spawn_key=(len(node.scene.objects),)))
+        self.send_covariance = node.send_estimate
         self.publisher = rospy.Publisher(rospy.get_param("~detections_topic", "/perception/detections"),
                                          self.types["vision_msgs/Detection3DArray"], queue_size=5)
         self.ok = True
 
     def detection(self, header, estimate):
-        """One Detection3D: the object's hypotheses as results, the filter's covariance on each."""
+        """One Detection3D: the object's hypotheses as results, the filter's covariance on each
+        (with ~send_estimate; else none, all zero)."""
         detection = self.types["vision_msgs/Detection3D"](header=header)
         covariance = [0.0] * 36
-        if estimate.distribution is not None:
+        if self.send_covariance and estimate.distribution is not None:
             covariance = [float(v) for v in np.reshape(estimate.distribution[2], 36)]
         for p, q, w in zip(estimate.positions, estimate.orientations, estimate.probabilities):
             result = self.types["vision_msgs/ObjectHypothesisWithPose"](id=self.class_ids[estimate.model],
