@@ -21,7 +21,7 @@ namespace physics_mapper
  *
  * At most one job runs and at most one waits. Posting a job replaces the waiting one (counted as
  * superseded: the latest input wins) and asks the running one to stop with the post's reason; a
- * job polls its StopFlag at each configuration boundary (core::SearchParameters::should_stop)
+ * job polls its StopFlag at each configuration boundary (core::SearchHooks::should_stop)
  * and decides itself what a stop means (publish the anytime result or discard it). Plain C++,
  * no ROS.
  */

@@ -532,14 +532,15 @@ void note(SearchResult& result, const std::string& what)
 }
 }  // namespace
 
-ClusterSearch::ClusterSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search)
-    : scene_(scene), physics_(physics), search_(search)
+ClusterSearch::ClusterSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search,
+                             const SearchHooks& hooks)
+    : scene_(scene), physics_(physics), search_(search), hooks_(hooks)
 {
 }
 
 SearchResult ClusterSearch::run(const Limits& limits)
 {
-  const Deadline deadline(Deadline::Clock::now(), limits.time_budget_sec, search_.should_stop);
+  const Deadline deadline(Deadline::Clock::now(), limits.time_budget_sec, hooks_.should_stop);
   SettleLimits settle_limits;
   settle_limits.stop = [&deadline] { return deadline.expired(); };
 
@@ -553,7 +554,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
   // a settle stops once its peaks sum to more than a candidate's; the end of the search makes it
   // exact (candidates accepted at rest are settled in full, stops below the best settled again).
   const bool ranks_by_jitter = search_.selection == Selection::kMinJitter ||
-                               (search_.selection == Selection::kBestFit && !search_.configuration_scorer);
+                               (search_.selection == Selection::kBestFit && !hooks_.configuration_scorer);
   const bool bound = fast && search_.jitter_bound && ranks_by_jitter;
   const bool accept_early = early && !bound;
   CollisionCache cache;
@@ -594,7 +595,7 @@ SearchResult ClusterSearch::run(const Limits& limits)
   bool have_incumbent = false;
   std::size_t incumbent_index = 0;
   // The optional data term (depth fit, docs/design.md "Depth fit") sees the objects by id.
-  const ConfigurationScorer& scorer = search_.configuration_scorer;
+  const ConfigurationScorer& scorer = hooks_.configuration_scorer;
   const bool by_fit = search_.selection == Selection::kBestFit && static_cast<bool>(scorer);
   std::vector<std::string> ids;
   if (scorer)

@@ -28,7 +28,8 @@ int work(int fd, const std::vector<ClusterWorkers::Job>& jobs, const std::vector
     const ClusterWorkers::Job& job = jobs[mine[m]];
     ClusterSearch::Limits limits = job.limits;
     limits.time_budget_sec = deadline.remainingSec() / static_cast<double>(mine.size() - m);
-    const std::string bytes = SearchResultCodec::encode(ClusterSearch(*job.scene, physics, search).run(limits));
+    const std::string bytes =
+        SearchResultCodec::encode(ClusterSearch(*job.scene, physics, search, SearchHooks()).run(limits));
     const std::uint64_t header[2] = {mine[m], bytes.size()};
     if (!WorkerProcess::writeAll(fd, reinterpret_cast<const char*>(header), sizeof(header)) ||
         !WorkerProcess::writeAll(fd, bytes.data(), bytes.size()))
@@ -40,7 +41,8 @@ int work(int fd, const std::vector<ClusterWorkers::Job>& jobs, const std::vector
 
 std::vector<std::unique_ptr<SearchResult>> ClusterWorkers::run(const std::vector<Job>& jobs, int workers,
                                                                const PhysicsParameters& physics,
-                                                               const SearchParameters& search, const Deadline& deadline)
+                                                               const SearchParameters& search, const SearchHooks& hooks,
+                                                               const Deadline& deadline)
 {
   std::vector<std::unique_ptr<SearchResult>> results(jobs.size());
   workers = std::max(1, std::min<int>(workers, static_cast<int>(jobs.size())));
@@ -60,10 +62,9 @@ std::vector<std::unique_ptr<SearchResult>> ClusterWorkers::run(const std::vector
   for (std::vector<std::size_t>& mine : share)
     std::sort(mine.begin(), mine.end());
 
-  // Search parameters for the workers: should_stop may read memory of this process that a
+  // The workers run without the hooks: should_stop may read memory of this process that a
   // worker would only see as it was at fork time, so the parent asks it and kills the workers.
   SearchParameters child_search = search;
-  child_search.should_stop = nullptr;
   // Each worker searches its clusters alone: the cores are already shared out between clusters.
   child_search.threads = 1;
   const Deadline child_deadline = Deadline(Deadline::Clock::now(), deadline.remainingSec());
@@ -94,7 +95,7 @@ std::vector<std::unique_ptr<SearchResult>> ClusterWorkers::run(const std::vector
                                    std::chrono::duration<double>(bounded ? remaining + WorkerProcess::kStuckSec : 0.0));
   while (still_open > 0)
   {
-    if (deadline.cancelled() || (search.should_stop && search.should_stop()) ||
+    if (deadline.cancelled() || (hooks.should_stop && hooks.should_stop()) ||
         (bounded && Deadline::Clock::now() > give_up))
       break;
     std::vector<pollfd> polled;

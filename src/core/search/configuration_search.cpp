@@ -56,8 +56,8 @@ SearchResult untested(const Scene& sub, bool normalise)
 }  // namespace
 
 ConfigurationSearch::ConfigurationSearch(const Scene& scene, const PhysicsParameters& physics,
-                                         const SearchParameters& search)
-    : scene_(InputCheck::sanitise(scene)), physics_(physics), search_(search)
+                                         const SearchParameters& search, const SearchHooks& hooks)
+    : scene_(InputCheck::sanitise(scene)), physics_(physics), search_(search), hooks_(hooks)
 {
   std::string problem = search_.validate();
   if (!problem.empty())
@@ -73,7 +73,7 @@ SearchResult ConfigurationSearch::run()
   // The budget is hard (docs/design.md, "Time budget"): every phase below asks this deadline.
   // The refinement that follows gets its share of the budget (RefineParameters::reservedSec).
   const Deadline deadline(start, search_.time_budget_sec - search_.refine.reservedSec(search_.time_budget_sec),
-                          search_.should_stop);
+                          hooks_.should_stop);
   const std::size_t memory_bound =
       static_cast<std::size_t>(std::min(search_.max_search_memory_mb, 1e7) * 1024.0 * 1024.0);
   const ScaledProbability threshold = ScaledProbability::of(search_.probability_threshold);
@@ -97,7 +97,7 @@ SearchResult ConfigurationSearch::run()
     limits.time_budget_sec = deadline.remainingSec();
     limits.max_configurations = search_.max_configurations;
     limits.max_memory_bytes = memory_bound;
-    SearchResult result = ClusterSearch(scene_, physics_, search_).run(limits);
+    SearchResult result = ClusterSearch(scene_, physics_, search_, hooks_).run(limits);
     result.cancelled = result.cancelled || deadline.cancelled();
     addNote(result, graph_note);
     complete(start, &result);
@@ -150,7 +150,7 @@ SearchResult ConfigurationSearch::run()
     work += std::exp(std::min(size[k], 40.0));
   // A configuration scorer (the depth term) runs in this process only: its renderer's state and
   // the scores it adds to the trace are not carried by the workers' result codec.
-  const int workers = search_.configuration_scorer ? 1 : search_.workerCount();
+  const int workers = hooks_.configuration_scorer ? 1 : search_.workerCount();
   if (workers > 1 && work >= kParallelMinConfigurations)
   {
     std::vector<ClusterWorkers::Job> jobs;
@@ -164,7 +164,8 @@ SearchResult ConfigurationSearch::run()
       job.weight = std::exp(std::min(size[k], 40.0));
       jobs.push_back(job);
     }
-    std::vector<std::unique_ptr<SearchResult>> done = ClusterWorkers::run(jobs, workers, physics_, search_, deadline);
+    std::vector<std::unique_ptr<SearchResult>> done =
+        ClusterWorkers::run(jobs, workers, physics_, search_, hooks_, deadline);
     for (std::size_t s = 0; s < sequence.size(); ++s)
       precomputed[sequence[s]] = std::move(done[s]);
   }
@@ -208,7 +209,7 @@ SearchResult ConfigurationSearch::run()
     else if (reuse)
       part = std::move(*precomputed[k]);
     else
-      part = ClusterSearch(sub, physics_, search_).run(limits);
+      part = ClusterSearch(sub, physics_, search_, hooks_).run(limits);
     precomputed[k].reset();
 
     for (TraceEntry entry : part.trace)
@@ -261,12 +262,12 @@ SearchResult ConfigurationSearch::run()
   result.fallback = !result.valid;
   result.probability = probability.value();
   addNote(result, graph_note);
-  if (search_.configuration_scorer)  // the whole selection, all clusters together
+  if (hooks_.configuration_scorer)  // the whole selection, all clusters together
   {
     std::vector<std::string> ids;
     for (const SceneObject& o : scene_.objects)
       ids.push_back(o.id);
-    result.depth_fit = search_.configuration_scorer(ids, result.selected);
+    result.depth_fit = hooks_.configuration_scorer(ids, result.selected);
   }
   complete(start, &result);
   release();

@@ -26,12 +26,16 @@ constexpr double kRestWindowSec = 0.1;
 constexpr double kRestTolerance = 0.001;
 }  // namespace
 
-ProposingSearch::ProposingSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search)
-    : scene_(InputCheck::sanitise(scene)), physics_(physics), search_(search)
+ProposingSearch::ProposingSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search,
+                                 const SearchHooks& hooks)
+    : scene_(InputCheck::sanitise(scene)), physics_(physics), search_(search), hooks_(hooks)
 {
   const std::string problem = search_.propose.validate();
   if (!problem.empty())
     throw InputError("", -1, "proposal parameters", problem);
+  if (hooks_.configuration_scorer)
+    throw InputError("", -1, "search hooks",
+                     "a configuration scorer cannot score proposed hypotheses (it indexes the scene as given)");
 }
 
 Scene ProposingSearch::withMeans(const Scene& scene, const ProposalParameters& parameters)
@@ -138,7 +142,7 @@ SearchResult ProposingSearch::run()
     SearchParameters first = plain;
     first.refine.enabled = false;
     first.time_budget_sec = 0.5 * search_.time_budget_sec;
-    const SearchResult found = ConfigurationSearch(scene_, physics_, first).run();
+    const SearchResult found = ConfigurationSearch(scene_, physics_, first, hooks_).run();
     if (!found.cancelled)
     {
       const std::vector<std::vector<Hypothesis>> extra = settledProposals(scene_, physics_, plain, found);
@@ -151,7 +155,7 @@ SearchResult ProposingSearch::run()
     const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
     plain.time_budget_sec = std::max(1e-3, search_.time_budget_sec - spent);
   }
-  SearchResult result = ConfigurationSearch(scene_, physics_, plain).run();
+  SearchResult result = ConfigurationSearch(scene_, physics_, plain, hooks_).run();
   if (search_.propose.any())
     result.proposed_hypotheses = proposed;
   result.elapsed_sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();

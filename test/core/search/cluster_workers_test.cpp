@@ -116,12 +116,12 @@ TEST(ClusterWorkersTest, EachJobsResultIsTheOneOfThisProcess)
     jobs[c].weight = 1.0 + c;
   }
   const Deadline deadline(Deadline::Clock::now(), 600.0);
-  const auto results = ClusterWorkers::run(jobs, 2, PhysicsParameters(), search, deadline);
+  const auto results = ClusterWorkers::run(jobs, 2, PhysicsParameters(), search, SearchHooks(), deadline);
   ASSERT_EQ(results.size(), 3u);
   for (int c = 0; c < 3; ++c)
   {
     ASSERT_TRUE(results[c] != nullptr) << c;
-    const SearchResult here = ClusterSearch(subs[c], PhysicsParameters(), search).run(jobs[c].limits);
+    const SearchResult here = ClusterSearch(subs[c], PhysicsParameters(), search, SearchHooks()).run(jobs[c].limits);
     EXPECT_EQ(comparable(*results[c]), comparable(here)) << c;
   }
 }
@@ -137,8 +137,9 @@ TEST(ClusterWorkersTest, ShouldStopReachesTheWorkers)
   search.early_verdicts = false;
   search.threads = 2;
   const auto start = std::chrono::steady_clock::now();
-  search.should_stop = [start] { return std::chrono::steady_clock::now() - start > std::chrono::milliseconds(300); };
-  const SearchResult r = ConfigurationSearch(scene, physics, search).run();
+  SearchHooks hooks;
+  hooks.should_stop = [start] { return std::chrono::steady_clock::now() - start > std::chrono::milliseconds(300); };
+  const SearchResult r = ConfigurationSearch(scene, physics, search, hooks).run();
   EXPECT_TRUE(r.cancelled);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 2.0);
 }

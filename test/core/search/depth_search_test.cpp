@@ -90,9 +90,10 @@ TEST(DepthSearch, BestFitPicksTheConfigurationTheImageShows)
                h.orientation * Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * small(rng), Eigen::Vector3d::UnitZ()))));
     }
     const DepthFit fit(scene, camera(), observe(shown, seed));
-    SearchParameters search = allConfigurations(Selection::kBestFit);
-    search.configuration_scorer = fit.scorer();
-    const SearchResult r = ConfigurationSearch(scene, PhysicsParameters(), search).run();
+    const SearchParameters search = allConfigurations(Selection::kBestFit);
+    SearchHooks hooks;
+    hooks.configuration_scorer = fit.scorer();
+    const SearchResult r = ConfigurationSearch(scene, PhysicsParameters(), search, hooks).run();
     int valid = 0;
     for (const TraceEntry& e : r.trace)
     {
@@ -110,7 +111,7 @@ TEST(DepthSearch, BestFitPicksTheConfigurationTheImageShows)
     // configurations (no decomposition) must choose the same.
     SearchParameters whole = search;
     whole.decompose = false;
-    const SearchResult undivided = ConfigurationSearch(scene, PhysicsParameters(), whole).run();
+    const SearchResult undivided = ConfigurationSearch(scene, PhysicsParameters(), whole, hooks).run();
     EXPECT_EQ(undivided.clusters, 1u);
     EXPECT_EQ(undivided.selected, r.selected) << "seed " << seed;
     EXPECT_NEAR(undivided.depth_fit, r.depth_fit, 1e-12);
@@ -137,11 +138,12 @@ TEST(DepthSearch, StackOrBesideIsDecidedByTheImage)
       "b", {Hypothesis(test::at(0.0, 0.0, 3 * test::kHalf), 0.9), Hypothesis(test::at(0.0, 0.35, test::kHalf), 0.1)}));
   const DepthFit fit(scene, camera(), observe({test::at(0.0, 0.0, test::kHalf), test::at(0.0, 0.35, test::kHalf)}, 7));
   SearchParameters search = allConfigurations(Selection::kBestFit);
-  search.configuration_scorer = fit.scorer();
+  SearchHooks hooks;
+  hooks.configuration_scorer = fit.scorer();
   for (Strategy strategy : {Strategy::kFast, Strategy::kPaper})
   {
     search.strategy = strategy;
-    const SearchResult r = ConfigurationSearch(scene, PhysicsParameters(), search).run();
+    const SearchResult r = ConfigurationSearch(scene, PhysicsParameters(), search, hooks).run();
     ASSERT_TRUE(r.valid);
     EXPECT_EQ(r.selected, (std::vector<int>{0, 1})) << toString(strategy);
     ASSERT_EQ(r.trace.size(), 2u);
@@ -170,9 +172,10 @@ TEST(DepthSearch, MinDepthFitRejectsAsMismatch)
   for (Selection selection : {Selection::kBestFit, Selection::kMaxProbability, Selection::kMinJitter})
   {
     SearchParameters search = allConfigurations(selection);
-    search.configuration_scorer = fit.scorer();
     search.min_depth_fit = 0.8;
-    const SearchResult r = ConfigurationSearch(scene, PhysicsParameters(), search).run();
+    SearchHooks hooks;
+    hooks.configuration_scorer = fit.scorer();
+    const SearchResult r = ConfigurationSearch(scene, PhysicsParameters(), search, hooks).run();
     EXPECT_FALSE(r.valid) << toString(selection);
     EXPECT_EQ(r.rejected_mismatch, 2u);
     for (const TraceEntry& e : r.trace)

@@ -1,6 +1,6 @@
 /**
  * @file search_cancellation_test.cpp
- * @brief SearchParameters::should_stop: a search ends at the configuration boundary after the
+ * @brief SearchHooks::should_stop: a search ends at the configuration boundary after the
  * hook says stop, with the anytime result so far, in both strategies.
  */
 #include <gtest/gtest.h>
@@ -31,8 +31,9 @@ TEST_P(SearchCancellationTest, StopsAtTheNextConfigurationBoundary)
   // (before each configuration and at every step of a settle), so the search ends within the
   // configuration that asked, after at most 5 configurations, with `cancelled` (not
   // `timed_out`: the budget of 600 s did not run out).
-  search.should_stop = [&calls] { return ++calls >= 5; };
-  const SearchResult result = ConfigurationSearch(test::fallingCube(50), PhysicsParameters(), search).run();
+  SearchHooks hooks;
+  hooks.should_stop = [&calls] { return ++calls >= 5; };
+  const SearchResult result = ConfigurationSearch(test::fallingCube(50), PhysicsParameters(), search, hooks).run();
   EXPECT_GE(calls, 5);
   EXPECT_LE(result.configurations_tested, 5u);
   EXPECT_TRUE(result.cancelled);

@@ -58,10 +58,10 @@ double secondsSince(Clock::time_point start)
 
 /** @brief Builds and runs the search, timing both (the answer's latency). */
 SearchResult timedSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search,
-                         double* seconds)
+                         double* seconds, const SearchHooks& hooks = SearchHooks())
 {
   const Clock::time_point start = Clock::now();
-  SearchResult r = ConfigurationSearch(scene, physics, search).run();
+  SearchResult r = ConfigurationSearch(scene, physics, search, hooks).run();
   *seconds = secondsSince(start);
   return r;
 }
@@ -327,9 +327,10 @@ TEST(SearchLimitsTest, ShouldStopEndsTheSearchLikeTheBudget)
   SearchParameters search;
   search.time_budget_sec = 600.0;
   std::atomic<int> calls{0};
-  search.should_stop = [&calls] { return ++calls > 200; };
+  SearchHooks hooks;
+  hooks.should_stop = [&calls] { return ++calls > 200; };
   double seconds = 0.0;
-  const SearchResult r = timedSearch(scene, physics, search, &seconds);
+  const SearchResult r = timedSearch(scene, physics, search, &seconds, hooks);
   EXPECT_TRUE(r.cancelled);
   EXPECT_FALSE(r.timed_out);
   EXPECT_LT(seconds, 10.0);
@@ -346,11 +347,12 @@ TEST(SearchLimitsTest, WithoutLimitsTheSearchIsUnchanged)
   plain.time_budget_sec = 600.0;
   plain.max_configurations = 0;
   plain.max_search_memory_mb = 0.0;
-  SearchParameters hooked = plain;
-  hooked.should_stop = [] { return false; };
-  hooked.max_search_memory_mb = 64.0;
+  SearchParameters bounded = plain;
+  bounded.max_search_memory_mb = 64.0;
+  SearchHooks hooks;
+  hooks.should_stop = [] { return false; };
   const SearchResult a = ConfigurationSearch(scene, PhysicsParameters(), plain).run();
-  const SearchResult b = ConfigurationSearch(scene, PhysicsParameters(), hooked).run();
+  const SearchResult b = ConfigurationSearch(scene, PhysicsParameters(), bounded, hooks).run();
   ASSERT_EQ(a.trace.size(), b.trace.size());
   for (std::size_t k = 0; k < a.trace.size(); ++k)
   {

@@ -55,7 +55,7 @@ class DepthFit
 {
  public:
   /** Scores a configuration of some of the scene's objects, given by id, at hypothesis indices
-   *  (as given in the scene); the search's hook (SearchParameters::configuration_scorer). */
+   *  (as given in the scene); the search's hook (SearchHooks::configuration_scorer). */
   using Scorer = std::function<double(const std::vector<std::string>& object_ids, const std::vector<int>& hypotheses)>;
 
   /**

@@ -41,7 +41,7 @@ struct TraceEntry
    *  scene, docs/performance.md). Ranks of objects outside the cluster are -1 and the
    *  probability is that of the cluster's sub-configuration. Always 0 for one cluster. */
   int cluster = 0;
-  /** Score of SearchParameters::configuration_scorer (depth fit) for configurations found valid
+  /** Score of SearchHooks::configuration_scorer (depth fit) for configurations found valid
    *  (and mismatches); -1 when not scored. */
   double depth_fit = -1.0;
 };
@@ -83,7 +83,7 @@ struct SearchResult
   double unexplored_probability = 0.0;
   /** The memory bound (SearchParameters::max_search_memory_mb) stopped the search. */
   bool memory_limit_reached = false;
-  /** SearchParameters::should_stop asked the search to stop. */
+  /** SearchHooks::should_stop asked the search to stop. */
   bool cancelled = false;
   /** Largest memory the search accounted for at any time (bytes; see max_search_memory_mb). */
   std::size_t peak_memory_bytes = 0;

@@ -10,6 +10,7 @@
 #include "physics_mapper/core/model/scene.h"
 #include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/result/search_result.h"
+#include "physics_mapper/core/search/search_hooks.h"
 #include "physics_mapper/core/search/search_parameters.h"
 
 namespace physics_mapper
@@ -24,8 +25,12 @@ namespace core
 class ConfigurationSearch
 {
  public:
-  /** @throws InputError on a bad scene or bad parameters (nothing reaches ODE unchecked) */
-  ConfigurationSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search);
+  /**
+   * @param hooks the caller's cancellation and data term (a scorer indexes `scene` as given)
+   * @throws InputError on a bad scene or bad parameters (nothing reaches ODE unchecked)
+   */
+  ConfigurationSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search,
+                      const SearchHooks& hooks = SearchHooks());
 
   /** @brief Runs the search; anytime under the time budget, the node limit and the memory
    *  bound. The budget is hard: the answer comes within it plus about one settle step and one
@@ -42,6 +47,7 @@ class ConfigurationSearch
   Scene scene_;
   PhysicsParameters physics_;
   SearchParameters search_;
+  SearchHooks hooks_;
 };
 
 }  // namespace core

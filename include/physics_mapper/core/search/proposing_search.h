@@ -14,6 +14,7 @@
 #include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/result/search_result.h"
 #include "physics_mapper/core/search/proposal_parameters.h"
+#include "physics_mapper/core/search/search_hooks.h"
 #include "physics_mapper/core/search/search_parameters.h"
 
 namespace physics_mapper
@@ -32,8 +33,13 @@ namespace core
 class ProposingSearch
 {
  public:
-  /** @throws InputError on a bad scene or bad parameters */
-  ProposingSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search);
+  /**
+   * @param hooks should_stop is asked by every pass; a configuration scorer is refused, since it
+   *   indexes the hypotheses as given and knows nothing of the proposals
+   * @throws InputError on a bad scene, bad parameters or a configuration scorer
+   */
+  ProposingSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search,
+                  const SearchHooks& hooks = SearchHooks());
 
   SearchResult run();
   /** @brief The scene the last pass searched (with the proposals). */
@@ -57,6 +63,7 @@ class ProposingSearch
   Scene scene_;
   PhysicsParameters physics_;
   SearchParameters search_;
+  SearchHooks hooks_;
 };
 
 }  // namespace core

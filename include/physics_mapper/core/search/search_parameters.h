@@ -1,11 +1,11 @@
 /**
  * @file search_parameters.h
- * @brief Settings of the branch-and-bound search (Algorithm 1).
+ * @brief Settings of the branch-and-bound search (Algorithm 1), plain data; what a caller
+ * plugs in at run time is in SearchHooks.
  */
 #pragma once
 
 #include <cstddef>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -21,16 +21,10 @@ enum class Selection
 {
   kMinJitter,       ///< the report's: least total jitter among the valid configurations tested
   kMaxProbability,  ///< the first valid configuration taken from the queue (most probable valid)
-  /** The best configuration_scorer score (depth fit) among the valid configurations tested,
+  /** The best SearchHooks::configuration_scorer score (depth fit) among the valid configurations tested,
    *  ties by least jitter, then the earlier; without a scorer exactly kMinJitter. */
   kBestFit
 };
-
-/** @brief A data term on a configuration (visual validation, docs/design.md "Depth fit"): the
- *  objects by id (a cluster's when the scene is decomposed, else all) and their hypothesis
- *  indices as given in the scene; returns a score in [0, 1], higher is better. */
-using ConfigurationScorer =
-    std::function<double(const std::vector<std::string>& object_ids, const std::vector<int>& hypotheses)>;
 
 /** @brief How the tests are run. Both give the same choice, verdicts and trace order. */
 enum class Strategy
@@ -73,10 +67,6 @@ struct SearchParameters
    *  add; when it would be exceeded the search stops (SearchResult::memory_limit_reached).
    *  0: no bound. */
   double max_search_memory_mb = 256.0;
-  /** Asked wherever the time budget is checked (between configurations, at every step of a
-   *  settle, while building the interaction graph); returning true stops the search as the
-   *  budget would (SearchResult::cancelled). Empty: never. */
-  std::function<bool()> should_stop;
   /** `fast` with decomposition: independent clusters are searched by this many worker
    *  processes at once (each with its own ODE, whose constraint shuffling draws from one
    *  process-wide generator), with results bit-identical to one. 1: in this process, one after
@@ -91,11 +81,8 @@ struct SearchParameters
   double parallel_settle_min_ms = -1.0;
   /** @brief `threads` with 0 resolved to the machine's cores (at most kMaxThreads). */
   int workerCount() const;
-  /** Optional data term, called once for each configuration found valid (empty: none, and
-   *  Algorithm 1 runs exactly as without it). Its score is the trace's `depth_fit`. */
-  ConfigurationScorer configuration_scorer;
-  /** With a scorer: a valid configuration scoring below this is rejected as Outcome::kMismatch
-   *  (contradicts the image). In [0, 1]; 0 rejects nothing. */
+  /** With a scorer (SearchHooks::configuration_scorer): a valid configuration scoring below this is rejected as
+   * Outcome::kMismatch (contradicts the image). In [0, 1]; 0 rejects nothing. */
   double min_depth_fit = 0.0;
   /** The refinement after the search (PoseRefiner); its time comes out of time_budget_sec. */
   RefineParameters refine;

@@ -10,6 +10,7 @@
 #include "physics_mapper/core/physics/physics_parameters.h"
 #include "physics_mapper/core/result/search_result.h"
 #include "physics_mapper/core/search/scaled_probability.h"
+#include "physics_mapper/core/search/search_hooks.h"
 #include "physics_mapper/core/search/search_parameters.h"
 
 namespace physics_mapper
@@ -33,7 +34,8 @@ class ClusterSearch
   };
 
   /** @param scene a sanitised scene (InputCheck::sanitise) */
-  ClusterSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search);
+  ClusterSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search,
+                const SearchHooks& hooks);
 
   SearchResult run(const Limits& limits);
 
@@ -41,6 +43,7 @@ class ClusterSearch
   const Scene& scene_;
   PhysicsParameters physics_;
   SearchParameters search_;
+  SearchHooks hooks_;
 };
 
 }  // namespace core

@@ -23,7 +23,7 @@ namespace core
  * largest first shared out so the workers' loads are even, each worker then in the given
  * order) and writes each result back through a pipe (SearchResultCodec). A cluster search
  * depends only on its sub-scene and limits, so a result is the one this process would compute.
- * If should_stop fires, the workers are killed and their missing results left empty.
+ * If the hooks' should_stop fires, the workers are killed and their missing results left empty.
  */
 class ClusterWorkers
 {
@@ -38,13 +38,17 @@ class ClusterWorkers
   /**
    * @param jobs in the order a single process would run them
    * @param workers processes to use (>= 2)
+   * @param hooks the search's; should_stop is asked here, in this process (a worker sees this
+   *   process's memory as it was at the fork), and the workers search without hooks (a search
+   *   with a configuration scorer is not shared out)
    * @param deadline the search's hard deadline: each worker shares what is left of it between
    *   its jobs as the single process would
    * @return per job, its result, or null if the worker failed or was stopped
    */
   static std::vector<std::unique_ptr<SearchResult>> run(const std::vector<Job>& jobs, int workers,
                                                         const PhysicsParameters& physics,
-                                                        const SearchParameters& search, const Deadline& deadline);
+                                                        const SearchParameters& search, const SearchHooks& hooks,
+                                                        const Deadline& deadline);
 };
 
 }  // namespace core
