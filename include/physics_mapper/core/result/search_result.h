@@ -118,8 +118,9 @@ struct SearchResult
   std::string refine_outcome;  ///< PoseRefiner::Report::outcome, or why it did not run
   std::size_t refine_iterations = 0;
   double refine_elapsed_sec = 0.0;  ///< wall time of the refinement (part of elapsed_sec)
-  /** Per object, how many hypotheses ProposingSearch appended to those sent (indices past
-   *  them are proposals); empty without proposals. */
+  /** Per object, how many hypotheses were proposed after those sent (ProposingSearch, or the
+   *  Mapper's mean proposals; indices past the hypotheses sent are proposals); empty without
+   *  proposals. */
   std::vector<int> proposed_hypotheses;
 };
 

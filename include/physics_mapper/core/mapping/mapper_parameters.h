@@ -1,0 +1,30 @@
+/**
+ * @file mapper_parameters.h
+ * @brief Everything one mapping (Mapper) is decided by: the search's and the physics' settings
+ * and the hysteresis of the live map.
+ */
+#pragma once
+
+#include "physics_mapper/core/physics/physics_parameters.h"
+#include "physics_mapper/core/search/search_parameters.h"
+#include "physics_mapper/core/search/selection_hysteresis.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+/** @brief Settings of Mapper, plain data (each part validated by its own validate()). */
+struct MapperParameters
+{
+  /** Sec. III-B: the two tests. */
+  PhysicsParameters physics;
+  /** Algorithm 1, the proposals (`propose`) and the refinement after it. */
+  SearchParameters search;
+  /** Keep the previous live map when the search finds it still valid within `hysteresis`
+   *  (SelectionHysteresis); only for a mapping given the previous map. */
+  bool prefer_previous = false;
+  SelectionHysteresis::Parameters hysteresis;
+};
+
+}  // namespace core
+}  // namespace physics_mapper

@@ -1,0 +1,130 @@
+#include "physics_mapper/core/mapping/mapper.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/model/input_check.h"
+#include "physics_mapper/core/search/configuration_search.h"
+#include "physics_mapper/core/search/proposing_search.h"
+
+namespace physics_mapper
+{
+namespace core
+{
+Mapper::Mapper(const Scene& scene, const MapperParameters& parameters) : parameters_(parameters)
+{
+  const ProposalParameters& propose = parameters_.search.propose;
+  const std::string problem = propose.validate();
+  if (!problem.empty())
+    throw InputError("", -1, "proposal parameters", problem);
+  // The means are of the checked poses (unit quaternions, bad values reported first), as
+  // ProposingSearch proposes them; a depth fit built on scene() renders them like any
+  // hypothesis sent. Without them the search checks the scene as given.
+  scene_ = propose.mean ? ProposingSearch::withMeans(InputCheck::sanitise(scene), propose) : scene;
+  for (const SceneObject& o : scene.objects)
+    given_.push_back(o.hypotheses.size());
+}
+
+MapResult Mapper::run(const Context& context) const
+{
+  const bool hysteresis = parameters_.prefer_previous && context.previous != nullptr;
+  SearchParameters search_parameters = parameters_.search;
+  // prefer_previous looks for the previous map among the valid configurations of the trace: a
+  // configuration stopped at the jitter bound has no verdict, so the bound is off under it.
+  if (hysteresis)
+    search_parameters.jitter_bound = false;
+  SearchHooks hooks;
+  hooks.should_stop = context.should_stop;
+  if (context.depth != nullptr)
+    hooks.configuration_scorer = context.depth->scorer();
+  MapResult out;
+  search(search_parameters, hooks, &out);
+  countProposals(&out);
+  if (hysteresis)
+    keepPrevious(*context.previous, &out);
+  describe(context.depth, &out);
+  return out;
+}
+
+void Mapper::search(const SearchParameters& search, const SearchHooks& hooks, MapResult* out) const
+{
+  if (search.propose.settled && !hooks.configuration_scorer)
+  {
+    SearchParameters settled = search;
+    settled.propose.mean = false;  // in scene_ already
+    ProposingSearch proposing(scene_, parameters_.physics, settled, hooks);
+    out->search = proposing.run();
+    out->scene = proposing.scene();
+    return;
+  }
+  out->search = ConfigurationSearch(scene_, parameters_.physics, search, hooks).run();
+  out->scene = scene_;
+}
+
+void Mapper::countProposals(MapResult* out) const
+{
+  if (!parameters_.search.propose.any())
+    return;
+  std::vector<int>& proposed = out->search.proposed_hypotheses;
+  proposed.clear();
+  for (std::size_t i = 0; i < out->scene.objects.size() && i < given_.size(); ++i)
+    proposed.push_back(static_cast<int>(out->scene.objects[i].hypotheses.size() - given_[i]));
+}
+
+void Mapper::keepPrevious(const SelectionHysteresis::Poses& previous, MapResult* out) const
+{
+  const SelectionHysteresis hysteresis(parameters_.hysteresis);
+  out->kept_previous = hysteresis.apply(out->scene, parameters_.physics, parameters_.search.normalise_probabilities,
+                                        previous, &out->search);
+  if (!out->kept_previous)
+    return;
+  // The refined poses were computed from the search's own choice, not the kept one.
+  out->search.refined_poses.clear();
+  out->search.refined_valid = false;
+  out->search.refine_outcome = "not shown: prefer_previous kept the previous map";
+}
+
+void Mapper::describe(const DepthFit* depth, MapResult* out) const
+{
+  const SearchResult& found = out->search;
+  if (found.valid)
+    for (std::size_t i = 0; i < out->scene.objects.size() && i < found.poses.size(); ++i)
+      out->selection[out->scene.objects[i].id] = found.poses[i];
+  out->log_probability = logProbability(out->scene, found.selected, parameters_.search.normalise_probabilities);
+  if (depth != nullptr && !found.selected.empty())
+  {
+    out->has_depth_fit = true;
+    out->depth_fit = depth->evaluate(found.selected);
+  }
+}
+
+double Mapper::logProbability(const Scene& scene, const std::vector<int>& selected, bool normalise)
+{
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
+  if (selected.empty() || selected.size() != scene.objects.size())
+    return kNone;
+  double log_p = 0.0;
+  for (std::size_t i = 0; i < selected.size(); ++i)
+  {
+    const std::vector<Hypothesis>& h = scene.objects[i].hypotheses;
+    if (selected[i] < 0 || static_cast<std::size_t>(selected[i]) >= h.size())
+      return kNone;
+    log_p += std::log(h[selected[i]].probability);
+    if (!normalise)
+      continue;
+    // log(sum) without overflow: factor out the largest probability.
+    double largest = 0.0;
+    for (const Hypothesis& x : h)
+      largest = std::max(largest, x.probability);
+    double scaled_sum = 0.0;
+    for (const Hypothesis& x : h)
+      scaled_sum += x.probability / largest;
+    log_p -= std::log(largest) + std::log(scaled_sum);
+  }
+  return log_p;
+}
+
+}  // namespace core
+}  // namespace physics_mapper
