@@ -106,40 +106,6 @@ void checkPrintable(const std::string& id, const std::string& object, const std:
   }
 }
 
-double logProbability(const core::Scene& scene, const std::vector<int>& selected, bool normalise)
-{
-  if (selected.empty() || selected.size() != scene.objects.size())
-  {
-    return -std::numeric_limits<double>::infinity();
-  }
-  double log_p = 0.0;
-  for (std::size_t i = 0; i < selected.size(); ++i)
-  {
-    const std::vector<core::Hypothesis>& h = scene.objects[i].hypotheses;
-    if (selected[i] < 0 || static_cast<std::size_t>(selected[i]) >= h.size())
-    {
-      return -std::numeric_limits<double>::infinity();
-    }
-    log_p += std::log(h[selected[i]].probability);
-    if (normalise)
-    {
-      // log(sum) without overflow: factor out the largest probability.
-      double largest = 0.0;
-      for (const core::Hypothesis& x : h)
-      {
-        largest = std::max(largest, x.probability);
-      }
-      double scaled_sum = 0.0;
-      for (const core::Hypothesis& x : h)
-      {
-        scaled_sum += x.probability / largest;
-      }
-      log_p -= std::log(largest) + std::log(scaled_sum);
-    }
-  }
-  return log_p;
-}
-
 core::Pose fromMsg(const geometry_msgs::Pose& msg)
 {
   return core::Pose(Eigen::Vector3d(msg.position.x, msg.position.y, msg.position.z),

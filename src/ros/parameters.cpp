@@ -282,6 +282,18 @@ core::StaticWorld NodeParameters::staticWorld() const
   return world;
 }
 
+core::MapperParameters NodeParameters::mapper() const
+{
+  core::MapperParameters m;
+  m.physics = physics;
+  m.search = search;
+  m.prefer_previous = prefer_previous;
+  m.hysteresis.distance_m = prefer_previous_distance_m;
+  m.hysteresis.jitter_margin_m = prefer_previous_jitter_margin_m;
+  m.hysteresis.probability_ratio = prefer_previous_probability_ratio;
+  return m;
+}
+
 NodeParameters loadParameters(const ros::NodeHandle& private_nh)
 {
   NodeParameters p;

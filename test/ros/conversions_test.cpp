@@ -312,30 +312,6 @@ TEST(Conversions, StampsTf2CanHold)
             "scene.header.stamp");
 }
 
-TEST(Conversions, LogProbabilityWherePOverflowsOrUnderflows)
-{
-  // Probabilities of 1e300 gave probability = inf and 1e-300 gave 0: the log stays finite.
-  core::Scene scene;
-  for (const double p : {1e300, 1e300})
-  {
-    core::SceneObject object;
-    object.hypotheses.emplace_back(core::Pose(), p);
-    object.hypotheses.emplace_back(core::Pose(), 1.0);
-    scene.objects.push_back(object);
-  }
-  EXPECT_NEAR(logProbability(scene, {0, 0}, false), 2 * 300 * std::log(10.0), 1e-9);
-  EXPECT_NEAR(logProbability(scene, {1, 0}, false), 300 * std::log(10.0), 1e-9);
-  // Normalised: 1e300 / (1e300 + 1) = 1 in doubles, so log p = 0; the other one is log(1e-300).
-  EXPECT_NEAR(logProbability(scene, {0, 0}, true), 0.0, 1e-9);
-  EXPECT_NEAR(logProbability(scene, {1, 0}, true), -300 * std::log(10.0), 1e-9);
-  for (core::SceneObject& object : scene.objects)
-  {
-    object.hypotheses[0].probability = 1e-300;
-  }
-  EXPECT_NEAR(logProbability(scene, {0, 0}, false), -600 * std::log(10.0), 1e-9);
-  EXPECT_EQ(logProbability(scene, {}, false), -std::numeric_limits<double>::infinity());
-}
-
 TEST(Conversions, TraceEntriesCarryTheLogProbability)
 {
   core::TraceEntry entry;

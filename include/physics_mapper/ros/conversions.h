@@ -65,14 +65,6 @@ std::string printable(const std::string& text);
  */
 void checkPrintable(const std::string& id, const std::string& object, const std::string& field);
 
-/**
- * @brief Natural log of p(C) of the configuration `selected` (hypothesis index as given per
- * object) of `scene`: the sum of the logs of its hypotheses' probabilities (each divided by its
- * object's sum when `normalise`), finite where the product p(C) over- or underflows a double
- * (1e300 x 1e300, or fifty 1e-7). -inf when a factor is 0 or nothing is selected.
- */
-double logProbability(const core::Scene& scene, const std::vector<int>& selected, bool normalise);
-
 /** @brief tf2's rule: a quaternion whose squared norm differs from 1 by more than this is
  *  rejected; any other is normalised. */
 constexpr double kQuaternionSquaredNormTolerance = 0.01;

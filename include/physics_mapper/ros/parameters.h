@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "physics_mapper/core/geometry/pose.h"
+#include "physics_mapper/core/mapping/mapper_parameters.h"
 #include "physics_mapper/core/model/model_schema.h"
 #include "physics_mapper/core/model/object_model.h"
 #include "physics_mapper/core/model/static_world.h"
@@ -148,6 +149,8 @@ struct NodeParameters
 
   /** @brief The configured static world: ground plane and static_world objects. */
   core::StaticWorld staticWorld() const;
+  /** @brief The core mapping's settings: search, physics and the prefer_previous hysteresis. */
+  core::MapperParameters mapper() const;
 };
 
 /**
