@@ -314,6 +314,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/nodelet.test DEPENDENCIES ${PROJECT_NAME}_nodelet)
   add_rostest(test/ros/depth_service.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/depth_topics.test DEPENDENCIES ${PROJECT_NAME}_node)
+  # The node and the solver map a depth request with mean proposals alike (core::Mapper).
+  add_rostest(test/ros/depth_mean.test DEPENDENCIES ${PROJECT_NAME}_node ${PROJECT_NAME}_solve)
   roslaunch_add_file_check(launch)
   # Demo tests
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).
