@@ -9,13 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "benchmark_mapping.h"
 #include "benchmark_scenes.h"
 #include "benchmark_stats.h"
 #include "mesh_benchmark.h"
 #include "physics_mapper/core/physics/internal/settle_pool.h"
 #include "physics_mapper/core/physics/physics_validator.h"
 #include "physics_mapper/core/result/internal/search_result_codec.h"
-#include "physics_mapper/core/search/configuration_search.h"
 
 namespace physics_mapper
 {
@@ -114,7 +114,7 @@ std::vector<Figures> run(const Scene& s, int repeats)
         double self0 = 0.0, self1 = 0.0;
         const double c0 = cpuMs(&self0);
         const auto t0 = Clock::now();
-        const core::SearchResult result = core::ConfigurationSearch(scene, s.physics, search).run();
+        const core::SearchResult result = mapScene(scene, s.physics, search);
         const double ms = sinceMs(t0);
         f[m].cpu_ms.back() += cpuMs(&self1) - c0;
         f[m].main_cpu_ms.back() += self1 - self0;

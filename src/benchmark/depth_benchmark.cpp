@@ -1,21 +1,17 @@
 /**
  * @file depth_benchmark.cpp
- * @brief Speed of the depth term (visual validation): rendering one hypothesis
- * layer, scoring one configuration from its layers, and the search with the
- * depth term against without, on the report's scenes and a tabletop. One core
- * (Embree with one thread). Prints a table.
+ * @brief Speed of the depth term (visual validation): rendering one hypothesis layer, scoring
+ * one configuration from its layers, and the search with the depth term against without, on
+ * the report's scenes and a tabletop. One core (Embree with one thread). Prints a table.
  *
- * Columns: layer_ms, one hypothesis layer over its bound in the region (as
- * DepthLayers renders it); full_ms, the same over every pixel of the image;
- * cells, the region of interest; score_us, DepthFit::score of one
- * configuration; build_ms, DepthFit construction (all layers); plain_ms and
- * depth_ms, the search without and with the depth term (build included),
- * interleaved; search_ms, depth_ms without the build; same, whether both
- * selected the same configuration (the image shows the plain search's
- * selection).
+ * Columns: layer_ms, one hypothesis layer over its bound in the region (as DepthLayers renders
+ * it); full_ms, the same over every pixel of the image; cells, the region of interest; score_us,
+ * DepthFit::score of one configuration; build_ms, DepthFit construction (all layers); plain_ms
+ * and depth_ms, the search without and with the depth term (build included), interleaved;
+ * search_ms, depth_ms without the build; same, whether both selected the same configuration
+ * (the image shows the plain search's selection).
  *
- * Usage: physics_mapper_depth_benchmark [--repeats R] [--width W --height H
- * --stride S]
+ * Usage: physics_mapper_depth_benchmark [--repeats R] [--width W --height H --stride S]
  */
 #include <time.h>
 
@@ -26,62 +22,67 @@
 #include <string>
 #include <vector>
 
+#include "benchmark_mapping.h"
 #include "benchmark_scenes.h"
 #include "benchmark_stats.h"
 #include "physics_mapper/core/depth/depth_fit.h"
-#include "physics_mapper/core/search/configuration_search.h"
 
 using namespace physics_mapper;
 using benchmark::median;
-/** CPU time of this thread (s): on a machine shared with other work, wall time
- * would count the time the scheduler gave to others. Embree runs with one
- * thread, on this one. */
-struct Clock {
+/** CPU time of this thread (s): on a machine shared with other work, wall time would count the
+ *  time the scheduler gave to others. Embree runs with one thread, on this one. */
+struct Clock
+{
   using time_point = double;
-  static double now() {
+  static double now()
+  {
     timespec t;
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) +
-           1e-9 * static_cast<double>(t.tv_nsec);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
   }
 };
 
-namespace {
-struct Case {
+namespace
+{
+struct Case
+{
   std::string name;
   core::Scene scene;
   double threshold;
 };
 
-double ms(Clock::time_point a, Clock::time_point b) { return 1000.0 * (b - a); }
+double ms(Clock::time_point a, Clock::time_point b)
+{
+  return 1000.0 * (b - a);
+}
 
-/** What the camera would see of `selected`, with noise (sigma 1.5 mm at 1 m,
- * growing with the square of the depth) and 5 % of the pixels missing. */
-core::DepthImage observation(const core::Scene &scene,
-                             const core::DepthCamera &camera,
-                             const std::vector<int> &selected) {
+/** What the camera would see of `selected`, with noise (sigma 1.5 mm at 1 m, growing with the
+ *  square of the depth) and 5 % of the pixels missing. */
+core::DepthImage observation(const core::Scene& scene, const core::DepthCamera& camera,
+                             const std::vector<int>& selected)
+{
   core::DepthImage flat;
   flat.width = camera.width;
   flat.height = camera.height;
-  flat.depth.assign(static_cast<std::size_t>(camera.width) * camera.height,
-                    1.0F);
+  flat.depth.assign(static_cast<std::size_t>(camera.width) * camera.height, 1.0F);
   core::DepthFit renderer(scene, camera, flat);
   core::DepthImage image = renderer.renderImage(selected);
   std::mt19937 rng(7);
   std::normal_distribution<double> n(0.0, 1.0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (float &d : image.depth)
+  for (float& d : image.depth)
     if (d > 0.0F)
-      d = u(rng) < 0.05 ? 0.0F
-                        : static_cast<float>(d + 0.0015 * d * d * n(rng));
+      d = u(rng) < 0.05 ? 0.0F : static_cast<float>(d + 0.0015 * d * d * n(rng));
   return image;
 }
-} // namespace
+}  // namespace
 
-int main(int argc, char **argv) {
+int main(int argc, char** argv)
+{
   int repeats = 5;
   int width = 160, height = 120, stride = 1;
-  for (int k = 1; k + 1 < argc; k += 2) {
+  for (int k = 1; k + 1 < argc; k += 2)
+  {
     const std::string a = argv[k];
     const int value = std::atoi(argv[k + 1]);
     if (a == "--repeats")
@@ -92,43 +93,40 @@ int main(int argc, char **argv) {
       height = value;
     else if (a == "--stride")
       stride = value;
-    else {
-      std::fprintf(
-          stderr, "usage: %s [--repeats R] [--width W --height H --stride S]\n",
-          argv[0]);
+    else
+    {
+      std::fprintf(stderr, "usage: %s [--repeats R] [--width W --height H --stride S]\n", argv[0]);
       return 2;
     }
   }
   const benchmark::HypothesisNoise noise;
   std::vector<Case> cases;
-  cases.push_back(
-      {"report stack", benchmark::threeCubes("stack", 5, 4, noise), 0.0002});
-  cases.push_back({"report pyramid",
-                   benchmark::threeCubes("pyramid", 5, 4, noise), 0.0002});
+  cases.push_back({"report stack", benchmark::threeCubes("stack", 5, 4, noise), 0.0002});
+  cases.push_back({"report pyramid", benchmark::threeCubes("pyramid", 5, 4, noise), 0.0002});
   cases.push_back({"sphere in groove", benchmark::sphereInGroove(10, 4), 0.0});
   cases.push_back({"tabletop 6x5", benchmark::tabletop(6, 5, 4, noise), 0.001});
 
-  std::printf("camera %dx%d, stride %d, %d repeats (medians of this thread's "
-              "CPU time)\n",
-              width, height, stride, repeats);
-  std::printf("%-17s %6s %9s %9s %6s %9s %9s %9s %9s %6s %5s %9s\n", "scene",
-              "layers", "layer_ms", "full_ms", "cells", "score_us", "build_ms",
-              "plain_ms", "depth_ms", "ratio", "same", "search_ms");
-  for (const Case &c : cases) {
+  std::printf("camera %dx%d, stride %d, %d repeats (medians of this thread's CPU time)\n", width, height, stride,
+              repeats);
+  std::printf("%-17s %6s %9s %9s %6s %9s %9s %9s %9s %6s %5s %9s\n", "scene", "layers", "layer_ms", "full_ms", "cells",
+              "score_us", "build_ms", "plain_ms", "depth_ms", "ratio", "same", "search_ms");
+  for (const Case& c : cases)
+  {
     // Camera on a stand 1.6 m from the scene's centre, looking down at it.
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     int count = 0;
-    for (const core::SceneObject &o : c.scene.objects)
-      for (const core::Hypothesis &h : o.hypotheses) {
+    for (const core::SceneObject& o : c.scene.objects)
+      for (const core::Hypothesis& h : o.hypotheses)
+      {
         centre += h.pose.position;
         ++count;
       }
     centre /= std::max(1, count);
-    const core::DepthCamera camera = core::DepthCamera::lookAt(
-        centre + Eigen::Vector3d(1.1, -0.9, 0.8), centre, width, height, 1.0);
+    const core::DepthCamera camera =
+        core::DepthCamera::lookAt(centre + Eigen::Vector3d(1.1, -0.9, 0.8), centre, width, height, 1.0);
 
-    // One hypothesis layer: each hypothesis over its own bound in the region,
-    // and over the whole image (every ray cast), mean per layer.
+    // One hypothesis layer: each hypothesis over its own bound in the region, and over the whole
+    // image (every ray cast), mean per layer.
     core::DepthRenderer renderer(camera);
     const core::PixelGrid grid = renderer.fullGrid(stride);
     core::CellRect all;
@@ -137,50 +135,48 @@ int main(int argc, char **argv) {
     std::vector<float> buffer(grid.size());
     std::vector<int> models;
     int layers = 0;
-    for (const core::SceneObject &o : c.scene.objects) {
+    for (const core::SceneObject& o : c.scene.objects)
+    {
       models.push_back(renderer.addModel(o.model.primitives));
       layers += static_cast<int>(o.hypotheses.size());
     }
     std::vector<double> bound_ms, full_ms;
-    for (int r = 0; r < repeats; ++r) {
+    for (int r = 0; r < repeats; ++r)
+    {
       Clock::time_point t0 = Clock::now();
       for (std::size_t k = 0; k < c.scene.objects.size(); ++k)
-        for (const core::Hypothesis &h : c.scene.objects[k].hypotheses) {
-          const core::CellRect cells = renderer.project(
-              h.pose.position, c.scene.objects[k].model.boundingRadius(), grid);
+        for (const core::Hypothesis& h : c.scene.objects[k].hypotheses)
+        {
+          const core::CellRect cells =
+              renderer.project(h.pose.position, c.scene.objects[k].model.boundingRadius(), grid);
           renderer.render(models[k], h.pose, grid, cells, buffer.data());
         }
       Clock::time_point t1 = Clock::now();
       for (std::size_t k = 0; k < c.scene.objects.size(); ++k)
-        for (const core::Hypothesis &h : c.scene.objects[k].hypotheses)
+        for (const core::Hypothesis& h : c.scene.objects[k].hypotheses)
           renderer.render(models[k], h.pose, grid, all, buffer.data());
       Clock::time_point t2 = Clock::now();
       bound_ms.push_back(ms(t0, t1) / layers);
       full_ms.push_back(ms(t1, t2) / layers);
     }
 
-    // The search without the depth term, then with it (layers rendered inside
-    // the timing).
+    // The search without the depth term, then with it (layers rendered inside the timing).
     core::SearchParameters plain;
     plain.probability_threshold = c.threshold;
     plain.time_budget_sec = 60.0;
     plain.max_configurations = 0;
     std::vector<double> plain_ms, depth_ms, build_ms, search_ms;
-    core::SearchResult without =
-        core::ConfigurationSearch(c.scene, core::PhysicsParameters(), plain)
-            .run();
+    core::SearchResult without = benchmark::mapScene(c.scene, core::PhysicsParameters(), plain);
     core::SearchResult with;
     core::DepthFitParameters fit_parameters;
     fit_parameters.stride = stride;
-    const core::DepthImage image =
-        observation(c.scene, camera, without.selected);
+    const core::DepthImage image = observation(c.scene, camera, without.selected);
     std::size_t cells = 0;
     // Interleaved, so that both see the same load of the machine.
-    for (int r = 0; r < repeats; ++r) {
+    for (int r = 0; r < repeats; ++r)
+    {
       Clock::time_point t0 = Clock::now();
-      without =
-          core::ConfigurationSearch(c.scene, core::PhysicsParameters(), plain)
-              .run();
+      without = benchmark::mapScene(c.scene, core::PhysicsParameters(), plain);
       plain_ms.push_back(ms(t0, Clock::now()));
 
       t0 = Clock::now();
@@ -188,18 +184,13 @@ int main(int argc, char **argv) {
       build_ms.push_back(ms(t0, Clock::now()));
       core::SearchParameters depth = plain;
       depth.selection = core::Selection::kBestFit;
-      core::SearchHooks hooks;
-      hooks.configuration_scorer = fit.scorer();
-      with = core::ConfigurationSearch(c.scene, core::PhysicsParameters(),
-                                       depth, hooks)
-                 .run();
+      with = benchmark::mapScene(c.scene, core::PhysicsParameters(), depth, &fit);
       depth_ms.push_back(ms(t0, Clock::now()));
       search_ms.push_back(depth_ms.back() - build_ms.back());
       cells = fit.layers().grid().size();
     }
 
-    // Scoring one configuration from its layers (the selection), mean over many
-    // calls.
+    // Scoring one configuration from its layers (the selection), mean over many calls.
     const core::DepthFit fit(c.scene, camera, image, fit_parameters);
     std::vector<int> objects(c.scene.objects.size());
     for (std::size_t k = 0; k < objects.size(); ++k)
@@ -207,18 +198,17 @@ int main(int argc, char **argv) {
     const int calls = 2000;
     double sink = 0.0;
     std::vector<double> score_us;
-    for (int r = 0; r < repeats; ++r) {
+    for (int r = 0; r < repeats; ++r)
+    {
       const Clock::time_point t0 = Clock::now();
       for (int k = 0; k < calls; ++k)
         sink += fit.score(objects, with.selected);
       score_us.push_back(1000.0 * ms(t0, Clock::now()) / calls);
     }
     const double p = median(plain_ms), d = median(depth_ms);
-    std::printf(
-        "%-17s %6d %9.3f %9.3f %6zu %9.2f %9.2f %9.1f %9.1f %6.2f %5s %9.1f\n",
-        c.name.c_str(), layers, median(bound_ms), median(full_ms), cells,
-        median(score_us), median(build_ms), p, d, d / p,
-        with.selected == without.selected ? "yes" : "no", median(search_ms));
+    std::printf("%-17s %6d %9.3f %9.3f %6zu %9.2f %9.2f %9.1f %9.1f %6.2f %5s %9.1f\n", c.name.c_str(), layers,
+                median(bound_ms), median(full_ms), cells, median(score_us), median(build_ms), p, d, d / p,
+                with.selected == without.selected ? "yes" : "no", median(search_ms));
     if (sink < 0.0)
       std::printf("impossible\n");
   }

@@ -11,11 +11,11 @@
 #include <random>
 #include <string>
 
+#include "benchmark_mapping.h"
 #include "benchmark_scenes.h"
 #include "physics_mapper/core/mesh/mesh_loader.h"
 #include "physics_mapper/core/physics/internal/convex_collider.h"
 #include "physics_mapper/core/physics/physics_validator.h"
-#include "physics_mapper/core/search/configuration_search.h"
 
 namespace physics_mapper
 {
@@ -102,7 +102,7 @@ double searchMillis(const core::Scene& scene, int repeats, core::SearchResult* r
   {
     const auto start = Clock::now();
     const double cpu = cpuSeconds();
-    *result = core::ConfigurationSearch(scene, core::PhysicsParameters(), search).run();
+    *result = mapScene(scene, core::PhysicsParameters(), search);
     times.emplace_back(1e3 * (cpuSeconds() - cpu), 1e3 * seconds(start));
   }
   std::sort(times.begin(), times.end());

@@ -25,13 +25,13 @@
 #include <string>
 #include <vector>
 
+#include "benchmark_mapping.h"
 #include "benchmark_scenes.h"
 #include "benchmark_stats.h"
 #include "both_cores_benchmark.h"
 #include "mesh_benchmark.h"
 #include "physics_mapper/core/physics/internal/step_share.h"
 #include "physics_mapper/core/physics/physics_validator.h"
-#include "physics_mapper/core/search/configuration_search.h"
 
 using namespace physics_mapper;
 using benchmark::median;
@@ -88,7 +88,7 @@ Run measure(const Case& c, Strategy strategy, double budget, int repeats, bool e
   {
     const double cpu0 = cpuMs();
     const auto start = std::chrono::steady_clock::now();
-    run.result = core::ConfigurationSearch(c.scene, core::PhysicsParameters(), search).run();
+    run.result = benchmark::mapScene(c.scene, core::PhysicsParameters(), search);
     times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     cpu.push_back(cpuMs() - cpu0);
     if (run.result.timed_out)
@@ -328,7 +328,7 @@ void seededRefinementLine(const std::string& name, const std::function<core::Sce
     SearchResult r;
     for (int k = 0; k < repeats; ++k)
     {
-      r = core::ConfigurationSearch(scene, core::PhysicsParameters(), search).run();
+      r = benchmark::mapScene(scene, core::PhysicsParameters(), search);
       refine_ms.push_back(1000.0 * r.refine_elapsed_sec);
       search_ms.push_back(1000.0 * (r.elapsed_sec - r.refine_elapsed_sec));
     }
@@ -381,9 +381,9 @@ void refinementRows(const std::vector<Case>& cases, int repeats)
     for (int k = 0; k < repeats; ++k)
     {
       const double cpu0 = cpuMs();
-      core::ConfigurationSearch(c.scene, core::PhysicsParameters(), off).run();
+      benchmark::mapScene(c.scene, core::PhysicsParameters(), off);
       const double cpu1 = cpuMs();
-      r = core::ConfigurationSearch(c.scene, core::PhysicsParameters(), search).run();
+      r = benchmark::mapScene(c.scene, core::PhysicsParameters(), search);
       const double cpu2 = cpuMs();
       refine_ms.push_back(1000.0 * r.refine_elapsed_sec);
       search_ms.push_back(1000.0 * (r.elapsed_sec - r.refine_elapsed_sec));
@@ -633,14 +633,14 @@ int main(int argc, char** argv)
       search.jitter_bound = pyramid_bound;
       const double cpu0 = cpuMs();
       const auto t0 = std::chrono::steady_clock::now();
-      const SearchResult fast = core::ConfigurationSearch(scene, physics, search).run();
+      const SearchResult fast = benchmark::mapScene(scene, physics, search);
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       const double cpu = cpuMs() - cpu0;
       search.early_verdicts = false;
       search.jitter_bound = false;
       if (pyramid_check)
       {
-        const SearchResult full = core::ConfigurationSearch(scene, physics, search).run();
+        const SearchResult full = benchmark::mapScene(scene, physics, search);
         pyramid_same = pyramid_same && !fast.timed_out && sameVerdicts(fast, full);
       }
       sum_ms += ms;
