@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
+#include "benchmark_mapping.h"
 #include "benchmark_scenes.h"
 #include "benchmark_stats.h"
 #include "physics_mapper/core/depth/depth_fit.h"
-#include "physics_mapper/core/search/configuration_search.h"
 
 using namespace physics_mapper;
 using benchmark::median;
@@ -195,7 +195,7 @@ void searchTimes(const Case& c, const core::DepthCamera& camera, const core::Dep
   for (int r = 0; r < o.repeats; ++r)
   {
     Clock::time_point t0 = Clock::now();
-    without = core::ConfigurationSearch(c.scene, core::PhysicsParameters(), plain).run();
+    without = benchmark::mapScene(c.scene, core::PhysicsParameters(), plain);
     plain_ms.push_back(ms(t0, Clock::now()));
 
     t0 = Clock::now();
@@ -203,8 +203,7 @@ void searchTimes(const Case& c, const core::DepthCamera& camera, const core::Dep
     build_ms.push_back(ms(t0, Clock::now()));
     core::SearchParameters depth = plain;
     depth.selection = core::Selection::kBestFit;
-    depth.configuration_scorer = fit.scorer();
-    *with = core::ConfigurationSearch(c.scene, core::PhysicsParameters(), depth).run();
+    *with = benchmark::mapScene(c.scene, core::PhysicsParameters(), depth, &fit);
     depth_ms.push_back(ms(t0, Clock::now()));
     search_ms.push_back(depth_ms.back() - build_ms.back());
     row->cells = fit.layers().grid().size();
@@ -247,7 +246,7 @@ Row measure(const Case& c, const Options& o)
   plain.probability_threshold = c.threshold;
   plain.time_budget_sec = 60.0;
   plain.max_configurations = 0;
-  const core::SearchResult selection = core::ConfigurationSearch(c.scene, core::PhysicsParameters(), plain).run();
+  const core::SearchResult selection = benchmark::mapScene(c.scene, core::PhysicsParameters(), plain);
   core::DepthFitParameters fit_parameters;
   fit_parameters.stride = o.stride;
   const core::DepthImage image = observation(c.scene, camera, selection.selected);

@@ -12,8 +12,7 @@ namespace physics_mapper
 std::unique_ptr<core::DepthFit> depthFitFromMsgs(const core::Scene& scene, const sensor_msgs::Image& depth,
                                                  const sensor_msgs::CameraInfo& info, const std::string& world_frame,
                                                  const TransformLookup& lookup,
-                                                 const core::DepthFitParameters& parameters,
-                                                 core::SearchParameters* search)
+                                                 const core::DepthFitParameters& parameters)
 {
   if (depth.data.empty())
     return nullptr;
@@ -30,16 +29,11 @@ std::unique_ptr<core::DepthFit> depthFitFromMsgs(const core::Scene& scene, const
   core::DepthCamera camera;
   core::DepthImage image;
   depthInputFromMsgs(depth, info, camera_pose, &camera, &image);
-  std::unique_ptr<core::DepthFit> fit(new core::DepthFit(scene, camera, image, parameters));
-  search->configuration_scorer = fit->scorer();
-  return fit;
+  return std::unique_ptr<core::DepthFit>(new core::DepthFit(scene, camera, image, parameters));
 }
 
-void fillDepthFit(const core::DepthFit& fit, const core::SearchResult& found, ConfigurationResult* msg)
+void fillDepthFit(const core::ConfigurationFit& f, ConfigurationResult* msg)
 {
-  if (found.selected.empty())
-    return;
-  const core::ConfigurationFit f = fit.evaluate(found.selected);
   msg->depth_fit = f.fit;
   msg->object_depth_fit = f.object_fit;
   std::ostringstream text;

@@ -13,8 +13,7 @@
 
 #include "physics_mapper/core/common/format_number.h"
 #include "physics_mapper/core/common/input_error.h"
-#include "physics_mapper/core/search/configuration_search.h"
-#include "physics_mapper/core/search/proposing_search.h"
+#include "physics_mapper/core/mapping/mapper.h"
 #include "physics_mapper/ros/conversions.h"
 #include "physics_mapper/ros/depth_conversions.h"
 #include "physics_mapper/ros/depth_validation.h"
@@ -602,8 +601,7 @@ void MapperNode::rejectDepthInput(const std::string& message, const std_msgs::He
 
 std::unique_ptr<core::DepthFit> MapperNode::topicDepthFit(const core::Scene& scene, const ros::Time& stamp,
                                                           const NodeParameters& p, const TransformLookup& lookup,
-                                                          core::SearchParameters* search, sensor_msgs::CameraInfo* info,
-                                                          std::string* problem)
+                                                          sensor_msgs::CameraInfo* info, std::string* problem)
 {
   DepthBuffer::Pick pick;
   {
@@ -621,7 +619,7 @@ std::unique_ptr<core::DepthFit> MapperNode::topicDepthFit(const core::Scene& sce
     try
     {
       // The camera's pose at the image's stamp (a camera on a moving robot, or a static one).
-      fit = depthFitFromMsgs(scene, *pick.image, *pick.info, p.world_frame, lookup, core::DepthFitParameters(), search);
+      fit = depthFitFromMsgs(scene, *pick.image, *pick.info, p.world_frame, lookup, core::DepthFitParameters());
       *info = *pick.info;
       info->header = pick.image->header;
     }
@@ -952,67 +950,34 @@ core::Pose MapperNode::lookupTransform(const std::string& target, const std::str
   }
 }
 
-ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodeParameters& parameters,
-                                        const RunOptions& options, bool* discarded)
+ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodeParameters& p, const RunOptions& options,
+                                        bool* discarded)
 {
-  NodeParameters p = parameters;
   const SearchWorker::StopFlag* stop = options.stop;
-  // Checked at each configuration boundary of the search (the core's cancellation hook).
-  p.search.should_stop = [this, stop] { return shuttingDown() || (stop != nullptr && stop->requested()); };
   std_msgs::Header header;
   header.frame_id = p.world_frame;
   header.stamp = resultStamp(msg.header.stamp);
   ConfigurationResult result;
   try
   {
-    const SceneConverter converter(p.object_models, p.staticWorld(), p.world_frame);
     const TransformLookup lookup =
         [this, &p](const std::string& target, const std::string& source, const ros::Time& stamp)
     { return lookupTransform(target, source, stamp, p.transform_timeout_sec); };
-    const core::Scene converted = converter.convert(msg, lookup);
-    // Proposed hypotheses (core ProposingSearch): the means before anything reads the scene;
-    // the settled ones need a second pass, so not with a depth request (its fit indexes the
-    // scene as it was before the search).
-    core::Scene scene =
-        p.search.propose.mean ? core::ProposingSearch::withMeans(converted, p.search.propose) : converted;
-    // A request's depth image, if any, is the search's data term (docs/design.md, "Depth fit").
-    const ValidateConfiguration::Request* depth_request = options.request;
-    core::SearchParameters search_parameters = p.search;
-    // prefer_previous looks for the previous map among the valid configurations of the trace: a
-    // configuration stopped at the jitter bound has no verdict, so the bound is off under it.
-    if (options.live && p.prefer_previous)
-      search_parameters.jitter_bound = false;
-    std::unique_ptr<core::DepthFit> fit;
-    sensor_msgs::CameraInfo depth_info;  // header: the image's
-    std::string depth_problem;
-    if (depth_request)
+    const SceneConverter converter(p.object_models, p.staticWorld(), p.world_frame);
+    const core::Mapper mapper(converter.convert(msg, lookup), p.mapper());
+    const DepthTerm depth = depthTerm(mapper.scene(), msg.header.stamp, p, options, lookup);
+    core::Mapper::Context context;
+    context.depth = depth.fit.get();
+    // Checked at each configuration boundary of the search (the core's cancellation hook).
+    context.should_stop = [this, stop] { return shuttingDown() || (stop != nullptr && stop->requested()); };
+    core::SelectionHysteresis::Poses previous;
+    if (options.live)
     {
-      fit = depthFitFromMsgs(scene, depth_request->depth, depth_request->camera_info, p.world_frame, lookup,
-                             core::DepthFitParameters(), &search_parameters);
-      depth_info = depth_request->camera_info;
-      depth_info.header = depth_request->depth.header;
+      std::lock_guard<std::mutex> lock(state_mutex_);
+      previous = previous_selection_;
+      context.previous = &previous;
     }
-    else if (options.topic_depth)
-    {
-      fit = topicDepthFit(scene, msg.header.stamp, p, lookup, &search_parameters, &depth_info, &depth_problem);
-    }
-    core::SearchResult found;
-    if (p.search.propose.settled && !fit)
-    {
-      search_parameters.propose.mean = false;  // added above
-      core::ProposingSearch search(scene, p.physics, search_parameters);
-      found = search.run();
-      scene = search.scene();
-    }
-    else
-      found = core::ConfigurationSearch(scene, p.physics, search_parameters).run();
-    if (p.search.propose.any())
-    {
-      found.proposed_hypotheses.clear();
-      for (std::size_t i = 0; i < scene.objects.size() && i < converted.objects.size(); ++i)
-        found.proposed_hypotheses.push_back(
-            static_cast<int>(scene.objects[i].hypotheses.size() - converted.objects[i].hypotheses.size()));
-    }
+    const core::MapResult map = mapper.run(context);
     const SearchWorker::StopReason reason = stop != nullptr ? stop->reason() : SearchWorker::StopReason::kNone;
     if (shuttingDown() || reason == SearchWorker::StopReason::kReconfigured ||
         reason == SearchWorker::StopReason::kShutdown)
@@ -1029,98 +994,16 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
                                           : "search stopped: the parameters changed (dynamic_reconfigure)",
                            header);
     }
-    core::SelectionHysteresis::Parameters margins;
-    margins.distance_m = p.prefer_previous_distance_m;
-    margins.jitter_margin_m = p.prefer_previous_jitter_margin_m;
-    margins.probability_ratio = p.prefer_previous_probability_ratio;
-    const core::SelectionHysteresis hysteresis(margins);
-    bool kept_previous = false;
-    if (options.live && p.prefer_previous)
-    {
-      core::SelectionHysteresis::Poses previous;
-      {
-        std::lock_guard<std::mutex> lock(state_mutex_);
-        previous = previous_selection_;
-      }
-      kept_previous = hysteresis.apply(scene, p.physics, p.search.normalise_probabilities, previous, &found);
-      if (kept_previous)
-      {
-        // The refined poses were computed from the search's own choice, not the kept one.
-        found.refined_poses.clear();
-        found.refined_valid = false;
-        found.refine_outcome = "not shown: prefer_previous kept the previous map";
-      }
-    }
-    result = toMsg(found, SceneConverter::objectIds(msg), header);
-    std::map<std::string, std::string> models;
-    for (const ObjectHypotheses& object : msg.objects)
-    {
-      models[object.object_id] = object.model;
-    }
-    for (const std::string& id : result.object_ids)
-    {
-      result.models.push_back(models[id]);
-    }
-    {
-      std::lock_guard<std::mutex> lock(state_mutex_);
-      ++counters_.searches;
-      if (reason == SearchWorker::StopReason::kNewerInput)
-      {
-        ++counters_.searches_stopped_newer;
-      }
-      if (options.live && found.valid)
-      {
-        core::SelectionHysteresis::Poses current;
-        for (std::size_t i = 0; i < scene.objects.size() && i < found.poses.size(); ++i)
-        {
-          current[scene.objects[i].id] = found.poses[i];
-        }
-        ++counters_.live_maps;
-        if (!previous_selection_.empty() && hysteresis.changed(previous_selection_, current))
-        {
-          ++counters_.selection_changes;
-        }
-        counters_.kept_previous += kept_previous ? 1 : 0;
-        previous_selection_ = current;
-      }
-    }
-    if (kept_previous)
-    {
-      result.message += " (prefer_previous: kept the previous map's poses, a valid configuration within " +
-                        formatNumber(p.prefer_previous_distance_m) + " m of them)";
-    }
-    if (reason == SearchWorker::StopReason::kNewerInput)
-    {
-      // Anytime: what it found so far is still the best answer for its input.
-      result.message += " (stopped early after " + formatNumber(found.elapsed_sec) +
-                        " s: a newer input arrived, which is searched next)";
-    }
-    result.log_probability = logProbability(scene, found.selected, p.search.normalise_probabilities);
-    if (fit)
-    {
-      fillDepthFit(*fit, found, &result);
-    }
-    else if (!depth_problem.empty())
-    {
-      result.message += " (no depth term: " + depth_problem + ")";
-    }
-    if (options.topic_depth)
-    {
-      std::lock_guard<std::mutex> lock(state_mutex_);
-      ++(fit ? counters_.searches_with_depth : counters_.searches_without_depth);
-      if (fit)
-      {
-        last_depth_fit_ = result.depth_fit;
-      }
-    }
+    result = mapMessage(msg, map, p, reason, depth, header);
+    recordMap(map, p, options, reason, depth.fit != nullptr, result);
     if (options.live)
     {
-      if (fit && !found.selected.empty())
+      if (depth.fit && !map.search.selected.empty())
       {
-        rendered_depth_pub_.publish(toMsg(fit->renderImage(found.selected), depth_info.header));
-        rendered_info_pub_.publish(depth_info);
+        rendered_depth_pub_.publish(toMsg(depth.fit->renderImage(map.search.selected), depth.info.header));
+        rendered_info_pub_.publish(depth.info);
       }
-      publishMap(scene, found, result);
+      publishMap(map.scene, map.search, result);
     }
   }
   catch (const TransformError& error)
@@ -1140,6 +1023,92 @@ ConfigurationResult MapperNode::process(const SceneHypotheses& msg, const NodePa
     result.trace.clear();
   }
   return report(result, options.live);
+}
+
+MapperNode::DepthTerm MapperNode::depthTerm(const core::Scene& scene, const ros::Time& stamp, const NodeParameters& p,
+                                            const RunOptions& options, const TransformLookup& lookup)
+{
+  DepthTerm depth;
+  // A request's depth image, if any, is the search's data term (docs/design.md, "Depth fit").
+  if (const ValidateConfiguration::Request* request = options.request)
+  {
+    depth.fit = depthFitFromMsgs(scene, request->depth, request->camera_info, p.world_frame, lookup,
+                                 core::DepthFitParameters());
+    depth.info = request->camera_info;
+    depth.info.header = request->depth.header;
+  }
+  else if (options.topic_depth)
+  {
+    depth.fit = topicDepthFit(scene, stamp, p, lookup, &depth.info, &depth.problem);
+  }
+  return depth;
+}
+
+ConfigurationResult MapperNode::mapMessage(const SceneHypotheses& msg, const core::MapResult& map,
+                                           const NodeParameters& p, SearchWorker::StopReason reason,
+                                           const DepthTerm& depth, const std_msgs::Header& header) const
+{
+  ConfigurationResult result = toMsg(map.search, SceneConverter::objectIds(msg), header);
+  std::map<std::string, std::string> models;
+  for (const ObjectHypotheses& object : msg.objects)
+  {
+    models[object.object_id] = object.model;
+  }
+  for (const std::string& id : result.object_ids)
+  {
+    result.models.push_back(models[id]);
+  }
+  if (map.kept_previous)
+  {
+    result.message += " (prefer_previous: kept the previous map's poses, a valid configuration within " +
+                      formatNumber(p.prefer_previous_distance_m) + " m of them)";
+  }
+  if (reason == SearchWorker::StopReason::kNewerInput)
+  {
+    // Anytime: what it found so far is still the best answer for its input.
+    result.message += " (stopped early after " + formatNumber(map.search.elapsed_sec) +
+                      " s: a newer input arrived, which is searched next)";
+  }
+  result.log_probability = map.log_probability;
+  if (map.has_depth_fit)
+  {
+    fillDepthFit(map.depth_fit, &result);
+  }
+  else if (!depth.problem.empty())
+  {
+    result.message += " (no depth term: " + depth.problem + ")";
+  }
+  return result;
+}
+
+void MapperNode::recordMap(const core::MapResult& map, const NodeParameters& p, const RunOptions& options,
+                           SearchWorker::StopReason reason, bool with_depth, const ConfigurationResult& result)
+{
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  ++counters_.searches;
+  if (reason == SearchWorker::StopReason::kNewerInput)
+  {
+    ++counters_.searches_stopped_newer;
+  }
+  if (options.live && map.search.valid)
+  {
+    ++counters_.live_maps;
+    if (!previous_selection_.empty() &&
+        core::SelectionHysteresis(p.mapper().hysteresis).changed(previous_selection_, map.selection))
+    {
+      ++counters_.selection_changes;
+    }
+    counters_.kept_previous += map.kept_previous ? 1 : 0;
+    previous_selection_ = map.selection;
+  }
+  if (options.topic_depth)
+  {
+    ++(with_depth ? counters_.searches_with_depth : counters_.searches_without_depth);
+    if (with_depth)
+    {
+      last_depth_fit_ = result.depth_fit;
+    }
+  }
 }
 
 void MapperNode::publishMap(const core::Scene& scene, const core::SearchResult& found, const ConfigurationResult& msg)

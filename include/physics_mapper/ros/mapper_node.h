@@ -30,6 +30,7 @@
 #include "physics_mapper/SceneHypotheses.h"
 #include "physics_mapper/ValidateConfiguration.h"
 #include "physics_mapper/core/depth/depth_fit.h"
+#include "physics_mapper/core/mapping/map_result.h"
 #include "physics_mapper/core/model/scene.h"
 #include "physics_mapper/core/result/search_result.h"
 #include "physics_mapper/core/search/selection_hysteresis.h"
@@ -154,12 +155,11 @@ class MapperNode
   /** @brief Counts a refused depth input and reports it on ~result (at most every
    *  kDepthRejectionReportSec). */
   void rejectDepthInput(const std::string& message, const std_msgs::Header& input);
-  /** @brief Topic searches: the depth image nearest `stamp` within max_depth_age_sec, as a
-   *  depth fit hooked into `search`; null (and `*problem` says why) when there is none. */
+  /** @brief Topic searches: the depth fit of `scene` against the depth image nearest `stamp`
+   *  within max_depth_age_sec; null (and `*problem` says why) when there is none. */
   std::unique_ptr<core::DepthFit> topicDepthFit(const core::Scene& scene, const ros::Time& stamp,
                                                 const NodeParameters& p, const TransformLookup& lookup,
-                                                core::SearchParameters* search, sensor_msgs::CameraInfo* info,
-                                                std::string* problem);
+                                                sensor_msgs::CameraInfo* info, std::string* problem);
   void diagnoseDepth(diagnostic_updater::DiagnosticStatusWrapper& status);
   /**
    * @brief Checks a topic input before it is stored: `trial` is a copy of the assembler with the
@@ -205,14 +205,32 @@ class MapperNode
      *  is the data term. */
     bool topic_depth = false;
   };
+  /** @brief The data term of one mapping, if any. */
+  struct DepthTerm
+  {
+    std::unique_ptr<core::DepthFit> fit;  ///< built on core::Mapper::scene(); null: none
+    sensor_msgs::CameraInfo info;         ///< its image's camera info (header: the image's)
+    std::string problem;                  ///< why a topic search has none
+  };
   /**
-   * @brief Converts, searches and publishes. Never throws: every failure is in the returned
-   * result's status and message (which is also published on ~result when live).
+   * @brief Converts, maps (core::Mapper) and publishes. Never throws: every failure is in the
+   * returned result's status and message (which is also published on ~result when live).
    * @param discarded set when the search was stopped for a reconfiguration or a shutdown: the
    *        result is then neither published nor counted
    */
   ConfigurationResult process(const SceneHypotheses& msg, const NodeParameters& parameters, const RunOptions& options,
                               bool* discarded = nullptr);
+  /** @brief The request's depth image, or on topic input the buffered one nearest `stamp`,
+   *  as the depth fit of `scene`. @throws what depthFitFromMsgs() throws, for a request */
+  DepthTerm depthTerm(const core::Scene& scene, const ros::Time& stamp, const NodeParameters& p,
+                      const RunOptions& options, const TransformLookup& lookup);
+  /** @brief The result message of a mapping of `msg`, with what the node says about it. */
+  ConfigurationResult mapMessage(const SceneHypotheses& msg, const core::MapResult& map, const NodeParameters& p,
+                                 SearchWorker::StopReason reason, const DepthTerm& depth,
+                                 const std_msgs::Header& header) const;
+  /** @brief Counts a mapping; a live valid map becomes the previous map of prefer_previous. */
+  void recordMap(const core::MapResult& map, const NodeParameters& p, const RunOptions& options,
+                 SearchWorker::StopReason reason, bool with_depth, const ConfigurationResult& result);
   /** @brief The node ends: every search stops. */
   bool shuttingDown() const;
   /** @brief Counts; when `live`, keeps for the diagnostics and publishes on ~result; returns

@@ -99,12 +99,12 @@ bool ranksByJitter(const SearchParameters& search, const ConfigurationScorer& sc
 constexpr std::size_t ClusterRun::kNone;
 
 ClusterRun::ClusterRun(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search,
-                       const ClusterSearch::Limits& limits)
+                       const SearchHooks& hooks, const ClusterSearch::Limits& limits)
     : physics_(physics),
       search_(search),
       limits_(limits),
-      scorer_(search.configuration_scorer),
-      deadline_(Deadline::Clock::now(), limits.time_budget_sec, search.should_stop),
+      scorer_(hooks.configuration_scorer),
+      deadline_(Deadline::Clock::now(), limits.time_budget_sec, hooks.should_stop),
       validator_(scene, physics),
       order_(validator_.scene(), search.normalise_probabilities),
       n_(order_.objectCount()),

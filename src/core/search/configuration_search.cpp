@@ -31,8 +31,8 @@ void addNote(SearchResult& result, const std::string& what)
 }  // namespace
 
 ConfigurationSearch::ConfigurationSearch(const Scene& scene, const PhysicsParameters& physics,
-                                         const SearchParameters& search)
-    : scene_(InputCheck::sanitise(scene)), physics_(physics), search_(search)
+                                         const SearchParameters& search, const SearchHooks& hooks)
+    : scene_(InputCheck::sanitise(scene)), physics_(physics), search_(search), hooks_(hooks)
 {
   std::string problem = search_.validate();
   if (!problem.empty())
@@ -48,7 +48,7 @@ SearchResult ConfigurationSearch::run()
   // The budget is hard (docs/design.md, "Time budget"): every phase below asks this deadline.
   // The refinement that follows gets its share of the budget (RefineParameters::reservedSec).
   const Deadline deadline(start, search_.time_budget_sec - search_.refine.reservedSec(search_.time_budget_sec),
-                          search_.should_stop);
+                          hooks_.should_stop);
   std::vector<std::vector<int>> clusters;
   bool graph_cut = false;
   if (search_.strategy == Strategy::kFast && search_.decompose)
@@ -61,11 +61,11 @@ SearchResult ConfigurationSearch::run()
   if (clusters.size() <= 1)
   {
     limits.time_budget_sec = deadline.remainingSec();
-    result = ClusterSearch(scene_, physics_, search_).run(limits);
+    result = ClusterSearch(scene_, physics_, search_, hooks_).run(limits);
     result.cancelled = result.cancelled || deadline.cancelled();
   }
   else
-    result = DecomposedSearch(scene_, physics_, search_, std::move(clusters), limits, deadline).run();
+    result = DecomposedSearch(scene_, physics_, search_, hooks_, std::move(clusters), limits, deadline).run();
   if (graph_cut)
     addNote(result,
             "the interaction graph was cut by the time budget: objects whose hypotheses' extents meet were "

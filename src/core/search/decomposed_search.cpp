@@ -46,12 +46,13 @@ SearchResult untested(const Scene& sub, bool normalise)
 }  // namespace
 
 DecomposedSearch::DecomposedSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search,
-                                   std::vector<std::vector<int>> clusters, const ClusterSearch::Limits& whole,
-                                   const Deadline& deadline)
+                                   const SearchHooks& hooks, std::vector<std::vector<int>> clusters,
+                                   const ClusterSearch::Limits& whole, const Deadline& deadline)
     : scene_(scene),
       physics_(physics),
       search_(search),
-      scorer_(search.configuration_scorer),
+      hooks_(hooks),
+      scorer_(hooks.configuration_scorer),
       clusters_(std::move(clusters)),
       whole_(whole),
       deadline_(deadline),
@@ -150,7 +151,8 @@ void DecomposedSearch::searchInWorkers()
     job.weight = std::exp(std::min(size_[k], 40.0));
     jobs.push_back(job);
   }
-  std::vector<std::unique_ptr<SearchResult>> done = ClusterWorkers::run(jobs, workers, physics_, search_, deadline_);
+  std::vector<std::unique_ptr<SearchResult>> done =
+      ClusterWorkers::run(jobs, workers, physics_, search_, hooks_, deadline_);
   for (std::size_t s = 0; s < sequence_.size(); ++s)
     precomputed_[sequence_[s]] = std::move(done[s]);
 }
@@ -193,7 +195,7 @@ SearchResult DecomposedSearch::searchCluster(std::size_t s)
   else if (reusable(precomputed_[k].get(), limits))
     part = std::move(*precomputed_[k]);
   else
-    part = ClusterSearch(subs_[k], physics_, search_).run(limits);
+    part = ClusterSearch(subs_[k], physics_, search_, hooks_).run(limits);
   precomputed_[k].reset();
   return part;
 }

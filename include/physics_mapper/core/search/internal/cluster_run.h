@@ -42,7 +42,7 @@ class ClusterRun
  public:
   /** @param scene, physics and search outlive this; `scene` sanitised (InputCheck::sanitise) */
   ClusterRun(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search,
-             const ClusterSearch::Limits& limits);
+             const SearchHooks& hooks, const ClusterSearch::Limits& limits);
   ClusterRun(const ClusterRun&) = delete;
   ClusterRun& operator=(const ClusterRun&) = delete;
 
@@ -153,7 +153,7 @@ class ClusterRun
   const PhysicsParameters& physics_;
   const SearchParameters& search_;
   const ClusterSearch::Limits limits_;
-  /** The optional data term (SearchParameters::configuration_scorer; docs/design.md "Depth fit"). */
+  /** The optional data term (SearchHooks::configuration_scorer; docs/design.md "Depth fit"). */
   const ConfigurationScorer& scorer_;
   const Deadline deadline_;
   SettleLimits settle_limits_;

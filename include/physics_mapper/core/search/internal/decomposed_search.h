@@ -39,7 +39,7 @@ class DecomposedSearch
    *   time is its share of what `deadline` leaves when it starts)
    */
   DecomposedSearch(const Scene& scene, const PhysicsParameters& physics, const SearchParameters& search,
-                   std::vector<std::vector<int>> clusters, const ClusterSearch::Limits& whole,
+                   const SearchHooks& hooks, std::vector<std::vector<int>> clusters, const ClusterSearch::Limits& whole,
                    const Deadline& deadline);
   DecomposedSearch(const DecomposedSearch&) = delete;
   DecomposedSearch& operator=(const DecomposedSearch&) = delete;
@@ -68,7 +68,8 @@ class DecomposedSearch
   const Scene& scene_;
   const PhysicsParameters& physics_;
   const SearchParameters& search_;
-  /** The optional data term (SearchParameters::configuration_scorer; docs/design.md "Depth fit"). */
+  const SearchHooks& hooks_;
+  /** The optional data term (SearchHooks::configuration_scorer; docs/design.md "Depth fit"). */
   const ConfigurationScorer& scorer_;
   const std::vector<std::vector<int>> clusters_;
   const ClusterSearch::Limits whole_;
