@@ -342,6 +342,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python_unittest demo_after_replay rosunit-demo_after_replay.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_after_replay_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_after_replay.xml"
     DEPENDENCIES ${PROJECT_NAME}_node)
+  # physics_mapper.launch after a launch with a bad overlay on the same master: no key survives.
+  catkin_run_tests_target(python_unittest demo_stale_overlay rosunit-demo_stale_overlay.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/stale_overlay_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_stale_overlay.xml"
+    DEPENDENCIES ${PROJECT_NAME}_node)
   # tools/setup.sh builds one workspace per clone, linked to that clone (a stub catkin_make).
   catkin_run_tests_target(python_unittest setup_workspace rosunit-setup_workspace.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/setup_workspace_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-setup_workspace.xml")

@@ -41,7 +41,9 @@
     <arg name="output" value="$(arg node_output)"/>
   </include>
 
-  <node pkg="physics_mapper" type="simulated_perception.py" name="simulated_perception" output="screen">
+  <!-- clear_params on every node, as on physics_mapper: no key of an earlier launch survives. -->
+  <node pkg="physics_mapper" type="simulated_perception.py" name="simulated_perception" output="screen"
+        clear_params="true">
     <param name="scene_file" value="$(arg scene_file)"/>
     <param name="frame_id" value="$(arg frame)"/>
     <param name="rate_hz" value="$(arg rate)"/>
@@ -62,7 +64,7 @@
   </group>
 
   <node if="$(arg console)" pkg="physics_mapper" type="demo_console.py" name="demo_console" output="screen"
-        required="$(eval float(arg('duration')) > 0)">
+        required="$(eval float(arg('duration')) > 0)" clear_params="true">
     <rosparam command="load" file="$(arg scene_file)"/>
     <param name="duration_sec" value="$(arg duration)" type="double"/>
   </node>

@@ -15,8 +15,11 @@
 
   <env if="$(arg debug)" name="ROSCONSOLE_CONFIG_FILE" value="$(find physics_mapper)/config/rosconsole_debug.conf"/>
 
+  <!-- clear_params: the node's private namespace is emptied before the files are loaded, so
+       that keys left on the master by an earlier launch (a failed overlay, a typo) do not reach
+       this one. -->
   <node pkg="physics_mapper" type="physics_mapper_node" name="physics_mapper" output="$(arg output)"
-        launch-prefix="$(arg launch_prefix)" required="true">
+        launch-prefix="$(arg launch_prefix)" required="true" clear_params="true">
     <rosparam command="load" file="$(find physics_mapper)/config/default.yaml"/>
     <rosparam if="$(eval arg('params') != '')" command="load" file="$(arg params)"/>
     <param if="$(eval arg('world_frame') != '')" name="world_frame" value="$(arg world_frame)"/>

@@ -12,8 +12,9 @@
 
   <node if="$(arg own_manager)" pkg="nodelet" type="nodelet" name="physics_mapper_manager" args="manager"
         output="$(arg output)" required="true"/>
+  <!-- clear_params: as in physics_mapper.launch, no key of an earlier launch survives. -->
   <node pkg="nodelet" type="nodelet" name="physics_mapper" output="$(arg output)"
-        args="load physics_mapper/PhysicsMapperNodelet $(arg manager_name)">
+        args="load physics_mapper/PhysicsMapperNodelet $(arg manager_name)" clear_params="true">
     <rosparam command="load" file="$(find physics_mapper)/config/default.yaml"/>
     <rosparam if="$(eval arg('params') != '')" command="load" file="$(arg params)"/>
   </node>

@@ -26,7 +26,8 @@
   <node pkg="rosbag" type="play" name="rosbag_play" output="screen" required="$(arg exit_at_end)"
         args="--clock -d $(arg delay) -r $(arg rate) $(arg bag)"/>
 
-  <node if="$(arg console)" pkg="physics_mapper" type="demo_console.py" name="demo_console" output="screen">
+  <node if="$(arg console)" pkg="physics_mapper" type="demo_console.py" name="demo_console" output="screen"
+        clear_params="true">
     <rosparam command="load" file="$(arg params)"/>
   </node>
 
