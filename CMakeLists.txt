@@ -192,6 +192,7 @@ add_library(${PROJECT_NAME}_ros SHARED
   src/ros/mapper_node.cpp
   src/ros/marker_builder.cpp
   src/ros/mesh_conversions.cpp
+  src/ros/output_publisher_watch.cpp
   src/ros/parameters.cpp
   src/ros/rate_limiter.cpp
   src/ros/scene_assembler.cpp
@@ -310,6 +311,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/fuzz/fuzz.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/hysteresis.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/output.test DEPENDENCIES ${PROJECT_NAME}_node)
+  # Another publisher on an output topic (a bag replaying recorded outputs) is warned about once.
+  add_rostest(test/ros/output_publishers.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/nodelet.test DEPENDENCIES ${PROJECT_NAME}_nodelet)
   add_rostest(test/ros/depth_service.test DEPENDENCIES ${PROJECT_NAME}_node)
   add_rostest(test/ros/depth_topics.test DEPENDENCIES ${PROJECT_NAME}_node)
@@ -345,6 +348,10 @@ if(CATKIN_ENABLE_TESTING)
   # physics_mapper.launch after a launch with a bad overlay on the same master: no key survives.
   catkin_run_tests_target(python_unittest demo_stale_overlay rosunit-demo_stale_overlay.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/stale_overlay_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_stale_overlay.xml"
+    DEPENDENCIES ${PROJECT_NAME}_node)
+  # replay.launch of a bag holding the node's outputs: only the live node publishes ~result.
+  catkin_run_tests_target(python_unittest demo_replay_outputs rosunit-demo_replay_outputs.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/replay_outputs_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_replay_outputs.xml"
     DEPENDENCIES ${PROJECT_NAME}_node)
   # tools/setup.sh builds one workspace per clone, linked to that clone (a stub catkin_make).
   catkin_run_tests_target(python_unittest setup_workspace rosunit-setup_workspace.xml

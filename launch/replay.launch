@@ -23,8 +23,23 @@
     <arg name="debug" value="$(arg debug)"/>
   </include>
 
+  <!-- Only the inputs reach the node: a bag recorded while physics_mapper_node ran holds its
+       outputs too, which would reach every subscriber beside the live node's (two results per
+       input). They are played under /recorded/ instead, out of the way but still there to
+       compare with, and so is /diagnostics, which holds the node's recorded status. /tf is
+       played as recorded (a perception may need it): see the README, "Record and replay", for
+       the node's own frames in it. -->
   <node pkg="rosbag" type="play" name="rosbag_play" output="screen" required="$(arg exit_at_end)"
-        args="--clock -d $(arg delay) -r $(arg rate) $(arg bag)"/>
+        args="--clock -d $(arg delay) -r $(arg rate) $(arg bag)">
+    <remap from="/physics_mapper/result" to="/recorded/physics_mapper/result"/>
+    <remap from="/physics_mapper/map_markers" to="/recorded/physics_mapper/map_markers"/>
+    <remap from="/physics_mapper/hypothesis_markers" to="/recorded/physics_mapper/hypothesis_markers"/>
+    <remap from="/physics_mapper/rendered_depth" to="/recorded/physics_mapper/rendered_depth"/>
+    <remap from="/physics_mapper/camera_info" to="/recorded/physics_mapper/camera_info"/>
+    <remap from="/physics_mapper/parameter_descriptions" to="/recorded/physics_mapper/parameter_descriptions"/>
+    <remap from="/physics_mapper/parameter_updates" to="/recorded/physics_mapper/parameter_updates"/>
+    <remap from="/diagnostics" to="/recorded/diagnostics"/>
+  </node>
 
   <node if="$(arg console)" pkg="physics_mapper" type="demo_console.py" name="demo_console" output="screen"
         clear_params="true">

@@ -300,6 +300,7 @@ MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private
     tf_timer_ =
         private_nh_.createTimer(ros::Duration(1.0 / p.tf_rate_hz), [this](const ros::TimerEvent&) { republishTf(); });
   }
+  watchOutputTopics();
 
   ROS_INFO_STREAM("physics_mapper: world frame '"
                   << p.world_frame << "', " << p.object_models.size() << " object models, " << p.static_world.size()
@@ -321,6 +322,15 @@ MapperNode::~MapperNode()
   deferred_timer_.stop();
   diagnostics_timer_.stop();
   tf_timer_.stop();
+}
+
+void MapperNode::watchOutputTopics()
+{
+  output_watch_.reset(
+      new OutputPublisherWatch({result_pub_.getTopic(), map_markers_pub_.getTopic(), hypothesis_markers_pub_.getTopic(),
+                                rendered_depth_pub_.getTopic(), rendered_info_pub_.getTopic()},
+                               ros::this_node::getName()));
+  output_watch_->start(private_nh_);
 }
 
 bool MapperNode::shuttingDown() const

@@ -38,6 +38,7 @@
 #include "physics_mapper/ros/input_gate.h"
 #include "physics_mapper/ros/input_transform_listener.h"
 #include "physics_mapper/ros/marker_builder.h"
+#include "physics_mapper/ros/output_publisher_watch.h"
 #include "physics_mapper/ros/parameters.h"
 #include "physics_mapper/ros/rate_limiter.h"
 #include "physics_mapper/ros/scene_assembler.h"
@@ -221,6 +222,8 @@ class MapperNode
   void publishMap(const core::Scene& scene, const core::SearchResult& result, const ConfigurationResult& msg);
   /** @brief Republishes the live map's frames with the stamp moved on (tf_rate_hz). */
   void republishTf();
+  /** @brief Warns once per output topic on which another node publishes (OutputPublisherWatch). */
+  void watchOutputTopics();
   core::Pose lookupTransform(const std::string& target, const std::string& source, const ros::Time& stamp,
                              double timeout_sec);
 
@@ -271,6 +274,7 @@ class MapperNode
   ros::Publisher hypothesis_markers_pub_;
   ros::Publisher rendered_depth_pub_;  ///< the selection's rendering, in the depth image's camera
   ros::Publisher rendered_info_pub_;   ///< its camera info (stamp and frame of the rendering)
+  std::unique_ptr<OutputPublisherWatch> output_watch_;
   ros::Subscriber scene_sub_;
   ros::Subscriber depth_sub_;
   ros::Subscriber camera_info_sub_;
