@@ -377,6 +377,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python_unittest evaluation_regression rosunit-evaluation_regression.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evaluation/evaluation_regression_test.py --solver $<TARGET_FILE:${PROJECT_NAME}_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-evaluation_regression.xml"
     DEPENDENCIES ${PROJECT_NAME}_solve)
+  # evaluate.py writes into an output directory, not over the package's docs/ (no search runs).
+  catkin_run_tests_target(python_unittest evaluate_output rosunit-evaluate_output.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evaluation/evaluate_output_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-evaluate_output.xml")
   # The solver's depth term (a problem's "depth"), which evaluate.py --only depth relies on.
   catkin_run_tests_target(python_unittest depth_evaluation rosunit-depth_evaluation.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evaluation/depth_evaluation_test.py --solver $<TARGET_FILE:${PROJECT_NAME}_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-depth_evaluation.xml"

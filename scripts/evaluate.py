@@ -1,10 +1,14 @@
 #!/usr/bin/python3
 """Reproduces the report's experiments (Wagle and Correll, Sec. IV: Figs. 3-9) and one step
-beyond, and writes docs/results.md and its PNG plots.
+beyond, and writes results.md and its PNG plots into an output directory.
 
 Usage (from anywhere, after catkin_make; the solver is found with catkin_find, or give it):
     /usr/bin/python3 scripts/evaluate.py [--profile full|quick] [--output-dir DIR]
         [--solver PATH] [--only tree,pyramid,sphere,peg,scaling,refine,depth] [--json PATH] [--from-json PATH]
+
+The output directory defaults to ./physics_mapper_evaluation (the current directory's); the
+package's own page is rewritten only when asked: ``--output-dir docs`` from the package root
+(the whole page), or ``--update-page docs/results.md`` with ``--only refine`` or ``--only depth``.
 
 Seeded: the same command gives the same page (up to the few time-budgeted searches of the
 largest scenes, which the page counts). ``--profile quick`` is the regression test's few runs.
@@ -32,14 +36,17 @@ from physics_mapper_eval.settings import MATCHED_PENETRATION_M, profile  # noqa:
 from physics_mapper_eval.solver import Solver  # noqa: E402
 
 PACKAGE_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+#: Where the page and plots go without --output-dir (relative to the current directory).
+DEFAULT_OUTPUT_DIR = "physics_mapper_evaluation"
 EXPERIMENTS = ("tree", "pyramid", "sphere", "peg", "scaling", "refine", "depth")
 
 
 def parse_args(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--profile", default="full", choices=("full", "quick"))
-    parser.add_argument("--output-dir", default=os.path.join(PACKAGE_DIR, "docs"),
-                        help="where results.md and the PNGs go (default: the package's docs/)")
+    parser.add_argument("--output-dir", default=DEFAULT_OUTPUT_DIR,
+                        help="where results.md and the PNGs go (default: ./%(default)s; --output-dir docs from "
+                        "the package root rewrites the package's page)")
     parser.add_argument("--solver", help="path of physics_mapper_solve (default: catkin_find)")
     parser.add_argument("--only", default=",".join(EXPERIMENTS), help="comma-separated subset of " + ", ".join(EXPERIMENTS))
     parser.add_argument("--json", help="also dump every number to this JSON file")
@@ -47,6 +54,7 @@ def parse_args(argv):
     parser.add_argument("--update-page", help="with --only refine (or --only depth): put its section into this existing "
                         "page (and its plot beside it) instead of a new page in --output-dir")
     args = parser.parse_args(argv)
+    args.output_dir = os.path.abspath(args.output_dir)
     args.only = [e for e in args.only.split(",") if e]
     unknown = set(args.only) - set(EXPERIMENTS)
     if unknown:

@@ -39,7 +39,7 @@ def header(meta):
         "was written by one run of",
         "",
         "```",
-        "%s    # from the package root, after catkin_make; --help for options" % COMMAND,
+        "%s --output-dir docs    # from the package root, after catkin_make; --help for options" % COMMAND,
         "# the solver: --solver PATH, $PHYSICS_MAPPER_SOLVE, else catkin_find (source devel/setup.bash)",
         "```",
         "",
