@@ -327,6 +327,9 @@ if(CATKIN_ENABLE_TESTING)
   # The optional tools' own virtual environment (physics_mapper_demo.private_venv), no network.
   catkin_run_tests_target(python_unittest demo_private_venv rosunit-demo_private_venv.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/demo/private_venv_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_private_venv.xml")
+  # scripts/convex_decompose.py writes only parts the node accepts (numpy and SciPy; no CoACD, no network).
+  catkin_run_tests_target(python_unittest demo_convex_decompose rosunit-demo_convex_decompose.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/demo/convex_decompose_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_convex_decompose.xml")
   # The ycb scene's perception and search settings give a valid map in most cycles (solver, ~30 s).
   catkin_run_tests_target(python_unittest demo_ycb_scene rosunit-demo_ycb_scene.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/demo/ycb_scene_test.py --solver $<TARGET_FILE:${PROJECT_NAME}_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_ycb_scene.xml"
