@@ -15,8 +15,8 @@
   <arg name="depth" default="false"
        doc="true: a simulated depth camera (simulated_perception) feeds the node's depth_topic, selection best_fit"/>
   <arg name="rviz_config"
-       default="$(eval find('physics_mapper') + '/config/' + ('physics_mapper_depth' if arg('depth') else 'physics_mapper_wide' if arg('scene') == 'table' else 'physics_mapper') + '.rviz')"
-       doc="rviz configuration; default: config/physics_mapper.rviz (physics_mapper_wide.rviz for the table, physics_mapper_depth.rviz with depth)"/>
+       default="$(eval find('physics_mapper') + '/config/' + ('physics_mapper_depth' if arg('depth') else 'physics_mapper_wide' if arg('scene') == 'table' else 'physics_mapper_ycb' if arg('scene') == 'ycb' else 'physics_mapper') + '.rviz')"
+       doc="rviz configuration; default: config/physics_mapper.rviz (physics_mapper_wide.rviz for the table, physics_mapper_ycb.rviz for ycb, physics_mapper_depth.rviz with depth)"/>
   <arg name="console" default="true" doc="true: print a summary of every search"/>
   <arg name="duration" default="0" doc="wall seconds before the console exits and the whole demo ends; 0: until Ctrl-C"/>
   <arg name="mapper" default="true" doc="false: perception only (for recording a bag)"/>

@@ -345,6 +345,10 @@ core::SearchResult shownResult(const core::SearchResult& result, bool show_refin
   // also when the selection is a fallback).
   shown.fallback = result.fallback;
   shown.refined_valid = refined;
+  // The status line's figures.
+  shown.jitter = result.jitter;
+  shown.elapsed_sec = result.elapsed_sec;
+  shown.timed_out = result.timed_out;
   return shown;
 }
 

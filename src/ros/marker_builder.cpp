@@ -23,6 +23,9 @@ constexpr double MarkerBuilder::kLabelLineSpacing;
 constexpr double MarkerBuilder::kLabelDepthSlope;
 constexpr double MarkerBuilder::kLabelSettleMinDistance;
 constexpr double MarkerBuilder::kHullLineWidth;
+constexpr const char* MarkerBuilder::kHullNamespace;
+constexpr int MarkerBuilder::kHullIdsPerObject;
+constexpr double MarkerBuilder::kStatusTextScale;
 
 namespace
 {
@@ -174,9 +177,8 @@ void MarkerBuilder::addMeshPart(const core::Primitive& primitive, const core::Po
   array->markers.push_back(marker);
 }
 
-void MarkerBuilder::addConvexHulls(const std::vector<core::Primitive>& primitives, const core::Pose& pose,
-                                   const std::string& ns, const ros::Time& stamp,
-                                   visualization_msgs::MarkerArray* array) const
+void MarkerBuilder::addConvexHulls(const std::vector<core::Primitive>& primitives, const core::Pose& pose, int first_id,
+                                   const ros::Time& stamp, visualization_msgs::MarkerArray* array) const
 {
   for (std::size_t k = 0; k < primitives.size(); ++k)
   {
@@ -185,7 +187,7 @@ void MarkerBuilder::addConvexHulls(const std::vector<core::Primitive>& primitive
     {
       continue;
     }
-    visualization_msgs::Marker marker = base(ns, static_cast<int>(k), stamp);
+    visualization_msgs::Marker marker = base(kHullNamespace, first_id + static_cast<int>(k), stamp);
     marker.type = visualization_msgs::Marker::LINE_LIST;
     marker.pose = toMsg(pose * primitive.pose);
     marker.scale.x = kHullLineWidth;
@@ -214,90 +216,128 @@ visualization_msgs::MarkerArray MarkerBuilder::mapMarkers(const core::Scene& sce
   clear.action = visualization_msgs::Marker::DELETEALL;
   array.markers.push_back(clear);
 
+  int hull_id = 0;
   for (const core::StaticObject& object : scene.static_world.objects)
   {
     addShapes(object.primitives, object.pose, "static/" + object.id, 0, rgba(0.75F, 0.75F, 0.75F, 1.0F), stamp, &array);
-    addConvexHulls(object.primitives, object.pose, "static/" + object.id + "/convex_hulls", stamp, &array);
+    addConvexHulls(object.primitives, object.pose, hull_id, stamp, &array);
+    hull_id += kHullIdsPerObject;
   }
   const std::size_t count = std::min(scene.objects.size(), result.poses.size());
-  // A fallback whose refined poses pass both tests is a valid map (shownResult shows them).
-  const bool refined_fallback = !result.valid && result.refined_valid;
-  const bool valid_map = result.valid || refined_fallback;
   for (std::size_t i = 0; i < count; ++i)
   {
-    const core::SceneObject& object = scene.objects[i];
-    const std::string& id = i < object_ids.size() ? object_ids[i] : object.id;
-    const core::Pose& pose = result.poses[i];
-    // A fallback (no valid configuration) is drawn in one warning colour, not the model's.
-    const std_msgs::ColorRGBA color = valid_map ? modelColor(object.model, 1.0F) : rgba(0.45F, 0.1F, 0.9F, 0.8F);
-    addShapes(object.model.primitives, pose, id, 0, color, stamp, &array);
-    addConvexHulls(object.model.primitives, pose, id + "/convex_hulls", stamp, &array);
-
-    bool moved = false;
-    double distance = 0.0;
-    // A diverged simulation can leave non-finite settled poses, which rviz rejects: no ghost.
-    if (i < result.settled_poses.size() && isFinite(result.settled_poses[i]))
-    {
-      const core::Pose& settled = result.settled_poses[i];
-      distance = (settled.position - pose.position).norm();
-      moved = distance > kGhostMinDistance ||
-              core::angularDistance(settled.orientation, pose.orientation) > kGhostMinDistance;
-      if (moved)
-      {
-        addShapes(object.model.primitives, settled, id + "/settled", 0, modelColor(object.model, kGhostAlpha), stamp,
-                  &array);
-      }
-    }
-
-    visualization_msgs::Marker label = base(id + "/label", 0, stamp);
-    label.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
-    label.pose.position.x = pose.position.x();
-    label.pose.position.y = pose.position.y();
-    label.pose.position.z = pose.position.z() + object.model.boundingRadius() + kLabelClearance;
-    label.scale.z = kLabelTextHeight;
-    label.color = rgba(1.0F, 1.0F, 1.0F, 1.0F);
-    std::ostringstream text;
-    text << id;
-    if (i < result.selected.size())
-    {
-      text << " h" << result.selected[i];
-    }
-    if (moved && distance > kLabelSettleMinDistance)
-    {
-      text << std::fixed << std::setprecision(3) << " (settles " << distance << " m away)";
-    }
-    if (refined_fallback)
-    {
-      text << " refined";
-    }
-    else if (!result.valid)
-    {
-      text << " FALLBACK";
-    }
-    label.text = text.str();
-    array.markers.push_back(label);
+    const std::string& id = i < object_ids.size() ? object_ids[i] : scene.objects[i].id;
+    addMapObject(scene, result, i, id, hull_id, stamp, &array);
+    hull_id += kHullIdsPerObject;
   }
   spreadLabels(scene, result, &array);
-  if (!result.valid && count > 0)
+  if (count > 0)
   {
-    // Status text above the scene: the map shown is not a valid configuration.
-    visualization_msgs::Marker status = base("status", 0, stamp);
-    status.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
-    double top = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < count; ++i)
-    {
-      status.pose.position.x += result.poses[i].position.x() / static_cast<double>(count);
-      status.pose.position.y += result.poses[i].position.y() / static_cast<double>(count);
-      top = std::max(top, result.poses[i].position.z() + scene.objects[i].model.boundingRadius());
-    }
-    status.pose.position.z = top + kLabelClearance + 3.0 * kLabelTextHeight;
-    status.scale.z = 1.5 * kLabelTextHeight;
-    status.color = refined_fallback ? rgba(1.0F, 1.0F, 1.0F, 1.0F) : rgba(0.45F, 0.1F, 0.9F, 1.0F);
-    status.text = refined_fallback ? "NO VALID HYPOTHESIS COMBINATION: refined poses shown (they pass both tests)"
-                                   : "NO VALID CONFIGURATION: fallback shown (most probable collision-free one tested)";
-    array.markers.push_back(status);
+    array.markers.push_back(statusMarker(scene, result, array, stamp));
   }
   return array;
+}
+
+void MarkerBuilder::addMapObject(const core::Scene& scene, const core::SearchResult& result, std::size_t i,
+                                 const std::string& id, int hull_id, const ros::Time& stamp,
+                                 visualization_msgs::MarkerArray* array) const
+{
+  const core::SceneObject& object = scene.objects[i];
+  const core::Pose& pose = result.poses[i];
+  // A fallback whose refined poses pass both tests is a valid map (shownResult shows them); a
+  // plain fallback is drawn in one warning colour, not the model's.
+  const bool refined_fallback = !result.valid && result.refined_valid;
+  const bool valid_map = result.valid || refined_fallback;
+  const std_msgs::ColorRGBA color = valid_map ? modelColor(object.model, 1.0F) : rgba(0.45F, 0.1F, 0.9F, 0.8F);
+  addShapes(object.model.primitives, pose, id, 0, color, stamp, array);
+  addConvexHulls(object.model.primitives, pose, hull_id, stamp, array);
+
+  bool moved = false;
+  double distance = 0.0;
+  // A diverged simulation can leave non-finite settled poses, which rviz rejects: no ghost.
+  if (i < result.settled_poses.size() && isFinite(result.settled_poses[i]))
+  {
+    const core::Pose& settled = result.settled_poses[i];
+    distance = (settled.position - pose.position).norm();
+    moved = distance > kGhostMinDistance ||
+            core::angularDistance(settled.orientation, pose.orientation) > kGhostMinDistance;
+    if (moved)
+    {
+      addShapes(object.model.primitives, settled, id + "/settled", 0, modelColor(object.model, kGhostAlpha), stamp,
+                array);
+    }
+  }
+
+  visualization_msgs::Marker label = base(id + "/label", 0, stamp);
+  label.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+  label.pose.position.x = pose.position.x();
+  label.pose.position.y = pose.position.y();
+  label.pose.position.z = pose.position.z() + object.model.boundingRadius() + kLabelClearance;
+  label.scale.z = kLabelTextHeight;
+  label.color = rgba(1.0F, 1.0F, 1.0F, 1.0F);
+  std::ostringstream text;
+  text << id;
+  if (i < result.selected.size())
+  {
+    text << " h" << result.selected[i];
+  }
+  if (moved && distance > kLabelSettleMinDistance)
+  {
+    text << std::fixed << std::setprecision(3) << " (settles " << distance << " m away)";
+  }
+  text << (refined_fallback ? " refined" : !result.valid ? " FALLBACK" : "");
+  label.text = text.str();
+  array->markers.push_back(label);
+}
+
+std::string MarkerBuilder::statusText(const core::SearchResult& result)
+{
+  std::ostringstream text;
+  if (result.valid)
+  {
+    text << "VALID MAP";
+  }
+  else if (result.refined_valid)
+  {
+    text << "NO VALID HYPOTHESIS COMBINATION: refined poses shown (they pass both tests)";
+  }
+  else
+  {
+    text << "NO VALID CONFIGURATION: fallback shown (most probable collision-free one tested)";
+  }
+  text << "\njitter " << std::fixed << std::setprecision(1) << 1000.0 * result.jitter << " mm, search "
+       << std::setprecision(3) << result.elapsed_sec << " s" << (result.timed_out ? ", timed out" : "");
+  return text.str();
+}
+
+visualization_msgs::Marker MarkerBuilder::statusMarker(const core::Scene& scene, const core::SearchResult& result,
+                                                       const visualization_msgs::MarkerArray& array,
+                                                       const ros::Time& stamp) const
+{
+  visualization_msgs::Marker status = base("status", 0, stamp);
+  status.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+  const std::size_t count = std::min(scene.objects.size(), result.poses.size());
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    status.pose.position.x += result.poses[i].position.x() / static_cast<double>(count);
+    status.pose.position.y += result.poses[i].position.y() / static_cast<double>(count);
+    top = std::max(top, result.poses[i].position.z() + scene.objects[i].model.boundingRadius() + kLabelClearance);
+  }
+  for (const visualization_msgs::Marker& marker : array.markers)
+  {
+    if (marker.type == visualization_msgs::Marker::TEXT_VIEW_FACING)
+    {
+      top = std::max(top, marker.pose.position.z);
+    }
+  }
+  // Two lines of kStatusTextScale above the highest label, whose centre is at its anchor.
+  status.pose.position.z = top + (0.5 + kStatusTextScale) * kLabelLineSpacing * kLabelTextHeight;
+  status.scale.z = kStatusTextScale * kLabelTextHeight;
+  const bool fallback = !result.valid && !result.refined_valid;
+  status.color = fallback ? rgba(0.45F, 0.1F, 0.9F, 1.0F) : rgba(1.0F, 1.0F, 1.0F, 1.0F);
+  status.text = statusText(result);
+  return status;
 }
 
 std::vector<double> MarkerBuilder::labelHeights(const std::vector<Eigen::Vector3d>& anchors,

@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <set>
 #include <string>
 
@@ -245,6 +247,46 @@ TEST_F(MarkerLabelsTest, LabelsAreAboveTheirStackAndDoNotOverlap)
           << ids_[i] << " and " << ids_[k] << " overlap: " << dxy << " m apart, " << dz << " m in height";
     }
   }
+}
+
+TEST_F(MarkerLabelsTest, TheStatusLineIsAboveEveryLabel)
+{
+  const visualization_msgs::MarkerArray map = MarkerBuilder("map").mapMarkers(scene_, result_, ids_, ros::Time(1.0));
+  const Marker* status = find(map, "status", 0);
+  ASSERT_NE(status, nullptr);
+  EXPECT_EQ(status->type, Marker::TEXT_VIEW_FACING);
+  EXPECT_NE(status->text.find("VALID MAP"), std::string::npos) << status->text;
+  // Its two lines, centred on its anchor, clear the highest label's line.
+  double highest = -1e9;
+  for (const std::string& id : ids_)
+    highest = std::max(highest, find(map, id + "/label", 0)->pose.position.z);
+  EXPECT_GE(status->pose.position.z - status->scale.z, highest + 0.5 * MarkerBuilder::kLabelTextHeight);
+}
+
+TEST_F(MarkerLabelsTest, HullOutlinesShareOneNamespaceWithDistinctIds)
+{
+  core::ObjectModel mesh;
+  mesh.name = "two_part_mesh";
+  mesh.mass = 1.0;
+  for (double x : {-0.05, 0.05})
+  {
+    mesh.primitives.push_back(core::Primitive::convex(
+        std::make_shared<core::ConvexHull>(core::ConvexHull::box(Eigen::Vector3d(0.1, 0.1, 0.1))),
+        core::Pose::fromXyzRpy(x, 0, 0, 0, 0, 0)));
+  }
+  add("mesh_a", mesh, 2.0, 0.0, 0.05);
+  add("mesh_b", mesh, 3.0, 0.0, 0.05);
+  const visualization_msgs::MarkerArray map = MarkerBuilder("map").mapMarkers(scene_, result_, ids_, ros::Time(1.0));
+  std::set<int> ids;
+  for (const Marker& m : map.markers)
+  {
+    if (m.type == Marker::LINE_LIST)
+    {
+      EXPECT_EQ(m.ns, MarkerBuilder::kHullNamespace);
+      EXPECT_TRUE(ids.insert(m.id).second) << "duplicate hull id " << m.id;
+    }
+  }
+  EXPECT_EQ(ids.size(), 4U) << "two parts of each mesh object";
 }
 
 TEST_F(MarkerLabelsTest, ASmallSettleIsShownByTheGhostOnly)

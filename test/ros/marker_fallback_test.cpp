@@ -1,6 +1,7 @@
 // A fallback map (no valid configuration) is drawn apart from a valid one: a warning colour
-// instead of the model's, "FALLBACK" in each label and a status text (no roscore needed); a
+// instead of the model's, "FALLBACK" in each label and its status line (no roscore needed); a
 // fallback whose refined poses pass both tests, shown by shownResult, is drawn as a valid map.
+// Every map has a status line: what is shown, its jitter and the search time.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -36,6 +37,8 @@ Maps build()
   result.selected_ranks = {0};
   result.poses = {cube.hypotheses[0].pose};
   result.settled_poses = result.poses;
+  result.jitter = 0.0125;
+  result.elapsed_sec = 0.42;
   const MarkerBuilder builder("map");
   Maps maps;
   maps.valid = builder.mapMarkers(scene, result, {"cube"}, ros::Time(1.0));
@@ -57,13 +60,29 @@ const Marker* find(const visualization_msgs::MarkerArray& array, const std::stri
   return nullptr;
 }
 
-TEST(MarkerFallbackTest, AValidMapHasModelColoursAndNoStatus)
+TEST(MarkerFallbackTest, AValidMapHasModelColoursAndAValidStatus)
 {
   const Maps maps = build();
   ASSERT_NE(find(maps.valid, "cube"), nullptr);
   EXPECT_FLOAT_EQ(find(maps.valid, "cube")->color.b, 0.3F);
-  EXPECT_EQ(find(maps.valid, "status"), nullptr);
   EXPECT_EQ(find(maps.valid, "cube/label")->text.find("FALLBACK"), std::string::npos);
+  const Marker* status = find(maps.valid, "status");
+  ASSERT_NE(status, nullptr) << "a valid map says so too";
+  EXPECT_EQ(status->text, "VALID MAP\njitter 12.5 mm, search 0.420 s");
+  EXPECT_GT(status->pose.position.z, find(maps.valid, "cube/label")->pose.position.z);
+}
+
+TEST(MarkerFallbackTest, TheStatusSaysWhenTheBudgetEndedTheSearch)
+{
+  core::SearchResult result;
+  result.valid = false;
+  result.fallback = true;
+  result.jitter = 0.0;
+  result.elapsed_sec = 1.0004;
+  result.timed_out = true;
+  EXPECT_EQ(MarkerBuilder::statusText(result),
+            "NO VALID CONFIGURATION: fallback shown (most probable collision-free one tested)\n"
+            "jitter 0.0 mm, search 1.000 s, timed out");
 }
 
 TEST(MarkerFallbackTest, AFallbackIsDrawnApartAndSaidInTheLabelAndAStatusText)
@@ -105,6 +124,13 @@ TEST(MarkerFallbackTest, AFallbackWithValidRefinedPosesIsDrawnAsAValidMap)
   result.refined_poses = result.poses;
   EXPECT_FALSE(shownResult(result, false).refined_valid);
   EXPECT_TRUE(shownResult(result, true).refined_valid);
+  // The status line's figures reach the markers.
+  result.jitter = 0.004;
+  result.elapsed_sec = 0.75;
+  result.timed_out = true;
+  EXPECT_EQ(MarkerBuilder::statusText(shownResult(result, true)),
+            "NO VALID HYPOTHESIS COMBINATION: refined poses shown (they pass both tests)\n"
+            "jitter 4.0 mm, search 0.750 s, timed out");
 }
 
 }  // namespace

@@ -285,7 +285,7 @@ TEST(MeshConversions, MarkersShowResourceMeshesInlineTrianglesAndHullOutlines)
     if (m.type == visualization_msgs::Marker::LINE_LIST)
     {
       ++outlines;
-      EXPECT_EQ(m.ns.substr(m.ns.size() - 13), "/convex_hulls");
+      EXPECT_EQ(m.ns, MarkerBuilder::kHullNamespace) << "one namespace, hidden by the shipped rviz configurations";
       EXPECT_EQ(m.points.size(), 24u) << "12 edges of a box-shaped hull";
     }
   }

@@ -141,10 +141,11 @@ ConfigurationResult toMsg(const core::SearchResult& result, const std::vector<st
 void fillPhysicsEstimate(const core::SearchResult& result, ConfigurationResult* msg);
 
 /**
- * @brief What tf and the map markers show of a result (valid, selected, poses, settled poses;
- * not the trace): with `show_refined` and valid refined poses, the refined poses (as settled
- * poses too, so no ghost, and `refined_valid` set), else the selection's (`refined_valid`
- * false). MarkerBuilder::mapMarkers draws a fallback with valid refined poses as a valid map.
+ * @brief What tf and the map markers show of a result (valid, selected, poses, settled poses,
+ * and the status line's jitter, elapsed_sec and timed_out; not the trace): with `show_refined`
+ * and valid refined poses, the refined poses (as settled poses too, so no ghost, and
+ * `refined_valid` set), else the selection's (`refined_valid` false).
+ * MarkerBuilder::mapMarkers draws a fallback with valid refined poses as a valid map.
  */
 core::SearchResult shownResult(const core::SearchResult& result, bool show_refined);
 

@@ -23,10 +23,12 @@ namespace physics_mapper
  * marker (rviz clears the display, then adds), so objects that left the scene disappear.
  *
  * Keys: the map uses ns "<object_id>" (solid shapes, id = primitive part), "<object_id>/label"
- * (id 0), "<object_id>/settled" (ghost at the settled pose), "<object_id>/convex_hulls"
- * (outlines of the simulated convex parts of mesh models, which rviz can hide by namespace) and
- * "static/<id>" (and "static/<id>/convex_hulls") for static objects; the hypotheses use ns "<object_id>/hypotheses"
- * with id = hypothesis index as sent times kIdsPerHypothesis plus the primitive part.
+ * (id 0), "<object_id>/settled" (ghost at the settled pose), "static/<id>" for static objects,
+ * "status" (id 0: the status line) and kHullNamespace (outlines of the simulated convex parts
+ * of mesh models, one namespace for all so that an rviz configuration can hide them all: id =
+ * kHullIdsPerObject times the object's index, static objects first, plus the primitive part);
+ * the hypotheses use ns "<object_id>/hypotheses" with id = hypothesis index as sent times
+ * kIdsPerHypothesis plus the primitive part.
  */
 class MarkerBuilder
 {
@@ -58,6 +60,12 @@ class MarkerBuilder
   static constexpr double kLabelSettleMinDistance = 0.01;
   /** Width of the convex hull outlines (m). */
   static constexpr double kHullLineWidth = 0.002;
+  /** Namespace of every convex hull outline (the shipped rviz configurations hide it). */
+  static constexpr const char* kHullNamespace = "convex_hulls";
+  /** Ids of one object's hull outlines: one per primitive (InputCheck::kMaxPrimitivesPerObject). */
+  static constexpr int kHullIdsPerObject = 256;
+  /** Height of the status line's letters, as a multiple of kLabelTextHeight. */
+  static constexpr double kStatusTextScale = 1.5;
 
   /** @brief Outcome of a hypothesis in the last search (see hypothesisOutcomes()). */
   enum class HypothesisOutcome
@@ -74,11 +82,11 @@ class MarkerBuilder
   /**
    * @brief The selected configuration: each object's primitives in its model colour at the
    * selected pose, a text label with its id (and "settled" offset when it moved), and a
-   * translucent ghost at the settled pose where it differs; plus the static objects in grey.
-   * A fallback (`!result.valid`) is drawn in a warning colour with "FALLBACK" labels and a
-   * status text, unless `result.refined_valid`: then `result.poses` are taken to be the refined
-   * poses, which pass both tests (shownResult puts them there), and are drawn as a valid map,
-   * in model colours, labelled "refined", with a status text saying so.
+   * translucent ghost at the settled pose where it differs; plus the static objects in grey and
+   * a status line above every label (statusText()). A fallback (`!result.valid`) is drawn in a
+   * warning colour with "FALLBACK" labels, unless `result.refined_valid`: then `result.poses`
+   * are taken to be the refined poses, which pass both tests (shownResult puts them there), and
+   * are drawn as a valid map, in model colours, labelled "refined".
    */
   visualization_msgs::MarkerArray mapMarkers(const core::Scene& scene, const core::SearchResult& result,
                                              const std::vector<std::string>& object_ids, const ros::Time& stamp) const;
@@ -109,6 +117,13 @@ class MarkerBuilder
   static std::vector<double> labelHeights(const std::vector<Eigen::Vector3d>& anchors, const std::vector<double>& radii,
                                           const std::vector<std::size_t>& text_lengths);
 
+  /**
+   * @brief The status line of a map: what is shown (a valid map, refined poses of a fallback, or
+   * the fallback), its total jitter and the search time, and "timed out" when the budget ended
+   * the search.
+   */
+  static std::string statusText(const core::SearchResult& result);
+
   /** @brief Colour of an outcome: selected green, valid cyan, unstable orange, collision red,
    *  untested grey; alpha kHypothesisAlpha. */
   static std_msgs::ColorRGBA outcomeColor(HypothesisOutcome outcome);
@@ -128,9 +143,16 @@ class MarkerBuilder
   void addMeshPart(const core::Primitive& primitive, const core::Pose& placed, const std::string& ns, int id,
                    const std_msgs::ColorRGBA& color, const ros::Time& stamp,
                    visualization_msgs::MarkerArray* array) const;
-  /** @brief Outlines (LINE_LIST) of the convex hulls actually simulated, id = primitive index. */
-  void addConvexHulls(const std::vector<core::Primitive>& primitives, const core::Pose& pose, const std::string& ns,
+  /** @brief Outlines (LINE_LIST) of the convex hulls actually simulated, in kHullNamespace,
+   *  ids from `first_id` (plus the primitive index). */
+  void addConvexHulls(const std::vector<core::Primitive>& primitives, const core::Pose& pose, int first_id,
                       const ros::Time& stamp, visualization_msgs::MarkerArray* array) const;
+  /** @brief Object `i` of the map: shapes, hull outlines, settled ghost and label. */
+  void addMapObject(const core::Scene& scene, const core::SearchResult& result, std::size_t i, const std::string& id,
+                    int hull_id, const ros::Time& stamp, visualization_msgs::MarkerArray* array) const;
+  /** @brief The status line, centred above the objects and above the highest label. */
+  visualization_msgs::Marker statusMarker(const core::Scene& scene, const core::SearchResult& result,
+                                          const visualization_msgs::MarkerArray& array, const ros::Time& stamp) const;
 
   std::string world_frame_;
 };
