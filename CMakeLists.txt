@@ -330,6 +330,9 @@ if(CATKIN_ENABLE_TESTING)
   # scripts/convex_decompose.py writes only parts the node accepts (numpy and SciPy; no CoACD, no network).
   catkin_run_tests_target(python_unittest demo_convex_decompose rosunit-demo_convex_decompose.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/demo/convex_decompose_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_convex_decompose.xml")
+  # The demo console says why a search ended before it had tested every configuration.
+  catkin_run_tests_target(python_unittest demo_console rosunit-demo_console.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_console_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_console.xml")
   # The shipped rviz configurations hide the hull outlines; scene:=ycb gets its own view.
   catkin_run_tests_target(python_unittest demo_rviz_config rosunit-demo_rviz_config.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/rviz_config_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_rviz_config.xml")

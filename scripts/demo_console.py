@@ -5,13 +5,18 @@ For every ConfigurationResult it prints the hypothesis chosen for each object (r
 report's configuration code such as C_544), the jitter, the search time and the error against
 ground truth of the chosen configuration, of its settled poses and of the most probable
 configuration C_111 (every object's rank-0 hypothesis, taken from the hypothesis topics with the
-result's stamp), and of the refined map (refined_poses) when refined_valid. After ~duration_sec (wall time) it prints a total and exits, so that a launch
-file can mark it required and end by itself.
+result's stamp), and of the refined map (refined_poses) when refined_valid. A search that ended
+before it had tested every configuration gets a line saying what stopped it (stop_reason). After
+~duration_sec (wall time) it prints a total and exits, so that a launch file can mark it required
+and end by itself.
 
 Subscribed topics
   ~result_topic (physics_mapper/ConfigurationResult, default /physics_mapper/result)
   ~ground_truth_topic (physics_mapper/SceneHypotheses, default /simulated_perception/ground_truth)
   every topic in ~object_topics (physics_mapper/ObjectHypotheses)
+
+Parameters (the node's)
+  <namespace of ~result_topic>/time_budget_sec: read once at start, named in the stop reasons.
 
 Parameters (private)
   ~object_topics (string list, default []): the hypothesis topics (the scene file's key).
@@ -41,6 +46,28 @@ STATUS_NAMES = {
 HISTORY = 50
 
 
+def stop_reason(r, budget_sec=None):
+    """Why a search ended before it had tested every configuration, as (what stopped it, the line
+    under its summary); ("", "") when it had. `budget_sec` is the node's time_budget_sec, if known."""
+    unexplored = "unexplored p = %.2g" % r.unexplored_probability
+    if r.cancelled:
+        return "by a newer input", "stopped by a newer input before it finished (at most max_rate_hz searches a second)"
+    if r.timed_out:
+        budget = "time_budget_sec = %g s" % budget_sec if budget_sec else "time_budget_sec"
+        return "by the time budget", (
+            "stopped by the time budget: the search's share of %s (the refinement keeps up to a quarter) ran out "
+            "after %d configurations (%d simulated), %s; the map is the best found by then. A search that "
+            "finishes needs a larger budget or fewer configurations (probability_threshold; selection: "
+            "max_probability stops at the first valid one)" % (budget, r.configurations_tested,
+                                                               r.configurations_simulated, unexplored))
+    if r.node_limit_reached:
+        return "at max_configurations", "stopped at max_configurations = %d: %d collided, %d were unstable, %s" % (
+            r.configurations_tested, r.rejected_collision, r.rejected_unstable, unexplored)
+    if r.memory_limit_reached:
+        return "at max_search_memory_mb", "stopped at max_search_memory_mb, %s" % unexplored
+    return "", ""
+
+
 def position(pose):
     return [pose.position.x, pose.position.y, pose.position.z]
 
@@ -63,6 +90,7 @@ class DemoConsole(object):
         self.status_counts = {}
         self.totals = []  # (chosen, C_111, settled, refined total) of searches with errors
         self.elapsed = []
+        self.stops = {}  # searches that ended early, by what stopped them (stop_reason)
         self.refined_valid = 0  # searches whose refined poses pass both tests
         self.refined_fallbacks = 0  # of them, NO_VALID_CONFIGURATION ones (the map shows them)
         self.max_searches = int(rospy.get_param("~max_searches", 0))
@@ -75,8 +103,10 @@ class DemoConsole(object):
         self.subscribers = [rospy.Subscriber(t, ObjectHypotheses, self.on_hypotheses, queue_size=20) for t in topics]
         self.subscribers.append(rospy.Subscriber(rospy.get_param("~ground_truth_topic", "/simulated_perception/ground_truth"),
                                                  SceneHypotheses, self.on_truth, queue_size=2))
-        self.subscribers.append(rospy.Subscriber(rospy.get_param("~result_topic", "/physics_mapper/result"),
-                                                 ConfigurationResult, self.on_result, queue_size=10))
+        result_topic = rospy.get_param("~result_topic", "/physics_mapper/result")
+        # The node's budget, for the stop reasons (its namespace is the result topic's).
+        self.budget_sec = rospy.get_param(result_topic.rsplit("/", 1)[0] + "/time_budget_sec", None)
+        self.subscribers.append(rospy.Subscriber(result_topic, ConfigurationResult, self.on_result, queue_size=10))
         self.done = threading.Event()
         self.started = time.monotonic()
         print("[demo_console] listening to %d hypothesis topics%s" %
@@ -130,6 +160,10 @@ class DemoConsole(object):
         lines = [head]
         if r.message and r.status not in (ConfigurationResult.SUCCESS, ConfigurationResult.NO_VALID_CONFIGURATION):
             lines.append("  " + r.message)
+        kind, reason = stop_reason(r, self.budget_sec)
+        if kind:
+            lines.append("  " + reason)
+            self.stops[kind] = self.stops.get(kind, 0) + 1
         n = len(r.object_ids)
         if n == 0 or len(r.poses) != n or len(r.selected_ranks) != n:
             return lines
@@ -196,6 +230,8 @@ class DemoConsole(object):
                                                                   (": " + counts) if counts else "")]
             if self.elapsed:
                 lines.append("  search time: mean %.3f s, max %.3f s" % (np.mean(self.elapsed), np.max(self.elapsed)))
+                stops = "; ".join("%d %s" % (n, kind) for kind, n in sorted(self.stops.items()))
+                lines.append("  searches that ended before testing every configuration: %s" % (stops or "none"))
                 fallbacks = self.status_counts.get("NO_VALID_CONFIGURATION", 0)
                 lines.append("  refined poses valid in %d of %d searches (%d of the %d NO_VALID_CONFIGURATION, whose "
                              "map then shows them)" % (self.refined_valid, self.searches, self.refined_fallbacks,

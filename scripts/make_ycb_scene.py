@@ -106,7 +106,10 @@ def main():
         "object_models": models,
         "object_topics": [t["topic"] for t in truth],
         "sync": "stamp",
-        "max_rate_hz": 1.0,
+        "max_rate_hz": 0.5,
+        "selection": "max_probability",
+        "time_budget_sec": 2.0,
+        "max_configurations": 40000,
         "static_world": [{"id": "table", "pose": {"position": [0.0, 0.0, 0.0]}, "primitives": TABLE}],
         "ground_truth": {
             "description": "Eight YCB objects dropped into a pile on a table and settled in ODE",
@@ -128,8 +131,11 @@ def main():
               "# top-level key but ground_truth is a node parameter; ground_truth feeds the simulated\n"
               "# perception. Settled pile valid when written: %s.\n"
               "# sync: stamp: one search per perception cycle with all eight objects of that cycle;\n"
-              "# max_rate_hz 1: at most one per second, so that the 2 Hz perception does not stop each\n"
-              "# search after 0.5 s of its 1 s budget (and before its refinement).\n"
+              "# selection max_probability: a search ends at its first valid configuration (the most probable\n"
+              "# one, Algorithm 1's order) instead of going on for less jitter until the budget ends it;\n"
+              "# time_budget_sec 2: room for the few settles of eight meshes it takes, and the refinement;\n"
+              "# max_configurations 40000: the collision tests of the pile are cheap, its settles are not;\n"
+              "# max_rate_hz 0.5: at most one search per 2 s, so that the 2 Hz perception does not stop one.\n"
               "# ground_truth.perception: %g m per axis, a pose estimator refined on the pile's RGB-D\n"
               "# cloud; with 1 cm almost no combination of the touching objects is valid (docs/demo.md,\n"
               "# \"The ycb scene\").\n" % (args.seed, check.get("valid"), PILE_POSITION_SIGMA_M))

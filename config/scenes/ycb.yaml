@@ -5,8 +5,11 @@
 # top-level key but ground_truth is a node parameter; ground_truth feeds the simulated
 # perception. Settled pile valid when written: True.
 # sync: stamp: one search per perception cycle with all eight objects of that cycle;
-# max_rate_hz 1: at most one per second, so that the 2 Hz perception does not stop each
-# search after 0.5 s of its 1 s budget (and before its refinement).
+# selection max_probability: a search ends at its first valid configuration (the most probable
+# one, Algorithm 1's order) instead of going on for less jitter until the budget ends it;
+# time_budget_sec 2: room for the few settles of eight meshes it takes, and the refinement;
+# max_configurations 40000: the collision tests of the pile are cheap, its settles are not;
+# max_rate_hz 0.5: at most one search per 2 s, so that the 2 Hz perception does not stop one.
 # ground_truth.perception: 0.003 m per axis, a pose estimator refined on the pile's RGB-D
 # cloud; with 1 cm almost no combination of the touching objects is valid (docs/demo.md,
 # "The ycb scene").
@@ -62,7 +65,10 @@ object_models:
 object_topics: [/perception/cracker_box, /perception/bowl, /perception/mustard_bottle, /perception/mug, /perception/sugar_box,
   /perception/banana, /perception/potted_meat_can, /perception/tomato_soup_can]
 sync: stamp
-max_rate_hz: 1.0
+max_rate_hz: 0.5
+selection: max_probability
+time_budget_sec: 2.0
+max_configurations: 40000
 static_world:
 - id: table
   pose:

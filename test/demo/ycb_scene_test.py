@@ -5,7 +5,8 @@ The demo's own pipeline without ROS: the scene file's ground truth and perceptio
 (physics_mapper_demo.SimulatedPerception, seed 0), the node's physics and search settings
 (config/default.yaml's defaults with the scene file's overrides) and the core's search in the
 batch solver (physics_mapper_solve). With the 1 cm perception noise the scene first had, 1 of
-20 cycles had a valid configuration (docs/demo.md, "The ycb scene"). Also: every shipped scene
+20 cycles had a valid configuration (docs/demo.md, "The ycb scene"), and with selection
+min_jitter and a 1 s budget most searches were stopped by the budget. Also: every shipped scene
 with several object topics searches once per perception cycle (sync: stamp), since with
 sync: latest each object's message stops the running search and restarts it on a mix of two
 cycles. JUnit XML through rosunit (``--gtest_output=xml:PATH``).
@@ -59,9 +60,9 @@ class YcbSceneTest(unittest.TestCase):
         perception = SimulatedPerception(scene, settings)
         physics = node_settings(PHYSICS_KEYS, scene, defaults)
         search = node_settings(SEARCH_KEYS, scene, defaults)
-        # Twice the node's wall-clock budgets, for a loaded machine: the anytime search finds a
-        # valid configuration of this pile long before it (it then goes on for less jitter).
-        search.update({"time_budget_sec": 2.0 * defaults["time_budget_sec"],
+        # Twice the node's wall-clock budgets (the scene's), for a loaded machine.
+        budget = scene.node_parameters.get("time_budget_sec", defaults["time_budget_sec"])
+        search.update({"time_budget_sec": 2.0 * budget,
                        "refine_time_limit_sec": 2.0 * defaults["refine_time_limit_sec"]})
         problems = [scene_problem("ycb/%d" % c, scene, models, estimates_hypotheses(perception.step()), search,
                                   physics) for c in range(CYCLES)]
@@ -69,9 +70,14 @@ class YcbSceneTest(unittest.TestCase):
             results = [r for _, r in solver.solve_many(problems)]
         valid = sum(bool(r["valid"]) for r in results)
         shown_valid = sum(bool(r["valid"] or r["refined_valid"]) for r in results)
-        summary = "%d of %d cycles valid, %d with a valid selection or refined map" % (valid, CYCLES, shown_valid)
+        finished = sum(not r["timed_out"] for r in results)
+        summary = "%d of %d cycles valid, %d with a valid selection or refined map, %d not stopped by the budget" % (
+            valid, CYCLES, shown_valid, finished)
         self.assertGreater(valid, CYCLES // 2, summary)
         self.assertGreaterEqual(shown_valid, CYCLES - 1, summary)
+        # The scene's settings let its searches end before the budget: at the first valid
+        # configuration (selection max_probability), or with every one tested colliding.
+        self.assertGreaterEqual(finished, CYCLES - 2, summary)
 
     def test_multi_object_scenes_search_once_per_perception_cycle(self):
         import yaml
