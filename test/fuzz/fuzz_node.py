@@ -11,6 +11,14 @@ Checks, per bad input:
           mutation spoiled;
 and the valid input after it must succeed (recovery), else it counts as a poisoned search.
 
+After the random inputs (unittest runs test_fuzz, test_model_files, test_seeds in that order),
+every file of mutations.MODEL_FILE_SEEDS is given to a node of its own at start-up, which must
+stop with a clear error naming the model's key within MODEL_FILE_SECONDS and MODEL_FILE_PEAK_MB
+(test_model_files), and every fixed case of mutations.SEEDS goes through the service once, those
+that kill the node today last (test_seeds). A seed marked `awaiting_fix` fails today for the
+reason given: it is reported and expected to fail, and the test fails when it passes (remove
+the mark with the fix).
+
 Private parameters (also the rostest args of fuzz.test):
   ~seed (int, 1), ~service_inputs (int, 400), ~topic_inputs (int, 100),
   ~allowed_objects (int, 60), ~allowed_hypotheses (int, 300): the large counts that are
@@ -22,7 +30,11 @@ Private parameters (also the rostest args of fuzz.test):
 import copy
 import os
 import random
+import resource
+import shutil
+import subprocess
 import sys
+import tempfile
 import threading
 import time
 import unittest
@@ -31,6 +43,7 @@ HERE = os.path.dirname(os.path.realpath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(HERE, '..', 'ros'))
 
+import roslib.packages  # noqa: E402
 import rospy  # noqa: E402
 import rostest  # noqa: E402
 
@@ -49,6 +62,11 @@ MARGIN_SEC = 1.0
 # rospy's own cost of one call (serialising a 1001-object or 100,001-hypothesis request, the
 # connection): not the node's time, measured separately and added to the bound.
 TRANSPORT_ALLOWANCE_SEC = 1.0
+#: How long past its bound a seed's answer is waited for (a hang is one either way).
+SEED_PATIENCE_SEC = 10.0
+#: Address space of a node started with a model file seed: more than twice a good start-up's
+#: (790 MB, most of it reserved, 25 MB resident), and a bound on what a bad file can take.
+MODEL_FILE_ADDRESS_SPACE = 2 << 30
 
 
 def base_request(rng):
@@ -166,18 +184,24 @@ class Fuzzer(unittest.TestCase):
     def service_round(self, rng, stats, limits):
         request = base_request(rng)
         spoiled = mutations.spoil(request, rng, limits)
+        return self.service_check(rng, stats, request, spoiled)
+
+    def service_check(self, rng, stats, request, spoiled, patience_sec=30.0):
+        """One spoiled request through the service, then a valid one; False when the node died.
+        An answer later than the bound is a hang; one later than the bound + patience_sec is not
+        waited for."""
         what = 'service: ' + spoiled.what
         stats.inputs['service'] += 1
         stats.bad['service'] += spoiled.bad
         bound = self.budget_of(request) + MARGIN_SEC + TRANSPORT_ALLOWANCE_SEC
-        result, seconds, error = self.call(request, bound + 30.0)
+        result, seconds, error = self.call(request, bound + patience_sec)
         if seconds > stats.slowest[0]:
             stats.slowest = (seconds, what)
         if not self.check_alive(stats, what):
             return False
         if result is None and error is None:
             stats.hangs += 1
-            stats.fail('HANG', what, 'no answer within %.1f s' % (bound + 30.0))
+            stats.fail('HANG', what, 'no answer within %.1f s' % (bound + patience_sec))
         elif seconds > bound:
             stats.hangs += 1
             stats.fail('HANG', what, 'answered after %.2f s (bound %.2f s)' % (seconds, bound))
@@ -185,7 +209,7 @@ class Fuzzer(unittest.TestCase):
             stats.unclear += 1
             stats.fail('UNCLEAR', what, 'the call failed: %s' % error)
         self.judge(stats, spoiled, result, what)
-        good, seconds, error = self.call(base_request(rng), self.time_budget + 30.0)
+        good, seconds, error = self.call(base_request(rng), self.time_budget + patience_sec)
         if good is None or good.status != SUCCESS:
             stats.not_recovered += 1
             stats.fail('NOT RECOVERED', what, 'next valid request: %s' %
@@ -259,6 +283,94 @@ class Fuzzer(unittest.TestCase):
             stats.fail('NOT RECOVERED', what, 'no SUCCESS with the stack within 10 s')
         self.results.trim()
         return self.check_alive(stats, what)
+
+    # --- the seeds -----------------------------------------------------------------------
+    def judge_seed(self, seed_name, awaiting_fix, failures, outcomes):
+        """Records a seed's outcome; returns the failure of the test it makes, if any."""
+        if awaiting_fix is None:
+            outcomes.append('%s: %s' % (seed_name, 'FAILED: ' + '; '.join(failures) if failures else 'ok'))
+            return '%s: %s' % (seed_name, '; '.join(failures)) if failures else None
+        if failures:
+            outcomes.append('%s: fails as expected until fixed (%s): %s' % (seed_name, awaiting_fix,
+                                                                           '; '.join(failures)))
+            return None
+        outcomes.append('%s: PASSES although marked awaiting_fix' % seed_name)
+        return '%s passes now: remove its awaiting_fix mark (%s)' % (seed_name, awaiting_fix)
+
+    def test_seeds(self):
+        limits = mutations.Limits()
+        self.time_budget = rospy.get_param('~time_budget_sec', 1.0)
+        rng = random.Random(rospy.get_param('~seed', 1))
+        outcomes, errors = [], []
+        for seed in sorted(mutations.SEEDS, key=lambda s: s.crashes):
+            request = base_request(rng)
+            spoiled = seed.mutation(request, rng, limits)
+            stats = Stats()
+            alive = self.service_check(rng, stats, request, spoiled, patience_sec=SEED_PATIENCE_SEC)
+            error = self.judge_seed(seed.mutation.__name__, seed.awaiting_fix, stats.failures, outcomes)
+            if error:
+                errors.append(error)
+            if not alive:
+                outcomes.append('the node is gone: later seeds not run')
+                break
+        report = 'seeds:\n' + '\n'.join('- ' + o for o in outcomes)
+        print('\n' + report)
+        rospy.loginfo('fuzzer %s', report)
+        self.assertEqual(errors, [], report)
+
+    def run_model_file(self, binary, seed, directory, rng):
+        """Starts a node whose only object model is `seed`'s file; returns its failures."""
+        path = os.path.join(directory, seed.name + '.' + seed.extension)
+        with open(path, 'wb') as f:
+            f.write(seed.contents(rng))
+        name = 'fuzz_' + seed.name
+        key = '/%s/object_models/fuzz_model/primitives[0]' % name
+        rospy.set_param('/%s/object_models' % name,
+                        {'fuzz_model': {'mass': 1.0, 'primitives': [{'type': 'mesh', 'resource': 'file://' + path}]}})
+        start = time.time()
+        node = subprocess.Popen([binary, '__name:=' + name], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_AS, (MODEL_FILE_ADDRESS_SPACE,) * 2))
+        output = []
+        reader = threading.Thread(target=lambda: output.append(node.stdout.read().decode(errors='replace')))
+        reader.start()
+        timer = threading.Timer(2 * mutations.MODEL_FILE_SECONDS, node.kill)
+        timer.start()
+        _, status, usage = os.wait4(node.pid, 0)
+        timer.cancel()
+        node.returncode = os.waitstatus_to_exitcode(status)
+        reader.join()
+        rospy.delete_param('/' + name)
+        os.remove(path)
+        seconds, peak_mb, text = time.time() - start, usage.ru_maxrss / 1024.0, ''.join(output)
+        failures = []
+        if node.returncode <= 0:
+            failures.append('exit status %d (%s)' % (node.returncode, 'killed or crashed' if node.returncode < 0 else
+                                                     'started'))
+        elif key not in text or 'FATAL' not in text or 'bad_alloc' in text:
+            failures.append('unclear: %s' % text.strip()[-300:])
+        if seconds > mutations.MODEL_FILE_SECONDS:
+            failures.append('took %.1f s' % seconds)
+        if peak_mb > mutations.MODEL_FILE_PEAK_MB:
+            failures.append('peak RSS %.0f MB' % peak_mb)
+        return failures
+
+    def test_model_files(self):
+        binary = roslib.packages.find_node('physics_mapper', 'physics_mapper_node')[0]
+        rng = random.Random(rospy.get_param('~seed', 1))
+        directory = tempfile.mkdtemp(prefix='fuzz_models_')
+        outcomes, errors = [], []
+        try:
+            for seed in mutations.MODEL_FILE_SEEDS:
+                failures = self.run_model_file(binary, seed, directory, rng)
+                error = self.judge_seed(seed.name, seed.awaiting_fix, failures, outcomes)
+                if error:
+                    errors.append(error)
+        finally:
+            shutil.rmtree(directory, ignore_errors=True)
+        report = 'model file seeds:\n' + '\n'.join('- ' + o for o in outcomes)
+        print('\n' + report)
+        rospy.loginfo('fuzzer %s', report)
+        self.assertEqual(errors, [], report)
 
     def test_fuzz(self):
         seed = rospy.get_param('~seed', 1)

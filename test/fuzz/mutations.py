@@ -1,16 +1,23 @@
 """Seeded mutations of physics_mapper inputs for the fuzzer (test/fuzz/fuzz_node.py).
 
-Each mutation takes a copy of a valid ValidateConfiguration request (scene, overrides) and an
-rng, spoils one field and returns a Spoiled: what it did, whether the input is certainly bad
-(then the node must answer a non-SUCCESS status whose message contains every word of `words`)
-or may be accepted (then any clear answer will do), and for the topic path whether the spoiled
-scene can be sent on topics at all (request overrides cannot).
+Each mutation takes a copy of a valid ValidateConfiguration request (scene, overrides, depth
+image and camera info) and an rng, spoils one field and returns a Spoiled: what it did, whether
+the input is certainly bad (then the node must answer a non-SUCCESS status whose message
+contains every word of `words`) or may be accepted (then any clear answer will do), and for the
+topic path whether the spoiled scene can be sent on topics at all (request overrides and the
+request's depth image cannot).
+
+SEEDS are fixed cases run once each before the random ones (fuzz_node.py); MODEL_FILE_SEEDS are
+mesh files given to a node at start-up (object_models), which must stop it with a clear error
+naming the key, quickly and within a memory bound.
 """
 import copy
 import math
+import struct
 
-from geometry_msgs.msg import Pose
-from shape_msgs.msg import SolidPrimitive
+from geometry_msgs.msg import Point, Pose, PoseWithCovariance
+from sensor_msgs.msg import CameraInfo, Image
+from shape_msgs.msg import Mesh, MeshTriangle, SolidPrimitive
 
 from physics_mapper.msg import ObjectHypotheses, PoseHypothesis, StaticObject
 
@@ -366,8 +373,317 @@ def overrides(request, rng, limits):
     return Spoiled('max_configurations %d' % request.max_configurations, False, topic_ok=False)
 
 
+# --- inline meshes ------------------------------------------------------------------------
+def mesh_msg(points, triangles):
+    m = Mesh()
+    m.vertices = [Point(x=float(x), y=float(y), z=float(z)) for x, y, z in points]
+    m.triangles = [MeshTriangle(vertex_indices=[int(a), int(b), int(c)]) for a, b, c in triangles]
+    return m
+
+
+BOX_TRIANGLES = [(0, 2, 1), (1, 2, 3), (4, 5, 6), (5, 7, 6), (0, 1, 4), (1, 5, 4), (2, 6, 3), (3, 6, 7),
+                 (0, 4, 2), (2, 4, 6), (1, 3, 5), (3, 7, 5)]
+
+
+def box_mesh(x, y, z):
+    """A closed box mesh of full sizes x, y, z centred at the origin (8 vertices, 12 triangles)."""
+    points = [(sx * x / 2, sy * y / 2, sz * z / 2) for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
+    return mesh_msg(points, BOX_TRIANGLES)
+
+
+def sphere_mesh(count, radius=0.1):
+    """`count` points on a sphere (Fibonacci lattice) joined by a strip of triangles into one part:
+    its convex hull has every point as a vertex."""
+    golden = math.pi * (3.0 - math.sqrt(5.0))
+    points = []
+    for k in range(count):
+        z = 1.0 - 2.0 * (k + 0.5) / count
+        r = math.sqrt(1.0 - z * z)
+        points.append((radius * r * math.cos(golden * k), radius * r * math.sin(golden * k), radius * z))
+    return mesh_msg(points, [(k, k + 1, k + 2) for k in range(count - 2)])
+
+
+def tetrahedra_mesh(count, size=0.01):
+    """`count` separate tetrahedra in a row: `count` connected components, so as many parts."""
+    points, triangles = [], []
+    for k in range(count):
+        base = len(points)
+        x = 2.0 * size * k
+        points += [(x, 0, 0), (x + size, 0, 0), (x, size, 0), (x, 0, size)]
+        triangles += [(base, base + 2, base + 1), (base, base + 1, base + 3), (base, base + 3, base + 2),
+                      (base + 1, base + 2, base + 3)]
+    return mesh_msg(points, triangles)
+
+
+def inline_mesh(obj, mesh):
+    obj.model = ''
+    obj.shapes, obj.shape_poses = [], []
+    obj.meshes, obj.mesh_poses = [mesh], [pose_msg()]
+    obj.mass = 1.0
+
+
+def meshes(request, rng, limits):
+    k, obj = pick_object(request, rng)
+    kind = rng.choice(['index', 'nan', 'huge', 'flat', 'thin', 'poses', 'empty', 'parts', 'hull_vertices', 'ok'])
+    name = obj.object_id
+    if kind == 'index':
+        inline_mesh(obj, box_mesh(0.2, 0.2, 0.2))
+        obj.meshes[0].triangles[3].vertex_indices[1] = rng.choice([8, 1000, 4294967295])
+        return Spoiled('objects[%d] mesh index out of range' % k, True, [name, 'meshes[0].triangles[3]'])
+    if kind == 'nan':
+        inline_mesh(obj, box_mesh(0.2, 0.2, 0.2))
+        setattr(obj.meshes[0].vertices[rng.randrange(8)], rng.choice('xyz'), rng.choice([NAN, INF, -INF]))
+        return Spoiled('objects[%d] mesh vertex not finite' % k, True, [name, 'meshes[0]', 'vertices'])
+    if kind == 'huge':
+        inline_mesh(obj, box_mesh(0.2, 0.2, 0.2))
+        obj.meshes[0].vertices[rng.randrange(8)].x = rng.choice([1e3, -1e6, 1e300])
+        return Spoiled('objects[%d] mesh vertex far out' % k, True, [name, 'meshes[0]', 'vertices'])
+    if kind == 'flat':
+        inline_mesh(obj, box_mesh(0.2, 0.2, 0.0))
+        return Spoiled('objects[%d] flat mesh' % k, True, [name, 'meshes[0]', 'flat'])
+    if kind == 'thin':
+        inline_mesh(obj, box_mesh(0.2, 0.2, 0.95e-4))
+        return Spoiled('objects[%d] mesh 0.095 mm thin' % k, True, [name, 'meshes[0]', 'thinnest extent'])
+    if kind == 'poses':
+        inline_mesh(obj, box_mesh(0.2, 0.2, 0.2))
+        obj.mesh_poses = obj.mesh_poses * rng.choice([0, 2])
+        return Spoiled('objects[%d] meshes/mesh_poses lengths differ' % k, True, [name, 'mesh_poses'])
+    if kind == 'empty':
+        inline_mesh(obj, mesh_msg([], []))
+        return Spoiled('objects[%d] empty mesh' % k, True, [name, 'meshes[0]'])
+    if kind == 'parts':
+        inline_mesh(obj, tetrahedra_mesh(limits.max_primitives + 1))
+        return Spoiled('objects[%d] mesh of %d parts' % (k, limits.max_primitives + 1), True,
+                       [name, 'meshes[0]', 'parts'])
+    if kind == 'hull_vertices':
+        inline_mesh(obj, sphere_mesh(rng.choice([1100, 3000])))
+        return Spoiled('objects[%d] mesh hull over the vertex limit' % k, True, [name, 'meshes[0]', 'vertices'])
+    inline_mesh(obj, box_mesh(0.2, 0.2, 0.2))
+    return Spoiled('objects[%d] inline box mesh' % k, False)
+
+
+# --- estimates -----------------------------------------------------------------------------
+def estimate_msg(obj, variance=1e-4):
+    e = PoseWithCovariance()
+    ensure_hypothesis(obj)
+    e.pose = copy.deepcopy(obj.hypotheses[0].pose)
+    e.covariance = [variance if r == c else 0.0 for r in range(6) for c in range(6)]
+    return e
+
+
+def estimate(request, rng, limits):
+    k, obj = pick_object(request, rng)
+    e = estimate_msg(obj)
+    kind = rng.choice(['nan', 'asymmetric', 'negative', 'huge', 'position', 'quaternion', 'two', 'ok', 'far'])
+    name = obj.object_id
+    obj.estimate = [e]
+    covariance = list(e.covariance)
+    if kind == 'nan':
+        covariance[rng.randrange(36)] = rng.choice([NAN, INF])
+    elif kind == 'asymmetric':
+        covariance[1] = 1e-4
+    elif kind == 'negative':
+        covariance[rng.randrange(6) * 7] = -1.0
+    elif kind == 'huge':
+        covariance[0] = 1e7
+    e.covariance = covariance
+    if kind in ('nan', 'asymmetric', 'negative', 'huge'):
+        return Spoiled('objects[%d] estimate covariance %s' % (k, kind), True, [name, 'estimate[0].covariance'])
+    if kind == 'position':
+        e.pose.position.z = bad_number(rng)
+        return Spoiled('objects[%d] estimate position' % k, True, [name, 'estimate[0].pose'])
+    if kind == 'quaternion':
+        e.pose.orientation.x = e.pose.orientation.y = e.pose.orientation.z = e.pose.orientation.w = 0.0
+        return Spoiled('objects[%d] estimate quaternion zero' % k, True, [name, 'estimate[0].pose'])
+    if kind == 'two':
+        obj.estimate = [e, copy.deepcopy(e)]
+        return Spoiled('objects[%d] two estimates' % k, True, [name, 'estimate'])
+    if kind == 'far':
+        e.pose.position.x += 500.0
+        return Spoiled('objects[%d] estimate 500 m away' % k, False)
+    return Spoiled('objects[%d] valid estimate' % k, False)
+
+
+# --- depth images and camera infos (the service's; the node's topics are not subscribed) ---
+#: Frame of the fuzzer's depth camera: 2 m above the origin, looking down (fuzz.test's tf).
+CAMERA_FRAME = 'depth_camera_optical'
+DEPTH_WIDTH, DEPTH_HEIGHT, FOCAL = 64, 48, 50.0
+
+
+def depth_image(width=DEPTH_WIDTH, height=DEPTH_HEIGHT, depth_m=2.0):
+    """A 32FC1 image of one depth everywhere (the ground 2 m below the camera)."""
+    image = Image()
+    image.header.frame_id = CAMERA_FRAME
+    image.width, image.height = width, height
+    image.encoding = '32FC1'
+    image.is_bigendian = 0
+    image.step = 4 * width
+    image.data = struct.pack('<f', depth_m) * (width * height)
+    return image
+
+
+def camera_info(width=DEPTH_WIDTH, height=DEPTH_HEIGHT, fx=FOCAL, fy=FOCAL):
+    info = CameraInfo()
+    info.header.frame_id = CAMERA_FRAME
+    info.width, info.height = width, height
+    info.K = [fx, 0.0, (width - 1) / 2.0, 0.0, fy, (height - 1) / 2.0, 0.0, 0.0, 1.0]
+    return info
+
+
+def with_depth(request):
+    request.depth = depth_image()
+    request.camera_info = camera_info()
+    return request.depth, request.camera_info
+
+
+def depth(request, rng, limits):
+    image, info = with_depth(request)
+    kind = rng.choice(['encoding', 'frame_empty', 'frame_unknown', 'step', 'data', 'zero', 'large', 'size',
+                       'no_valid', 'big_endian', 'mono16', 'ok'])
+    if kind == 'encoding':
+        image.encoding = rng.choice(['bgr8', '32FC3', '', 'mono8'])
+        return Spoiled('depth encoding %r' % image.encoding, True, ['depth', 'encoding'], topic_ok=False)
+    if kind == 'frame_empty':
+        image.header.frame_id = ''
+        return Spoiled('depth frame empty', True, ['depth', 'header.frame_id'], topic_ok=False)
+    if kind == 'frame_unknown':
+        image.header.frame_id = 'nowhere_%d' % rng.randrange(1000)
+        return Spoiled('depth frame unknown', True, [image.header.frame_id], topic_ok=False)
+    if kind == 'step':
+        image.step = 4 * image.width - rng.choice([1, 4, 100])
+        return Spoiled('depth step too small', True, ['depth', 'step'], topic_ok=False)
+    if kind == 'data':
+        # (No data at all is a request without a depth image.)
+        image.data = image.data[:rng.choice([3, len(image.data) // 2, len(image.data) - 1])]
+        return Spoiled('depth data short', True, ['depth', 'data'], topic_ok=False)
+    if kind == 'zero':
+        image.width = 0
+        return Spoiled('depth width 0', True, ['depth', 'width'], topic_ok=False)
+    if kind == 'large':
+        image.height = rng.choice([16385, 4294967295])
+        return Spoiled('depth height %d' % image.height, True, ['depth', 'height'], topic_ok=False)
+    if kind == 'size':
+        request.camera_info = camera_info(width=DEPTH_WIDTH * 2)
+        return Spoiled('depth image smaller than its camera info', True, ['depth', 'width'], topic_ok=False)
+    if kind == 'no_valid':
+        image.data = struct.pack('<f', rng.choice([NAN, 0.0, -1.0, INF])) * (image.width * image.height)
+        return Spoiled('depth without a valid pixel', True, ['depth', 'data'], topic_ok=False)
+    if kind == 'big_endian':
+        image.is_bigendian = 1
+        image.data = struct.pack('>f', 2.0) * (image.width * image.height)
+        return Spoiled('depth big-endian', False, topic_ok=False)
+    if kind == 'mono16':
+        image.encoding = 'mono16'  # float data read as millimetres: a wrong but readable image
+        return Spoiled('depth float data labelled mono16', False, topic_ok=False)
+    return Spoiled('valid depth image', False, topic_ok=False)
+
+
+def camera(request, rng, limits):
+    image, info = with_depth(request)
+    kind = rng.choice(['fx_nan', 'fx_zero', 'fy_negative', 'cx_inf', 'binning', 'roi', 'width_large'])
+    if kind == 'fx_nan':
+        info.K[0] = rng.choice([NAN, INF])
+        return Spoiled('camera fx not finite', True, ['camera_info', 'fx'], topic_ok=False)
+    if kind == 'fx_zero':
+        info.K[0] = 0.0
+        return Spoiled('camera fx 0', True, ['camera_info', 'fx'], topic_ok=False)
+    if kind == 'fy_negative':
+        info.K[4] = -FOCAL
+        return Spoiled('camera fy negative', True, ['camera_info', 'fy'], topic_ok=False)
+    if kind == 'cx_inf':
+        info.K[2] = INF
+        return Spoiled('camera cx infinite', True, ['camera_info', 'cx'], topic_ok=False)
+    if kind == 'binning':
+        info.binning_x = 2
+        return Spoiled('camera binning 2', True, ['camera_info', 'binning'], topic_ok=False)
+    if kind == 'roi':
+        info.roi.width, info.roi.height = 10, 10
+        return Spoiled('camera roi', True, ['camera_info', 'roi'], topic_ok=False)
+    info.width = 20000
+    return Spoiled('camera width 20000', True, ['camera_info', 'width'], topic_ok=False)
+
+
 MUTATIONS = [position, orientation, probability, all_probabilities_zero, hypothesis_count, object_id, model,
-             shapes, mass, frame, stamp, object_count, static_object, overrides]
+             shapes, mass, frame, stamp, object_count, static_object, overrides, meshes, estimate, depth, camera]
+
+
+# --- seeds: fixed cases, each run once ------------------------------------------------------
+def seed_tiny_focal_length(request, rng, limits):
+    image, info = with_depth(request)
+    info.K[0] = info.K[4] = 1e-20
+    return Spoiled('seed: camera fx = fy = 1e-20', True, ['camera_info', 'fx'], topic_ok=False)
+
+
+def seed_nul_in_depth_encoding(request, rng, limits):
+    image, info = with_depth(request)
+    image.encoding = '32FC1\x00junk'
+    return Spoiled('seed: NUL in the depth encoding', True, ['depth', 'encoding', '\\x00'], topic_ok=False)
+
+
+def seed_nul_in_depth_frame(request, rng, limits):
+    image, info = with_depth(request)
+    image.header.frame_id = 'depth_camera\x00optical'
+    return Spoiled('seed: NUL in the depth frame_id', True, ['depth', 'header.frame_id', '\\x00'], topic_ok=False)
+
+
+def seed_slash_depth_frame(request, rng, limits):
+    image, info = with_depth(request)
+    image.header.frame_id = '/' + CAMERA_FRAME
+    return Spoiled('seed: depth frame_id with a leading slash', True, ['depth', 'header.frame_id'], topic_ok=False)
+
+
+def seed_hull_of_many_points(request, rng, limits):
+    inline_mesh(request.scene.objects[0], sphere_mesh(100000))
+    return Spoiled('seed: mesh of 100,000 points on a sphere', True,
+                   [request.scene.objects[0].object_id, 'meshes[0]', 'vertices'])
+
+
+def seed_large_depth_image_near_the_camera(request, rng, limits):
+    """A 4000 x 4000 image with 100 hypotheses of a cube just below the camera."""
+    request.depth, request.camera_info = depth_image(4000, 4000, 1.0), camera_info(4000, 4000, 3000.0, 3000.0)
+    obj = request.scene.objects[0]
+    template = obj.hypotheses[0]
+    obj.hypotheses = [copy.deepcopy(template) for _ in range(100)]
+    for n, hyp in enumerate(obj.hypotheses):
+        hyp.pose.position.z = 1.7 - 0.001 * n
+        hyp.probability = 1.0 / (n + 1)
+    return Spoiled('seed: 4000 x 4000 depth image, 100 hypotheses near the camera', False, topic_ok=False)
+
+
+def seed_box_mesh_thinner_than_the_limit(request, rng, limits):
+    inline_mesh(request.scene.objects[0], box_mesh(0.2, 0.2, 9.5e-5))
+    return Spoiled('seed: box mesh 0.095 mm thin', True,
+                   [request.scene.objects[0].object_id, 'meshes[0]', 'thinnest extent'])
+
+
+def seed_singular_covariance(request, rng, limits):
+    obj = request.scene.objects[0]
+    obj.estimate = [estimate_msg(obj, variance=0.0)]
+    return Spoiled('seed: estimate with a zero covariance', False)
+
+
+class Seed(object):
+    """A fixed case. `awaiting_fix` says what the node does with it today when that is wrong: the
+    fuzzer then expects it to fail (and says so), and fails itself when it passes, so that the
+    mark goes with the fix."""
+
+    def __init__(self, mutation, awaiting_fix=None, crashes=False):
+        self.mutation = mutation
+        self.awaiting_fix = awaiting_fix
+        # Kills the node today: run after every other seed.
+        self.crashes = crashes
+
+
+SEEDS = [
+    Seed(seed_box_mesh_thinner_than_the_limit),
+    Seed(seed_singular_covariance),
+    Seed(seed_slash_depth_frame, awaiting_fix="the message is tf2's, cut off, and names no field"),
+    Seed(seed_nul_in_depth_encoding, awaiting_fix='the NUL cuts the message short'),
+    Seed(seed_nul_in_depth_frame, awaiting_fix='the NUL cuts the message short'),
+    Seed(seed_hull_of_many_points, awaiting_fix='the hull is computed before its vertex limit is checked (tens of s)'),
+    Seed(seed_large_depth_image_near_the_camera, awaiting_fix='the depth fit is built before the budget starts'),
+    Seed(seed_tiny_focal_length, awaiting_fix='Embree aborts on the rays of a 1e-20 focal length', crashes=True),
+]
 
 
 def spoil(request, rng, limits):
@@ -380,3 +696,92 @@ def spoil(request, rng, limits):
         return Spoiled(first.what + ' + ' + second.what, second.bad, [], first.topic_ok and second.topic_ok,
                        first.scene_level or second.scene_level)
     return first
+
+
+# --- model files given at start-up ----------------------------------------------------------
+def ply_claiming_vertices(count):
+    """An ASCII PLY whose header claims `count` vertices and which holds one."""
+    return ("ply\nformat ascii 1.0\nelement vertex %d\nproperty float x\nproperty float y\nproperty float z\n"
+            "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n" % count).encode()
+
+
+DAE_HEAD = ('<?xml version="1.0"?>\n<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">\n'
+            '<asset><unit meter="1"/><up_axis>Z_UP</up_axis></asset>\n'
+            '<library_geometries><geometry id="t"><mesh>'
+            '<source id="p"><float_array id="pa" count="12">0 0 0 0.1 0 0 0 0.1 0 0 0 0.1</float_array>'
+            '<technique_common><accessor source="#pa" count="4" stride="3"><param name="X" type="float"/>'
+            '<param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>'
+            '<vertices id="v"><input semantic="POSITION" source="#p"/></vertices>'
+            '<triangles count="4"><input semantic="VERTEX" source="#v" offset="0"/>'
+            '<p>0 2 1 0 1 3 0 3 2 1 2 3</p></triangles></mesh></geometry></library_geometries>\n')
+DAE_TAIL = '<scene><instance_visual_scene url="#s"/></scene>\n</COLLADA>\n'
+
+
+def dae(library_nodes, scene_nodes):
+    return (DAE_HEAD + '<library_nodes>%s</library_nodes>\n' % library_nodes +
+            '<library_visual_scenes><visual_scene id="s">%s</visual_scene></library_visual_scenes>\n' % scene_nodes +
+            DAE_TAIL).encode()
+
+
+def dae_cyclic():
+    """Node a instances node b, which instances a."""
+    return dae('<node id="a"><instance_geometry url="#t"/><instance_node url="#b"/></node>'
+               '<node id="b"><instance_node url="#a"/></node>', '<node id="root"><instance_node url="#a"/></node>')
+
+
+def dae_nested(depth):
+    """`depth` nodes, each inside the one before."""
+    return dae('', '<node>' * depth + '<instance_geometry url="#t"/>' + '</node>' * depth)
+
+
+def dae_doubling(levels):
+    """Node n<k> instances n<k+1> twice: 2^levels leaves from a few KB."""
+    nodes = ''.join('<node id="n%d"><instance_node url="#n%d"/><instance_node url="#n%d"/></node>' % (k, k + 1, k + 1)
+                    for k in range(levels))
+    nodes += '<node id="n%d"><instance_geometry url="#t"/></node>' % levels
+    return dae(nodes, '<node id="root"><instance_node url="#n0"/></node>')
+
+
+def random_binary_stl(size, rng):
+    """A binary STL of `size` bytes whose triangle count matches its size and whose data is random."""
+    count = (size - 84) // 50
+    return b'\0' * 80 + struct.pack('<I', count) + rng.randbytes(count * 50)
+
+
+def obj_objects(count):
+    """An OBJ of `count` objects of one triangle each."""
+    lines = []
+    for k in range(count):
+        lines += ['o p%d' % k, 'v %d 0 0' % k, 'v %d 0.1 0' % k, 'v %d 0 0.1' % k,
+                  'f %d %d %d' % (3 * k + 1, 3 * k + 2, 3 * k + 3)]
+    return ('\n'.join(lines) + '\n').encode()
+
+
+class ModelFileSeed(object):
+    """A mesh file for an object model's `resource`: the node must refuse it at start-up, naming the
+    model's key, within MODEL_FILE_SECONDS and MODEL_FILE_PEAK_MB. `awaiting_fix` as in Seed."""
+
+    def __init__(self, name, extension, contents, awaiting_fix=None):
+        self.name = name
+        self.extension = extension
+        self.contents = contents  # rng -> bytes
+        self.awaiting_fix = awaiting_fix
+
+
+MODEL_FILE_SECONDS = 10.0
+MODEL_FILE_PEAK_MB = 512.0
+MODEL_FILE_SEEDS = [
+    ModelFileSeed('ply_header_claiming_1e9_vertices', 'ply', lambda rng: ply_claiming_vertices(10 ** 9),
+                  awaiting_fix='assimp allocates what the header claims (std::bad_alloc in the address space '
+                  'the fuzzer gives it)'),
+    ModelFileSeed('dae_cyclic_instance_node', 'dae', lambda rng: dae_cyclic(),
+                  awaiting_fix='assimp recurses until the stack overflows'),
+    ModelFileSeed('dae_20000_nested_nodes', 'dae', lambda rng: dae_nested(20000),
+                  awaiting_fix='assimp recurses until the stack overflows'),
+    ModelFileSeed('dae_2_to_the_30_leaves', 'dae', lambda rng: dae_doubling(30),
+                  awaiting_fix='assimp expands every instance until the address space is full'),
+    ModelFileSeed('stl_63_mb_random', 'stl', lambda rng: random_binary_stl(63 * 1024 * 1024, rng),
+                  awaiting_fix='read whole (gigabytes) before the vertex limit is checked'),
+    ModelFileSeed('obj_100000_objects', 'obj', lambda rng: obj_objects(100000),
+                  awaiting_fix='every object is read before the part limit is checked (minutes)'),
+]
