@@ -193,6 +193,7 @@ add_library(${PROJECT_NAME}_ros SHARED
   src/ros/mapper_node.cpp
   src/ros/marker_builder.cpp
   src/ros/mesh_conversions.cpp
+  src/ros/output_publisher_watch.cpp
   src/ros/parameters.cpp
   src/ros/rate_limiter.cpp
   src/ros/scene_assembler.cpp
@@ -321,6 +322,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/node/depth_topics.test DEPENDENCIES ${PROJECT_NAME}_node)
   # The node and the solver map a depth request with mean proposals alike (core::Mapper).
   add_rostest(test/ros/node/depth_mean.test DEPENDENCIES ${PROJECT_NAME}_node ${PROJECT_NAME}_solve)
+  # Another publisher on an output topic (a bag replaying recorded outputs) is warned about once.
+  add_rostest(test/ros/node/output_publishers.test DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(launch)
   # Demo tests
   # Unit tests of the ROS-free particle filter, noise model and scenes (rosunit writes the XML).
@@ -332,6 +335,15 @@ if(CATKIN_ENABLE_TESTING)
   # The optional tools' own virtual environment (physics_mapper_demo.private_venv), no network.
   catkin_run_tests_target(python_unittest demo_private_venv rosunit-demo_private_venv.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/demo/private_venv_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_private_venv.xml")
+  # scripts/convex_decompose.py writes only parts the node accepts (numpy and SciPy; no CoACD, no network).
+  catkin_run_tests_target(python_unittest demo_convex_decompose rosunit-demo_convex_decompose.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/demo/convex_decompose_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_convex_decompose.xml")
+  # The demo console says why a search ended before it had tested every configuration.
+  catkin_run_tests_target(python_unittest demo_console rosunit-demo_console.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_console_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_console.xml")
+  # The shipped rviz configurations hide the hull outlines; scene:=ycb gets its own view.
+  catkin_run_tests_target(python_unittest demo_rviz_config rosunit-demo_rviz_config.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/rviz_config_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_rviz_config.xml")
   # The ycb scene's perception and search settings give a valid map in most cycles (solver, ~30 s).
   catkin_run_tests_target(python_unittest demo_ycb_scene rosunit-demo_ycb_scene.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/demo/ycb_scene_test.py --solver $<TARGET_FILE:${PROJECT_NAME}_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_ycb_scene.xml"
@@ -367,6 +379,14 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python_unittest demo_after_replay rosunit-demo_after_replay.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/demo_after_replay_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_after_replay.xml"
     DEPENDENCIES ${PROJECT_NAME}_node)
+  # physics_mapper.launch after a launch with a bad overlay on the same master: no key survives.
+  catkin_run_tests_target(python_unittest demo_stale_overlay rosunit-demo_stale_overlay.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/stale_overlay_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_stale_overlay.xml"
+    DEPENDENCIES ${PROJECT_NAME}_node)
+  # replay.launch of a bag holding the node's outputs: only the live node publishes ~result.
+  catkin_run_tests_target(python_unittest demo_replay_outputs rosunit-demo_replay_outputs.xml
+    COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/demo/replay_outputs_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-demo_replay_outputs.xml"
+    DEPENDENCIES ${PROJECT_NAME}_node)
   # tools/setup.sh builds one workspace per clone, linked to that clone (a stub catkin_make).
   catkin_run_tests_target(python_unittest setup_workspace rosunit-setup_workspace.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/setup_workspace_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-setup_workspace.xml")
@@ -394,6 +414,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python_unittest evaluation_regression rosunit-evaluation_regression.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evaluation/evaluation_regression_test.py --solver $<TARGET_FILE:${PROJECT_NAME}_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-evaluation_regression.xml"
     DEPENDENCIES ${PROJECT_NAME}_solve)
+  # evaluate.py writes into an output directory, not over the package's docs/ (no search runs).
+  catkin_run_tests_target(python_unittest evaluate_output rosunit-evaluate_output.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evaluation/evaluate_output_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-evaluate_output.xml")
   # The solver's depth term (a problem's "depth"), which evaluate.py --only depth relies on.
   catkin_run_tests_target(python_unittest depth_evaluation rosunit-depth_evaluation.xml
     COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evaluation/depth_evaluation_test.py --solver $<TARGET_FILE:${PROJECT_NAME}_solve> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-depth_evaluation.xml"

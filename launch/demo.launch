@@ -18,8 +18,8 @@
   <arg name="depth" default="false"
        doc="true: a simulated depth camera (simulated_perception) feeds the node's depth_topic, selection best_fit"/>
   <arg name="rviz_config"
-       default="$(eval find('physics_mapper') + '/config/' + ('physics_mapper_depth' if arg('depth') else 'physics_mapper_wide' if arg('scene') == 'table' else 'physics_mapper') + '.rviz')"
-       doc="rviz configuration; default: config/physics_mapper.rviz (physics_mapper_wide.rviz for the table, physics_mapper_depth.rviz with depth)"/>
+       default="$(eval find('physics_mapper') + '/config/' + ('physics_mapper_depth' if arg('depth') else 'physics_mapper_wide' if arg('scene') == 'table' else 'physics_mapper_ycb' if arg('scene') == 'ycb' else 'physics_mapper') + '.rviz')"
+       doc="rviz configuration; default: config/physics_mapper.rviz (physics_mapper_wide.rviz for the table, physics_mapper_ycb.rviz for ycb, physics_mapper_depth.rviz with depth)"/>
   <arg name="console" default="true" doc="true: print a summary of every search"/>
   <arg name="duration" default="0" doc="wall seconds before the console exits and the whole demo ends; 0: until Ctrl-C"/>
   <arg name="mapper" default="true" doc="false: perception only (for recording a bag)"/>
@@ -49,7 +49,9 @@
     <arg name="output" value="$(arg node_output)"/>
   </include>
 
-  <node pkg="physics_mapper" type="simulated_perception.py" name="simulated_perception" output="screen">
+  <!-- clear_params on every node, as on physics_mapper: no key of an earlier launch survives. -->
+  <node pkg="physics_mapper" type="simulated_perception.py" name="simulated_perception" output="screen"
+        clear_params="true">
     <param name="scene_file" value="$(arg scene_file)"/>
     <param name="frame_id" value="$(arg frame)"/>
     <param name="rate_hz" value="$(arg rate)"/>
@@ -83,7 +85,7 @@
   </group>
 
   <node if="$(arg console)" pkg="physics_mapper" type="demo_console.py" name="demo_console" output="screen"
-        required="$(eval float(arg('duration')) > 0)">
+        required="$(eval float(arg('duration')) > 0)" clear_params="true">
     <rosparam command="load" file="$(arg scene_file)"/>
     <param name="duration_sec" value="$(arg duration)" type="double"/>
     <param if="$(arg use_detections)" name="scene_topic" value="/physics_mapper/scene_hypotheses"/>
