@@ -91,9 +91,24 @@ std::vector<std::pair<Eigen::Vector3d, std::vector<int>>> runQhull(const std::ve
   }
   return facets;
 }
+
+/** @brief The number of distinct points on `facets`: the vertex count of the hull built from them. */
+std::size_t countVertices(const std::vector<std::pair<Eigen::Vector3d, std::vector<int>>>& facets, std::size_t points)
+{
+  std::vector<bool> seen(points, false);
+  std::size_t count = 0;
+  for (const auto& facet : facets)
+    for (int id : facet.second)
+      if (!seen[id])
+      {
+        seen[id] = true;
+        ++count;
+      }
+  return count;
+}
 }  // namespace
 
-ConvexHull ConvexHull::fromPoints(const std::vector<Eigen::Vector3d>& points)
+ConvexHull ConvexHull::fromPoints(const std::vector<Eigen::Vector3d>& points, std::size_t max_vertices)
 {
   if (points.size() < 4)
     throw HullError("has " + std::to_string(points.size()) + " points, a solid needs at least 4");
@@ -116,6 +131,9 @@ ConvexHull ConvexHull::fromPoints(const std::vector<Eigen::Vector3d>& points)
   for (const Eigen::Vector3d& p : points)
     centred.push_back(p - centre);
   const auto facets = runQhull(centred);
+  const std::size_t vertices = countVertices(facets, points.size());
+  if (vertices > max_vertices)
+    throw HullTooLargeError(vertices, max_vertices);
 
   ConvexHull hull;
   std::map<int, int> index;

@@ -289,7 +289,13 @@ std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>
     std::shared_ptr<core::ConvexHull> hull;
     try
     {
-      hull = std::make_shared<core::ConvexHull>(core::ConvexHull::fromPoints(points));
+      hull = std::make_shared<core::ConvexHull>(
+          core::ConvexHull::fromPoints(points, static_cast<std::size_t>(InputCheck::kMaxHullVertices)));
+    }
+    catch (const core::HullTooLargeError& error)
+    {
+      throw MeshError(field + ".hull.vertices",
+                      named + error.what() + " (decimate the mesh or split it into more parts)");
     }
     catch (const core::HullError& error)
     {

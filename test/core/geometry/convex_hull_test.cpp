@@ -133,6 +133,28 @@ TEST(ConvexHullTest, InputCheckRefusesThinAndHugeHulls)
   EXPECT_THROW(InputCheck::checkPrimitive(Primitive::convex(many), "ball", "p"), InputError);
 }
 
+TEST(ConvexHullTest, VertexLimitRefusesAsQhullReturnsTheHull)
+{
+  std::vector<Eigen::Vector3d> sphere;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal;
+  for (int k = 0; k < 2000; ++k)
+    sphere.push_back(Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized());
+  sphere.push_back(Eigen::Vector3d::Zero());  // interior: not a vertex
+  try
+  {
+    ConvexHull::fromPoints(sphere, 1999);
+    FAIL() << "2000 hull vertices must be refused with a limit of 1999";
+  }
+  catch (const HullTooLargeError& error)
+  {
+    EXPECT_EQ(error.vertices(), 2000u);
+    EXPECT_STREQ(error.what(), "has 2000 vertices, more than 1999");
+  }
+  EXPECT_EQ(ConvexHull::fromPoints(sphere, 2000).vertices.size(), 2000u) << "the limit is inclusive";
+  EXPECT_EQ(ConvexHull::fromPoints(sphere).vertices.size(), 2000u) << "no limit by default";
+}
+
 TEST(ConvexHullTest, MeshCubeHasTheBoxsMassAndInertiaInOde)
 {
   // Same body, modelled as a box primitive and as a convex part, both offset and rotated in

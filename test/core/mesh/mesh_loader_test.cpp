@@ -14,6 +14,7 @@
 #include <random>
 #include <sstream>
 
+#include "limited_run.h"
 #include "physics_mapper/core/model/input_check.h"
 
 namespace physics_mapper
@@ -285,10 +286,41 @@ TEST_F(MeshLoaderTest, EveryBadMeshInputGetsItsError)
   for (int k = 0; k + 2 < static_cast<int>(ball.vertices.size()); k += 3)
     ball.triangles.push_back({k, k + 1, k + 2});
   expectMeshError([&] { MeshLoader::convexParts({ball}, one, core::Pose(), ""); }, "parts[0].hull.vertices",
-                  "more than 1024");
+                  "has 3072 vertices, more than 1024 (decimate the mesh or split it into more parts)");
   // An empty part and an empty list.
   expectMeshError([&] { MeshLoader::convexParts({MeshPart()}, one, core::Pose(), ""); }, "parts[0]", "empty");
   expectMeshError([&] { MeshLoader::convexParts({}, one, core::Pose(), ""); }, "parts", "empty");
+}
+
+TEST_F(MeshLoaderTest, HullVertexLimitIsCheckedBeforeTheHullIsFinished)
+{
+  // 10^5 points on a sphere: all are hull vertices. The limit was checked after the hull's
+  // O(faces x vertices) width, which took 37.5 s; it now refuses as qhull returns the hull
+  // (docs/performance.md, Meshes). The child's 20 s alarm bounds the old behaviour.
+  const test::LimitedRun run = test::runLimited(
+      []
+      {
+        MeshPart ball;
+        std::mt19937 rng(5);
+        std::normal_distribution<double> normal;
+        for (int k = 0; k < 100000; ++k)
+          ball.vertices.push_back(0.1 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized());
+        for (int k = 0; k + 2 < static_cast<int>(ball.vertices.size()); k += 3)
+          ball.triangles.push_back({k, k + 1, k + 2});
+        try
+        {
+          MeshLoader::convexParts({ball}, Eigen::Vector3d::Ones(), core::Pose(), "");
+          return std::string("no error");
+        }
+        catch (const MeshError& error)
+        {
+          return error.field() + ": " + error.what();
+        }
+      });
+  EXPECT_TRUE(run.finished) << "ended with " << run.how << " after " << run.seconds << " s";
+  EXPECT_EQ(run.text,
+            "parts[0].hull.vertices: parts[0].hull.vertices has 100000 vertices, more than 1024 (decimate "
+            "the mesh or split it into more parts)");
 }
 
 }  // namespace mesh

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -13,11 +15,30 @@ namespace physics_mapper
 {
 namespace core
 {
-/** @brief The points cannot make a solid hull (too few, flat, not finite); what() says why. */
+/** @brief The points cannot make a solid hull (too few, flat, not finite, too many vertices); what() says why. */
 class HullError : public std::runtime_error
 {
  public:
   explicit HullError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/** @brief The hull has more vertices than the caller allows (ConvexHull::fromPoints). */
+class HullTooLargeError : public HullError
+{
+ public:
+  HullTooLargeError(std::size_t vertices, std::size_t limit)
+      : HullError("has " + std::to_string(vertices) + " vertices, more than " + std::to_string(limit)),
+        vertices_(vertices)
+  {
+  }
+  /** @brief The hull's vertex count as qhull returned it. */
+  std::size_t vertices() const
+  {
+    return vertices_;
+  }
+
+ private:
+  std::size_t vertices_;
 };
 
 /**
@@ -55,9 +76,13 @@ struct ConvexHull
 
   /**
    * @brief The hull of `points` (at least 4, not all coplanar).
-   * @throws HullError if the points are not finite or span no volume
+   * @param max_vertices the most hull vertices accepted; a larger hull is refused as soon as
+   *   qhull returns it, before the O(faces x vertices) rest of the construction (finish())
+   * @throws HullTooLargeError if the hull has more than `max_vertices` vertices; HullError if
+   *   the points are not finite or span no volume
    */
-  static ConvexHull fromPoints(const std::vector<Eigen::Vector3d>& points);
+  static ConvexHull fromPoints(const std::vector<Eigen::Vector3d>& points,
+                               std::size_t max_vertices = std::numeric_limits<std::size_t>::max());
 
   /** @brief A box of full side lengths `size` centred at the origin (exact, without qhull). */
   static ConvexHull box(const Eigen::Vector3d& size);

@@ -94,7 +94,7 @@ class MeshLoader
    * @throws MeshError("scale") unless every factor is finite and > 0; MeshError("parts[k]...")
    *   for a part with non-finite or absurd vertices (beyond core::InputCheck::kMaxSize), a flat
    *   hull or one thinner than core::InputCheck::kMinSize, or more than
-   *   core::InputCheck::kMaxHullVertices hull vertices
+   *   core::InputCheck::kMaxHullVertices hull vertices (refused as qhull returns the hull)
    */
   static std::vector<core::Primitive> convexParts(const std::vector<MeshPart>& parts, const Eigen::Vector3d& scale,
                                                   const core::Pose& pose, const std::string& resource);
