@@ -87,7 +87,7 @@ std::vector<std::pair<Eigen::Vector3d, std::vector<int>>> runQhull(const std::ve
     // qhull's first line says what happened (e.g. "initial simplex is flat").
     const std::size_t end = text.find('\n', text.find("QH") == std::string::npos ? 0 : text.find("QH"));
     std::string first = text.find("QH") == std::string::npos ? text : text.substr(text.find("QH"), end);
-    throw HullError("qhull found no solid hull (" + first.substr(0, 160) + ")");
+    throw HullError("is flat or degenerate: qhull found no solid hull (" + first.substr(0, 160) + ")");
   }
   return facets;
 }

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -65,6 +66,21 @@ std::string number(double v)
   std::ostringstream out;
   out << v;
   return out.str();
+}
+
+/** @brief `v` with the fewest digits (at least 6) that show it beyond `bound` in magnitude. */
+std::string numberBeyond(double v, double bound)
+{
+  std::string text;
+  for (int digits = 6; digits <= 17; ++digits)
+  {
+    std::ostringstream out;
+    out << std::setprecision(digits) << v;
+    text = out.str();
+    if (!std::isfinite(v) || std::abs(std::strtod(text.c_str(), nullptr)) > bound)
+      break;
+  }
+  return text;
 }
 
 /** Appends the meshes of `node` and its children, transformed to the file's root frame. */
@@ -278,8 +294,9 @@ std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>
           throw MeshError(field + ".vertices[" +
                               std::to_string(part.source_index.empty() ? static_cast<int>(v) : part.source_index[v]) +
                               "]." + kAxes[k],
-                          named + "is " + number(point[k]) + " m (scaled), must be finite and within " +
-                              number(InputCheck::kMaxSize) + " m of the mesh origin");
+                          named + "is " + numberBeyond(point[k], InputCheck::kMaxSize) +
+                              " m (scaled), must be finite and within " + number(InputCheck::kMaxSize) +
+                              " m of the mesh origin");
       points.push_back(point);
     }
     for (const auto& t : part.triangles)
@@ -299,7 +316,7 @@ std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>
     }
     catch (const core::HullError& error)
     {
-      throw MeshError(field, named + "is flat or degenerate: " + error.what());
+      throw MeshError(field, named + error.what());
     }
     if (resource.empty())
       for (const auto& t : part.triangles)

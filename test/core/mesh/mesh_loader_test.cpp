@@ -254,9 +254,12 @@ TEST_F(MeshLoaderTest, EveryBadMeshInputGetsItsError)
   for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL})
     expectMeshError([&] { MeshLoader::convexParts(parts, Eigen::Vector3d(1, bad, 1), core::Pose(), ""); }, "scale[1]",
                     "must be finite and > 0");
-  // Absurd and non-finite vertices.
+  // Absurd and non-finite vertices; a value just beyond the bound is shown with the digits that
+  // show it beyond.
   expectMeshError([&] { MeshLoader::convexParts(parts, Eigen::Vector3d(1, 1, 1e4), core::Pose(), ""); }, "parts[0]",
                   "within 100 m");
+  expectMeshError([&] { MeshLoader::convexParts(parts, Eigen::Vector3d(1, 1, 1000.001), core::Pose(), ""); },
+                  "parts[0].vertices[0].z", "is -100.0001 m (scaled), must be finite and within 100 m");
   MeshPart nan_part = parts[0];
   nan_part.vertices[3].y() = NAN;
   expectMeshError([&] { MeshLoader::convexParts({nan_part}, one, core::Pose(), ""); }, "parts[0]", "vertices[3].y");
@@ -265,7 +268,7 @@ TEST_F(MeshLoaderTest, EveryBadMeshInputGetsItsError)
                       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0), Eigen::Vector3d(0, 1, 0)}};
   expectMeshError(
       [&] { MeshLoader::convexParts(MeshLoader::loadFile(binaryStl("flat.stl", square)), one, core::Pose(), ""); },
-      "parts[0]", "flat");
+      "parts[0]", "parts[0] is flat: its points span no volume");
   const auto thin = MeshLoader::loadFile(
       binaryStl("thin.stl", boxTriangles(Eigen::Vector3d(0.1, 0.1, 5e-5), Eigen::Vector3d::Zero())));
   expectMeshError([&] { MeshLoader::convexParts(thin, one, core::Pose(), ""); }, "parts[0]", "flat");
@@ -290,6 +293,30 @@ TEST_F(MeshLoaderTest, EveryBadMeshInputGetsItsError)
   // An empty part and an empty list.
   expectMeshError([&] { MeshLoader::convexParts({MeshPart()}, one, core::Pose(), ""); }, "parts[0]", "empty");
   expectMeshError([&] { MeshLoader::convexParts({}, one, core::Pose(), ""); }, "parts", "empty");
+}
+
+TEST_F(MeshLoaderTest, FlatPartsSayWhyOnce)
+{
+  // A square (its points span no volume) and five tilted coplanar points (qhull finds no hull).
+  MeshPart square;
+  square.vertices = {{0, 0, 0}, {0.1, 0, 0}, {0.1, 0.1, 0}, {0, 0.1, 0}};
+  square.triangles = {{0, 1, 2}, {0, 2, 3}};
+  MeshPart tilted;
+  tilted.vertices = {{0, 0, 0}, {0.1, 0, 0.1}, {0, 0.1, 0}, {0.1, 0.1, 0.1}, {0.05, 0.05, 0.05}};
+  tilted.triangles = {{0, 1, 3}, {0, 3, 2}, {0, 1, 4}};
+  const std::pair<MeshPart, std::string> cases[] = {
+      {square, "parts[0] is flat: its points span no volume (extent 0.000000 m)"},
+      {tilted, "parts[0] is flat or degenerate: qhull found no solid hull (QH"}};
+  for (const auto& c : cases)
+    try
+    {
+      MeshLoader::convexParts({c.first}, Eigen::Vector3d::Ones(), core::Pose(), "");
+      ADD_FAILURE() << "a flat part must be refused: " << c.second;
+    }
+    catch (const MeshError& error)
+    {
+      EXPECT_EQ(std::string(error.what()).compare(0, c.second.size(), c.second), 0) << error.what();
+    }
 }
 
 TEST_F(MeshLoaderTest, HullVertexLimitIsCheckedBeforeTheHullIsFinished)

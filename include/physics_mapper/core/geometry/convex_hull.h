@@ -15,7 +15,10 @@ namespace physics_mapper
 {
 namespace core
 {
-/** @brief The points cannot make a solid hull (too few, flat, not finite, too many vertices); what() says why. */
+/**
+ * @brief The points cannot make a solid hull (too few, flat, not finite, too many vertices);
+ * what() says why as a predicate of the point set ("is flat: ...", "has 3 points, ...").
+ */
 class HullError : public std::runtime_error
 {
  public:
