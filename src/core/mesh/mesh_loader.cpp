@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/mesh/internal/position_weld.h"
 #include "physics_mapper/core/model/input_check.h"
 
 namespace physics_mapper
@@ -158,6 +159,7 @@ constexpr unsigned int kSteps = aiProcess_Triangulate | aiProcess_JoinIdenticalV
 }  // namespace
 
 constexpr std::int64_t MeshLoader::kMaxFileBytes;
+constexpr double MeshLoader::kJoinTolerance;
 
 const std::vector<std::string>& MeshLoader::supportedExtensions()
 {
@@ -213,7 +215,8 @@ std::vector<MeshPart> MeshLoader::loadMemory(const std::vector<std::uint8_t>& da
 
 std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)
 {
-  // Union-find over vertices joined by triangles.
+  // Union-find over positions (each named by its lowest vertex) joined by triangles.
+  const std::vector<int> same = PositionWeld::representatives(mesh.vertices, kJoinTolerance);
   std::vector<int> root(mesh.vertices.size());
   std::iota(root.begin(), root.end(), 0);
   const auto find = [&root](int v)
@@ -225,8 +228,8 @@ std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)
   for (const auto& t : mesh.triangles)
     for (int k = 1; k < 3; ++k)
     {
-      const int a = find(t[0]);
-      const int b = find(t[k]);
+      const int a = find(same[t[0]]);
+      const int b = find(same[t[k]]);
       if (a != b)
         root[std::max(a, b)] = std::min(a, b);
     }
@@ -235,7 +238,7 @@ std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)
   std::vector<std::map<int, int>> index;
   for (const auto& t : mesh.triangles)
   {
-    const int r = find(t[0]);
+    const int r = find(same[t[0]]);
     auto found = component.find(r);
     if (found == component.end())
     {
@@ -247,11 +250,12 @@ std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)
     std::array<int, 3> local;
     for (int k = 0; k < 3; ++k)
     {
-      const auto inserted = index[found->second].emplace(t[k], static_cast<int>(part.vertices.size()));
+      const int v = same[t[k]];
+      const auto inserted = index[found->second].emplace(v, static_cast<int>(part.vertices.size()));
       if (inserted.second)
       {
-        part.vertices.push_back(mesh.vertices[t[k]]);
-        part.source_index.push_back(mesh.source_index.empty() ? t[k] : mesh.source_index[t[k]]);
+        part.vertices.push_back(mesh.vertices[v]);
+        part.source_index.push_back(mesh.source_index.empty() ? v : mesh.source_index[v]);
       }
       local[k] = inserted.first->second;
     }

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <random>
 #include <sstream>
 
@@ -40,6 +41,34 @@ Triangles boxTriangles(const Eigen::Vector3d& size, const Eigen::Vector3d& centr
     t.push_back({c[q[0]], c[q[2]], c[q[3]]});
   }
   return t;
+}
+
+/** A closed can (a prism of `segments` sides, `rings` bands high, fan caps): outward triangles. */
+Triangles canTriangles(double radius, double height, int segments, int rings)
+{
+  const auto at = [&](int ring, int i)
+  {
+    const double theta = 2.0 * M_PI * (i % segments) / segments;
+    return Eigen::Vector3d(radius * std::cos(theta), radius * std::sin(theta), height * ring / rings);
+  };
+  Triangles t;
+  for (int ring = 0; ring < rings; ++ring)
+    for (int i = 0; i < segments; ++i)
+    {
+      t.push_back({at(ring, i), at(ring, i + 1), at(ring + 1, i + 1)});
+      t.push_back({at(ring, i), at(ring + 1, i + 1), at(ring + 1, i)});
+    }
+  for (int i = 0; i < segments; ++i)
+  {
+    t.push_back({Eigen::Vector3d(0, 0, 0), at(0, i + 1), at(0, i)});
+    t.push_back({Eigen::Vector3d(0, 0, height), at(rings, i), at(rings, i + 1)});
+  }
+  return t;
+}
+
+Eigen::Vector3d outwardNormal(const std::array<Eigen::Vector3d, 3>& t)
+{
+  return (t[1] - t[0]).cross(t[2] - t[0]).normalized();
 }
 
 class MeshLoaderTest : public ::testing::Test
@@ -96,6 +125,50 @@ class MeshLoaderTest : public ::testing::Test
       put(&attribute, 2);
     }
     return write(name, data);
+  }
+
+  /** An STL as exporters write it: binary, with each facet's outward normal. */
+  std::string exportedBinaryStl(const std::string& name, const Triangles& triangles)
+  {
+    std::string data = "binary STL written with facet normals";
+    data.resize(80, ' ');
+    const uint32_t count = static_cast<uint32_t>(triangles.size());
+    data.append(reinterpret_cast<const char*>(&count), 4);
+    for (const auto& t : triangles)
+    {
+      const Eigen::Vector3f n = outwardNormal(t).cast<float>();
+      data.append(reinterpret_cast<const char*>(n.data()), 12);
+      for (const auto& v : t)
+      {
+        const Eigen::Vector3f p = v.cast<float>();
+        data.append(reinterpret_cast<const char*>(p.data()), 12);
+      }
+      data.append(2, '\0');
+    }
+    return write(name, data);
+  }
+
+  /**
+   * An ASCII STL as exporters write it (facet normals, "%e" numbers); each corner is moved by
+   * up to `jitter` in every coordinate, as by an exporter that computes corners per facet.
+   */
+  std::string exportedAsciiStl(const std::string& name, const Triangles& triangles, double jitter = 0.0)
+  {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> offset(-jitter, jitter);
+    std::ostringstream out;
+    out << std::scientific << std::setprecision(9) << "solid exported\n";
+    for (const auto& t : triangles)
+    {
+      const Eigen::Vector3d n = outwardNormal(t);
+      out << "  facet normal " << n.x() << " " << n.y() << " " << n.z() << "\n    outer loop\n";
+      for (const auto& v : t)
+        out << "      vertex " << v.x() + offset(rng) << " " << v.y() + offset(rng) << " " << v.z() + offset(rng)
+            << "\n";
+      out << "    endloop\n  endfacet\n";
+    }
+    out << "endsolid exported\n";
+    return write(name, out.str());
   }
 
   /** OBJ with one `o` object per entry. */
@@ -158,6 +231,39 @@ TEST_F(MeshLoaderTest, BinaryAndAsciiStlCubesGiveOneBoxPart)
     EXPECT_EQ(primitives[0].mesh_resource, "file://" + path);
     EXPECT_TRUE(primitives[0].hull->surface.empty()) << "resource meshes are displayed from the file";
   }
+}
+
+TEST_F(MeshLoaderTest, ExportedStlsWithFacetNormalsAreOnePartPerSolid)
+{
+  // With facet normals assimp keeps a vertex per facet corner: every facet was its own flat part.
+  const Triangles cube = boxTriangles(Eigen::Vector3d(0.2, 0.2, 0.2), Eigen::Vector3d::Zero());
+  for (const std::string& path : {exportedBinaryStl("cube.stl", cube), exportedAsciiStl("cube_ascii.stl", cube)})
+  {
+    const std::vector<MeshPart> parts = MeshLoader::loadFile(path);
+    ASSERT_EQ(parts.size(), 1u) << path;
+    EXPECT_EQ(parts[0].vertices.size(), 8u) << "one vertex per position";
+    EXPECT_EQ(parts[0].triangles.size(), 12u);
+    const auto primitives = MeshLoader::convexParts(parts, Eigen::Vector3d::Ones(), core::Pose(), "");
+    EXPECT_NEAR(primitives[0].volume(), 0.008, 1e-9) << path;
+    EXPECT_EQ(primitives[0].hull->faces.size(), 6u);
+  }
+  // A can of 2304 facets; in ASCII with each corner moved by up to 3 nm (the tolerance here is
+  // 1e-6 x 0.1 m = 100 nm).
+  const int segments = 128;
+  const Triangles can = canTriangles(0.033, 0.1, segments, 8);
+  ASSERT_EQ(can.size(), 2304u);
+  const double volume = 0.5 * segments * 0.033 * 0.033 * std::sin(2.0 * M_PI / segments) * 0.1;
+  for (const std::string& path : {exportedBinaryStl("can.stl", can), exportedAsciiStl("can_ascii.stl", can, 3e-9)})
+  {
+    const std::vector<MeshPart> parts = MeshLoader::loadFile(path);
+    ASSERT_EQ(parts.size(), 1u) << path;
+    EXPECT_EQ(parts[0].vertices.size(), static_cast<std::size_t>(9 * segments + 2)) << path;
+    const auto primitives = MeshLoader::convexParts(parts, Eigen::Vector3d::Ones(), core::Pose(), "");
+    EXPECT_NEAR(primitives[0].volume(), volume, 1e-8) << path;
+  }
+  const auto exact =
+      MeshLoader::convexParts(MeshLoader::loadFile(dir_ + "/can.stl"), Eigen::Vector3d::Ones(), core::Pose(), "");
+  EXPECT_EQ(exact[0].hull->vertices.size(), static_cast<std::size_t>(2 * segments)) << "the rims";
 }
 
 TEST_F(MeshLoaderTest, StlConnectedComponentsArePartsAndScaleApplies)

@@ -55,13 +55,21 @@ struct MeshPart
  *
  * Parts: every node of the file with meshes is one part (an OBJ object or group, a DAE node),
  * with the node's transforms applied; STL and PLY files, which have no structure, are split
- * into connected components (triangles sharing a vertex). A non-convex object is the union of
+ * into connected components (connectedComponents()). A non-convex object is the union of
  * its convex parts: decompose it first (scripts/convex_decompose.py).
  */
 class MeshLoader
 {
  public:
   static constexpr std::int64_t kMaxFileBytes = 64 * 1024 * 1024;
+
+  /**
+   * Vertices within this fraction of a mesh's largest bounding-box extent of each other, in
+   * every coordinate, are one point when it is split into parts (PositionWeld says exactly
+   * which): 1e-7 m for a 10 cm object, about 8 float32 rounding steps at the scale of the
+   * extent, and core::InputCheck::kMinSize for a 100 m one.
+   */
+  static constexpr double kJoinTolerance = 1e-6;
 
   /** @brief Lower-case extensions read: stl (binary and ASCII), obj, ply, dae. */
   static const std::vector<std::string>& supportedExtensions();
@@ -83,7 +91,11 @@ class MeshLoader
   static std::vector<MeshPart> loadMemory(const std::vector<std::uint8_t>& data, const std::string& name);
 
   /**
-   * @brief Splits triangles into connected components (shared vertex indices), as for STL.
+   * @brief Splits triangles into connected components, as for STL: triangles whose corners are
+   * at one position (within kJoinTolerance of the mesh's extent, PositionWeld) are connected,
+   * whatever their vertex indices, so that a file with a vertex per face corner (STL with facet
+   * normals) splits as one with shared vertices. Each part keeps one vertex per position, the
+   * lowest-indexed, and names it by that index in `source_index`.
    */
   static std::vector<MeshPart> connectedComponents(const MeshPart& mesh);
 
