@@ -13,12 +13,14 @@
 #include <cstring>
 #include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <numeric>
 #include <sstream>
 
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/mesh/internal/mesh_file_check.h"
 #include "physics_mapper/core/mesh/internal/position_weld.h"
 #include "physics_mapper/core/model/input_check.h"
 
@@ -118,6 +120,45 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
     collect(scene, *node.mChildren[c], transform, parts);
 }
 
+std::string tooManyParts(const std::string& name, std::size_t parts)
+{
+  return "'" + name + "' has " + std::to_string(parts) + " parts, more than " +
+         std::to_string(InputCheck::kMaxPrimitivesPerObject);
+}
+
+/**
+ * @brief Refuses, before collect() copies them, more parts than an object may have or more
+ * vertices than a mesh may have once every node's meshes are counted (a mesh instanced by two
+ * DAE nodes is copied twice); checks every node's mesh indices.
+ */
+void checkNodes(const aiScene& scene, const std::string& name)
+{
+  std::size_t parts = 0;
+  std::size_t vertices = 0;
+  std::vector<const aiNode*> pending = {scene.mRootNode};
+  while (!pending.empty())
+  {
+    const aiNode& node = *pending.back();
+    pending.pop_back();
+    parts += node.mNumMeshes > 0 ? 1 : 0;
+    for (unsigned int m = 0; m < node.mNumMeshes; ++m)
+    {
+      if (node.mMeshes[m] >= scene.mNumMeshes)
+        throw MeshError("resource", "'" + name + "' has a node whose mesh index " + std::to_string(node.mMeshes[m]) +
+                                        " is out of range (" + std::to_string(scene.mNumMeshes) + " meshes)");
+      vertices += scene.mMeshes[node.mMeshes[m]]->mNumVertices;
+    }
+    for (unsigned int c = 0; c < node.mNumChildren; ++c)
+      pending.push_back(node.mChildren[c]);
+  }
+  if (parts > static_cast<std::size_t>(InputCheck::kMaxPrimitivesPerObject))
+    throw MeshError("parts", tooManyParts(name, parts));
+  if (vertices > static_cast<std::size_t>(InputCheck::kMaxMeshVertices))
+    throw MeshError("resource", "'" + name + "' has " + std::to_string(vertices) +
+                                    " vertices in its parts (a mesh counts once per node using it), more than " +
+                                    std::to_string(InputCheck::kMaxMeshVertices) + " (decimate it)");
+}
+
 std::vector<MeshPart> fromScene(const aiScene* scene, const Assimp::Importer& importer, const std::string& name)
 {
   if (scene == nullptr || scene->mRootNode == nullptr)
@@ -128,6 +169,7 @@ std::vector<MeshPart> fromScene(const aiScene* scene, const Assimp::Importer& im
   if (vertices > static_cast<std::size_t>(InputCheck::kMaxMeshVertices))
     throw MeshError("resource", "'" + name + "' has " + std::to_string(vertices) + " vertices, more than " +
                                     std::to_string(InputCheck::kMaxMeshVertices) + " (decimate it)");
+  checkNodes(*scene, name);
   std::vector<MeshPart> parts;
   collect(*scene, *scene->mRootNode, aiMatrix4x4(), &parts);
   if (parts.empty())
@@ -143,9 +185,38 @@ std::vector<MeshPart> fromScene(const aiScene* scene, const Assimp::Importer& im
     parts.swap(split);
   }
   if (parts.size() > static_cast<std::size_t>(InputCheck::kMaxPrimitivesPerObject))
-    throw MeshError("parts", "'" + name + "' has " + std::to_string(parts.size()) + " parts, more than " +
-                                 std::to_string(InputCheck::kMaxPrimitivesPerObject));
+    throw MeshError("parts", tooManyParts(name, parts.size()));
   return parts;
+}
+
+/**
+ * @brief Refuses, between assimp's import and its post-processing, what the post-processing
+ * would read out of bounds or abort on (its triangulation asserts on a face without vertices).
+ */
+void checkFaces(const aiScene* scene, const std::string& name)
+{
+  if (scene == nullptr || scene->mRootNode == nullptr || (scene->mNumMeshes > 0 && scene->mMeshes == nullptr))
+    return;  // fromScene reports assimp's error
+  for (unsigned int m = 0; m < scene->mNumMeshes; ++m)
+  {
+    const aiMesh* mesh = scene->mMeshes[m];
+    const std::string where = "mesh " + std::to_string(m);
+    if (mesh == nullptr || (mesh->mNumVertices > 0 && mesh->mVertices == nullptr) ||
+        (mesh->mNumFaces > 0 && mesh->mFaces == nullptr))
+      throw MeshError("resource", "'" + name + "' has an incomplete " + where);
+    for (unsigned int f = 0; f < mesh->mNumFaces; ++f)
+    {
+      const aiFace& face = mesh->mFaces[f];
+      const std::string at = " (" + where + ", face " + std::to_string(f) + ")";
+      if (face.mNumIndices == 0 || face.mIndices == nullptr)
+        throw MeshError("resource", "'" + name + "' has a face without vertices" + at);
+      for (unsigned int k = 0; k < face.mNumIndices; ++k)
+        if (face.mIndices[k] >= mesh->mNumVertices)
+          throw MeshError("resource", "'" + name + "' has a face with vertex index " +
+                                          std::to_string(face.mIndices[k]) + ", out of range (" +
+                                          std::to_string(mesh->mNumVertices) + " vertices)" + at);
+    }
+  }
 }
 
 void configure(Assimp::Importer* importer)
@@ -156,6 +227,14 @@ void configure(Assimp::Importer* importer)
 }
 
 constexpr unsigned int kSteps = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType;
+
+/** @brief assimp's scene of a checked file: imported, its faces checked, then post-processed. */
+std::vector<MeshPart> importChecked(Assimp::Importer* importer, const aiScene* imported, const std::string& name)
+{
+  checkFaces(imported, name);
+  const aiScene* scene = imported == nullptr ? nullptr : importer->ApplyPostProcessing(kSteps);
+  return fromScene(scene, *importer, name);
+}
 }  // namespace
 
 constexpr std::int64_t MeshLoader::kMaxFileBytes;
@@ -191,12 +270,14 @@ std::vector<MeshPart> MeshLoader::loadFile(const std::string& path)
   if (info.st_size > kMaxFileBytes)
     throw MeshError("resource", "'" + path + "' has " + std::to_string(info.st_size) + " bytes, more than " +
                                     std::to_string(kMaxFileBytes));
-  std::ifstream probe(path, std::ios::binary);
-  if (!probe)
+  std::ifstream file(path, std::ios::binary);
+  if (!file)
     throw MeshError("resource", "'" + path + "' cannot be read: " + std::strerror(errno));
+  const std::string data((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  MeshFileCheck::check(data, extensionOf(path), path);
   Assimp::Importer importer;
   configure(&importer);
-  return fromScene(importer.ReadFile(path, kSteps), importer, path);
+  return importChecked(&importer, importer.ReadFile(path, 0), path);
 }
 
 std::vector<MeshPart> MeshLoader::loadMemory(const std::vector<std::uint8_t>& data, const std::string& name)
@@ -207,10 +288,11 @@ std::vector<MeshPart> MeshLoader::loadMemory(const std::vector<std::uint8_t>& da
   if (static_cast<std::int64_t>(data.size()) > kMaxFileBytes)
     throw MeshError("resource", "'" + name + "' has " + std::to_string(data.size()) + " bytes, more than " +
                                     std::to_string(kMaxFileBytes));
+  MeshFileCheck::check(std::string(data.begin(), data.end()), extensionOf(name), name);
   Assimp::Importer importer;
   configure(&importer);
-  const aiScene* scene = importer.ReadFileFromMemory(data.data(), data.size(), kSteps, extensionOf(name).c_str());
-  return fromScene(scene, importer, name);
+  return importChecked(&importer, importer.ReadFileFromMemory(data.data(), data.size(), 0, extensionOf(name).c_str()),
+                       name);
 }
 
 std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)

@@ -57,12 +57,15 @@ struct MeshPart
  * with the node's transforms applied; STL and PLY files, which have no structure, are split
  * into connected components (connectedComponents()). A non-convex object is the union of
  * its convex parts: decompose it first (scripts/convex_decompose.py).
+ *
+ * Model files are untrusted: before assimp reads one, what its header or structure claims is
+ * checked against its size and the limits (MeshFileCheck), and between assimp's import and its
+ * post-processing every face is checked to have vertices, all in range.
  */
 class MeshLoader
 {
  public:
   static constexpr std::int64_t kMaxFileBytes = 64 * 1024 * 1024;
-
   /**
    * Vertices within this fraction of a mesh's largest bounding-box extent of each other, in
    * every coordinate, are one point when it is split into parts (PositionWeld says exactly
@@ -82,8 +85,10 @@ class MeshLoader
 
   /**
    * @brief Reads a mesh file.
-   * @throws MeshError("resource") if missing, unreadable, too large, of an unsupported format
-   *   or without triangles; MeshError("parts...") for too many parts or vertices
+   * @throws MeshError("resource") if missing, unreadable, too large, of an unsupported format,
+   *   claiming more than it holds or more than the limits (MeshFileCheck), with a face without
+   *   vertices or with a vertex index out of range, or without triangles; MeshError("parts...")
+   *   for too many parts or vertices
    */
   static std::vector<MeshPart> loadFile(const std::string& path);
 
