@@ -12,12 +12,16 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iomanip>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <numeric>
 
 #include "physics_mapper/core/common/format_number.h"
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/mesh/internal/mesh_file_check.h"
+#include "physics_mapper/core/mesh/internal/position_weld.h"
 #include "physics_mapper/core/model/input_check.h"
 
 namespace physics_mapper
@@ -61,6 +65,21 @@ void requireSupported(const std::string& name)
                                     "' (supported: " + supportedList() + ")");
 }
 
+/** @brief `v` with the fewest digits (at least 6) that show it beyond `bound` in magnitude. */
+std::string numberBeyond(double v, double bound)
+{
+  std::string text;
+  for (int digits = 6; digits <= 17; ++digits)
+  {
+    std::ostringstream out;
+    out << std::setprecision(digits) << v;
+    text = out.str();
+    if (!std::isfinite(v) || std::abs(std::strtod(text.c_str(), nullptr)) > bound)
+      break;
+  }
+  return text;
+}
+
 /** Appends the meshes of `node` and its children, transformed to the file's root frame. */
 void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, std::vector<MeshPart>* parts)
 {
@@ -95,6 +114,45 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
     collect(scene, *node.mChildren[c], transform, parts);
 }
 
+std::string tooManyParts(const std::string& name, std::size_t parts)
+{
+  return "'" + name + "' has " + std::to_string(parts) + " parts, more than " +
+         std::to_string(InputCheck::kMaxPrimitivesPerObject);
+}
+
+/**
+ * @brief Refuses, before collect() copies them, more parts than an object may have or more
+ * vertices than a mesh may have once every node's meshes are counted (a mesh instanced by two
+ * DAE nodes is copied twice); checks every node's mesh indices.
+ */
+void checkNodes(const aiScene& scene, const std::string& name)
+{
+  std::size_t parts = 0;
+  std::size_t vertices = 0;
+  std::vector<const aiNode*> pending = {scene.mRootNode};
+  while (!pending.empty())
+  {
+    const aiNode& node = *pending.back();
+    pending.pop_back();
+    parts += node.mNumMeshes > 0 ? 1 : 0;
+    for (unsigned int m = 0; m < node.mNumMeshes; ++m)
+    {
+      if (node.mMeshes[m] >= scene.mNumMeshes)
+        throw MeshError("resource", "'" + name + "' has a node whose mesh index " + std::to_string(node.mMeshes[m]) +
+                                        " is out of range (" + std::to_string(scene.mNumMeshes) + " meshes)");
+      vertices += scene.mMeshes[node.mMeshes[m]]->mNumVertices;
+    }
+    for (unsigned int c = 0; c < node.mNumChildren; ++c)
+      pending.push_back(node.mChildren[c]);
+  }
+  if (parts > static_cast<std::size_t>(InputCheck::kMaxPrimitivesPerObject))
+    throw MeshError("parts", tooManyParts(name, parts));
+  if (vertices > static_cast<std::size_t>(InputCheck::kMaxMeshVertices))
+    throw MeshError("resource", "'" + name + "' has " + std::to_string(vertices) +
+                                    " vertices in its parts (a mesh counts once per node using it), more than " +
+                                    std::to_string(InputCheck::kMaxMeshVertices) + " (decimate it)");
+}
+
 std::vector<MeshPart> fromScene(const aiScene* scene, const Assimp::Importer& importer, const std::string& name)
 {
   if (scene == nullptr || scene->mRootNode == nullptr)
@@ -105,6 +163,7 @@ std::vector<MeshPart> fromScene(const aiScene* scene, const Assimp::Importer& im
   if (vertices > static_cast<std::size_t>(InputCheck::kMaxMeshVertices))
     throw MeshError("resource", "'" + name + "' has " + std::to_string(vertices) + " vertices, more than " +
                                     std::to_string(InputCheck::kMaxMeshVertices) + " (decimate it)");
+  checkNodes(*scene, name);
   std::vector<MeshPart> parts;
   collect(*scene, *scene->mRootNode, aiMatrix4x4(), &parts);
   if (parts.empty())
@@ -120,9 +179,38 @@ std::vector<MeshPart> fromScene(const aiScene* scene, const Assimp::Importer& im
     parts.swap(split);
   }
   if (parts.size() > static_cast<std::size_t>(InputCheck::kMaxPrimitivesPerObject))
-    throw MeshError("parts", "'" + name + "' has " + std::to_string(parts.size()) + " parts, more than " +
-                                 std::to_string(InputCheck::kMaxPrimitivesPerObject));
+    throw MeshError("parts", tooManyParts(name, parts.size()));
   return parts;
+}
+
+/**
+ * @brief Refuses, between assimp's import and its post-processing, what the post-processing
+ * would read out of bounds or abort on (its triangulation asserts on a face without vertices).
+ */
+void checkFaces(const aiScene* scene, const std::string& name)
+{
+  if (scene == nullptr || scene->mRootNode == nullptr || (scene->mNumMeshes > 0 && scene->mMeshes == nullptr))
+    return;  // fromScene reports assimp's error
+  for (unsigned int m = 0; m < scene->mNumMeshes; ++m)
+  {
+    const aiMesh* mesh = scene->mMeshes[m];
+    const std::string where = "mesh " + std::to_string(m);
+    if (mesh == nullptr || (mesh->mNumVertices > 0 && mesh->mVertices == nullptr) ||
+        (mesh->mNumFaces > 0 && mesh->mFaces == nullptr))
+      throw MeshError("resource", "'" + name + "' has an incomplete " + where);
+    for (unsigned int f = 0; f < mesh->mNumFaces; ++f)
+    {
+      const aiFace& face = mesh->mFaces[f];
+      const std::string at = " (" + where + ", face " + std::to_string(f) + ")";
+      if (face.mNumIndices == 0 || face.mIndices == nullptr)
+        throw MeshError("resource", "'" + name + "' has a face without vertices" + at);
+      for (unsigned int k = 0; k < face.mNumIndices; ++k)
+        if (face.mIndices[k] >= mesh->mNumVertices)
+          throw MeshError("resource", "'" + name + "' has a face with vertex index " +
+                                          std::to_string(face.mIndices[k]) + ", out of range (" +
+                                          std::to_string(mesh->mNumVertices) + " vertices)" + at);
+    }
+  }
 }
 
 void configure(Assimp::Importer* importer)
@@ -133,9 +221,18 @@ void configure(Assimp::Importer* importer)
 }
 
 constexpr unsigned int kSteps = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType;
+
+/** @brief assimp's scene of a checked file: imported, its faces checked, then post-processed. */
+std::vector<MeshPart> importChecked(Assimp::Importer* importer, const aiScene* imported, const std::string& name)
+{
+  checkFaces(imported, name);
+  const aiScene* scene = imported == nullptr ? nullptr : importer->ApplyPostProcessing(kSteps);
+  return fromScene(scene, *importer, name);
+}
 }  // namespace
 
 constexpr std::int64_t MeshLoader::kMaxFileBytes;
+constexpr double MeshLoader::kJoinTolerance;
 
 const std::vector<std::string>& MeshLoader::supportedExtensions()
 {
@@ -167,12 +264,14 @@ std::vector<MeshPart> MeshLoader::loadFile(const std::string& path)
   if (info.st_size > kMaxFileBytes)
     throw MeshError("resource", "'" + path + "' has " + std::to_string(info.st_size) + " bytes, more than " +
                                     std::to_string(kMaxFileBytes));
-  std::ifstream probe(path, std::ios::binary);
-  if (!probe)
+  std::ifstream file(path, std::ios::binary);
+  if (!file)
     throw MeshError("resource", "'" + path + "' cannot be read: " + std::strerror(errno));
+  const std::string data((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  MeshFileCheck::check(data, extensionOf(path), path);
   Assimp::Importer importer;
   configure(&importer);
-  return fromScene(importer.ReadFile(path, kSteps), importer, path);
+  return importChecked(&importer, importer.ReadFile(path, 0), path);
 }
 
 std::vector<MeshPart> MeshLoader::loadMemory(const std::vector<std::uint8_t>& data, const std::string& name)
@@ -183,15 +282,17 @@ std::vector<MeshPart> MeshLoader::loadMemory(const std::vector<std::uint8_t>& da
   if (static_cast<std::int64_t>(data.size()) > kMaxFileBytes)
     throw MeshError("resource", "'" + name + "' has " + std::to_string(data.size()) + " bytes, more than " +
                                     std::to_string(kMaxFileBytes));
+  MeshFileCheck::check(std::string(data.begin(), data.end()), extensionOf(name), name);
   Assimp::Importer importer;
   configure(&importer);
-  const aiScene* scene = importer.ReadFileFromMemory(data.data(), data.size(), kSteps, extensionOf(name).c_str());
-  return fromScene(scene, importer, name);
+  return importChecked(&importer, importer.ReadFileFromMemory(data.data(), data.size(), 0, extensionOf(name).c_str()),
+                       name);
 }
 
 std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)
 {
-  // Union-find over vertices joined by triangles.
+  // Union-find over positions (each named by its lowest vertex) joined by triangles.
+  const std::vector<int> same = PositionWeld::representatives(mesh.vertices, kJoinTolerance);
   std::vector<int> root(mesh.vertices.size());
   std::iota(root.begin(), root.end(), 0);
   const auto find = [&root](int v)
@@ -203,8 +304,8 @@ std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)
   for (const auto& t : mesh.triangles)
     for (int k = 1; k < 3; ++k)
     {
-      const int a = find(t[0]);
-      const int b = find(t[k]);
+      const int a = find(same[t[0]]);
+      const int b = find(same[t[k]]);
       if (a != b)
         root[std::max(a, b)] = std::min(a, b);
     }
@@ -213,7 +314,7 @@ std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)
   std::vector<std::map<int, int>> index;
   for (const auto& t : mesh.triangles)
   {
-    const int r = find(t[0]);
+    const int r = find(same[t[0]]);
     auto found = component.find(r);
     if (found == component.end())
     {
@@ -225,11 +326,12 @@ std::vector<MeshPart> MeshLoader::connectedComponents(const MeshPart& mesh)
     std::array<int, 3> local;
     for (int k = 0; k < 3; ++k)
     {
-      const auto inserted = index[found->second].emplace(t[k], static_cast<int>(part.vertices.size()));
+      const int v = same[t[k]];
+      const auto inserted = index[found->second].emplace(v, static_cast<int>(part.vertices.size()));
       if (inserted.second)
       {
-        part.vertices.push_back(mesh.vertices[t[k]]);
-        part.source_index.push_back(mesh.source_index.empty() ? t[k] : mesh.source_index[t[k]]);
+        part.vertices.push_back(mesh.vertices[v]);
+        part.source_index.push_back(mesh.source_index.empty() ? v : mesh.source_index[v]);
       }
       local[k] = inserted.first->second;
     }
@@ -272,8 +374,9 @@ std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>
           throw MeshError(field + ".vertices[" +
                               std::to_string(part.source_index.empty() ? static_cast<int>(v) : part.source_index[v]) +
                               "]." + kAxes[k],
-                          named + "is " + formatNumber(point[k]) + " m (scaled), must be finite and within " +
-                              formatNumber(InputCheck::kMaxSize) + " m of the mesh origin");
+                          named + "is " + numberBeyond(point[k], InputCheck::kMaxSize) +
+                              " m (scaled), must be finite and within " + formatNumber(InputCheck::kMaxSize) +
+                              " m of the mesh origin");
       points.push_back(point);
     }
     for (const auto& t : part.triangles)
@@ -283,11 +386,17 @@ std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>
     std::shared_ptr<core::ConvexHull> hull;
     try
     {
-      hull = std::make_shared<core::ConvexHull>(core::ConvexHull::fromPoints(points));
+      hull = std::make_shared<core::ConvexHull>(
+          core::ConvexHull::fromPoints(points, static_cast<std::size_t>(InputCheck::kMaxHullVertices)));
+    }
+    catch (const core::HullTooLargeError& error)
+    {
+      throw MeshError(field + ".hull.vertices",
+                      named + error.what() + " (decimate the mesh or split it into more parts)");
     }
     catch (const core::HullError& error)
     {
-      throw MeshError(field, named + "is flat or degenerate: " + error.what());
+      throw MeshError(field, named + error.what());
     }
     if (resource.empty())
       for (const auto& t : part.triangles)

@@ -11,9 +11,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <random>
 #include <sstream>
 
+#include "limited_run.h"
 #include "physics_mapper/core/model/input_check.h"
 
 namespace physics_mapper
@@ -39,6 +41,34 @@ Triangles boxTriangles(const Eigen::Vector3d& size, const Eigen::Vector3d& centr
     t.push_back({c[q[0]], c[q[2]], c[q[3]]});
   }
   return t;
+}
+
+/** A closed can (a prism of `segments` sides, `rings` bands high, fan caps): outward triangles. */
+Triangles canTriangles(double radius, double height, int segments, int rings)
+{
+  const auto at = [&](int ring, int i)
+  {
+    const double theta = 2.0 * M_PI * (i % segments) / segments;
+    return Eigen::Vector3d(radius * std::cos(theta), radius * std::sin(theta), height * ring / rings);
+  };
+  Triangles t;
+  for (int ring = 0; ring < rings; ++ring)
+    for (int i = 0; i < segments; ++i)
+    {
+      t.push_back({at(ring, i), at(ring, i + 1), at(ring + 1, i + 1)});
+      t.push_back({at(ring, i), at(ring + 1, i + 1), at(ring + 1, i)});
+    }
+  for (int i = 0; i < segments; ++i)
+  {
+    t.push_back({Eigen::Vector3d(0, 0, 0), at(0, i + 1), at(0, i)});
+    t.push_back({Eigen::Vector3d(0, 0, height), at(rings, i), at(rings, i + 1)});
+  }
+  return t;
+}
+
+Eigen::Vector3d outwardNormal(const std::array<Eigen::Vector3d, 3>& t)
+{
+  return (t[1] - t[0]).cross(t[2] - t[0]).normalized();
 }
 
 class MeshLoaderTest : public ::testing::Test
@@ -95,6 +125,50 @@ class MeshLoaderTest : public ::testing::Test
       put(&attribute, 2);
     }
     return write(name, data);
+  }
+
+  /** An STL as exporters write it: binary, with each facet's outward normal. */
+  std::string exportedBinaryStl(const std::string& name, const Triangles& triangles)
+  {
+    std::string data = "binary STL written with facet normals";
+    data.resize(80, ' ');
+    const uint32_t count = static_cast<uint32_t>(triangles.size());
+    data.append(reinterpret_cast<const char*>(&count), 4);
+    for (const auto& t : triangles)
+    {
+      const Eigen::Vector3f n = outwardNormal(t).cast<float>();
+      data.append(reinterpret_cast<const char*>(n.data()), 12);
+      for (const auto& v : t)
+      {
+        const Eigen::Vector3f p = v.cast<float>();
+        data.append(reinterpret_cast<const char*>(p.data()), 12);
+      }
+      data.append(2, '\0');
+    }
+    return write(name, data);
+  }
+
+  /**
+   * An ASCII STL as exporters write it (facet normals, "%e" numbers); each corner is moved by
+   * up to `jitter` in every coordinate, as by an exporter that computes corners per facet.
+   */
+  std::string exportedAsciiStl(const std::string& name, const Triangles& triangles, double jitter = 0.0)
+  {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> offset(-jitter, jitter);
+    std::ostringstream out;
+    out << std::scientific << std::setprecision(9) << "solid exported\n";
+    for (const auto& t : triangles)
+    {
+      const Eigen::Vector3d n = outwardNormal(t);
+      out << "  facet normal " << n.x() << " " << n.y() << " " << n.z() << "\n    outer loop\n";
+      for (const auto& v : t)
+        out << "      vertex " << v.x() + offset(rng) << " " << v.y() + offset(rng) << " " << v.z() + offset(rng)
+            << "\n";
+      out << "    endloop\n  endfacet\n";
+    }
+    out << "endsolid exported\n";
+    return write(name, out.str());
   }
 
   /** OBJ with one `o` object per entry. */
@@ -157,6 +231,39 @@ TEST_F(MeshLoaderTest, BinaryAndAsciiStlCubesGiveOneBoxPart)
     EXPECT_EQ(primitives[0].mesh_resource, "file://" + path);
     EXPECT_TRUE(primitives[0].hull->surface.empty()) << "resource meshes are displayed from the file";
   }
+}
+
+TEST_F(MeshLoaderTest, ExportedStlsWithFacetNormalsAreOnePartPerSolid)
+{
+  // With facet normals assimp keeps a vertex per facet corner: every facet was its own flat part.
+  const Triangles cube = boxTriangles(Eigen::Vector3d(0.2, 0.2, 0.2), Eigen::Vector3d::Zero());
+  for (const std::string& path : {exportedBinaryStl("cube.stl", cube), exportedAsciiStl("cube_ascii.stl", cube)})
+  {
+    const std::vector<MeshPart> parts = MeshLoader::loadFile(path);
+    ASSERT_EQ(parts.size(), 1u) << path;
+    EXPECT_EQ(parts[0].vertices.size(), 8u) << "one vertex per position";
+    EXPECT_EQ(parts[0].triangles.size(), 12u);
+    const auto primitives = MeshLoader::convexParts(parts, Eigen::Vector3d::Ones(), core::Pose(), "");
+    EXPECT_NEAR(primitives[0].volume(), 0.008, 1e-9) << path;
+    EXPECT_EQ(primitives[0].hull->faces.size(), 6u);
+  }
+  // A can of 2304 facets; in ASCII with each corner moved by up to 3 nm (the tolerance here is
+  // 1e-6 x 0.1 m = 100 nm).
+  const int segments = 128;
+  const Triangles can = canTriangles(0.033, 0.1, segments, 8);
+  ASSERT_EQ(can.size(), 2304u);
+  const double volume = 0.5 * segments * 0.033 * 0.033 * std::sin(2.0 * M_PI / segments) * 0.1;
+  for (const std::string& path : {exportedBinaryStl("can.stl", can), exportedAsciiStl("can_ascii.stl", can, 3e-9)})
+  {
+    const std::vector<MeshPart> parts = MeshLoader::loadFile(path);
+    ASSERT_EQ(parts.size(), 1u) << path;
+    EXPECT_EQ(parts[0].vertices.size(), static_cast<std::size_t>(9 * segments + 2)) << path;
+    const auto primitives = MeshLoader::convexParts(parts, Eigen::Vector3d::Ones(), core::Pose(), "");
+    EXPECT_NEAR(primitives[0].volume(), volume, 1e-8) << path;
+  }
+  const auto exact =
+      MeshLoader::convexParts(MeshLoader::loadFile(dir_ + "/can.stl"), Eigen::Vector3d::Ones(), core::Pose(), "");
+  EXPECT_EQ(exact[0].hull->vertices.size(), static_cast<std::size_t>(2 * segments)) << "the rims";
 }
 
 TEST_F(MeshLoaderTest, StlConnectedComponentsArePartsAndScaleApplies)
@@ -253,9 +360,12 @@ TEST_F(MeshLoaderTest, EveryBadMeshInputGetsItsError)
   for (double bad : {0.0, -1.0, std::nan(""), HUGE_VAL})
     expectMeshError([&] { MeshLoader::convexParts(parts, Eigen::Vector3d(1, bad, 1), core::Pose(), ""); }, "scale[1]",
                     "must be finite and > 0");
-  // Absurd and non-finite vertices.
+  // Absurd and non-finite vertices; a value just beyond the bound is shown with the digits that
+  // show it beyond.
   expectMeshError([&] { MeshLoader::convexParts(parts, Eigen::Vector3d(1, 1, 1e4), core::Pose(), ""); }, "parts[0]",
                   "within 100 m");
+  expectMeshError([&] { MeshLoader::convexParts(parts, Eigen::Vector3d(1, 1, 1000.001), core::Pose(), ""); },
+                  "parts[0].vertices[0].z", "is -100.0001 m (scaled), must be finite and within 100 m");
   MeshPart nan_part = parts[0];
   nan_part.vertices[3].y() = NAN;
   expectMeshError([&] { MeshLoader::convexParts({nan_part}, one, core::Pose(), ""); }, "parts[0]", "vertices[3].y");
@@ -264,7 +374,7 @@ TEST_F(MeshLoaderTest, EveryBadMeshInputGetsItsError)
                       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 0), Eigen::Vector3d(0, 1, 0)}};
   expectMeshError(
       [&] { MeshLoader::convexParts(MeshLoader::loadFile(binaryStl("flat.stl", square)), one, core::Pose(), ""); },
-      "parts[0]", "flat");
+      "parts[0]", "parts[0] is flat: its points span no volume");
   const auto thin = MeshLoader::loadFile(
       binaryStl("thin.stl", boxTriangles(Eigen::Vector3d(0.1, 0.1, 5e-5), Eigen::Vector3d::Zero())));
   expectMeshError([&] { MeshLoader::convexParts(thin, one, core::Pose(), ""); }, "parts[0]", "flat");
@@ -285,10 +395,65 @@ TEST_F(MeshLoaderTest, EveryBadMeshInputGetsItsError)
   for (int k = 0; k + 2 < static_cast<int>(ball.vertices.size()); k += 3)
     ball.triangles.push_back({k, k + 1, k + 2});
   expectMeshError([&] { MeshLoader::convexParts({ball}, one, core::Pose(), ""); }, "parts[0].hull.vertices",
-                  "more than 1024");
+                  "has 3072 vertices, more than 1024 (decimate the mesh or split it into more parts)");
   // An empty part and an empty list.
   expectMeshError([&] { MeshLoader::convexParts({MeshPart()}, one, core::Pose(), ""); }, "parts[0]", "empty");
   expectMeshError([&] { MeshLoader::convexParts({}, one, core::Pose(), ""); }, "parts", "empty");
+}
+
+TEST_F(MeshLoaderTest, FlatPartsSayWhyOnce)
+{
+  // A square (its points span no volume) and five tilted coplanar points (qhull finds no hull).
+  MeshPart square;
+  square.vertices = {{0, 0, 0}, {0.1, 0, 0}, {0.1, 0.1, 0}, {0, 0.1, 0}};
+  square.triangles = {{0, 1, 2}, {0, 2, 3}};
+  MeshPart tilted;
+  tilted.vertices = {{0, 0, 0}, {0.1, 0, 0.1}, {0, 0.1, 0}, {0.1, 0.1, 0.1}, {0.05, 0.05, 0.05}};
+  tilted.triangles = {{0, 1, 3}, {0, 3, 2}, {0, 1, 4}};
+  const std::pair<MeshPart, std::string> cases[] = {
+      {square, "parts[0] is flat: its points span no volume (extent 0.000000 m)"},
+      {tilted, "parts[0] is flat or degenerate: qhull found no solid hull (QH"}};
+  for (const auto& c : cases)
+    try
+    {
+      MeshLoader::convexParts({c.first}, Eigen::Vector3d::Ones(), core::Pose(), "");
+      ADD_FAILURE() << "a flat part must be refused: " << c.second;
+    }
+    catch (const MeshError& error)
+    {
+      EXPECT_EQ(std::string(error.what()).compare(0, c.second.size(), c.second), 0) << error.what();
+    }
+}
+
+TEST_F(MeshLoaderTest, HullVertexLimitIsCheckedBeforeTheHullIsFinished)
+{
+  // 10^5 points on a sphere: all are hull vertices. The limit was checked after the hull's
+  // O(faces x vertices) width, which took 37.5 s; it now refuses as qhull returns the hull
+  // (docs/performance.md, Meshes). The child's 20 s alarm bounds the old behaviour.
+  const test::LimitedRun run = test::runLimited(
+      []
+      {
+        MeshPart ball;
+        std::mt19937 rng(5);
+        std::normal_distribution<double> normal;
+        for (int k = 0; k < 100000; ++k)
+          ball.vertices.push_back(0.1 * Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized());
+        for (int k = 0; k + 2 < static_cast<int>(ball.vertices.size()); k += 3)
+          ball.triangles.push_back({k, k + 1, k + 2});
+        try
+        {
+          MeshLoader::convexParts({ball}, Eigen::Vector3d::Ones(), core::Pose(), "");
+          return std::string("no error");
+        }
+        catch (const MeshError& error)
+        {
+          return error.field() + ": " + error.what();
+        }
+      });
+  EXPECT_TRUE(run.finished) << "ended with " << run.how << " after " << run.seconds << " s";
+  EXPECT_EQ(run.text,
+            "parts[0].hull.vertices: parts[0].hull.vertices has 100000 vertices, more than 1024 (decimate "
+            "the mesh or split it into more parts)");
 }
 
 }  // namespace mesh
