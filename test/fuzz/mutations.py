@@ -677,12 +677,12 @@ class Seed(object):
 SEEDS = [
     Seed(seed_box_mesh_thinner_than_the_limit),
     Seed(seed_singular_covariance),
-    Seed(seed_slash_depth_frame, awaiting_fix="the message is tf2's, cut off, and names no field"),
-    Seed(seed_nul_in_depth_encoding, awaiting_fix='the NUL cuts the message short'),
-    Seed(seed_nul_in_depth_frame, awaiting_fix='the NUL cuts the message short'),
-    Seed(seed_hull_of_many_points, awaiting_fix='the hull is computed before its vertex limit is checked (tens of s)'),
+    Seed(seed_slash_depth_frame),
+    Seed(seed_nul_in_depth_encoding),
+    Seed(seed_nul_in_depth_frame),
+    Seed(seed_hull_of_many_points),
     Seed(seed_large_depth_image_near_the_camera, awaiting_fix='the depth fit is built before the budget starts'),
-    Seed(seed_tiny_focal_length, awaiting_fix='Embree aborts on the rays of a 1e-20 focal length', crashes=True),
+    Seed(seed_tiny_focal_length),
 ]
 
 
@@ -771,17 +771,10 @@ class ModelFileSeed(object):
 MODEL_FILE_SECONDS = 10.0
 MODEL_FILE_PEAK_MB = 512.0
 MODEL_FILE_SEEDS = [
-    ModelFileSeed('ply_header_claiming_1e9_vertices', 'ply', lambda rng: ply_claiming_vertices(10 ** 9),
-                  awaiting_fix='assimp allocates what the header claims (std::bad_alloc in the address space '
-                  'the fuzzer gives it)'),
-    ModelFileSeed('dae_cyclic_instance_node', 'dae', lambda rng: dae_cyclic(),
-                  awaiting_fix='assimp recurses until the stack overflows'),
-    ModelFileSeed('dae_20000_nested_nodes', 'dae', lambda rng: dae_nested(20000),
-                  awaiting_fix='assimp recurses until the stack overflows'),
-    ModelFileSeed('dae_2_to_the_30_leaves', 'dae', lambda rng: dae_doubling(30),
-                  awaiting_fix='assimp expands every instance until the address space is full'),
-    ModelFileSeed('stl_63_mb_random', 'stl', lambda rng: random_binary_stl(63 * 1024 * 1024, rng),
-                  awaiting_fix='read whole (gigabytes) before the vertex limit is checked'),
-    ModelFileSeed('obj_100000_objects', 'obj', lambda rng: obj_objects(100000),
-                  awaiting_fix='every object is read before the part limit is checked (minutes)'),
+    ModelFileSeed('ply_header_claiming_1e9_vertices', 'ply', lambda rng: ply_claiming_vertices(10 ** 9)),
+    ModelFileSeed('dae_cyclic_instance_node', 'dae', lambda rng: dae_cyclic()),
+    ModelFileSeed('dae_20000_nested_nodes', 'dae', lambda rng: dae_nested(20000)),
+    ModelFileSeed('dae_2_to_the_30_leaves', 'dae', lambda rng: dae_doubling(30)),
+    ModelFileSeed('stl_63_mb_random', 'stl', lambda rng: random_binary_stl(63 * 1024 * 1024, rng)),
+    ModelFileSeed('obj_100000_objects', 'obj', lambda rng: obj_objects(100000)),
 ]
