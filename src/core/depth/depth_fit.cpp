@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #include "physics_mapper/core/common/input_error.h"
 #include "physics_mapper/core/model/input_check.h"
@@ -20,20 +19,40 @@ InputError fieldError(const std::string& object, const std::string& problem)
   const std::size_t space = problem.find(' ');
   return InputError(object, -1, problem.substr(0, space), problem.substr(space + 1));
 }
+
+using F = DepthFitParameters;
+
+ParameterList<DepthFitParameters> makeFields()
+{
+  ParameterList<F> f;
+  f.add(numberParameter("truncation_m", &F::truncation_m)
+            .unit("m")
+            .range(ParameterRange::aboveUpTo(0.0, 10.0))
+            .describe("tau: a pixel's fit is 1 - min(1, |d_rendered - d_observed| / tau)"));
+  f.add(numberParameter("explained_tolerance_m", &F::explained_tolerance_m)
+            .unit("m")
+            .range(ParameterRange::aboveUpTo(0.0, 10.0))
+            .describe("An observed object pixel is explained when rendered within this of it"));
+  f.add(numberParameter("background_margin_m", &F::background_margin_m)
+            .unit("m")
+            .range(ParameterRange::closed(0.0, 10.0))
+            .describe("An observed pixel nearer than the static background by more than this is an object's"));
+  f.add(integerParameter("stride", &F::stride)
+            .range(ParameterRange::closed(1.0, 64.0))
+            .describe("The region of interest is sampled every stride pixels"));
+  return f;
+}
 }  // namespace
 
 std::string DepthFitParameters::validate() const
 {
-  std::ostringstream out;
-  if (!std::isfinite(truncation_m) || truncation_m <= 0.0 || truncation_m > 10.0)
-    out << "truncation_m is " << truncation_m << ", must be in (0, 10] m";
-  else if (!std::isfinite(explained_tolerance_m) || explained_tolerance_m <= 0.0 || explained_tolerance_m > 10.0)
-    out << "explained_tolerance_m is " << explained_tolerance_m << ", must be in (0, 10] m";
-  else if (!std::isfinite(background_margin_m) || background_margin_m < 0.0 || background_margin_m > 10.0)
-    out << "background_margin_m is " << background_margin_m << ", must be in [0, 10] m";
-  else if (stride < 1 || stride > 64)
-    out << "stride is " << stride << ", must be in [1, 64]";
-  return out.str();
+  return fields().validate(*this);
+}
+
+const ParameterList<DepthFitParameters>& DepthFitParameters::fields()
+{
+  static const ParameterList<DepthFitParameters> list = makeFields();
+  return list;
 }
 
 struct DepthFit::Sums

@@ -1,6 +1,5 @@
 #include "physics_mapper/core/physics/physics_parameters.h"
 
-#include <cmath>
 #include <sstream>
 
 namespace physics_mapper
@@ -11,44 +10,79 @@ constexpr double PhysicsParameters::kContactSurfaceLayer;
 
 namespace
 {
-std::string outside(const std::string& name, double value, const std::string& range)
+using Fields = ParameterList<PhysicsParameters>;
+using P = PhysicsParameters;
+
+std::string stepCount(const PhysicsParameters& p)
 {
+  const double steps = p.settle_time_sec / p.time_step_sec;
+  if (steps <= 1e6)
+    return std::string();
   std::ostringstream out;
-  out << name << " is " << value << ", must be " << range;
+  out << "settle_time_sec / time_step_sec is " << steps << ", must be at most 1e6 steps";
   return out.str();
 }
 
-bool inRange(double v, double lo, double hi)
+Fields makeFields()
 {
-  return std::isfinite(v) && v >= lo && v <= hi;
+  Fields f;
+  f.add(numberParameter("penetration_threshold_m", &P::penetration_threshold_m)
+            .unit("m")
+            .range(ParameterRange::closed(1e-5, 1.0))
+            .describe("Volume separation (Sec. III-B.1): a pair overlapping deeper than this collides"));
+  f.add(numberParameter("jitter_threshold", &P::jitter_threshold)
+            .unit("m")
+            .range(ParameterRange::closed(1e-5, 10.0))
+            .describe("Stability (Sec. III-B.2): an object whose jitter J_i exceeds this is unstable"));
+  f.add(numberParameter("settle_time_sec", &P::settle_time_sec)
+            .unit("s")
+            .range(ParameterRange::closed(1e-4, 60.0))
+            .describe("Simulated time the configuration is advanced under gravity"));
+  f.add(numberParameter("time_step_sec", &P::time_step_sec)
+            .unit("s")
+            .range(ParameterRange::closed(1e-5, 0.05))
+            .also("<= settle_time_sec", [](const P& p) { return p.time_step_sec <= p.settle_time_sec; })
+            .describe("Fixed integration step"));
+  f.check(stepCount);
+  f.add(numberParameter("rest_time_sec", &P::rest_time_sec)
+            .unit("s")
+            .range(ParameterRange::closed(0.0, 60.0))
+            .describe("Longest simulated time finding where a rejected configuration's objects come to rest"));
+  // No bound against settle_time_sec: a settle shorter than the minimum rest time simply never
+  // ends early, which is still the full settle.
+  f.add(numberParameter("min_rest_time_sec", &P::min_rest_time_sec)
+            .unit("s")
+            .range(ParameterRange::closed(0.0, 60.0))
+            .describe("Early verdicts: a settle is accepted at rest no sooner than this"));
+  f.add(numberParameter("rest_window_sec", &P::rest_window_sec)
+            .unit("s")
+            .range(ParameterRange::closed(1e-5, 60.0))
+            .describe("Early verdicts: the window over which objects must have stayed put"));
+  f.add(numberParameter("rest_tolerance_m", &P::rest_tolerance_m)
+            .unit("m")
+            .range(ParameterRange::closed(0.0, 10.0))
+            .also("<= jitter_threshold", [](const P& p) { return p.rest_tolerance_m <= p.jitter_threshold; })
+            .describe("Early verdicts: how far an object at rest may move over the window"));
+  f.add(numberParameter("gravity", &P::gravity)
+            .unit("m/s^2")
+            .range(ParameterRange::closed(0.0, 1000.0))
+            .describe("Gravity magnitude along -z of the world frame"));
+  f.add(integerParameter("seed", &P::seed)
+            .range(ParameterRange::closed(0.0, 4294967295.0))
+            .describe("Seed of ODE's random generator, set before every settle"));
+  return f;
 }
 }  // namespace
 
 std::string PhysicsParameters::validate() const
 {
-  if (!inRange(penetration_threshold_m, 1e-5, 1.0))
-    return outside("penetration_threshold_m", penetration_threshold_m, "in [1e-05, 1] m");
-  if (!inRange(jitter_threshold, 1e-5, 10.0))
-    return outside("jitter_threshold", jitter_threshold, "in [1e-05, 10] m");
-  if (!inRange(settle_time_sec, 1e-4, 60.0))
-    return outside("settle_time_sec", settle_time_sec, "in [0.0001, 60] s");
-  if (!inRange(time_step_sec, 1e-5, 0.05) || time_step_sec > settle_time_sec)
-    return outside("time_step_sec", time_step_sec, "in [1e-05, 0.05] s and <= settle_time_sec");
-  if (settle_time_sec / time_step_sec > 1e6)
-    return outside("settle_time_sec / time_step_sec", settle_time_sec / time_step_sec, "at most 1e6 steps");
-  if (!inRange(rest_time_sec, 0.0, 60.0))
-    return outside("rest_time_sec", rest_time_sec, "in [0, 60] s");
-  // No bound against settle_time_sec: a settle shorter than the minimum rest time simply never
-  // ends early, which is still the full settle.
-  if (!inRange(min_rest_time_sec, 0.0, 60.0))
-    return outside("min_rest_time_sec", min_rest_time_sec, "in [0, 60] s");
-  if (!inRange(rest_window_sec, 1e-5, 60.0))
-    return outside("rest_window_sec", rest_window_sec, "in [1e-05, 60] s");
-  if (!inRange(rest_tolerance_m, 0.0, jitter_threshold))
-    return outside("rest_tolerance_m", rest_tolerance_m, "in [0, jitter_threshold]");
-  if (!inRange(gravity, 0.0, 1000.0))
-    return outside("gravity", gravity, "in [0, 1000] m/s^2");
-  return std::string();
+  return fields().validate(*this);
+}
+
+const ParameterList<PhysicsParameters>& PhysicsParameters::fields()
+{
+  static const Fields list = makeFields();
+  return list;
 }
 
 double PhysicsParameters::interactionMargin() const

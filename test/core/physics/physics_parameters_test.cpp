@@ -62,6 +62,32 @@ TEST(PhysicsParametersTest, BadValuesAreNamed)
   }
 }
 
+TEST(PhysicsParametersTest, CrossFieldConditionsAreNamed)
+{
+  PhysicsParameters p;
+  p.rest_tolerance_m = 0.05;  // above jitter_threshold 0.02
+  EXPECT_EQ(p.validate(), "rest_tolerance_m is 0.05, must be in [0, 10] m and <= jitter_threshold");
+  p = PhysicsParameters();
+  p.settle_time_sec = 60.0;
+  p.time_step_sec = 1e-5;
+  EXPECT_EQ(p.validate(), "settle_time_sec / time_step_sec is 6e+06, must be at most 1e6 steps");
+}
+
+TEST(PhysicsParametersTest, TheSeedIsAnUnsigned32BitInteger)
+{
+  Value values = Value::map("physics", '.');
+  values.set("seed", Value::integer(-1));
+  PhysicsParameters p;
+  EXPECT_THROW(PhysicsParameters::fields().load(values, &p), SchemaError);
+  values.set("seed", Value::integer(4294967296));
+  PhysicsParameters::fields().load(values, &p);
+  EXPECT_EQ(p.validate(), "seed is 4294967296, must be in [0, 4294967295]");
+  values.set("seed", Value::number(7.0));
+  PhysicsParameters::fields().load(values, &p);
+  EXPECT_EQ(p.seed, 7u);
+  EXPECT_EQ(p.validate(), "");
+}
+
 }  // namespace
 }  // namespace core
 }  // namespace physics_mapper

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <set>
+#include <string>
 
 namespace physics_mapper
 {
@@ -45,6 +47,62 @@ TEST(SearchParametersTest, BadValuesAreNamed)
     const std::string message = p.validate();
     EXPECT_NE(message.find(c.name), std::string::npos) << "'" << message << "' should name " << c.name;
   }
+}
+
+TEST(SearchParametersTest, TheListHasEveryParameterOnceWithItsDefault)
+{
+  const ParameterList<SearchParameters>& fields = SearchParameters::fields();
+  std::set<std::string> names;
+  for (const auto& field : fields.fields())
+    EXPECT_TRUE(names.insert(field.name()).second) << field.name() << " listed twice";
+  for (const char* name :
+       {"probability_threshold", "time_budget_sec", "max_configurations", "jitter_bound", "min_depth_fit", "refine",
+        "refine_max_iterations", "propose_hypotheses", "propose_mean_share"})
+    EXPECT_EQ(names.count(name), 1u) << name;
+  const SearchParameters defaults;
+  EXPECT_EQ(fields.get("jitter_bound").get(defaults), Value::boolean(false)) << "off in the core";
+  EXPECT_EQ(fields.get("selection").get(defaults), Value::string("min_jitter"));
+  EXPECT_EQ(fields.get("refine_max_iterations").get(defaults), Value::integer(40));
+  EXPECT_EQ(fields.get("propose_hypotheses").get(defaults), Value::list());
+}
+
+TEST(SearchParametersTest, LoadsByNameIncludingRefineAndProposals)
+{
+  Value values = Value::map("search", '.');
+  values.set("time_budget_sec", Value::number(2.0));
+  values.set("selection", Value::string("max_probability"));
+  values.set("refine_max_iterations", Value::integer(5));
+  values.set("propose_hypotheses", Value::list()).append(Value::string("settled"));
+  SearchParameters p;
+  SearchParameters::fields().load(values, &p);
+  EXPECT_EQ(p.time_budget_sec, 2.0);
+  EXPECT_EQ(p.selection, Selection::kMaxProbability);
+  EXPECT_EQ(p.refine.max_iterations, 5u);
+  EXPECT_TRUE(p.propose.settled);
+  EXPECT_FALSE(p.propose.mean);
+  values.set("strategy", Value::string("slow"));
+  try
+  {
+    SearchParameters::fields().load(values, &p);
+    ADD_FAILURE() << "an unknown strategy was accepted";
+  }
+  catch (const SchemaError& error)
+  {
+    EXPECT_STREQ(error.what(), "search.strategy: is 'slow', must be fast or paper");
+  }
+}
+
+TEST(SearchParametersTest, MessagesNameValueAndRange)
+{
+  SearchParameters p;
+  p.time_budget_sec = 0.0;
+  EXPECT_EQ(p.validate(), "time_budget_sec is 0, must be in (0, 3600] s");
+  p = SearchParameters();
+  p.refine.step_fraction = 2.0;
+  EXPECT_EQ(p.validate(), "refine_step_fraction is 2, must be in [0.001, 1]");
+  p = SearchParameters();
+  p.propose.max_settled_configurations = 1001;
+  EXPECT_EQ(p.validate(), "propose_max_settled is 1001, must be in [0, 1000]");
 }
 
 TEST(SearchParametersTest, NoNodeLimitIsValid)

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "physics_mapper/core/common/parameter_list.h"
 #include "physics_mapper/core/depth/depth_camera.h"
 #include "physics_mapper/core/depth/depth_image.h"
 #include "physics_mapper/core/depth/depth_layers.h"
@@ -31,8 +32,12 @@ struct DepthFitParameters
   /** The region of interest is sampled every `stride` pixels (1: every pixel). */
   int stride = 1;
 
-  /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
+  /** @brief Empty when valid, else a message naming the parameter, its value and the allowed
+   *  range (fields()). */
   std::string validate() const;
+
+  /** @brief Every parameter above, with its range (defaults: the initialisers above). */
+  static const ParameterList<DepthFitParameters>& fields();
 };
 
 /** @brief The fit of one configuration. */

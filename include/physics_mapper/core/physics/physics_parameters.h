@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "physics_mapper/core/common/parameter_list.h"
+
 namespace physics_mapper
 {
 namespace core
@@ -45,8 +47,12 @@ struct PhysicsParameters
    *  touch during a settle that ends in "stable". */
   double interactionMargin() const;
 
-  /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
+  /** @brief Empty when valid, else a message naming the parameter, its value and the allowed
+   *  range (fields()). */
   std::string validate() const;
+
+  /** @brief Every parameter above, with its range (defaults: the initialisers above). */
+  static const ParameterList<PhysicsParameters>& fields();
 };
 
 }  // namespace core

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <string>
 
+#include "physics_mapper/core/common/parameter_list.h"
+
 namespace physics_mapper
 {
 namespace core
@@ -47,8 +49,13 @@ struct RefineParameters
   /** Stop when no object's pull, or no object's movement in an iteration, exceeds this (m). */
   double convergence_m = 2e-4;
 
-  /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
+  /** @brief Empty when valid, else a message naming the parameter, its value and the allowed
+   *  range (fields()). */
   std::string validate() const;
+
+  /** @brief Every parameter above under its public name, `refine` for `enabled` and
+   *  `refine_<member>` for the others, with its range (defaults: the initialisers above). */
+  static const ParameterList<RefineParameters>& fields();
 
   /** @brief Time (s) the search leaves of `time_budget_sec` for the refinement when enabled:
    *  its whole bound (twice time_limit_sec), at most a quarter of the budget; 0 when off. A

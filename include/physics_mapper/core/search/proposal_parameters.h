@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "physics_mapper/core/common/parameter_list.h"
+
 namespace physics_mapper
 {
 namespace core
@@ -31,8 +33,14 @@ struct ProposalParameters
   {
     return mean || settled;
   }
-  /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
+  /** @brief Empty when valid, else a message naming the parameter, its value and the allowed
+   *  range (fields()). */
   std::string validate() const;
+
+  /** @brief Every parameter above under its public name: `propose_hypotheses` (the list of
+   *  mean, settled that are on), `propose_mean_share`, `propose_settled_share` and
+   *  `propose_max_settled`, with its range (defaults: the initialisers above). */
+  static const ParameterList<ProposalParameters>& fields();
 };
 
 /**

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "physics_mapper/core/common/parameter_list.h"
 #include "physics_mapper/core/refine/refine_parameters.h"
 #include "physics_mapper/core/search/proposal_parameters.h"
 
@@ -102,8 +103,14 @@ struct SearchParameters
   /** Hypotheses the search proposes itself (ProposingSearch; ConfigurationSearch ignores it). */
   ProposalParameters propose;
 
-  /** @brief Empty when valid, else a message naming the parameter and the allowed range. */
+  /** @brief Empty when valid, else a message naming the parameter, its value and the allowed
+   *  range (fields()). */
   std::string validate() const;
+
+  /** @brief Every parameter above, then those of `refine` (RefineParameters::fields()) and
+   *  `propose` (ProposalParameters::fields()) under their public names; the hooks should_stop
+   *  and configuration_scorer are not parameters. Defaults: the initialisers above. */
+  static const ParameterList<SearchParameters>& fields();
 };
 
 std::string toString(Selection selection);
