@@ -182,6 +182,7 @@ install(TARGETS ${PROJECT_NAME}_depth_benchmark RUNTIME DESTINATION ${CATKIN_PAC
 # ROS layer: conversions, parameters, markers and the node. Owns the core, decides nothing.
 # ---------------------------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_ros SHARED
+  src/ros/config_conversions.cpp
   src/ros/conversions.cpp
   src/ros/depth_buffer.cpp
   src/ros/depth_conversions.cpp
@@ -192,6 +193,7 @@ add_library(${PROJECT_NAME}_ros SHARED
   src/ros/mapper_node.cpp
   src/ros/marker_builder.cpp
   src/ros/mesh_conversions.cpp
+  src/ros/node_parameter_fields.cpp
   src/ros/parameters.cpp
   src/ros/rate_limiter.cpp
   src/ros/scene_assembler.cpp

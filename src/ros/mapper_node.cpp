@@ -12,8 +12,10 @@
 #include <sstream>
 
 #include "physics_mapper/core/common/input_error.h"
+#include "physics_mapper/core/common/schema_error.h"
 #include "physics_mapper/core/search/configuration_search.h"
 #include "physics_mapper/core/search/proposing_search.h"
+#include "physics_mapper/ros/config_conversions.h"
 #include "physics_mapper/ros/conversions.h"
 #include "physics_mapper/ros/depth_conversions.h"
 #include "physics_mapper/ros/depth_validation.h"
@@ -39,65 +41,28 @@ std::string overridePositive(double value, const char* field, double* target)
   return "";
 }
 
-void toConfig(const NodeParameters& p, PhysicsMapperConfig* config)
+/** @brief Override of a parameter with choices by its text: empty means "the node's parameter". */
+std::string overrideChoice(const std::string& text, const std::string& name, NodeParameters* parameters)
 {
-  config->probability_threshold = p.search.probability_threshold;
-  config->time_budget_sec = p.search.time_budget_sec;
-  config->max_configurations = static_cast<int>(p.search.max_configurations);
-  config->penetration_threshold_m = p.physics.penetration_threshold_m;
-  config->jitter_threshold = p.physics.jitter_threshold;
-  config->settle_time_sec = p.physics.settle_time_sec;
-  config->selection = core::toString(p.search.selection);
-  config->min_depth_fit = p.search.min_depth_fit;
-  config->strategy = core::toString(p.search.strategy);
-  config->jitter_bound = p.search.jitter_bound;
-}
-
-/** @brief One numeric field of PhysicsMapperConfig, for naming what a client changed. */
-struct ConfigField
-{
-  const char* name;
-  double (*get)(const PhysicsMapperConfig&);
-};
-
-const std::vector<ConfigField>& numericFields()
-{
-  static const std::vector<ConfigField> fields = {
-      {"probability_threshold", [](const PhysicsMapperConfig& c) { return c.probability_threshold; }},
-      {"time_budget_sec", [](const PhysicsMapperConfig& c) { return c.time_budget_sec; }},
-      {"max_configurations", [](const PhysicsMapperConfig& c) { return static_cast<double>(c.max_configurations); }},
-      {"penetration_threshold_m", [](const PhysicsMapperConfig& c) { return c.penetration_threshold_m; }},
-      {"jitter_threshold", [](const PhysicsMapperConfig& c) { return c.jitter_threshold; }},
-      {"settle_time_sec", [](const PhysicsMapperConfig& c) { return c.settle_time_sec; }},
-      {"min_depth_fit", [](const PhysicsMapperConfig& c) { return c.min_depth_fit; }},
-  };
-  return fields;
-}
-
-/** @return "name = value" of every field that differs between `before` and `after` */
-std::vector<std::string> changedFields(const PhysicsMapperConfig& before, const PhysicsMapperConfig& after)
-{
-  std::vector<std::string> changed;
-  for (const ConfigField& field : numericFields())
+  if (text.empty())
   {
-    if (field.get(before) != field.get(after))
+    return "";
+  }
+  const core::ParameterField<NodeParameters>& field = NodeParameters::fields().get(name);
+  try
+  {
+    field.set(core::Value::string(text, name), parameters);
+  }
+  catch (const core::SchemaError&)
+  {
+    std::string choices;
+    for (const std::string& choice : field.spec().choices)
     {
-      changed.push_back(std::string(field.name) + " = " + formatNumber(field.get(after)));
+      choices += choice + ", ";
     }
+    return "request field '" + name + "' is '" + text + "': must be " + choices + "or empty (the node's parameter)";
   }
-  if (before.selection != after.selection)
-  {
-    changed.push_back("selection = '" + after.selection + "'");
-  }
-  if (before.strategy != after.strategy)
-  {
-    changed.push_back("strategy = '" + after.strategy + "'");
-  }
-  if (before.jitter_bound != after.jitter_bound)
-  {
-    changed.push_back(std::string("jitter_bound = ") + (after.jitter_bound ? "true" : "false"));
-  }
-  return changed;
+  return "";
 }
 
 std::string joined(const std::vector<std::string>& items)
@@ -108,53 +73,6 @@ std::string joined(const std::vector<std::string>& items)
     out += (out.empty() ? "" : ", ") + item;
   }
   return out;
-}
-
-/** @brief dynamic_reconfigure clamps a value outside the .cfg range to the range's bound before
- *  the callback sees it: a changed value sitting on a bound may have been clamped.
- *  @return one warning per such field */
-std::vector<std::string> possiblyClamped(const PhysicsMapperConfig& before, const PhysicsMapperConfig& after)
-{
-  std::vector<std::string> warnings;
-  for (const ConfigField& field : numericFields())
-  {
-    const double value = field.get(after);
-    const double lo = field.get(PhysicsMapperConfig::__getMin__());
-    const double hi = field.get(PhysicsMapperConfig::__getMax__());
-    if (value != field.get(before) && (value == lo || value == hi))
-    {
-      warnings.push_back(std::string(field.name) + " = " + formatNumber(value) + " is a bound of its range [" +
-                         formatNumber(lo) + ", " + formatNumber(hi) +
-                         "]: dynamic_reconfigure clamps a value beyond it to the bound");
-    }
-  }
-  return warnings;
-}
-
-/** @return empty when the configuration is valid, else what is wrong */
-std::string fromConfig(const PhysicsMapperConfig& config, NodeParameters* p)
-{
-  p->search.probability_threshold = config.probability_threshold;
-  p->search.time_budget_sec = config.time_budget_sec;
-  if (config.max_configurations < 0)
-  {
-    return "max_configurations must be >= 0";
-  }
-  p->search.max_configurations = static_cast<std::size_t>(config.max_configurations);
-  p->physics.penetration_threshold_m = config.penetration_threshold_m;
-  p->physics.jitter_threshold = config.jitter_threshold;
-  p->physics.settle_time_sec = config.settle_time_sec;
-  p->search.min_depth_fit = config.min_depth_fit;
-  if (!core::parseSelection(config.selection, &p->search.selection))
-  {
-    return "selection '" + config.selection + "' must be min_jitter, max_probability or best_fit";
-  }
-  if (!core::parseStrategy(config.strategy, &p->search.strategy))
-  {
-    return "strategy '" + config.strategy + "' must be fast or paper";
-  }
-  p->search.jitter_bound = config.jitter_bound;
-  return p->validate("");
 }
 }  // namespace
 
@@ -184,18 +102,10 @@ std::string applyOverrides(const ValidateConfiguration::Request& request, NodePa
   {
     search.max_configurations = static_cast<std::size_t>(request.max_configurations);
   }
-  if (!request.selection.empty() && !core::parseSelection(request.selection, &search.selection))
-  {
-    return "request field 'selection' is '" + request.selection +
-           "': must be min_jitter, max_probability, best_fit or empty (the node's parameter)";
-  }
-  if (!request.strategy.empty() && !core::parseStrategy(request.strategy, &search.strategy))
-  {
-    return "request field 'strategy' is '" + request.strategy +
-           "': must be fast, paper or empty (the node's parameter)";
-  }
-  const std::string invalid = parameters->validate("request field ");
-  return invalid;
+  error = overrideChoice(request.selection, "selection", parameters);
+  if (error.empty())
+    error = overrideChoice(request.strategy, "strategy", parameters);
+  return error.empty() ? parameters->validate("request field ") : error;
 }
 
 MapperNode::MapperNode(const ros::NodeHandle& nh, const ros::NodeHandle& private_nh)

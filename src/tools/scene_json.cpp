@@ -183,75 +183,14 @@ core::SceneObject sceneObject(const json& object, const core::ModelLibrary& mode
   return out;
 }
 
-core::PhysicsParameters physics(const json& object, const std::string& where)
+/** A settings struct from the JSON object `object`: every parameter of `list` that it names
+ *  (others keep the core's defaults; unknown keys are ignored), validated. */
+template <class Parameters>
+Parameters parameters(const core::ParameterList<Parameters>& list, const json& object, const std::string& where)
 {
-  core::PhysicsParameters out;
-  out.penetration_threshold_m = numberOr(object, "penetration_threshold_m", out.penetration_threshold_m, where);
-  out.jitter_threshold = numberOr(object, "jitter_threshold", out.jitter_threshold, where);
-  out.settle_time_sec = numberOr(object, "settle_time_sec", out.settle_time_sec, where);
-  out.time_step_sec = numberOr(object, "time_step_sec", out.time_step_sec, where);
-  out.rest_time_sec = numberOr(object, "rest_time_sec", out.rest_time_sec, where);
-  out.gravity = numberOr(object, "gravity", out.gravity, where);
-  const double seed = numberOr(object, "seed", static_cast<double>(out.seed), where);
-  if (!(seed >= 0.0 && seed <= 4294967295.0) || std::floor(seed) != seed)
-    fail(where + ".seed", "must be an integer in [0, 2^32 - 1]");
-  out.seed = static_cast<unsigned long>(seed);
-  const std::string problem = out.validate();
-  if (!problem.empty())
-    fail(where, problem);
-  return out;
-}
-
-/** The refinement's settings: "refine" (bool) and "refine_*" keys beside the search's. */
-void refineFromJson(const json& object, const std::string& where, core::RefineParameters* out)
-{
-  out->enabled = boolOr(object, "refine", out->enabled, where);
-  out->use_estimate = boolOr(object, "refine_use_estimate", out->use_estimate, where);
-  if (object.contains("refine_target") &&
-      (!object.at("refine_target").is_string() || !core::parseRefineTarget(object.at("refine_target"), &out->target)))
-    fail(where + ".refine_target", "must be prior or posterior");
-  const double iterations = numberOr(object, "refine_max_iterations", static_cast<double>(out->max_iterations), where);
-  if (!(iterations >= 0.0 && iterations <= 100000.0) || std::floor(iterations) != iterations)
-    fail(where + ".refine_max_iterations", "must be an integer in [0, 100000]");
-  out->max_iterations = static_cast<std::size_t>(iterations);
-  out->time_limit_sec = numberOr(object, "refine_time_limit_sec", out->time_limit_sec, where);
-  out->step_fraction = numberOr(object, "refine_step_fraction", out->step_fraction, where);
-  out->max_step_m = numberOr(object, "refine_max_step_m", out->max_step_m, where);
-  out->settle_time_sec = numberOr(object, "refine_settle_time_sec", out->settle_time_sec, where);
-}
-
-core::SearchParameters search(const json& object, const std::string& where)
-{
-  core::SearchParameters out;
-  out.probability_threshold = numberOr(object, "probability_threshold", out.probability_threshold, where);
-  out.time_budget_sec = numberOr(object, "time_budget_sec", out.time_budget_sec, where);
-  const double limit = numberOr(object, "max_configurations", static_cast<double>(out.max_configurations), where);
-  if (!(limit >= 0.0 && limit <= 1e12) || std::floor(limit) != limit)
-    fail(where + ".max_configurations", "must be an integer >= 0");
-  out.max_configurations = static_cast<std::size_t>(limit);
-  if (object.contains("selection") &&
-      (!object.at("selection").is_string() || !core::parseSelection(object.at("selection"), &out.selection)))
-    fail(where + ".selection", "must be min_jitter, max_probability or best_fit");
-  if (object.contains("strategy") &&
-      (!object.at("strategy").is_string() || !core::parseStrategy(object.at("strategy"), &out.strategy)))
-    fail(where + ".strategy", "must be fast or paper");
-  out.normalise_probabilities = boolOr(object, "normalise_probabilities", out.normalise_probabilities, where);
-  out.jitter_bound = boolOr(object, "jitter_bound", out.jitter_bound, where);
-  out.min_depth_fit = numberOr(object, "min_depth_fit", out.min_depth_fit, where);
-  refineFromJson(object, where, &out.refine);
-  if (object.contains("propose_hypotheses"))
-  {
-    std::vector<std::string> names;
-    std::string bad = "not a list of strings";
-    const json& list = object.at("propose_hypotheses");
-    bool ok = list.is_array();
-    for (std::size_t k = 0; ok && k < list.size(); ++k)
-      ok = list[k].is_string() && (names.push_back(list[k].get<std::string>()), true);
-    if (!ok || !core::parseProposals(names, &out.propose, &bad))
-      fail(where + ".propose_hypotheses", "must be a list of mean, settled (" + bad + ")");
-    out.propose.mean_share = numberOr(object, "propose_mean_share", out.propose.mean_share, where);
-    out.propose.settled_share = numberOr(object, "propose_settled_share", out.propose.settled_share, where);
-  }
+  Parameters out;
+  const core::Value values = valueFromJson(object, where);
+  schema([&] { list.load(values, &out); });
   const std::string problem = out.validate();
   if (!problem.empty())
     fail(where, problem);
@@ -310,9 +249,9 @@ Problem problemFromJson(const json& input)
   if (input.contains("static_world"))
     out.scene.static_world = staticWorld(input.at("static_world"), models, "static_world");
   if (input.contains("physics"))
-    out.physics = physics(input.at("physics"), "physics");
+    out.physics = parameters(core::PhysicsParameters::fields(), input.at("physics"), "physics");
   if (input.contains("search"))
-    out.search = search(input.at("search"), "search");
+    out.search = parameters(core::SearchParameters::fields(), input.at("search"), "search");
   out.trace = boolOr(input, "trace", true, "problem");
   if (input.contains("depth") && !input.at("depth").is_null())
     depthInput(input.at("depth"), "depth", &out);

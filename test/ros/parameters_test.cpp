@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
 #include <string>
 
 #include "physics_mapper/ros/mapper_node.h"
@@ -77,6 +78,48 @@ TEST(Parameters, DefaultsAreValid)
   EXPECT_DOUBLE_EQ(p.physics.settle_time_sec, 0.5);
   EXPECT_DOUBLE_EQ(p.max_rate_hz, 2.0);
   EXPECT_TRUE(p.staticWorld().ground_plane);
+}
+
+TEST(Parameters, TheNodeBoundsJitterByDefaultUnlikeTheCore)
+{
+  EXPECT_TRUE(NodeParameters().search.jitter_bound);
+  EXPECT_FALSE(core::SearchParameters().jitter_bound);
+  EXPECT_EQ(NodeParameters::fields().get("jitter_bound").get(NodeParameters()), core::Value::boolean(true));
+}
+
+TEST(Parameters, EveryKeyIsListedOnce)
+{
+  std::set<std::string> names;
+  for (const auto& field : NodeParameters::fields().fields())
+  {
+    EXPECT_TRUE(names.insert(field.name()).second) << field.name();
+  }
+  // The node's own, and the core's it exposes; not those it leaves at the core's defaults.
+  for (const char* name : {"world_frame", "object_models", "static_world", "time_budget_sec", "refine_target",
+                           "propose_hypotheses", "time_step_sec"})
+  {
+    EXPECT_EQ(names.count(name), 1U) << name;
+  }
+  for (const char* name : {"gravity", "seed", "early_verdicts", "refine_step_fraction", "propose_mean_share"})
+  {
+    EXPECT_EQ(names.count(name), 0U) << name;
+  }
+}
+
+TEST(Parameters, MessagesNameTheValueAndTheRange)
+{
+  NodeParameters p;
+  p.max_rate_hz = 0.0;
+  EXPECT_EQ(p.validate("/n/"), "/n/max_rate_hz is 0: must be > 0 Hz");
+  p = NodeParameters();
+  p.sync = "never";
+  EXPECT_EQ(p.validate(), "~sync is 'never': must be latest or stamp");
+  p = NodeParameters();
+  p.world_frame = "/map";
+  EXPECT_EQ(p.validate(), "~world_frame is '/map': must be a non-empty frame id without a leading '/'");
+  p = NodeParameters();
+  p.search.time_budget_sec = 5000.0;
+  EXPECT_EQ(p.validate(), "~time_budget_sec is 5000, must be in (0, 3600] s");
 }
 
 TEST(Parameters, ValidateNamesTheParameter)

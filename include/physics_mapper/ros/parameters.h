@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "physics_mapper/core/common/parameter_list.h"
 #include "physics_mapper/core/geometry/pose.h"
 #include "physics_mapper/core/model/model_schema.h"
 #include "physics_mapper/core/model/object_model.h"
@@ -67,15 +68,23 @@ class ParameterError : public std::runtime_error
   std::string key_;
 };
 
-/** @brief Everything physics_mapper_node reads from its private namespace (config/default.yaml
- *  documents each key; the defaults here are the same). */
+/**
+ * @brief The node's search defaults: the core's, but with the jitter bound on. The node searches
+ * live, where the bound saves most of the integration steps at the same selection; the core and
+ * the solver keep it off so that every collision-free configuration gets a verdict (the physics
+ * posterior; docs/design.md, "Parameters").
+ */
+core::SearchParameters nodeSearchDefaults();
+
+/** @brief Everything physics_mapper_node reads from its private namespace; fields() lists each
+ *  key once (config/default.yaml, the README and cfg/PhysicsMapper.cfg follow it, and the
+ *  defaults are the initialisers here). */
 struct NodeParameters
 {
   /** Frame in which physics runs; gravity along its -z (REP 103). */
   std::string world_frame = "map";
-  /** Algorithm 1 settings (probability_threshold, time_budget_sec, max_configurations,
-   *  selection, strategy, normalise_probabilities). */
-  core::SearchParameters search;
+  /** Algorithm 1 settings (the names of SearchParameters::fields() that fields() lists). */
+  core::SearchParameters search = nodeSearchDefaults();
   /** Sec. III-B settings (penetration_threshold_m, jitter_threshold, settle_time_sec,
    *  time_step_sec). */
   core::PhysicsParameters physics;
@@ -148,6 +157,14 @@ struct NodeParameters
 
   /** @brief The configured static world: ground plane and static_world objects. */
   core::StaticWorld staticWorld() const;
+
+  /**
+   * @brief Every key of the private namespace, in the order loadParameters() reads them and
+   * validate() checks them: the node's own, and those of SearchParameters::fields() and
+   * PhysicsParameters::fields() that the node exposes (checked by their structs' validate()).
+   * Fields marked reconfigurable are the ones dynamic_reconfigure may change.
+   */
+  static const core::ParameterList<NodeParameters>& fields();
 };
 
 /**
