@@ -213,13 +213,19 @@ add_executable(${PROJECT_NAME}_node src/physics_mapper_node.cpp)
 target_include_directories(${PROJECT_NAME}_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_ros)
 
+# The node's parameter list as JSON (NodeParameters::fields()), which
+# test/tools/parameter_lists_test.py checks the .cfg, default.yaml and the README against.
+add_executable(${PROJECT_NAME}_parameters src/tools/json_value.cpp src/tools/physics_mapper_parameters.cpp)
+target_include_directories(${PROJECT_NAME}_parameters SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_parameters ${PROJECT_NAME}_ros nlohmann_json::nlohmann_json)
+
 # The same node as a nodelet (physics_mapper/PhysicsMapperNodelet, nodelet_plugins.xml).
 add_library(${PROJECT_NAME}_nodelet SHARED src/ros/mapper_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros
+install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_parameters ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -351,6 +357,11 @@ if(CATKIN_ENABLE_TESTING)
   # ROS layer, each third-party library in one core library.
   catkin_run_tests_target(python_unittest architecture rosunit-architecture.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/architecture_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-architecture.xml")
+  # cfg/PhysicsMapper.cfg, config/default.yaml and the README's parameter table follow the node's
+  # parameter list (NodeParameters::fields(), dumped by physics_mapper_parameters).
+  catkin_run_tests_target(python_unittest parameter_lists rosunit-parameter_lists.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/tools/parameter_lists_test.py --dumper $<TARGET_FILE:${PROJECT_NAME}_parameters> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-parameter_lists.xml"
+    DEPENDENCIES ${PROJECT_NAME}_parameters)
   # Every C++ file as .clang-format says (clang-format-14 --dry-run).
   catkin_run_tests_target(python_unittest format rosunit-format.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/format_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-format.xml")
@@ -362,7 +373,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python_unittest install_space rosunit-install_space.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/install/install_space_test.py --build-dir ${CMAKE_BINARY_DIR} --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-install_space.xml"
     DEPENDENCIES ${PROJECT_NAME}_node ${PROJECT_NAME}_ros ${CORE_LIBRARIES} ${PROJECT_NAME}_solve
-                 ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_tree)
+                 ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_tree ${PROJECT_NAME}_parameters)
   # Evaluation tests
   # A few seeded runs of the pyramid and the sphere through physics_mapper_solve (rosunit XML).
   catkin_run_tests_target(python_unittest evaluation_regression rosunit-evaluation_regression.xml

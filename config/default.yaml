@@ -1,15 +1,19 @@
 # physics_mapper_node parameters (private, loaded inside the <node> tag).
-# Every key: meaning, unit, default. Ranges are checked at start-up (docs/design.md).
+# Every key: meaning, unit, range and default, as the node's one parameter list
+# (NodeParameters::fields(); `rosrun physics_mapper physics_mapper_parameters` prints it) has
+# them; test/tools/parameter_lists_test.py checks this file against it. Ranges are checked at
+# start-up (docs/design.md, "Parameters").
 
-# Frame in which physics runs; gravity is along its -z (REP 103). Default: map.
+# Frame in which physics runs; gravity is along its -z (REP 103): a non-empty frame id without a
+# leading '/'. Default: map.
 world_frame: map
 
 # --- Search (Algorithm 1 of the report) ---
 # T: configurations with p(C) < T are tested but not expanded. Unitless, >= 0. Default: 0.0.
 probability_threshold: 0.0
-# Anytime budget of one search (s), > 0. Default: 1.0.
+# Anytime budget of one search (s), in (0, 3600]. Default: 1.0.
 time_budget_sec: 1.0
-# Most configurations tested per search; 0 means no limit. Default: 10000.
+# Most configurations tested per search, in [0, 2147483647]; 0 means no limit. Default: 10000.
 max_configurations: 10000
 # Bound on the memory one search holds (MB): its queue, the configurations ever queued, the
 # trace, the pair cache and the stability memo; the search stops when the next configuration
@@ -20,11 +24,12 @@ max_search_memory_mb: 256
 # 1: one after the other in the node's process; 0: the machine's cores, at most 4. In [0, 64].
 # Default: 0.
 threads: 0
-# Which valid configuration is returned: min_jitter (the report's) | max_probability |
-# best_fit (the best depth fit against a depth image, ties by jitter; without an image exactly
-# min_jitter). Default: min_jitter.
+# Which valid configuration is returned: min_jitter | max_probability | best_fit (min_jitter is
+# the report's; best_fit is the best depth fit against a depth image, ties by jitter, and
+# without an image exactly min_jitter). Default: min_jitter.
 selection: min_jitter
-# How tests run: fast (cached pair verdicts) | paper (Algorithm 1 literally). Default: fast.
+# How tests run: fast | paper (fast caches pair verdicts, paper is Algorithm 1 literally).
+# Default: fast.
 strategy: fast
 # Divide each object's probabilities by their sum before searching. Default: false.
 normalise_probabilities: false
@@ -35,21 +40,22 @@ normalise_probabilities: false
 # configurations are left out of the physics posterior (their mass is neither valid nor
 # rejected: posteriors are exact only with the bound off). Off for a live search under
 # prefer_previous, which needs the verdicts. Also settable at run time (dynamic_reconfigure,
-# cfg/PhysicsMapper.cfg). Default: true.
+# cfg/PhysicsMapper.cfg). On in the node, off in the core and the solver (docs/design.md,
+# "Parameters"). Default: true.
 jitter_bound: true
 
 # --- Refinement after the search (docs/design.md, "Physics posterior and refined poses") ---
 # Move the selection (or the fallback) off the hypothesis grid: nearest the hypotheses'
 # weighted mean (Mahalanobis, horizontal position and yaw) that passes both tests. Default: true.
 refine: true
-# Weights of each object's target distribution: prior (the hypotheses' probabilities) |
-# posterior (the physics posterior where defined). Default: prior.
+# Weights of each object's target distribution: prior | posterior (prior: the hypotheses'
+# probabilities; posterior: the physics posterior where defined). Default: prior.
 refine_target: prior
 # With refine_target prior: an object sent with an estimate (ObjectHypotheses.estimate, its
 # estimator's own mean and covariance) is pulled towards that instead of its hypotheses' moments.
 # Default: true (docs/results.md, "Without the estimate").
 refine_use_estimate: true
-# Most pull-and-settle iterations, >= 0. Default: 40.
+# Most pull-and-settle iterations, in [0, 1e5]. Default: 40.
 refine_max_iterations: 40
 # Wall time of the refinement's iterations (s), in [0, 3600]; its verdicts may take as long
 # again, and it never runs past time_budget_sec (at most half the time left of it). Default: 0.5.
@@ -57,35 +63,37 @@ refine_time_limit_sec: 0.5
 # tf and the map markers show the refined poses when they are valid (else the selection).
 # Default: true.
 show_refined_poses: true
-# Hypotheses the search adds itself: a list of mean (each object's weighted-mean pose, with
-# the probability of its most probable hypothesis) and settled (the rest poses of collision-free
-# but unstable configurations of a first pass, half the probability of their origin; a second
-# pass searches again). Default: [] (docs/results.md, "Proposed hypotheses").
+# Hypotheses the search adds itself: a list of mean | settled (mean: each object's weighted-mean
+# pose, with the probability of its most probable hypothesis; settled: the rest poses of
+# collision-free but unstable configurations of a first pass, half the probability of their
+# origin, and a second pass searches again). Default: [] (docs/results.md, "Proposed
+# hypotheses").
 propose_hypotheses: []
 
 # --- Physics (Sec. III-B) ---
-# Volume separation: deepest allowed overlap of two volumes (m), > 0. Default: 0.005.
+# Volume separation: deepest allowed overlap of two volumes (m), in [1e-5, 1]. Default: 0.005.
 penetration_threshold_m: 0.005
 # Stability: largest allowed jitter J_i of an object (m, translation + angle * bounding
-# radius), > 0. Default: 0.02.
+# radius), in [1e-5, 10]. Default: 0.02.
 jitter_threshold: 0.02
-# Simulated time the configuration is advanced under gravity (s), > 0. Default: 0.5.
+# Simulated time the configuration is advanced under gravity (s), in [1e-4, 60]. Default: 0.5.
 settle_time_sec: 0.5
-# Fixed integration step (s), in (0, settle_time_sec]. Default: 0.002.
+# Fixed integration step (s), in [1e-5, 0.05] and <= settle_time_sec. Default: 0.002.
 time_step_sec: 0.002
 
 # --- Static world ---
 # Add a ground plane z = ground_height_m in world_frame. Default: true.
 ground_plane: true
-# Height of the ground plane (m). Default: 0.0.
+# Height of the ground plane (m), in [-1000, 1000]. Default: 0.0.
 ground_height_m: 0.0
 
 # --- Input ---
 # Per-object hypothesis topics (physics_mapper/ObjectHypotheses), resolved in the node's
-# namespace. Default: [] (only ~scene_hypotheses).
+# namespace: distinct, valid graph resource names, not private. Default: [] (only
+# ~scene_hypotheses).
 object_topics: []
 # Hypotheses older than this (s, against the newest input) are dropped from the assembled
-# scene; 0 keeps them forever. Default: 5.0.
+# scene, >= 0; 0 keeps them forever. Default: 5.0.
 max_hypothesis_age_sec: 5.0
 # At most this many searches per second on topic input (Hz), > 0; the latest input wins and
 # skipped inputs are counted in diagnostics. Default: 2.0.
@@ -97,25 +105,30 @@ transform_timeout_sec: 0.1
 # rate" diagnostic warns below 90 % of it and errors when nothing arrived; 0 means no rate
 # check (and no such diagnostic). Default: 0.0.
 expected_input_rate_hz: 0.0
-# When topic input is searched: latest (every input, at most max_rate_hz, the latest wins) or
-# stamp (once every topic of object_topics has delivered for one perception stamp, within
-# sync_slop_sec: one search per perception cycle; the choice for multi-topic perception).
-# Default: latest.
+# When topic input is searched: latest | stamp (latest: every input, at most max_rate_hz, the
+# latest wins; stamp: once every topic of object_topics has delivered for one perception stamp,
+# within sync_slop_sec: one search per perception cycle, the choice for multi-topic
+# perception). Default: latest.
 sync: latest
 # sync: stamp only: how far apart the stamps of one cycle may be (s), in [0, 10]. Default: 0.05.
 sync_slop_sec: 0.05
 
 # --- Output ---
 # Hysteresis: when a valid configuration the search tested puts every object within
-# prefer_previous_distance_m of its previous selected pose (m, position plus 0.1 m per radian of
-# rotation), with jitter at most prefer_previous_jitter_margin_m (m) above and p(C) at least
-# prefer_previous_probability_ratio times that of the policy's choice, keep the closest such
-# configuration instead. Defaults: false, 0.05, 0.01, 0.1. Recommended for a static scene:
-# the pyramid demo at 2 Hz changed its selection (an object moving > 5 cm) 4 times in 60 s
-# without, 0 times with it (docs/design.md).
+# prefer_previous_distance_m of its previous selected pose, with jitter at most
+# prefer_previous_jitter_margin_m above and p(C) at least prefer_previous_probability_ratio
+# times that of the policy's choice, keep the closest such configuration instead. Recommended
+# for a static scene: the pyramid demo at 2 Hz changed its selection (an object moving > 5 cm)
+# 4 times in 60 s without, 0 times with it (docs/design.md). Default: false.
 prefer_previous: false
+# Largest distance of an object from its previous selected pose (m, position plus 0.1 m per
+# radian of rotation), in [0, 10]. Default: 0.05.
 prefer_previous_distance_m: 0.05
+# How far the kept configuration's jitter may exceed the policy's choice (m), >= 0.
+# Default: 0.01.
 prefer_previous_jitter_margin_m: 0.01
+# The kept configuration's p(C) is at least this fraction of the choice's, in [0, 1].
+# Default: 0.1.
 prefer_previous_probability_ratio: 0.1
 # The selected object frames are republished on tf at this rate (Hz), so that listeners
 # started later (rviz) see them; 0 sends them once per search. In [0, 1000]. Default: 10.0.
@@ -136,11 +149,13 @@ forget_frames_after_sec: 60.0
 object_queue_size: 5
 
 # --- Depth input (visual validation; README "Depth camera", docs/design.md "Depth fit") ---
-# sensor_msgs/Image topic of a depth camera (32FC1 in m or 16UC1 in mm, REP 118) and its
-# sensor_msgs/CameraInfo topic, resolved in the node's namespace; both or neither; empty: no
-# depth term on topic input. The image's header.frame_id is the camera's optical frame, looked
-# up in tf (world_frame -> frame) at the image's stamp. Default: "" (off).
+# sensor_msgs/Image topic of a depth camera (32FC1 in m or 16UC1 in mm, REP 118), resolved in
+# the node's namespace; empty: no depth term on topic input. The image's header.frame_id is the
+# camera's optical frame, looked up in tf (world_frame -> frame) at the image's stamp.
+# Default: "" (off).
 depth_topic: ""
+# The depth image's sensor_msgs/CameraInfo topic: with depth_topic, both or neither.
+# Default: "" (off).
 camera_info_topic: ""
 # A topic search uses the image nearest its hypotheses' stamp if it is at most this far from it
 # (s, before or after); none that near: the search runs without the depth term and its result's
