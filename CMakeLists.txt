@@ -183,6 +183,7 @@ install(TARGETS ${PROJECT_NAME}_depth_benchmark RUNTIME DESTINATION ${CATKIN_PAC
 # ROS layer: conversions, parameters, markers and the node. Owns the core, decides nothing.
 # ---------------------------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_ros SHARED
+  src/ros/config_conversions.cpp
   src/ros/conversions.cpp
   src/ros/depth_buffer.cpp
   src/ros/depth_conversions.cpp
@@ -194,6 +195,7 @@ add_library(${PROJECT_NAME}_ros SHARED
   src/ros/marker_builder.cpp
   src/ros/mesh_conversions.cpp
   src/ros/output_publisher_watch.cpp
+  src/ros/node_parameter_fields.cpp
   src/ros/parameters.cpp
   src/ros/rate_limiter.cpp
   src/ros/scene_assembler.cpp
@@ -213,13 +215,19 @@ add_executable(${PROJECT_NAME}_node src/physics_mapper_node.cpp)
 target_include_directories(${PROJECT_NAME}_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_node ${PROJECT_NAME}_ros)
 
+# The node's parameter list as JSON (NodeParameters::fields()), which
+# test/tools/parameter_lists_test.py checks the .cfg, default.yaml and the README against.
+add_executable(${PROJECT_NAME}_parameters src/tools/json_value.cpp src/tools/physics_mapper_parameters.cpp)
+target_include_directories(${PROJECT_NAME}_parameters SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_parameters ${PROJECT_NAME}_ros nlohmann_json::nlohmann_json)
+
 # The same node as a nodelet (physics_mapper/PhysicsMapperNodelet, nodelet_plugins.xml).
 add_library(${PROJECT_NAME}_nodelet SHARED src/ros/mapper_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_ros
+install(TARGETS ${PROJECT_NAME}_node ${PROJECT_NAME}_nodelet ${PROJECT_NAME}_parameters ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -397,6 +405,11 @@ if(CATKIN_ENABLE_TESTING)
   # No function in src/ over 120 lines, but those listed under "Long functions" in docs/design.md.
   catkin_run_tests_target(python_unittest function_length rosunit-function_length.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/function_length_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-function_length.xml")
+  # cfg/PhysicsMapper.cfg, config/default.yaml and the README's parameter table follow the node's
+  # parameter list (NodeParameters::fields(), dumped by physics_mapper_parameters).
+  catkin_run_tests_target(python_unittest parameter_lists rosunit-parameter_lists.xml
+    COMMAND "/usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/tools/parameter_lists_test.py --dumper $<TARGET_FILE:${PROJECT_NAME}_parameters> --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-parameter_lists.xml"
+    DEPENDENCIES ${PROJECT_NAME}_parameters)
   # Every C++ file as .clang-format says (clang-format-14 --dry-run).
   catkin_run_tests_target(python_unittest format rosunit-format.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/tools/format_test.py --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-format.xml")
@@ -408,7 +421,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(python_unittest install_space rosunit-install_space.xml
     COMMAND "${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/test/install/install_space_test.py --build-dir ${CMAKE_BINARY_DIR} --gtest_output=xml:${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-install_space.xml"
     DEPENDENCIES ${PROJECT_NAME}_node ${PROJECT_NAME}_ros ${CORE_LIBRARIES} ${PROJECT_NAME}_solve
-                 ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_tree)
+                 ${PROJECT_NAME}_benchmark ${PROJECT_NAME}_tree ${PROJECT_NAME}_parameters)
   # Evaluation tests
   # A few seeded runs of the pyramid and the sphere through physics_mapper_solve (rosunit XML).
   catkin_run_tests_target(python_unittest evaluation_regression rosunit-evaluation_regression.xml
