@@ -5,6 +5,7 @@
 
 #include <map>
 
+#include "physics_mapper/core/common/format_number.h"
 #include "physics_mapper/core/common/schema_error.h"
 #include "physics_mapper/ros/conversions.h"
 
@@ -51,7 +52,7 @@ void append(const std::string& name, ParameterType type, const Value& value, dyn
 std::string shown(const Value& value)
 {
   if (value.isNumber())
-    return formatNumber(value.asAnyNumber());
+    return core::formatNumber(value.asAnyNumber());
   if (value.isString())
     return "'" + value.asString() + "'";
   return value.asBool() ? "true" : "false";
