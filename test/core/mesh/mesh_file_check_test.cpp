@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "limited_run.h"
+#include "mesh_file_test.h"
 #include "physics_mapper/core/mesh/internal/dae_node_graph.h"
 #include "physics_mapper/core/mesh/mesh_loader.h"
 #include "physics_mapper/core/model/input_check.h"
@@ -55,24 +56,9 @@ std::string asciiPly(int vertices, const std::string& faces)
   return out.str();
 }
 
-class MeshFileCheckTest : public ::testing::Test
+class MeshFileCheckTest : public MeshFileTest
 {
  protected:
-  void SetUp() override
-  {
-    char pattern[] = "/tmp/mesh_file_check_test.XXXXXX";
-    dir_ = mkdtemp(pattern);
-  }
-  void TearDown() override
-  {
-    std::system(("rm -rf '" + dir_ + "'").c_str());
-  }
-  std::string write(const std::string& name, const std::string& content)
-  {
-    const std::string path = dir_ + "/" + name;
-    std::ofstream(path, std::ios::binary) << content;
-    return path;
-  }
   /** Expects loading `path` to end, in the limits, with an error on `resource` saying `words`. */
   void expectRefused(const std::string& path, const std::string& words)
   {
@@ -93,7 +79,6 @@ class MeshFileCheckTest : public ::testing::Test
     EXPECT_EQ(run.text.compare(0, 10, "resource: "), 0) << run.text;
     EXPECT_NE(run.text.find(words), std::string::npos) << run.text;
   }
-  std::string dir_;
 };
 }  // namespace
 

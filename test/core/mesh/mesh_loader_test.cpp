@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "limited_run.h"
+#include "mesh_file_test.h"
 #include "physics_mapper/core/model/input_check.h"
 
 namespace physics_mapper
@@ -71,26 +72,9 @@ Eigen::Vector3d outwardNormal(const std::array<Eigen::Vector3d, 3>& t)
   return (t[1] - t[0]).cross(t[2] - t[0]).normalized();
 }
 
-class MeshLoaderTest : public ::testing::Test
+class MeshLoaderTest : public MeshFileTest
 {
  protected:
-  void SetUp() override
-  {
-    char pattern[] = "/tmp/mesh_loader_test.XXXXXX";
-    dir_ = mkdtemp(pattern);
-  }
-  void TearDown() override
-  {
-    std::system(("rm -rf '" + dir_ + "'").c_str());
-  }
-
-  std::string write(const std::string& name, const std::string& content)
-  {
-    const std::string path = dir_ + "/" + name;
-    std::ofstream(path, std::ios::binary) << content;
-    return path;
-  }
-
   std::string asciiStl(const std::string& name, const Triangles& triangles)
   {
     std::ostringstream out;
@@ -187,8 +171,6 @@ class MeshLoaderTest : public ::testing::Test
     }
     return write(name, out.str());
   }
-
-  std::string dir_;
 };
 
 double totalVolume(const std::vector<core::Primitive>& primitives)
