@@ -391,8 +391,7 @@ std::vector<core::Primitive> MeshLoader::convexParts(const std::vector<MeshPart>
     }
     catch (const core::HullTooLargeError& error)
     {
-      throw MeshError(field + ".hull.vertices",
-                      named + error.what() + " (decimate the mesh or split it into more parts)");
+      throw MeshError(field + ".hull.vertices", named + InputCheck::tooManyHullVertices(error.vertices()));
     }
     catch (const core::HullError& error)
     {

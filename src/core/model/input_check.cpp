@@ -90,14 +90,18 @@ void InputCheck::checkPrimitive(const Primitive& primitive, const std::string& o
   checkPose(primitive.pose, object, -1, field + ".pose");
 }
 
+std::string InputCheck::tooManyHullVertices(std::size_t vertices)
+{
+  return "has " + std::to_string(vertices) + " vertices, more than " + std::to_string(kMaxHullVertices) +
+         " (decimate the mesh or split it into more parts)";
+}
+
 void InputCheck::checkHull(const ConvexHull* hull, const std::string& object, const std::string& field)
 {
   if (hull == nullptr)
     throw InputError(object, -1, field, "is missing: a convex part needs its hull");
   if (hull->vertices.size() > static_cast<std::size_t>(kMaxHullVertices))
-    throw InputError(object, -1, field + ".vertices",
-                     "has " + std::to_string(hull->vertices.size()) + " vertices, more than " +
-                         std::to_string(kMaxHullVertices) + " (decimate the mesh or split it into more parts)");
+    throw InputError(object, -1, field + ".vertices", tooManyHullVertices(hull->vertices.size()));
   if (hull->vertices.size() < 4 || hull->faces.size() < 4)
     throw InputError(object, -1, field, "has no volume (fewer than 4 vertices or faces)");
   for (std::size_t v = 0; v < hull->vertices.size(); ++v)

@@ -54,6 +54,9 @@ class InputCheck
    * coordinates within kMaxSize of the part's origin, and at least kMinSize thick.
    */
   static void checkHull(const ConvexHull* hull, const std::string& object, const std::string& field);
+  /** @brief The refusal of a hull of `vertices` > kMaxHullVertices vertices: "has N vertices, more
+   *  than 1024 (decimate the mesh or split it into more parts)". */
+  static std::string tooManyHullVertices(std::size_t vertices);
 
   /**
    * @brief Checks a pose (finite, within kMaxCoordinate, quaternion within
